@@ -1,0 +1,143 @@
+// lighting.glsl: the lecture's local illumination model, shared by every shader stage.
+//
+// Light and Material follow the lecture's structs; point_light(), directional_light() and
+// spotlight() are the lecture's functions, with the point being lit passed in as `p` so that
+// one definition serves the vertex stage (Gouraud) and the fragment stage (Phong).
+// Where the slide's code is undefined for some input, a one-line comment names the hazard.
+// src/lighting/mod.rs is the f64 twin of this file, function for function.
+#ifndef LIGHTING_GLSL
+#define LIGHTING_GLSL
+
+#define MAX_LIGHTS 7
+
+// uLight[i].type, as in the lecture's switch
+#define POINT_LIGHT       1
+#define DIRECTIONAL_LIGHT 2
+#define SPOTLIGHT         3
+
+// uLight[i].spotMode: the two spotlight approaches of the lecture
+#define SPOT_INNER_OUTER 0
+#define SPOT_EXPONENT    1
+
+// What this scene needs: the renderer specialises these, and the driver drops the code of light
+// types the scene does not have.
+layout(constant_id = 0) const bool HAS_POINT_LIGHTS = true;
+layout(constant_id = 1) const bool HAS_DIRECTIONAL_LIGHTS = true;
+layout(constant_id = 2) const bool HAS_SPOTLIGHTS = true;
+
+// std140: each vec3 starts a 16-byte row; the scalar after it fills the row's last 4 bytes.
+struct Light {
+    vec3  La;  int   type;        // La intensity of ambient light
+    vec3  Ld;  float innerAngle;  // Ld intensity of diffuse light; spot inner half-angle, radians
+    vec3  Ls;  float outerAngle;  // Ls intensity of specular light; spot outer half-angle, radians
+    vec3  att; float cosCutoff;   // a, b, c of 1/(a + b d + c d^2); cos(spot cutoff)
+    vec3  pos; float exponent;    // position (point, spot); spot exponent
+    vec3  dir; int   spotMode;    // direction the light travels (directional, spot)
+};
+
+struct Material {
+    vec3 Ka; float shininess;     // Ka ambient reflection coefficient; alpha
+    vec3 Kd;                      // Kd diffuse reflection coefficient
+    vec3 Ks;                      // Ks specular reflection coefficient
+    vec3 Ke;                      // emission
+};
+
+layout(std140, set = 0, binding = 0) uniform LightBlock {
+    Light uLight[MAX_LIGHTS];
+    vec3  uGlobalAmbient;         // the lecture's global ambient I_a'
+    int   uNumLights;
+};
+
+layout(std140, set = 0, binding = 1) uniform ObjectBlock {
+    mat4     uModelViewProjectionMatrix;
+    mat4     uModelMatrix;
+    mat3     uNormalMatrix;       // transpose(inverse(M)), upper 3x3
+    vec3     uViewpoint;          // the eye, world space
+    Material uMaterial;
+};
+
+// normalize() of a zero vector is NaN: a light or the eye exactly on the surface gives one.
+vec3 safe_normalize(vec3 x) {
+    float len2 = dot(x, x);
+    return len2 > 1e-30 ? x * inversesqrt(len2) : vec3(0.0);
+}
+
+// pow(0, 0) is undefined in GLSL: shininess 0 (or spot exponent 0) means the factor is 1.
+float clamped_pow(float x, float e) {
+    return e == 0.0 ? 1.0 : pow(max(x, 0.0), e);
+}
+
+// 1/(a + b d + c d^2); a = 0 with the light on the surface would divide by zero.
+float attenuation(int i, float d) {
+    vec3 k = uLight[i].att;
+    return 1.0 / max(k.x + k.y * d + k.z * d * d, 1e-6);
+}
+
+// Ia = Ka La, Id = Kd Ld max(l.n, 0), Is = Ks Ls max(r.v, 0)^alpha, for the unit vector l to light i.
+void phong_terms(int i, vec3 l, vec3 n, vec3 v, out vec3 Ia, out vec3 Id, out vec3 Is) {
+    float dotLN = dot(l, n);
+    Ia = uLight[i].La * uMaterial.Ka;
+    Id = uLight[i].Ld * uMaterial.Kd * max(dotLN, 0.0);
+    Is = vec3(0.0);
+    // The slide lets specular leak onto the side facing away from the light: gate it on l.n > 0.
+    if (dotLN > 0.0) {
+        vec3 r = reflect(-l, n);  // r = 2 (l.n) n - l
+        Is = uLight[i].Ls * uMaterial.Ks * clamped_pow(dot(r, v), uMaterial.shininess);
+    }
+}
+
+vec3 point_light(int i, vec3 p, vec3 n, vec3 v) {
+    vec3 l = safe_normalize(uLight[i].pos - p);
+    vec3 Ia, Id, Is;
+    phong_terms(i, l, n, v, Ia, Id, Is);
+    float dist = length(uLight[i].pos - p);
+    return attenuation(i, dist) * (Id + Is) + Ia;
+}
+
+vec3 directional_light(int i, vec3 p, vec3 n, vec3 v) {
+    vec3 l = safe_normalize(-uLight[i].dir);
+    vec3 Ia, Id, Is;
+    phong_terms(i, l, n, v, Ia, Id, Is);
+    return Id + Is + Ia;
+}
+
+// The spotlight's falloff for the unit vector l from p to the light.
+float spot_falloff(int i, vec3 l) {
+    float cosAngle = dot(l, safe_normalize(-uLight[i].dir));
+    if (uLight[i].spotMode == SPOT_EXPONENT) {
+        return cosAngle >= uLight[i].cosCutoff ? clamped_pow(cosAngle, uLight[i].exponent) : 0.0;
+    }
+    // acos is undefined outside [-1, 1], where rounding can put cosAngle.
+    float angle = acos(clamp(cosAngle, -1.0, 1.0));
+    float inner = uLight[i].innerAngle;
+    float outer = uLight[i].outerAngle;
+    // inner == outer divides zero by zero: the cone gets a hard edge.
+    if (outer <= inner) {
+        return angle <= outer ? 1.0 : 0.0;
+    }
+    return clamp((outer - angle) / (outer - inner), 0.0, 1.0);
+}
+
+vec3 spotlight(int i, vec3 p, vec3 n, vec3 v) {
+    vec3 l = safe_normalize(uLight[i].pos - p);
+    vec3 Ia, Id, Is;
+    phong_terms(i, l, n, v, Ia, Id, Is);
+    float dist = length(uLight[i].pos - p);
+    return attenuation(i, dist) * spot_falloff(i, l) * (Id + Is) + Ia;
+}
+
+// I = Ke + Ka I_a' + sum over lights, clamped to [0, 1]; n and v are unit vectors.
+vec3 phong_illumination(vec3 p, vec3 n, vec3 v) {
+    vec3 color = uMaterial.Ke + uMaterial.Ka * uGlobalAmbient;
+    for (int i = 0; i < uNumLights; i++) {
+        if (HAS_POINT_LIGHTS && uLight[i].type == POINT_LIGHT)
+            color += point_light(i, p, n, v);
+        else if (HAS_DIRECTIONAL_LIGHTS && uLight[i].type == DIRECTIONAL_LIGHT)
+            color += directional_light(i, p, n, v);
+        else if (HAS_SPOTLIGHTS && uLight[i].type == SPOTLIGHT)
+            color += spotlight(i, p, n, v);
+    }
+    return clamp(color, 0.0, 1.0);
+}
+
+#endif

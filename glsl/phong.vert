@@ -1,0 +1,15 @@
+// Phong shading, vertex stage: world-space position and normal for the fragment stage.
+#version 450
+#include "lighting.glsl"
+
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+
+layout(location = 0) out vec3 vPosition;
+layout(location = 1) out vec3 vNormal;
+
+void main() {
+    gl_Position = uModelViewProjectionMatrix * vec4(aPosition, 1.0);
+    vPosition = (uModelMatrix * vec4(aPosition, 1.0)).xyz;
+    vNormal = uNormalMatrix * aNormal;
+}

@@ -1,0 +1,65 @@
+//! The library's one error type.
+
+use std::path::PathBuf;
+
+use ash::vk;
+
+/// Everything that can go wrong in vkshade, with enough context to act on it.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A scene file (or a value in it) is invalid; `line` and `col` are 1-based.
+    #[error("{path}:{line}:{col}: {message}")]
+    Scene { path: String, line: usize, col: usize, message: String },
+
+    /// A Vulkan call failed.
+    #[error("{call} failed: {result}")]
+    Vulkan { call: &'static str, result: vk::Result },
+
+    /// No usable Vulkan loader, driver or device.
+    #[error("no Vulkan device: {0}")]
+    NoDevice(String),
+
+    /// The Khronos validation layer was required but is not installed.
+    #[error("the Khronos validation layer (VK_LAYER_KHRONOS_validation) is not installed; on Debian: apt-get install vulkan-validationlayers")]
+    NoValidationLayer,
+
+    /// The device cannot do what the scene asks (and there is no fallback).
+    #[error("unsupported by {device}: {what}")]
+    Unsupported { device: String, what: String },
+
+    /// The GPU did not finish in time.
+    #[error("the GPU did not finish within {seconds} s (a hang or a lost device)")]
+    Timeout { seconds: u64 },
+
+    /// GPU memory could not be allocated.
+    #[error("GPU memory allocation failed: {0}")]
+    Allocation(#[from] gpu_allocator::AllocationError),
+
+    /// Reading or writing a file failed.
+    #[error("{}: {source}", path.display())]
+    Io { path: PathBuf, source: std::io::Error },
+
+    /// Encoding an image failed.
+    #[error("{}: cannot encode PNG: {source}", path.display())]
+    Image { path: PathBuf, source: image::ImageError },
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Names the Vulkan call that produced an error result.
+pub(crate) trait VkResultExt<T> {
+    fn vk(self, call: &'static str) -> Result<T>;
+}
+
+impl<T> VkResultExt<T> for std::result::Result<T, vk::Result> {
+    fn vk(self, call: &'static str) -> Result<T> {
+        self.map_err(|result| Error::Vulkan { call, result })
+    }
+}
+
+impl Error {
+    /// True for errors caused by the input (exit code 2 in the CLI), false for runtime failures.
+    pub fn is_bad_input(&self) -> bool {
+        matches!(self, Error::Scene { .. })
+    }
+}

@@ -1,0 +1,27 @@
+//! vkshade: the classic local lighting and shading model of a computer-graphics lecture
+//! (Phong, Blinn-Phong, point / directional / spot lights, the OpenGL material table), rendered
+//! offscreen with explicit Vulkan and checked against an f64 twin of the same equations.
+//!
+//! ```no_run
+//! let scene = vkshade::scene::from_path("scenes/spot_inner_outer.toml".as_ref())?;
+//! let mut renderer = vkshade::Renderer::new(Default::default())?;
+//! let frame = renderer.render(&scene)?;
+//! frame.save_png("frame.png".as_ref())?;
+//! # Ok::<(), vkshade::Error>(())
+//! ```
+//!
+//! Data flows one way: `scene` (validated plain data) → `render::Plan` (what this scene needs)
+//! → `vk` (explicit Vulkan) → [`Frame`]. `lighting` is the f64 twin of `glsl/lighting.glsl`, and
+//! `reference` renders with it on the CPU.
+
+pub mod error;
+pub mod lighting;
+pub mod reference;
+pub mod render;
+pub mod scene;
+pub mod vk;
+
+pub use error::{Error, Result};
+pub use render::{Frame, Options, Plan, Renderer};
+pub use scene::Scene;
+pub use vk::Validation;

@@ -1,0 +1,194 @@
+//! The CPU reference renderer: one ray per pixel centre through the same triangles the GPU
+//! draws, the normal interpolated as the rasteriser interpolates it, and the f64 twin of the
+//! lighting evaluated at the hit. Slow and exact; for tests and error reports.
+
+use glam::{DMat4, DVec3};
+
+use crate::lighting::{self, Material};
+use crate::scene::Scene;
+
+struct WorldMesh {
+    positions: Vec<DVec3>,
+    /// The vertex stage's `uNormalMatrix * aNormal`: world space, not yet normalised.
+    normals: Vec<DVec3>,
+    indices: Vec<u32>,
+    cull_back_faces: bool,
+    material: Material,
+    centre: DVec3,
+    radius: f64,
+}
+
+/// Where a pixel's ray meets the nearest surface.
+#[derive(Clone, Copy, Debug)]
+pub struct Hit {
+    pub object: usize,
+    pub triangle: usize,
+    /// View depth (distance along -Z of the camera).
+    pub depth: f64,
+    pub position: DVec3,
+    /// Interpolated vertex normal, not normalised (as the fragment stage receives it).
+    pub normal: DVec3,
+    pub front_facing: bool,
+}
+
+pub struct Reference {
+    objects: Vec<WorldMesh>,
+    lights: Vec<lighting::Light>,
+    global_ambient: DVec3,
+    two_sided: bool,
+    background: DVec3,
+    eye: DVec3,
+    camera_to_world: DMat4,
+    tan_half_fov: f64,
+    aspect: f64,
+    near: f64,
+    far: f64,
+    width: u32,
+    height: u32,
+}
+
+impl Reference {
+    pub fn new(scene: &Scene) -> Reference {
+        let objects = scene
+            .objects
+            .iter()
+            .map(|object| {
+                let mesh = object.mesh();
+                let model = object.model_matrix();
+                let normal_matrix = object.normal_matrix();
+                let positions: Vec<DVec3> =
+                    mesh.positions.iter().map(|p| model.transform_point3(DVec3::from_array(p.map(f64::from)))).collect();
+                let normals = mesh.normals.iter().map(|n| normal_matrix * DVec3::from_array(n.map(f64::from))).collect();
+                let mut indices = mesh.indices.clone();
+                if model.determinant() < 0.0 {
+                    indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+                }
+                let centre = positions.iter().sum::<DVec3>() / positions.len().max(1) as f64;
+                let radius = positions.iter().map(|p| p.distance(centre)).fold(0.0, f64::max);
+                WorldMesh {
+                    positions,
+                    normals,
+                    indices,
+                    cull_back_faces: mesh.closed && !scene.shading.two_sided,
+                    material: Material::from_scene(&object.material),
+                    centre,
+                    radius,
+                }
+            })
+            .collect();
+        let camera = &scene.camera;
+        Reference {
+            objects,
+            lights: scene.lights.iter().map(lighting::Light::from_scene).collect(),
+            global_ambient: scene.shading.global_ambient,
+            two_sided: scene.shading.two_sided,
+            background: scene.output.background,
+            eye: camera.eye,
+            camera_to_world: camera.view().inverse(),
+            tan_half_fov: (camera.fov_y.to_radians() * 0.5).tan(),
+            aspect: scene.output.width as f64 / scene.output.height as f64,
+            near: camera.near,
+            far: camera.far.unwrap_or(f64::INFINITY),
+            width: scene.output.width,
+            height: scene.output.height,
+        }
+    }
+
+    /// The world-space direction through the image point (x, y) in pixels (y down), scaled so
+    /// that its component along the view axis is 1: the ray parameter is the view depth.
+    fn ray(&self, x: f64, y: f64) -> DVec3 {
+        let ndc_x = 2.0 * x / self.width as f64 - 1.0;
+        let ndc_y = 2.0 * y / self.height as f64 - 1.0;
+        let view = DVec3::new(ndc_x * self.tan_half_fov * self.aspect, -ndc_y * self.tan_half_fov, -1.0);
+        self.camera_to_world.transform_vector3(view)
+    }
+
+    /// The nearest surface through the image point (x, y), in pixels.
+    pub fn hit(&self, x: f64, y: f64) -> Option<Hit> {
+        let dir = self.ray(x, y);
+        let unit = dir.normalize();
+        let mut best: Option<Hit> = None;
+        for (index, object) in self.objects.iter().enumerate() {
+            // Skip objects whose bounding sphere the ray misses.
+            let to_centre = object.centre - self.eye;
+            let along = to_centre.dot(unit);
+            if to_centre.length_squared() - along * along > object.radius * object.radius * 1.0001 + 1e-12 {
+                continue;
+            }
+            for (triangle, t) in object.indices.chunks_exact(3).enumerate() {
+                let [a, b, c] = [t[0], t[1], t[2]].map(|i| i as usize);
+                let (p0, p1, p2) = (object.positions[a], object.positions[b], object.positions[c]);
+                let (e1, e2) = (p1 - p0, p2 - p0);
+                let geometric = e1.cross(e2);
+                let front_facing = geometric.dot(dir) < 0.0;
+                if object.cull_back_faces && !front_facing {
+                    continue;
+                }
+                // Möller-Trumbore.
+                let pvec = dir.cross(e2);
+                let det = e1.dot(pvec);
+                if det.abs() < 1e-300 {
+                    continue;
+                }
+                let tvec = self.eye - p0;
+                let u = tvec.dot(pvec) / det;
+                let qvec = tvec.cross(e1);
+                let v = dir.dot(qvec) / det;
+                if u < 0.0 || v < 0.0 || u + v > 1.0 {
+                    continue;
+                }
+                let depth = e2.dot(qvec) / det;
+                if depth < self.near || depth > self.far || best.is_some_and(|h| h.depth <= depth) {
+                    continue;
+                }
+                let w = 1.0 - u - v;
+                best = Some(Hit {
+                    object: index,
+                    triangle,
+                    depth,
+                    position: self.eye + dir * depth,
+                    normal: object.normals[a] * w + object.normals[b] * u + object.normals[c] * v,
+                    front_facing,
+                });
+            }
+        }
+        best
+    }
+
+    /// The f64 colour of a hit, as the Phong fragment stage computes it.
+    pub fn shade(&self, hit: &Hit) -> DVec3 {
+        let object = &self.objects[hit.object];
+        let mut n = lighting::safe_normalize(hit.normal);
+        if self.two_sided && !hit.front_facing {
+            n = -n;
+        }
+        let v = lighting::safe_normalize(self.eye - hit.position);
+        lighting::phong_illumination(&self.lights, self.global_ambient, &object.material, hit.position, n, v)
+    }
+
+    /// The colour at the centre of pixel (px, py): the shaded hit, or the background.
+    pub fn pixel(&self, px: u32, py: u32) -> DVec3 {
+        match self.hit(px as f64 + 0.5, py as f64 + 0.5) {
+            Some(hit) => self.shade(&hit),
+            None => self.background,
+        }
+    }
+
+    /// True where the pixel is well inside one object: the rays through its centre and through
+    /// the centres of its 8 neighbours all hit that object. Silhouettes, where the GPU and any
+    /// reference may disagree by a whole pixel, are not interior.
+    pub fn is_interior(&self, px: u32, py: u32) -> bool {
+        let Some(centre) = self.hit(px as f64 + 0.5, py as f64 + 0.5) else { return false };
+        (-1..=1).all(|dy| {
+            (-1..=1).all(|dx| {
+                self.hit(px as f64 + 0.5 + dx as f64, py as f64 + 0.5 + dy as f64)
+                    .is_some_and(|h| h.object == centre.object)
+            })
+        })
+    }
+
+    /// 8-bit UNORM of a colour, rounded to nearest as the GPU stores it.
+    pub fn to_unorm(c: DVec3) -> [u8; 3] {
+        c.to_array().map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
+    }
+}

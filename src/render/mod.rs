@@ -1,0 +1,266 @@
+//! Where a scene meets Vulkan: [`Plan`] decides what the scene needs, [`Renderer`] executes it.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use crate::error::{Error, Result};
+use crate::lighting;
+use crate::scene::{Mesh, Scene};
+use crate::vk::{
+    shaders, Buffer, Commands, DescriptorPool, DescriptorSetLayout, Device, Framebuffer, GraphicsPipeline,
+    GraphicsPipelineDesc, Image, PipelineLayout, RenderPass, Timestamps, Validation, ValidationLog,
+};
+
+mod frame;
+pub mod gpu;
+mod plan;
+pub mod probe;
+
+pub use frame::Frame;
+pub use plan::{ObjectPlan, Plan};
+
+const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+/// How to set up a [`Renderer`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Options {
+    pub validation: Validation,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct PassKey {
+    format: vk::Format,
+    samples: u32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct PipelineKey {
+    pass: PassKey,
+    specialization: [u32; 4],
+    cull_back_faces: bool,
+}
+
+/// Renders scenes offscreen on one Vulkan device. Render passes and pipelines are kept for the
+/// next frame that needs the same variant.
+pub struct Renderer {
+    pipelines: HashMap<PipelineKey, GraphicsPipeline>,
+    passes: HashMap<PassKey, RenderPass>,
+    pipeline_layout: PipelineLayout,
+    set_layout: DescriptorSetLayout,
+    device: Arc<Device>,
+}
+
+impl Renderer {
+    pub fn new(options: Options) -> Result<Self> {
+        let device = Arc::new(Device::new(options.validation)?);
+        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let set_layout = DescriptorSetLayout::new(
+            &device,
+            &[(vk::DescriptorType::UNIFORM_BUFFER, stages), (vk::DescriptorType::UNIFORM_BUFFER, stages)],
+        )?;
+        let pipeline_layout = PipelineLayout::new(&device, &[&set_layout])?;
+        Ok(Renderer { pipelines: HashMap::new(), passes: HashMap::new(), pipeline_layout, set_layout, device })
+    }
+
+    pub fn device(&self) -> &Arc<Device> {
+        &self.device
+    }
+
+    /// "llvmpipe (LLVM 15.0.6, 256 bits) (CPU)"
+    pub fn device_description(&self) -> String {
+        format!("{} ({})", self.device.name(), self.device.kind())
+    }
+
+    /// The validation layer's warnings and errors so far (it outlives the renderer, so messages
+    /// about leaks at destruction can be checked after a drop).
+    pub fn validation_log(&self) -> Arc<ValidationLog> {
+        self.device.validation_log()
+    }
+
+    /// What rendering `scene` would use and leave out.
+    pub fn plan(&self, scene: &Scene) -> Plan {
+        let meshes: Vec<Mesh> = scene.objects.iter().map(|o| o.mesh()).collect();
+        Plan::new(scene, &meshes, self.device.framebuffer_sample_counts())
+    }
+
+    pub fn render(&mut self, scene: &Scene) -> Result<Frame> {
+        let meshes: Vec<Mesh> = scene.objects.iter().map(|o| o.mesh()).collect();
+        let plan = Plan::new(scene, &meshes, self.device.framebuffer_sample_counts());
+        let max = self.device.max_image_dimension();
+        if plan.width > max || plan.height > max {
+            return Err(Error::Unsupported {
+                device: self.device_description(),
+                what: format!("{}x{} exceeds the largest image, {max}x{max}", plan.width, plan.height),
+            });
+        }
+        self.execute(scene, &meshes, &plan)
+    }
+
+    fn pipeline(&mut self, key: PipelineKey) -> Result<(&RenderPass, &GraphicsPipeline)> {
+        let device = &self.device;
+        if !self.passes.contains_key(&key.pass) {
+            let pass = RenderPass::offscreen(device, key.pass.format, DEPTH_FORMAT, plan::sample_flag(key.pass.samples))?;
+            self.passes.insert(key.pass, pass);
+        }
+        let pass = &self.passes[&key.pass];
+        if !self.pipelines.contains_key(&key) {
+            let desc = GraphicsPipelineDesc {
+                vertex: shaders::PHONG_VERT,
+                fragment: shaders::PHONG_FRAG,
+                specialization: &key.specialization,
+                vertex_stride: 24,
+                attributes: &[(0, vk::Format::R32G32B32_SFLOAT, 0), (1, vk::Format::R32G32B32_SFLOAT, 12)],
+                cull_back_faces: key.cull_back_faces,
+                depth_compare: vk::CompareOp::GREATER,
+            };
+            let pipeline = GraphicsPipeline::new(device, &self.pipeline_layout, pass, &desc)?;
+            self.pipelines.insert(key, pipeline);
+        }
+        Ok((pass, &self.pipelines[&key]))
+    }
+
+    fn execute(&mut self, scene: &Scene, meshes: &[Mesh], plan: &Plan) -> Result<Frame> {
+        let device = Arc::clone(&self.device);
+        let extent = vk::Extent2D { width: plan.width, height: plan.height };
+        let format = plan.color_format();
+        let samples = plan.sample_count();
+        let msaa = plan.samples > 1;
+
+        // Attachments: what is read back is the colour image, or with MSAA the resolve target.
+        let color_usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
+            | if msaa { vk::ImageUsageFlags::TRANSIENT_ATTACHMENT } else { vk::ImageUsageFlags::TRANSFER_SRC };
+        let color = Image::new(&device, "colour", extent, format, samples, color_usage)?;
+        let depth_usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
+        let depth = Image::new(&device, "depth", extent, DEPTH_FORMAT, samples, depth_usage)?;
+        let resolve = if msaa {
+            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+            Some(Image::new(&device, "resolve", extent, format, vk::SampleCountFlags::TYPE_1, usage)?)
+        } else {
+            None
+        };
+        let readback_image = resolve.as_ref().unwrap_or(&color);
+
+        // Uniforms: the lights once, one ObjectBlock per object at an aligned stride.
+        let lights: Vec<lighting::Light> = scene.lights.iter().map(lighting::Light::from_scene).collect();
+        let light_block = gpu::LightBlock::new(&lights, scene.shading.global_ambient);
+        let light_buffer =
+            Buffer::with_data(&device, "lights", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(&light_block))?;
+        let view_projection = scene.camera.projection(plan.width as f64 / plan.height as f64) * scene.camera.view();
+        let align = device.min_uniform_offset_alignment();
+        let block_size = std::mem::size_of::<gpu::ObjectBlock>() as u64;
+        let stride = block_size.div_ceil(align) * align;
+        let mut object_buffer = Buffer::new(
+            &device,
+            "objects",
+            stride * scene.objects.len().max(1) as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            MemoryLocation::CpuToGpu,
+        )?;
+        let pool = DescriptorPool::new(&device, &self.set_layout, scene.objects.len() as u32)?;
+        let mut geometry = Vec::with_capacity(meshes.len());
+        for (i, ((object, mesh), object_plan)) in scene.objects.iter().zip(meshes).zip(&plan.objects).enumerate() {
+            let block = gpu::ObjectBlock::new(
+                view_projection,
+                object.model_matrix(),
+                object.normal_matrix(),
+                scene.camera.eye,
+                &lighting::Material::from_scene(&object.material),
+            );
+            object_buffer.write(i * stride as usize, bytemuck::bytes_of(&block));
+            let mut indices = mesh.indices.clone();
+            if object_plan.flip_winding {
+                indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+            }
+            let vertices = Buffer::with_data(&device, "vertices", vk::BufferUsageFlags::VERTEX_BUFFER, &mesh.interleaved())?;
+            let indices_buffer = Buffer::with_data(&device, "indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices)?;
+            geometry.push((vertices, indices_buffer, indices.len() as u32, object_plan.cull_back_faces));
+        }
+        for i in 0..scene.objects.len() {
+            pool.write(&self.set_layout, i, &[(&light_buffer, 0, light_buffer.size), (&object_buffer, i as u64 * stride, block_size)]);
+        }
+
+        let staging = Buffer::new(
+            &device,
+            "readback",
+            4 * plan.width as u64 * plan.height as u64,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?;
+        let timestamps = Timestamps::new(&device)?;
+        let spec = plan.specialization();
+        let pass_key = PassKey { format, samples: plan.samples };
+        // Pipelines first (they borrow self mutably), then recording.
+        for &(.., cull) in &geometry {
+            self.pipeline(PipelineKey { pass: pass_key, specialization: spec, cull_back_faces: cull })?;
+        }
+        let pass = &self.passes[&pass_key];
+        let mut attachments = vec![&color, &depth];
+        attachments.extend(resolve.as_ref());
+        let framebuffer = Framebuffer::new(&device, pass, &attachments)?;
+
+        let commands = Commands::new(&device)?;
+        let cmd = commands.buffer;
+        if let Some(t) = &timestamps {
+            t.reset(&commands);
+            t.write(&commands, 0);
+        }
+        let bg = scene.output.background.as_vec3();
+        let clear = [
+            vk::ClearValue { color: vk::ClearColorValue { float32: [bg.x, bg.y, bg.z, 1.0] } },
+            // Reversed Z: the far plane (or infinity) is 0.
+            vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } },
+        ];
+        let begin = vk::RenderPassBeginInfo::default()
+            .render_pass(pass.raw)
+            .framebuffer(framebuffer.raw)
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .clear_values(&clear);
+        let viewport = vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: extent.width as f32,
+            height: extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        // SAFETY: recording into a fresh command buffer; every handle used is alive until
+        // submit_and_wait has returned, since all of them are locals or owned by self.
+        unsafe {
+            let raw = &device.raw;
+            raw.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
+            raw.cmd_set_viewport(cmd, 0, &[viewport]);
+            raw.cmd_set_scissor(cmd, 0, &[vk::Rect2D { offset: vk::Offset2D::default(), extent }]);
+            for (i, (vertices, indices, count, cull)) in geometry.iter().enumerate() {
+                let key = PipelineKey { pass: pass_key, specialization: spec, cull_back_faces: *cull };
+                raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipelines[&key].raw);
+                raw.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.pipeline_layout.raw,
+                    0,
+                    &[pool.sets[i]],
+                    &[],
+                );
+                raw.cmd_bind_vertex_buffers(cmd, 0, &[vertices.raw], &[0]);
+                raw.cmd_bind_index_buffer(cmd, indices.raw, 0, vk::IndexType::UINT32);
+                raw.cmd_draw_indexed(cmd, *count, 1, 0, 0, 0);
+            }
+            raw.cmd_end_render_pass(cmd);
+        }
+        if let Some(t) = &timestamps {
+            t.write(&commands, 1);
+        }
+        commands.copy_image_to_buffer(readback_image, &staging);
+        commands.submit_and_wait()?;
+
+        Ok(Frame {
+            width: plan.width,
+            height: plan.height,
+            pixels: staging.mapped().to_vec(),
+            gpu_time: timestamps.map(|t| t.elapsed()).transpose()?,
+        })
+    }
+}

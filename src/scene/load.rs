@@ -1,0 +1,506 @@
+//! The TOML scene loader (format 1, see SCENE_FORMAT.md): every invalid value is an error with
+//! the file, line and column of the value and what is allowed there; unknown keys are errors.
+
+use std::collections::BTreeMap;
+use std::ops::Range;
+use std::path::Path;
+
+use glam::DVec3;
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::*;
+use crate::error::{Error, Result};
+
+/// Loads and validates a scene file.
+pub fn from_path(path: &Path) -> Result<Scene> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    from_str(&text, &path.display().to_string())
+}
+
+/// Parses and validates scene text; `path` names it in error messages.
+pub fn from_str(text: &str, path: &str) -> Result<Scene> {
+    let cx = Context { path, text };
+    let raw: RawScene = toml::from_str(text).map_err(|e| cx.error(e.span().unwrap_or(0..0), e.message()))?;
+    cx.scene(raw)
+}
+
+type S<T> = Spanned<T>;
+type Vec3 = [f64; 3];
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    format: S<i64>,
+    output: Option<RawOutput>,
+    camera: RawCamera,
+    shading: Option<RawShading>,
+    #[serde(default)]
+    lights: Vec<S<RawLight>>,
+    #[serde(default)]
+    materials: BTreeMap<String, RawMaterial>,
+    #[serde(default)]
+    objects: Vec<S<RawObject>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOutput {
+    width: Option<S<i64>>,
+    height: Option<S<i64>>,
+    samples: Option<S<i64>>,
+    background: Option<S<Vec3>>,
+    color: Option<S<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCamera {
+    eye: S<Vec3>,
+    target: S<Vec3>,
+    up: Option<S<Vec3>>,
+    fov_y: Option<S<f64>>,
+    near: Option<S<f64>>,
+    far: Option<S<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawShading {
+    model: Option<S<String>>,
+    interpolation: Option<S<String>>,
+    global_ambient: Option<S<Vec3>>,
+    two_sided: Option<bool>,
+    toon: Option<RawToon>,
+    gooch: Option<RawGooch>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawToon {
+    bands: Option<S<i64>>,
+    edge_thickness: Option<S<f64>>,
+    specular_cutoff: Option<S<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGooch {
+    cool: Option<S<Vec3>>,
+    warm: Option<S<Vec3>>,
+    alpha: Option<S<f64>>,
+    beta: Option<S<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLight {
+    #[serde(rename = "type")]
+    kind: S<String>,
+    position: Option<S<Vec3>>,
+    direction: Option<S<Vec3>>,
+    ambient: Option<S<Vec3>>,
+    diffuse: Option<S<Vec3>>,
+    specular: Option<S<Vec3>>,
+    attenuation: Option<S<Vec3>>,
+    inner_angle: Option<S<f64>>,
+    outer_angle: Option<S<f64>>,
+    cutoff: Option<S<f64>>,
+    exponent: Option<S<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMaterial {
+    ambient: S<Vec3>,
+    diffuse: S<Vec3>,
+    specular: S<Vec3>,
+    shininess: S<f64>,
+    emission: Option<S<Vec3>>,
+    surface: Option<S<Vec3>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawObject {
+    mesh: S<String>,
+    segments: Option<S<i64>>,
+    material: Option<S<String>>,
+    translation: Option<S<Vec3>>,
+    rotation: Option<S<Vec3>>,
+    scale: Option<S<Vec3>>,
+}
+
+struct Context<'a> {
+    path: &'a str,
+    text: &'a str,
+}
+
+impl Context<'_> {
+    fn error(&self, span: Range<usize>, message: impl Into<String>) -> Error {
+        let before = &self.text[..span.start.min(self.text.len())];
+        let line = before.matches('\n').count() + 1;
+        let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        Error::Scene { path: self.path.to_string(), line, col, message: message.into() }
+    }
+
+    fn check<T>(&self, value: &S<T>, ok: bool, message: impl FnOnce() -> String) -> Result<()> {
+        if ok { Ok(()) } else { Err(self.error(value.span(), message())) }
+    }
+
+    fn finite(&self, value: &S<f64>, what: &str) -> Result<f64> {
+        let x = *value.get_ref();
+        self.check(value, x.is_finite(), || format!("{what} must be a finite number, got {x}"))?;
+        Ok(x)
+    }
+
+    /// A number in `[lo, hi]`, or the default when absent.
+    fn number(&self, value: &Option<S<f64>>, default: f64, lo: f64, hi: f64, what: &str) -> Result<f64> {
+        let Some(value) = value else { return Ok(default) };
+        let x = self.finite(value, what)?;
+        self.check(value, (lo..=hi).contains(&x), || format!("{what} must be in [{lo}, {hi}], got {x}"))?;
+        Ok(x)
+    }
+
+    fn integer(&self, value: &Option<S<i64>>, default: i64, lo: i64, hi: i64, what: &str) -> Result<i64> {
+        let Some(value) = value else { return Ok(default) };
+        let x = *value.get_ref();
+        self.check(value, (lo..=hi).contains(&x), || format!("{what} must be in {lo}..={hi}, got {x}"))?;
+        Ok(x)
+    }
+
+    fn vector(&self, value: &S<Vec3>, what: &str) -> Result<DVec3> {
+        let v = *value.get_ref();
+        self.check(value, v.iter().all(|c| c.is_finite()), || format!("{what} must be three finite numbers, got {v:?}"))?;
+        Ok(DVec3::from_array(v))
+    }
+
+    fn nonzero_vector(&self, value: &S<Vec3>, what: &str) -> Result<DVec3> {
+        let v = self.vector(value, what)?;
+        self.check(value, v.length_squared() > 0.0, || format!("{what} must not be the zero vector"))?;
+        Ok(v)
+    }
+
+    /// A colour: components >= 0 (and <= `max`), or the default when absent.
+    fn color(&self, value: &Option<S<Vec3>>, default: DVec3, max: f64, what: &str) -> Result<DVec3> {
+        let Some(value) = value else { return Ok(default) };
+        let v = self.vector(value, what)?;
+        let ok = v.to_array().iter().all(|c| (0.0..=max).contains(c));
+        self.check(value, ok, || {
+            if max.is_finite() {
+                format!("{what} components must be in [0, {max}], got {:?}", v.to_array())
+            } else {
+                format!("{what} components must be >= 0, got {:?}", v.to_array())
+            }
+        })?;
+        Ok(v)
+    }
+
+    fn choice<T: Copy>(&self, value: &Option<S<String>>, default: T, options: &[(&str, T)], what: &str) -> Result<T> {
+        let Some(value) = value else { return Ok(default) };
+        let names: Vec<&str> = options.iter().map(|o| o.0).collect();
+        options.iter().find(|o| o.0 == value.get_ref()).map(|o| o.1).ok_or_else(|| {
+            self.error(value.span(), format!("unknown {what} \"{}\"; expected one of: {}", value.get_ref(), names.join(", ")))
+        })
+    }
+
+    fn not_for(&self, value: &Option<S<Vec3>>, field: &str, kind: &str) -> Result<()> {
+        match value {
+            Some(v) => Err(self.error(v.span(), format!("`{field}` does not apply to a {kind} light"))),
+            None => Ok(()),
+        }
+    }
+
+    fn not_for_f(&self, value: &Option<S<f64>>, field: &str, kind: &str) -> Result<()> {
+        match value {
+            Some(v) => Err(self.error(v.span(), format!("`{field}` does not apply to a {kind} light"))),
+            None => Ok(()),
+        }
+    }
+
+    fn scene(&self, raw: RawScene) -> Result<Scene> {
+        self.check(&raw.format, *raw.format.get_ref() == 1, || {
+            format!("unsupported format {}; this vkshade reads format = 1", raw.format.get_ref())
+        })?;
+        let output = self.output(raw.output)?;
+        let camera = self.camera(raw.camera)?;
+        let shading = self.shading(raw.shading)?;
+        let mut lights = Vec::with_capacity(raw.lights.len());
+        for (i, light) in raw.lights.iter().enumerate() {
+            if i == MAX_LIGHTS {
+                return Err(self.error(light.span(), format!("at most {MAX_LIGHTS} lights (MAX_LIGHTS); this is light {}", i + 1)));
+            }
+            lights.push(self.light(light)?);
+        }
+        let mut materials = BTreeMap::new();
+        for (name, m) in &raw.materials {
+            materials.insert(name.as_str(), self.material(m, name)?);
+        }
+        let objects =
+            raw.objects.iter().map(|o| self.object(o, &materials)).collect::<Result<Vec<_>>>()?;
+        Ok(Scene { output, camera, shading, lights, objects })
+    }
+
+    fn output(&self, raw: Option<RawOutput>) -> Result<Output> {
+        let Some(raw) = raw else {
+            return Ok(Output { width: 800, height: 600, samples: 1, background: DVec3::ZERO, color: ColorEncoding::Linear });
+        };
+        let samples = raw.samples.as_ref().map_or(Ok::<u32, Error>(1), |s| {
+            let n = *s.get_ref();
+            self.check(s, [1, 2, 4, 8].contains(&n), || format!("samples must be 1, 2, 4 or 8, got {n}"))?;
+            Ok(n as u32)
+        })?;
+        Ok(Output {
+            width: self.integer(&raw.width, 800, 1, 16384, "width")? as u32,
+            height: self.integer(&raw.height, 600, 1, 16384, "height")? as u32,
+            samples,
+            background: self.color(&raw.background, DVec3::ZERO, 1.0, "background")?,
+            color: self.choice(&raw.color, ColorEncoding::Linear, &[("linear", ColorEncoding::Linear), ("srgb", ColorEncoding::Srgb)], "color encoding")?,
+        })
+    }
+
+    fn camera(&self, raw: RawCamera) -> Result<Camera> {
+        let eye = self.vector(&raw.eye, "eye")?;
+        let target = self.vector(&raw.target, "target")?;
+        self.check(&raw.target, eye != target, || "target must differ from eye".into())?;
+        let up = match &raw.up {
+            Some(up) => {
+                let v = self.nonzero_vector(up, "up")?;
+                let parallel = v.normalize().cross((target - eye).normalize()).length() < 1e-9;
+                self.check(up, !parallel, || "up must not be parallel to the view direction (target - eye)".into())?;
+                v
+            }
+            None => {
+                let parallel = DVec3::Y.cross((target - eye).normalize()).length() < 1e-9;
+                self.check(&raw.target, !parallel, || {
+                    "the view direction is parallel to the default up (+Y); give [camera] up".into()
+                })?;
+                DVec3::Y
+            }
+        };
+        let fov_y = match &raw.fov_y {
+            Some(f) => {
+                let x = self.finite(f, "fov_y")?;
+                self.check(f, x > 0.0 && x < 180.0, || format!("fov_y must be in (0, 180) degrees, got {x}"))?;
+                x
+            }
+            None => 45.0,
+        };
+        let near = match &raw.near {
+            Some(n) => {
+                let x = self.finite(n, "near")?;
+                self.check(n, x > 0.0, || format!("near must be > 0, got {x}"))?;
+                x
+            }
+            None => 0.1,
+        };
+        let far = match &raw.far {
+            Some(f) => {
+                let x = self.finite(f, "far")?;
+                self.check(f, x > near, || format!("far must be greater than near ({near}), got {x}"))?;
+                Some(x)
+            }
+            None => None,
+        };
+        Ok(Camera { eye, target, up, fov_y, near, far })
+    }
+
+    fn shading(&self, raw: Option<RawShading>) -> Result<Shading> {
+        let defaults = Shading::default();
+        let Some(raw) = raw else { return Ok(defaults) };
+        let model = self.choice(
+            &raw.model,
+            Model::Phong,
+            &[("phong", Model::Phong), ("blinn-phong", Model::BlinnPhong), ("toon", Model::Toon), ("gooch", Model::Gooch), ("unlit", Model::Unlit)],
+            "shading model",
+        )?;
+        if let (Some(name), true) = (&raw.model, model != Model::Phong) {
+            return Err(self.error(name.span(), format!("shading model \"{}\" is not yet supported; supported: phong", name.get_ref())));
+        }
+        let interpolation = self.choice(
+            &raw.interpolation,
+            Interpolation::Phong,
+            &[("flat", Interpolation::Flat), ("gouraud", Interpolation::Gouraud), ("phong", Interpolation::Phong)],
+            "interpolation",
+        )?;
+        if let (Some(name), true) = (&raw.interpolation, interpolation != Interpolation::Phong) {
+            return Err(self.error(name.span(), format!("interpolation \"{}\" is not yet supported; supported: phong", name.get_ref())));
+        }
+        let toon = match raw.toon {
+            Some(t) => Toon {
+                bands: self.integer(&t.bands, 4, 1, 256, "toon bands")? as u32,
+                edge_thickness: self.number(&t.edge_thickness, 0.2, 0.0, 1.0, "edge_thickness")?,
+                specular_cutoff: self.number(&t.specular_cutoff, 0.5, 0.0, 1.0, "specular_cutoff")?,
+            },
+            None => defaults.toon,
+        };
+        let gooch = match raw.gooch {
+            Some(g) => Gooch {
+                cool: self.color(&g.cool, defaults.gooch.cool, 1.0, "cool")?,
+                warm: self.color(&g.warm, defaults.gooch.warm, 1.0, "warm")?,
+                alpha: self.number(&g.alpha, 0.2, 0.0, 1.0, "alpha")?,
+                beta: self.number(&g.beta, 0.6, 0.0, 1.0, "beta")?,
+            },
+            None => defaults.gooch,
+        };
+        Ok(Shading {
+            model,
+            interpolation,
+            global_ambient: self.color(&raw.global_ambient, DVec3::ZERO, f64::INFINITY, "global_ambient")?,
+            two_sided: raw.two_sided.unwrap_or(false),
+            toon,
+            gooch,
+        })
+    }
+
+    fn light(&self, spanned: &S<RawLight>) -> Result<Light> {
+        let raw = spanned.get_ref();
+        let kind_name = raw.kind.get_ref().as_str();
+        let required = |value: &Option<S<Vec3>>, field: &str| match value {
+            Some(v) => self.nonzero_vector(v, field),
+            None => Err(self.error(raw.kind.span(), format!("a {kind_name} light needs `{field}`"))),
+        };
+        let position = |value: &Option<S<Vec3>>| match value {
+            Some(v) => self.vector(v, "position"),
+            None => Err(self.error(raw.kind.span(), format!("a {kind_name} light needs `position`"))),
+        };
+        let kind = match kind_name {
+            "point" => {
+                self.not_for(&raw.direction, "direction", "point")?;
+                for (v, field) in [(&raw.inner_angle, "inner_angle"), (&raw.outer_angle, "outer_angle"), (&raw.cutoff, "cutoff"), (&raw.exponent, "exponent")] {
+                    self.not_for_f(v, field, "point")?;
+                }
+                LightKind::Point { position: position(&raw.position)? }
+            }
+            "directional" => {
+                self.not_for(&raw.position, "position", "directional")?;
+                self.not_for(&raw.attenuation, "attenuation", "directional")?;
+                for (v, field) in [(&raw.inner_angle, "inner_angle"), (&raw.outer_angle, "outer_angle"), (&raw.cutoff, "cutoff"), (&raw.exponent, "exponent")] {
+                    self.not_for_f(v, field, "directional")?;
+                }
+                LightKind::Directional { direction: required(&raw.direction, "direction")? }
+            }
+            "spot" => LightKind::Spot {
+                position: position(&raw.position)?,
+                direction: required(&raw.direction, "direction")?,
+                cone: self.cone(raw)?,
+            },
+            other => {
+                return Err(self.error(raw.kind.span(), format!("unknown light type \"{other}\"; expected one of: point, directional, spot")))
+            }
+        };
+        let attenuation = match &raw.attenuation {
+            Some(a) => {
+                let v = self.vector(a, "attenuation")?;
+                self.check(a, v.min_element() >= 0.0, || format!("attenuation a, b, c must each be >= 0, got {:?}", v.to_array()))?;
+                self.check(a, v.max_element() > 0.0, || "attenuation a, b, c must not all be zero (1/(a + b d + c d^2))".into())?;
+                v
+            }
+            None => DVec3::X,
+        };
+        Ok(Light {
+            kind,
+            ambient: self.color(&raw.ambient, DVec3::ZERO, f64::INFINITY, "ambient")?,
+            diffuse: self.color(&raw.diffuse, DVec3::ONE, f64::INFINITY, "diffuse")?,
+            specular: self.color(&raw.specular, DVec3::ONE, f64::INFINITY, "specular")?,
+            attenuation,
+        })
+    }
+
+    fn cone(&self, raw: &RawLight) -> Result<Cone> {
+        match (&raw.outer_angle, &raw.cutoff) {
+            (Some(_), Some(cutoff)) => Err(self.error(
+                cutoff.span(),
+                "a spot light takes either outer_angle/inner_angle or cutoff/exponent, not both",
+            )),
+            (Some(_), None) => {
+                if let Some(e) = &raw.exponent {
+                    return Err(self.error(e.span(), "`exponent` goes with `cutoff`, not with outer_angle/inner_angle"));
+                }
+                let outer = self.number(&raw.outer_angle, 0.0, 0.0, 90.0, "outer_angle")?;
+                let inner = self.number(&raw.inner_angle, 0.0, 0.0, 90.0, "inner_angle")?;
+                if let Some(inner_s) = &raw.inner_angle {
+                    self.check(inner_s, inner <= outer, || format!("inner_angle ({inner}) must not exceed outer_angle ({outer})"))?;
+                }
+                Ok(Cone::InnerOuter { inner, outer })
+            }
+            (None, Some(c)) => {
+                if let Some(i) = &raw.inner_angle {
+                    return Err(self.error(i.span(), "`inner_angle` needs `outer_angle`, and does not go with `cutoff`"));
+                }
+                let cutoff = self.finite(c, "cutoff")?;
+                self.check(c, (0.0..=90.0).contains(&cutoff) || cutoff == 180.0, || {
+                    format!("cutoff must be in [0, 90] degrees, or 180 for a point light; got {cutoff}")
+                })?;
+                let exponent = self.number(&raw.exponent, 0.0, 0.0, f64::MAX, "exponent")?;
+                Ok(Cone::Exponent { cutoff, exponent })
+            }
+            (None, None) => Err(self.error(
+                raw.kind.span(),
+                "a spot light needs `outer_angle` (with optional `inner_angle`) or `cutoff` (with optional `exponent`)",
+            )),
+        }
+    }
+
+    fn material(&self, raw: &RawMaterial, name: &str) -> Result<Material> {
+        let color = |v: &S<Vec3>, what: &str| self.color(&Some(v.clone()), DVec3::ZERO, f64::INFINITY, &format!("material {name}: {what}"));
+        let shininess = self.finite(&raw.shininess, "shininess")?;
+        self.check(&raw.shininess, shininess >= 0.0, || format!("shininess must be >= 0, got {shininess}"))?;
+        Ok(Material {
+            ambient: color(&raw.ambient, "ambient")?,
+            diffuse: color(&raw.diffuse, "diffuse")?,
+            specular: color(&raw.specular, "specular")?,
+            shininess,
+            emission: self.color(&raw.emission, DVec3::ZERO, f64::INFINITY, "emission")?,
+            surface: raw.surface.as_ref().map(|s| color(s, "surface")).transpose()?,
+        })
+    }
+
+    fn object(&self, spanned: &S<RawObject>, materials: &BTreeMap<&str, Material>) -> Result<Object> {
+        let raw = spanned.get_ref();
+        let name = raw.mesh.get_ref().as_str();
+        let (mesh, min_segments) = match name {
+            "sphere" => (MeshSource::Sphere, 4),
+            "cube" => (MeshSource::Cube, 1),
+            "plane" => (MeshSource::Plane, 1),
+            "torus" => (MeshSource::Torus, 6),
+            path if path.ends_with(".gltf") || path.ends_with(".glb") => {
+                return Err(self.error(raw.mesh.span(), "glTF meshes are not yet supported; built-in meshes: sphere, cube, plane, torus"))
+            }
+            other => {
+                return Err(self.error(raw.mesh.span(), format!("unknown mesh \"{other}\"; expected sphere, cube, plane, torus or a .gltf/.glb path")))
+            }
+        };
+        let segments = self.integer(&raw.segments, 64, min_segments, 4096, &format!("segments of a {name}"))? as u32;
+        let Some(material_name) = &raw.material else {
+            return Err(self.error(raw.mesh.span(), "this object needs a `material` (a classic table name or a [materials] key)"));
+        };
+        let material = materials
+            .get(material_name.get_ref().as_str())
+            .cloned()
+            .or_else(|| materials::classic(material_name.get_ref()))
+            .ok_or_else(|| {
+                let mut known: Vec<&str> = materials.keys().copied().collect();
+                for name in materials::names() {
+                    known.push(name);
+                }
+                self.error(material_name.span(), format!("unknown material \"{}\"; known: {}", material_name.get_ref(), known.join(", ")))
+            })?;
+        let vector = |v: &Option<S<Vec3>>, default: DVec3, what: &str| v.as_ref().map_or(Ok(default), |v| self.vector(v, what));
+        let scale = vector(&raw.scale, DVec3::ONE, "scale")?;
+        if let Some(s) = &raw.scale {
+            self.check(s, scale.to_array().iter().all(|c| *c != 0.0), || {
+                "scale components must be non-zero (a zero scale has no normal matrix)".into()
+            })?;
+        }
+        Ok(Object {
+            mesh,
+            segments,
+            material_name: material_name.get_ref().clone(),
+            material,
+            translation: vector(&raw.translation, DVec3::ZERO, "translation")?,
+            rotation: vector(&raw.rotation, DVec3::ZERO, "rotation")?,
+            scale,
+        })
+    }
+}

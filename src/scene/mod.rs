@@ -1,0 +1,235 @@
+//! The scene: plain, validated data with no Vulkan in it.
+//!
+//! Loaders (`load` for TOML scene files) produce a [`Scene`]; everything in it has been checked,
+//! so the renderer and the f64 reference can use it without further validation.
+
+use glam::{DMat3, DMat4, DVec3};
+
+mod load;
+pub mod materials;
+pub mod mesh;
+
+pub use load::{from_path, from_str};
+pub use mesh::Mesh;
+
+/// The most lights one scene may have: the lecture's `MAX_LIGHTS`.
+pub const MAX_LIGHTS: usize = 7;
+
+/// The scene built into the binary: the lecture's brass sphere under a point, a directional and
+/// a spot light.
+pub const DEFAULT_SCENE: &str = include_str!("default.toml");
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pub output: Output,
+    pub camera: Camera,
+    pub shading: Shading,
+    pub lights: Vec<Light>,
+    pub objects: Vec<Object>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColorEncoding {
+    /// Linear values straight into 8-bit UNORM (classic OpenGL, no gamma).
+    Linear,
+    /// Encoded to sRGB on store.
+    Srgb,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Output {
+    pub width: u32,
+    pub height: u32,
+    /// MSAA samples: 1, 2, 4 or 8.
+    pub samples: u32,
+    pub background: DVec3,
+    pub color: ColorEncoding,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Camera {
+    pub eye: DVec3,
+    pub target: DVec3,
+    pub up: DVec3,
+    /// Vertical field of view, degrees.
+    pub fov_y: f64,
+    pub near: f64,
+    /// None: an infinite far plane.
+    pub far: Option<f64>,
+}
+
+impl Camera {
+    /// World to view (right-handed, looking down -Z).
+    pub fn view(&self) -> DMat4 {
+        DMat4::look_at_rh(self.eye, self.target, self.up)
+    }
+
+    /// View to Vulkan clip space with **reversed Z** (depth 1 at `near`, 0 at `far` or at
+    /// infinity) and Y pointing down, as Vulkan's framebuffer does.
+    pub fn projection(&self, aspect: f64) -> DMat4 {
+        let f = 1.0 / (self.fov_y.to_radians() * 0.5).tan();
+        let n = self.near;
+        // depth = (A z + B) / -z: A = n / (far - n), B = far n / (far - n); far -> inf: A = 0, B = n.
+        let (a, b) = match self.far {
+            Some(far) => (n / (far - n), far * n / (far - n)),
+            None => (0.0, n),
+        };
+        DMat4::from_cols_array(&[
+            f / aspect, 0.0, 0.0, 0.0, //
+            0.0, -f, 0.0, 0.0, //
+            0.0, 0.0, a, -1.0, //
+            0.0, 0.0, b, 0.0,
+        ])
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Model {
+    Phong,
+    BlinnPhong,
+    Toon,
+    Gooch,
+    Unlit,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    Flat,
+    Gouraud,
+    Phong,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Toon {
+    pub bands: u32,
+    pub edge_thickness: f64,
+    pub specular_cutoff: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gooch {
+    pub cool: DVec3,
+    pub warm: DVec3,
+    pub alpha: f64,
+    pub beta: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shading {
+    pub model: Model,
+    pub interpolation: Interpolation,
+    pub global_ambient: DVec3,
+    pub two_sided: bool,
+    pub toon: Toon,
+    pub gooch: Gooch,
+}
+
+impl Default for Shading {
+    fn default() -> Self {
+        Shading {
+            model: Model::Phong,
+            interpolation: Interpolation::Phong,
+            global_ambient: DVec3::ZERO,
+            two_sided: false,
+            toon: Toon { bands: 4, edge_thickness: 0.2, specular_cutoff: 0.5 },
+            gooch: Gooch {
+                cool: DVec3::new(0.0, 0.0, 0.4),
+                warm: DVec3::new(0.4, 0.4, 0.0),
+                alpha: 0.2,
+                beta: 0.6,
+            },
+        }
+    }
+}
+
+/// How a spotlight's intensity falls off away from its axis. Angles are half-angles in degrees.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Cone {
+    /// Full inside `inner`, none outside `outer`, linear in the angle between.
+    InnerOuter { inner: f64, outer: f64 },
+    /// `cos(phi)^exponent` inside `cutoff`, none outside; `cutoff = 180` is a point light.
+    Exponent { cutoff: f64, exponent: f64 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    Point { position: DVec3 },
+    Directional { direction: DVec3 },
+    Spot { position: DVec3, direction: DVec3, cone: Cone },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Light {
+    pub kind: LightKind,
+    pub ambient: DVec3,
+    pub diffuse: DVec3,
+    pub specular: DVec3,
+    /// a, b, c of 1/(a + b d + c d^2); [1, 0, 0] for directional lights.
+    pub attenuation: DVec3,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    pub ambient: DVec3,
+    pub diffuse: DVec3,
+    pub specular: DVec3,
+    pub shininess: f64,
+    pub emission: DVec3,
+    /// Gooch surface colour; None = the diffuse colour.
+    pub surface: Option<DVec3>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum MeshSource {
+    Sphere,
+    Cube,
+    Plane,
+    Torus,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    pub mesh: MeshSource,
+    pub segments: u32,
+    /// The table or `[materials]` name it was given by.
+    pub material_name: String,
+    pub material: Material,
+    pub translation: DVec3,
+    /// Degrees about X, then Y, then Z.
+    pub rotation: DVec3,
+    pub scale: DVec3,
+}
+
+impl Object {
+    /// M = T Rz Ry Rx S: scale first, then rotate about X, Y, Z, then translate.
+    pub fn model_matrix(&self) -> DMat4 {
+        let r = self.rotation;
+        DMat4::from_translation(self.translation)
+            * DMat4::from_rotation_z(r.z.to_radians())
+            * DMat4::from_rotation_y(r.y.to_radians())
+            * DMat4::from_rotation_x(r.x.to_radians())
+            * DMat4::from_scale(self.scale)
+    }
+
+    /// The lecture's normal matrix, `transpose(inverse(M))` of the upper 3x3.
+    pub fn normal_matrix(&self) -> DMat3 {
+        DMat3::from_mat4(self.model_matrix()).inverse().transpose()
+    }
+
+    /// The built-in mesh in object space.
+    pub fn mesh(&self) -> Mesh {
+        match self.mesh {
+            MeshSource::Sphere => Mesh::sphere(self.segments),
+            MeshSource::Cube => Mesh::cube(),
+            MeshSource::Plane => Mesh::plane(self.segments),
+            MeshSource::Torus => Mesh::torus(self.segments),
+        }
+    }
+}
+
+impl Scene {
+    /// The embedded default scene.
+    pub fn default_scene() -> Scene {
+        from_str(DEFAULT_SCENE, "<default scene>").expect("the embedded default scene is valid")
+    }
+}

@@ -1,0 +1,163 @@
+//! Recording and submitting: a command pool with one primary buffer, one fence per submission
+//! waited on with a finite timeout, GPU timestamps, and the readback copy.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use ash::vk;
+
+use super::{Buffer, Device, Image};
+use crate::error::{Error, Result, VkResultExt};
+
+/// How long a submission may run before it is treated as a hang.
+pub const FENCE_TIMEOUT: Duration = Duration::from_secs(120);
+
+pub struct Commands {
+    pub(crate) buffer: vk::CommandBuffer,
+    pool: vk::CommandPool,
+    device: Arc<Device>,
+}
+
+impl Commands {
+    pub fn new(device: &Arc<Device>) -> Result<Self> {
+        let info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(device.queue_family)
+            .flags(vk::CommandPoolCreateFlags::TRANSIENT);
+        // SAFETY: a valid create info on a live device.
+        let pool = unsafe { device.raw.create_command_pool(&info, None) }.vk("vkCreateCommandPool")?;
+        let mut commands = Commands { buffer: vk::CommandBuffer::null(), pool, device: Arc::clone(device) };
+        let alloc = vk::CommandBufferAllocateInfo::default()
+            .command_pool(pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        // SAFETY: the pool is live; the buffer is freed with it.
+        commands.buffer = unsafe { device.raw.allocate_command_buffers(&alloc) }.vk("vkAllocateCommandBuffers")?[0];
+        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: a fresh buffer in the initial state.
+        unsafe { device.raw.begin_command_buffer(commands.buffer, &begin) }.vk("vkBeginCommandBuffer")?;
+        Ok(commands)
+    }
+
+    /// Ends recording, submits, and waits for the GPU with [`FENCE_TIMEOUT`].
+    pub fn submit_and_wait(self) -> Result<()> {
+        let device = &self.device.raw;
+        // SAFETY: the buffer is in the recording state; the fence is waited for (or the device
+        // is waited idle) before the pool and fence are destroyed.
+        unsafe {
+            device.end_command_buffer(self.buffer).vk("vkEndCommandBuffer")?;
+            let fence = device.create_fence(&vk::FenceCreateInfo::default(), None).vk("vkCreateFence")?;
+            let buffers = [self.buffer];
+            let submit = vk::SubmitInfo::default().command_buffers(&buffers);
+            let result = device
+                .queue_submit(self.device.queue, &[submit], fence)
+                .vk("vkQueueSubmit")
+                .and_then(|()| match device.wait_for_fences(&[fence], true, FENCE_TIMEOUT.as_nanos() as u64) {
+                    Ok(()) => Ok(()),
+                    Err(vk::Result::TIMEOUT) => Err(Error::Timeout { seconds: FENCE_TIMEOUT.as_secs() }),
+                    Err(result) => Err(Error::Vulkan { call: "vkWaitForFences", result }),
+                });
+            if result.is_err() {
+                // Nothing may be destroyed while the GPU might still use it.
+                let _ = device.device_wait_idle();
+            }
+            device.destroy_fence(fence, None);
+            result
+        }
+    }
+
+    /// Copies a colour image in `TRANSFER_SRC_OPTIMAL` into a host-visible buffer and makes the
+    /// copy visible to the host.
+    pub fn copy_image_to_buffer(&self, image: &Image, buffer: &Buffer) {
+        let region = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            })
+            .image_extent(vk::Extent3D { width: image.extent.width, height: image.extent.height, depth: 1 });
+        let to_host = vk::BufferMemoryBarrier::default()
+            .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
+            .dst_access_mask(vk::AccessFlags::HOST_READ)
+            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .buffer(buffer.raw)
+            .size(vk::WHOLE_SIZE);
+        // SAFETY: recording; the render pass left the image in TRANSFER_SRC_OPTIMAL.
+        unsafe {
+            self.device.raw.cmd_copy_image_to_buffer(
+                self.buffer,
+                image.raw,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                buffer.raw,
+                &[region],
+            );
+            self.device.raw.cmd_pipeline_barrier(
+                self.buffer,
+                vk::PipelineStageFlags::TRANSFER,
+                vk::PipelineStageFlags::HOST,
+                vk::DependencyFlags::empty(),
+                &[],
+                &[to_host],
+                &[],
+            );
+        }
+    }
+}
+
+impl Drop for Commands {
+    fn drop(&mut self) {
+        // SAFETY: submit_and_wait waited for the GPU; an unsubmitted buffer was never in use.
+        unsafe { self.device.raw.destroy_command_pool(self.pool, None) };
+    }
+}
+
+/// Two GPU timestamps around the work to be timed.
+pub struct Timestamps {
+    pool: vk::QueryPool,
+    period_ns: f64,
+    device: Arc<Device>,
+}
+
+impl Timestamps {
+    /// None where the queue has no timestamps.
+    pub fn new(device: &Arc<Device>) -> Result<Option<Self>> {
+        let Some(period_ns) = device.timestamp_period_ns() else { return Ok(None) };
+        let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(2);
+        // SAFETY: a valid create info on a live device.
+        let pool = unsafe { device.raw.create_query_pool(&info, None) }.vk("vkCreateQueryPool")?;
+        Ok(Some(Timestamps { pool, period_ns, device: Arc::clone(device) }))
+    }
+
+    pub fn reset(&self, commands: &Commands) {
+        // SAFETY: recording, outside a render pass.
+        unsafe { self.device.raw.cmd_reset_query_pool(commands.buffer, self.pool, 0, 2) };
+    }
+
+    /// Query 0 at the top of the pipe before the work, 1 at the bottom after it.
+    pub fn write(&self, commands: &Commands, index: u32) {
+        let stage = if index == 0 { vk::PipelineStageFlags::TOP_OF_PIPE } else { vk::PipelineStageFlags::BOTTOM_OF_PIPE };
+        // SAFETY: recording; the pool was reset earlier in this buffer.
+        unsafe { self.device.raw.cmd_write_timestamp(commands.buffer, stage, self.pool, index) };
+    }
+
+    /// The time between the two stamps, once the submission has finished.
+    pub fn elapsed(&self) -> Result<Duration> {
+        let mut ticks = [0u64; 2];
+        // SAFETY: both queries were written by a finished submission.
+        unsafe {
+            self.device.raw.get_query_pool_results(self.pool, 0, &mut ticks, vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT)
+        }
+        .vk("vkGetQueryPoolResults")?;
+        let mask = if self.device.timestamp_valid_bits >= 64 { u64::MAX } else { (1u64 << self.device.timestamp_valid_bits) - 1 };
+        let ticks = (ticks[1] & mask).wrapping_sub(ticks[0] & mask) & mask;
+        Ok(Duration::from_nanos((ticks as f64 * self.period_ns) as u64))
+    }
+}
+
+impl Drop for Timestamps {
+    fn drop(&mut self) {
+        // SAFETY: the queries' submission has finished.
+        unsafe { self.device.raw.destroy_query_pool(self.pool, None) };
+    }
+}

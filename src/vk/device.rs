@@ -1,0 +1,212 @@
+//! Physical-device choice, the logical device with one graphics queue, and its memory allocator.
+//!
+//! The choice prefers discrete > integrated > virtual > CPU; `VKSHADE_DEVICE` (an index in
+//! enumeration order or part of the device name) overrides it.
+
+use std::fmt;
+use std::mem::ManuallyDrop;
+use std::sync::{Mutex, MutexGuard};
+
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+
+use super::instance::{Instance, Validation, ValidationLog};
+use crate::error::{Error, Result, VkResultExt};
+
+/// What kind of device answered, in order of preference.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum DeviceKind {
+    Discrete,
+    Integrated,
+    Virtual,
+    Cpu,
+    Other,
+}
+
+impl DeviceKind {
+    fn of(ty: vk::PhysicalDeviceType) -> Self {
+        match ty {
+            vk::PhysicalDeviceType::DISCRETE_GPU => Self::Discrete,
+            vk::PhysicalDeviceType::INTEGRATED_GPU => Self::Integrated,
+            vk::PhysicalDeviceType::VIRTUAL_GPU => Self::Virtual,
+            vk::PhysicalDeviceType::CPU => Self::Cpu,
+            _ => Self::Other,
+        }
+    }
+}
+
+impl fmt::Display for DeviceKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::Discrete => "discrete GPU",
+            Self::Integrated => "integrated GPU",
+            Self::Virtual => "virtual GPU",
+            Self::Cpu => "CPU",
+            Self::Other => "other",
+        })
+    }
+}
+
+/// The logical device. Field order is drop order: the allocator goes (by hand, in Drop) before
+/// the device is destroyed, and the instance is dropped last.
+pub struct Device {
+    allocator: ManuallyDrop<Mutex<Allocator>>,
+    pub(crate) raw: ash::Device,
+    pub(crate) queue: vk::Queue,
+    pub(crate) queue_family: u32,
+    pub(crate) properties: vk::PhysicalDeviceProperties,
+    pub(crate) timestamp_valid_bits: u32,
+    name: String,
+    kind: DeviceKind,
+    pub(crate) instance: Instance,
+}
+
+impl Device {
+    pub fn new(validation: Validation) -> Result<Self> {
+        let instance = Instance::new(validation)?;
+        let (physical, queue_family) = choose_physical_device(&instance)?;
+        // SAFETY: `physical` was enumerated from this instance.
+        let (properties, families) = unsafe {
+            (
+                instance.raw.get_physical_device_properties(physical),
+                instance.raw.get_physical_device_queue_family_properties(physical),
+            )
+        };
+        let priorities = [1.0];
+        let queue_info = [vk::DeviceQueueCreateInfo::default()
+            .queue_family_index(queue_family)
+            .queue_priorities(&priorities)];
+        let create_info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info);
+        // SAFETY: create_info points at locals that outlive the call.
+        let raw = unsafe { instance.raw.create_device(physical, &create_info, None) }.vk("vkCreateDevice")?;
+        // SAFETY: queue 0 of this family was requested above.
+        let queue = unsafe { raw.get_device_queue(queue_family, 0) };
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.raw.clone(),
+            device: raw.clone(),
+            physical_device: physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        });
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: nothing was created from the device yet.
+                unsafe { raw.destroy_device(None) };
+                return Err(e.into());
+            }
+        };
+        let name = properties
+            .device_name_as_c_str()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|_| "unnamed device".into());
+        Ok(Device {
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            raw,
+            queue,
+            queue_family,
+            properties,
+            timestamp_valid_bits: families[queue_family as usize].timestamp_valid_bits,
+            kind: DeviceKind::of(properties.device_type),
+            name,
+            instance,
+        })
+    }
+
+    /// The device's name, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    pub fn kind(&self) -> DeviceKind {
+        self.kind
+    }
+
+    /// The validation layer's warnings and errors on this device's instance.
+    pub fn validation_log(&self) -> std::sync::Arc<ValidationLog> {
+        self.instance.log()
+    }
+
+    pub fn validated(&self) -> bool {
+        self.instance.validated()
+    }
+
+    pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        // A panic while holding the lock leaves the allocator itself consistent.
+        self.allocator.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// Sample counts usable for both a colour and a depth attachment.
+    pub fn framebuffer_sample_counts(&self) -> vk::SampleCountFlags {
+        let limits = &self.properties.limits;
+        limits.framebuffer_color_sample_counts & limits.framebuffer_depth_sample_counts
+    }
+
+    pub fn min_uniform_offset_alignment(&self) -> u64 {
+        self.properties.limits.min_uniform_buffer_offset_alignment.max(1)
+    }
+
+    /// Nanoseconds per timestamp tick, or None where the queue cannot time.
+    pub fn timestamp_period_ns(&self) -> Option<f64> {
+        (self.timestamp_valid_bits > 0 && self.properties.limits.timestamp_period > 0.0)
+            .then_some(self.properties.limits.timestamp_period as f64)
+    }
+
+    pub fn max_image_dimension(&self) -> u32 {
+        self.properties.limits.max_image_dimension2_d
+    }
+}
+
+impl Drop for Device {
+    fn drop(&mut self) {
+        // SAFETY: every resource holds an Arc<Device>, so none is left when this runs; waiting for
+        // idle makes sure the GPU no longer uses any of them.
+        unsafe {
+            let _ = self.raw.device_wait_idle();
+            ManuallyDrop::drop(&mut self.allocator);
+            self.raw.destroy_device(None);
+        }
+    }
+}
+
+fn choose_physical_device(instance: &Instance) -> Result<(vk::PhysicalDevice, u32)> {
+    // SAFETY: plain queries on a live instance.
+    let physicals = unsafe { instance.raw.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+    let mut candidates = Vec::new();
+    for (index, &physical) in physicals.iter().enumerate() {
+        // SAFETY: as above.
+        let (props, families) = unsafe {
+            (
+                instance.raw.get_physical_device_properties(physical),
+                instance.raw.get_physical_device_queue_family_properties(physical),
+            )
+        };
+        let name = props.device_name_as_c_str().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let family = families.iter().position(|f| f.queue_flags.contains(vk::QueueFlags::GRAPHICS));
+        if let Some(family) = family {
+            candidates.push((index, name, DeviceKind::of(props.device_type), physical, family as u32));
+        }
+    }
+    if candidates.is_empty() {
+        return Err(Error::NoDevice(
+            "no device with a graphics queue; on Debian: apt-get install mesa-vulkan-drivers \
+             (lavapipe, a CPU implementation)"
+                .into(),
+        ));
+    }
+    let chosen = match std::env::var("VKSHADE_DEVICE") {
+        Ok(wanted) if !wanted.is_empty() => {
+            let wanted_lower = wanted.to_lowercase();
+            candidates
+                .iter()
+                .find(|c| wanted.parse::<usize>() == Ok(c.0) || c.1.to_lowercase().contains(&wanted_lower))
+                .ok_or_else(|| {
+                    let list: Vec<String> = candidates.iter().map(|c| format!("{}: {} ({})", c.0, c.1, c.2)).collect();
+                    Error::NoDevice(format!("VKSHADE_DEVICE={wanted} matches none of: {}", list.join(", ")))
+                })?
+        }
+        _ => candidates.iter().min_by_key(|c| (c.2, c.0)).expect("not empty"),
+    };
+    Ok((chosen.3, chosen.4))
+}

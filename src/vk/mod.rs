@@ -1,0 +1,26 @@
+//! Explicit Vulkan, one concept per file, in the order an offscreen frame needs them:
+//! instance (with validation) → device (with its queue and memory allocator) → buffers and
+//! images → render pass and framebuffer → descriptors → pipeline → commands → readback.
+//!
+//! This module knows nothing of scenes; `render` is the only place where a scene meets Vulkan.
+//! Every object frees itself in `Drop` and holds an `Arc<Device>`, so the device (and the
+//! instance it owns) outlive every resource made from them.
+
+pub mod buffer;
+pub mod commands;
+pub mod descriptors;
+pub mod device;
+pub mod image;
+pub mod instance;
+pub mod pass;
+pub mod pipeline;
+pub mod shaders;
+
+pub use buffer::Buffer;
+pub use commands::{Commands, Timestamps};
+pub use descriptors::{DescriptorPool, DescriptorSetLayout};
+pub use device::{Device, DeviceKind};
+pub use image::Image;
+pub use instance::{Instance, Validation, ValidationLog};
+pub use pass::{Framebuffer, RenderPass};
+pub use pipeline::{ComputePipeline, GraphicsPipeline, GraphicsPipelineDesc, PipelineLayout};

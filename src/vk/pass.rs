@@ -1,0 +1,136 @@
+//! The offscreen render pass and its framebuffer.
+//!
+//! Attachments: 0 colour, 1 depth, and with MSAA 2 the single-sample resolve target. The image
+//! that is read back (colour, or the resolve target) ends in `TRANSFER_SRC_OPTIMAL`, ready for
+//! the copy; nothing else is stored (depth and multisampled colour are `DONT_CARE`).
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::{Device, Image};
+use crate::error::{Result, VkResultExt};
+
+pub struct RenderPass {
+    pub(crate) raw: vk::RenderPass,
+    pub samples: vk::SampleCountFlags,
+    device: Arc<Device>,
+}
+
+impl RenderPass {
+    pub fn offscreen(
+        device: &Arc<Device>,
+        color_format: vk::Format,
+        depth_format: vk::Format,
+        samples: vk::SampleCountFlags,
+    ) -> Result<Self> {
+        let msaa = samples != vk::SampleCountFlags::TYPE_1;
+        let color = vk::AttachmentDescription::default()
+            .format(color_format)
+            .samples(samples)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(if msaa { vk::AttachmentStoreOp::DONT_CARE } else { vk::AttachmentStoreOp::STORE })
+            .initial_layout(vk::ImageLayout::UNDEFINED)
+            .final_layout(if msaa {
+                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL
+            } else {
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL
+            });
+        let depth = vk::AttachmentDescription::default()
+            .format(depth_format)
+            .samples(samples)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .initial_layout(vk::ImageLayout::UNDEFINED)
+            .final_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL);
+        let resolve = vk::AttachmentDescription::default()
+            .format(color_format)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .load_op(vk::AttachmentLoadOp::DONT_CARE)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .initial_layout(vk::ImageLayout::UNDEFINED)
+            .final_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+        let attachments = [color, depth, resolve];
+        let attachments = if msaa { &attachments[..] } else { &attachments[..2] };
+
+        let color_ref = [vk::AttachmentReference { attachment: 0, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
+        let depth_ref =
+            vk::AttachmentReference { attachment: 1, layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
+        let resolve_ref = [vk::AttachmentReference { attachment: 2, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
+        let mut subpass = vk::SubpassDescription::default()
+            .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
+            .color_attachments(&color_ref)
+            .depth_stencil_attachment(&depth_ref);
+        if msaa {
+            subpass = subpass.resolve_attachments(&resolve_ref);
+        }
+
+        let attachment_stages =
+            vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS;
+        let dependencies = [
+            // Earlier work on these attachments (a previous frame's copy) before this pass writes.
+            vk::SubpassDependency::default()
+                .src_subpass(vk::SUBPASS_EXTERNAL)
+                .dst_subpass(0)
+                .src_stage_mask(attachment_stages | vk::PipelineStageFlags::TRANSFER)
+                .dst_stage_mask(attachment_stages)
+                .dst_access_mask(
+                    vk::AccessFlags::COLOR_ATTACHMENT_WRITE | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE,
+                ),
+            // Colour writes and the resolve before the copy to the staging buffer reads them.
+            vk::SubpassDependency::default()
+                .src_subpass(0)
+                .dst_subpass(vk::SUBPASS_EXTERNAL)
+                .src_stage_mask(vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)
+                .src_access_mask(vk::AccessFlags::COLOR_ATTACHMENT_WRITE)
+                .dst_stage_mask(vk::PipelineStageFlags::TRANSFER)
+                .dst_access_mask(vk::AccessFlags::TRANSFER_READ),
+        ];
+        let subpasses = [subpass];
+        let info = vk::RenderPassCreateInfo::default()
+            .attachments(attachments)
+            .subpasses(&subpasses)
+            .dependencies(&dependencies);
+        // SAFETY: info points at locals that outlive the call.
+        let raw = unsafe { device.raw.create_render_pass(&info, None) }.vk("vkCreateRenderPass")?;
+        Ok(RenderPass { raw, samples, device: Arc::clone(device) })
+    }
+}
+
+impl Drop for RenderPass {
+    fn drop(&mut self) {
+        // SAFETY: framebuffers and pipelines made from it are dropped before (they are owned by
+        // the same frame or cache, declared earlier) and the GPU is idle.
+        unsafe { self.device.raw.destroy_render_pass(self.raw, None) };
+    }
+}
+
+pub struct Framebuffer {
+    pub(crate) raw: vk::Framebuffer,
+    pub extent: vk::Extent2D,
+    device: Arc<Device>,
+}
+
+impl Framebuffer {
+    /// `attachments` in the render pass's order: colour, depth, then the resolve target if any.
+    pub fn new(device: &Arc<Device>, pass: &RenderPass, attachments: &[&Image]) -> Result<Self> {
+        let extent = attachments[0].extent;
+        let views: Vec<vk::ImageView> = attachments.iter().map(|a| a.view).collect();
+        let info = vk::FramebufferCreateInfo::default()
+            .render_pass(pass.raw)
+            .attachments(&views)
+            .width(extent.width)
+            .height(extent.height)
+            .layers(1);
+        // SAFETY: the views are live and match the pass's attachments.
+        let raw = unsafe { device.raw.create_framebuffer(&info, None) }.vk("vkCreateFramebuffer")?;
+        Ok(Framebuffer { raw, extent, device: Arc::clone(device) })
+    }
+}
+
+impl Drop for Framebuffer {
+    fn drop(&mut self) {
+        // SAFETY: the GPU is done with it.
+        unsafe { self.device.raw.destroy_framebuffer(self.raw, None) };
+    }
+}

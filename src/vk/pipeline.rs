@@ -1,0 +1,204 @@
+//! Pipeline layouts, graphics pipelines and compute pipelines.
+//!
+//! Specialization constants carry what a scene needs (light types present, two-sided lighting),
+//! so the driver compiles a variant without the code a scene does not use.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::{DescriptorSetLayout, Device, RenderPass};
+use crate::error::{Result, VkResultExt};
+
+pub struct PipelineLayout {
+    pub(crate) raw: vk::PipelineLayout,
+    device: Arc<Device>,
+}
+
+impl PipelineLayout {
+    pub fn new(device: &Arc<Device>, set_layouts: &[&DescriptorSetLayout]) -> Result<Self> {
+        let raw_layouts: Vec<_> = set_layouts.iter().map(|l| l.raw).collect();
+        let info = vk::PipelineLayoutCreateInfo::default().set_layouts(&raw_layouts);
+        // SAFETY: info points at locals that outlive the call.
+        let raw = unsafe { device.raw.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
+        Ok(PipelineLayout { raw, device: Arc::clone(device) })
+    }
+}
+
+impl Drop for PipelineLayout {
+    fn drop(&mut self) {
+        // SAFETY: no pipeline made with it is in use.
+        unsafe { self.device.raw.destroy_pipeline_layout(self.raw, None) };
+    }
+}
+
+/// A shader module that lives only while a pipeline is created.
+struct ShaderModule<'d> {
+    raw: vk::ShaderModule,
+    device: &'d Device,
+}
+
+impl<'d> ShaderModule<'d> {
+    fn new(device: &'d Device, code: &[u32]) -> Result<Self> {
+        let info = vk::ShaderModuleCreateInfo::default().code(code);
+        // SAFETY: `code` is SPIR-V produced by build.rs.
+        let raw = unsafe { device.raw.create_shader_module(&info, None) }.vk("vkCreateShaderModule")?;
+        Ok(ShaderModule { raw, device })
+    }
+}
+
+impl Drop for ShaderModule<'_> {
+    fn drop(&mut self) {
+        // SAFETY: pipelines keep what they need; the module may go once they are created.
+        unsafe { self.device.raw.destroy_shader_module(self.raw, None) };
+    }
+}
+
+/// Specialization constants `constant_id = 0, 1, ...` as 32-bit values (a bool is a VkBool32).
+struct Specialization {
+    entries: Vec<vk::SpecializationMapEntry>,
+    data: Vec<u8>,
+}
+
+impl Specialization {
+    fn new(values: &[u32]) -> Self {
+        let entries = (0..values.len() as u32)
+            .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 })
+            .collect();
+        Specialization { entries, data: bytemuck::cast_slice(values).to_vec() }
+    }
+
+    fn info(&self) -> vk::SpecializationInfo<'_> {
+        vk::SpecializationInfo::default().map_entries(&self.entries).data(&self.data)
+    }
+}
+
+/// What differs between the graphics pipelines vkshade makes.
+pub struct GraphicsPipelineDesc<'a> {
+    pub vertex: &'a [u32],
+    pub fragment: &'a [u32],
+    /// Values of constant_id 0, 1, ... shared by both stages.
+    pub specialization: &'a [u32],
+    pub vertex_stride: u32,
+    /// (location, format, offset) of each vertex attribute in binding 0.
+    pub attributes: &'a [(u32, vk::Format, u32)],
+    pub cull_back_faces: bool,
+    /// Reversed Z: depth 1 at the near plane, 0 at the far one; nearer is greater.
+    pub depth_compare: vk::CompareOp,
+}
+
+pub struct GraphicsPipeline {
+    pub(crate) raw: vk::Pipeline,
+    device: Arc<Device>,
+}
+
+impl GraphicsPipeline {
+    pub fn new(
+        device: &Arc<Device>,
+        layout: &PipelineLayout,
+        pass: &RenderPass,
+        desc: &GraphicsPipelineDesc<'_>,
+    ) -> Result<Self> {
+        let vertex = ShaderModule::new(device, desc.vertex)?;
+        let fragment = ShaderModule::new(device, desc.fragment)?;
+        let specialization = Specialization::new(desc.specialization);
+        let spec_info = specialization.info();
+        let stages = [
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::VERTEX)
+                .module(vertex.raw)
+                .name(c"main")
+                .specialization_info(&spec_info),
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::FRAGMENT)
+                .module(fragment.raw)
+                .name(c"main")
+                .specialization_info(&spec_info),
+        ];
+        let bindings = [vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: desc.vertex_stride,
+            input_rate: vk::VertexInputRate::VERTEX,
+        }];
+        let attributes: Vec<_> = desc
+            .attributes
+            .iter()
+            .map(|&(location, format, offset)| vk::VertexInputAttributeDescription { location, binding: 0, format, offset })
+            .collect();
+        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+            .vertex_binding_descriptions(&bindings)
+            .vertex_attribute_descriptions(&attributes);
+        let input_assembly =
+            vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+        // The projection flips Y (Vulkan's framebuffer Y points down), which keeps the picture's
+        // handedness, so a triangle counter-clockwise from outside is still counter-clockwise.
+        let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
+            .polygon_mode(vk::PolygonMode::FILL)
+            .cull_mode(if desc.cull_back_faces { vk::CullModeFlags::BACK } else { vk::CullModeFlags::NONE })
+            .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+            .line_width(1.0);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(pass.samples);
+        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+            .depth_test_enable(true)
+            .depth_write_enable(true)
+            .depth_compare_op(desc.depth_compare);
+        let blend_attachments = [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let info = vk::GraphicsPipelineCreateInfo::default()
+            .stages(&stages)
+            .vertex_input_state(&vertex_input)
+            .input_assembly_state(&input_assembly)
+            .viewport_state(&viewport)
+            .rasterization_state(&rasterization)
+            .multisample_state(&multisample)
+            .depth_stencil_state(&depth)
+            .color_blend_state(&blend)
+            .dynamic_state(&dynamic)
+            .layout(layout.raw)
+            .render_pass(pass.raw)
+            .subpass(0);
+        // SAFETY: every state struct and module is alive for the call.
+        let raw = unsafe { device.raw.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, result)| result)
+            .vk("vkCreateGraphicsPipelines")?[0];
+        Ok(GraphicsPipeline { raw, device: Arc::clone(device) })
+    }
+}
+
+impl Drop for GraphicsPipeline {
+    fn drop(&mut self) {
+        // SAFETY: the GPU is done with it.
+        unsafe { self.device.raw.destroy_pipeline(self.raw, None) };
+    }
+}
+
+pub struct ComputePipeline {
+    pub(crate) raw: vk::Pipeline,
+    device: Arc<Device>,
+}
+
+impl ComputePipeline {
+    pub fn new(device: &Arc<Device>, layout: &PipelineLayout, code: &[u32]) -> Result<Self> {
+        let module = ShaderModule::new(device, code)?;
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::COMPUTE)
+            .module(module.raw)
+            .name(c"main");
+        let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw);
+        // SAFETY: the module is alive for the call.
+        let raw = unsafe { device.raw.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, result)| result)
+            .vk("vkCreateComputePipelines")?[0];
+        Ok(ComputePipeline { raw, device: Arc::clone(device) })
+    }
+}
+
+impl Drop for ComputePipeline {
+    fn drop(&mut self) {
+        // SAFETY: the GPU is done with it.
+        unsafe { self.device.raw.destroy_pipeline(self.raw, None) };
+    }
+}
