@@ -432,7 +432,14 @@ impl Context<'_> {
                 self.check(c, (0.0..=90.0).contains(&cutoff) || cutoff == 180.0, || {
                     format!("cutoff must be in [0, 90] degrees, or 180 for a point light; got {cutoff}")
                 })?;
-                let exponent = self.number(&raw.exponent, 0.0, 0.0, f64::MAX, "exponent")?;
+                let exponent = match &raw.exponent {
+                    Some(e) => {
+                        let x = self.finite(e, "exponent")?;
+                        self.check(e, x >= 0.0, || format!("exponent must be >= 0, got {x}"))?;
+                        x
+                    }
+                    None => 0.0,
+                };
                 Ok(Cone::Exponent { cutoff, exponent })
             }
             (None, None) => Err(self.error(

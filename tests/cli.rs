@@ -1,0 +1,296 @@
+//! The `vkshade` command line: exit codes (0 ok, 2 bad usage or input, 1 runtime failure),
+//! file:line:col messages for every class of invalid scene, and output written whole or not
+//! at all.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+const VALID: &str = r#"format = 1
+[output]
+width = 64
+height = 48
+[camera]
+eye = [0.0, 0.0, 3.0]
+target = [0.0, 0.0, 0.0]
+[[lights]]
+type = "point"
+position = [2.0, 2.0, 2.0]
+[[objects]]
+mesh = "sphere"
+segments = 16
+material = "brass"
+"#;
+
+fn vkshade(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vkshade")).args(args).current_dir(dir).output().expect("run vkshade")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Renders `text` as a scene file; asserts exit code 2, that stderr names `scene.toml:LINE:COL`
+/// and contains `message`, and that no output file appeared.
+fn rejects(text: &str, line_col: &str, message: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), text).unwrap();
+    let out = vkshade(dir.path(), &["render", "scene.toml", "-o", "out.png"]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "exit code; stderr: {err}");
+    assert!(err.contains(&format!("scene.toml:{line_col}: ")), "want scene.toml:{line_col} in: {err}");
+    assert!(err.contains(message), "want {message:?} in: {err}");
+    assert!(!dir.path().join("out.png").exists(), "an output file appeared");
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left.len(), 1, "only the scene file is left: {left:?}");
+}
+
+/// VALID with `from` replaced by `to` (which must occur).
+fn valid_with(from: &str, to: &str) -> String {
+    assert!(VALID.contains(from), "{from}");
+    VALID.replacen(from, to, 1)
+}
+
+#[test]
+fn toml_syntax_error() {
+    rejects(&valid_with("width = 64", "width = = 64"), "3:9", "");
+}
+
+#[test]
+fn unknown_key() {
+    rejects(&valid_with("width = 64", "widht = 64"), "3:1", "unknown field `widht`");
+}
+
+#[test]
+fn wrong_type() {
+    rejects(&valid_with("width = 64", "width = \"wide\""), "3:9", "invalid type: string \"wide\"");
+}
+
+#[test]
+fn integer_out_of_range() {
+    rejects(&valid_with("width = 64", "width = 0"), "3:9", "width must be in 1..=16384, got 0");
+    rejects(&valid_with("height = 48", "height = 48\nsamples = 3"), "5:11", "samples must be 1, 2, 4 or 8, got 3");
+}
+
+#[test]
+fn number_out_of_range() {
+    rejects(&valid_with("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 0.0]\nfov_y = 180"), "8:9", "fov_y must be in (0, 180)");
+    rejects(&valid_with("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 0.0]\nnear = 0.0"), "8:8", "near must be > 0");
+    rejects(&valid_with("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 0.0]\nfar = 0.05"), "8:7", "far must be greater than near");
+}
+
+#[test]
+fn not_finite() {
+    rejects(&valid_with("position = [2.0, 2.0, 2.0]", "position = [nan, 2.0, 2.0]"), "10:12", "must be three finite numbers");
+}
+
+#[test]
+fn vector_of_wrong_length() {
+    rejects(&valid_with("eye = [0.0, 0.0, 3.0]", "eye = [0.0, 3.0]"), "6:7", "invalid length 2");
+}
+
+#[test]
+fn missing_required_field() {
+    rejects(&valid_with("format = 1\n", ""), "1:1", "missing field `format`");
+    rejects(&valid_with("eye = [0.0, 0.0, 3.0]\n", ""), "5:1", "missing field `eye`");
+}
+
+#[test]
+fn unsupported_format() {
+    rejects(&valid_with("format = 1", "format = 2"), "1:10", "unsupported format 2");
+}
+
+#[test]
+fn unknown_enum_value() {
+    rejects(&valid_with("type = \"point\"", "type = \"area\""), "9:8", "unknown light type \"area\"; expected one of: point, directional, spot");
+    rejects(&valid_with("[[lights]]", "[shading]\nmodel = \"fong\"\n[[lights]]"), "9:9", "unknown shading model \"fong\"");
+    rejects(&valid_with("height = 48", "height = 48\ncolor = \"cmyk\""), "5:9", "unknown color encoding \"cmyk\"");
+}
+
+#[test]
+fn not_yet_supported() {
+    rejects(&valid_with("[[lights]]", "[shading]\nmodel = \"toon\"\n[[lights]]"), "9:9", "shading model \"toon\" is not yet supported");
+    rejects(&valid_with("[[lights]]", "[shading]\ninterpolation = \"gouraud\"\n[[lights]]"), "9:17", "interpolation \"gouraud\" is not yet supported");
+    rejects(&valid_with("mesh = \"sphere\"", "mesh = \"duck.gltf\""), "12:8", "glTF meshes are not yet supported");
+}
+
+#[test]
+fn light_fields_that_do_not_apply() {
+    let directional = valid_with("type = \"point\"", "type = \"directional\"");
+    rejects(&directional, "10:12", "`position` does not apply to a directional light");
+    rejects(&valid_with("position = [2.0, 2.0, 2.0]", "position = [2.0, 2.0, 2.0]\ncutoff = 20.0"), "11:10", "`cutoff` does not apply to a point light");
+}
+
+#[test]
+fn spot_cone_errors() {
+    let spot = |cone: &str| valid_with("type = \"point\"\nposition = [2.0, 2.0, 2.0]", &format!("type = \"spot\"\nposition = [2.0, 2.0, 2.0]\ndirection = [-1.0, -1.0, -1.0]\n{cone}"));
+    rejects(&spot(""), "9:8", "a spot light needs `outer_angle`");
+    rejects(&spot("outer_angle = 20.0\ncutoff = 20.0"), "13:10", "either outer_angle/inner_angle or cutoff/exponent, not both");
+    rejects(&spot("inner_angle = 30.0\nouter_angle = 20.0"), "12:15", "inner_angle (30) must not exceed outer_angle (20)");
+    rejects(&spot("outer_angle = 95.0"), "12:15", "outer_angle must be in [0, 90]");
+    rejects(&spot("cutoff = 100.0"), "12:10", "cutoff must be in [0, 90] degrees, or 180");
+    rejects(&spot("cutoff = 30.0\nexponent = -1.0"), "13:12", "exponent must be >= 0, got -1");
+    rejects(&valid_with("type = \"point\"", "type = \"spot\""), "9:8", "a spot light needs `direction`");
+}
+
+#[test]
+fn attenuation_errors() {
+    let with = |att: &str| valid_with("position = [2.0, 2.0, 2.0]", &format!("position = [2.0, 2.0, 2.0]\nattenuation = {att}"));
+    rejects(&with("[0.0, 0.0, 0.0]"), "11:15", "must not all be zero");
+    rejects(&with("[1.0, -0.1, 0.0]"), "11:15", "must each be >= 0");
+}
+
+#[test]
+fn negative_colour() {
+    rejects(&valid_with("position = [2.0, 2.0, 2.0]", "position = [2.0, 2.0, 2.0]\ndiffuse = [1.0, -1.0, 1.0]"), "11:11", "diffuse components must be >= 0");
+    rejects(&valid_with("height = 48", "height = 48\nbackground = [2.0, 0.0, 0.0]"), "5:14", "background components must be in [0, 1]");
+}
+
+#[test]
+fn too_many_lights() {
+    let light = "[[lights]]\ntype = \"point\"\nposition = [2.0, 2.0, 2.0]\n";
+    let text = format!("{VALID}{}", light.repeat(7));
+    rejects(&text, "33:1", "at most 7 lights (MAX_LIGHTS); this is light 8");
+}
+
+#[test]
+fn unknown_material() {
+    rejects(&valid_with("material = \"brass\"", "material = \"brasss\""), "14:12", "unknown material \"brasss\"; known: brass, bronze");
+}
+
+#[test]
+fn incomplete_material() {
+    let text = valid_with("[[objects]]", "[materials.mine]\nambient = [0.1, 0.1, 0.1]\ndiffuse = [0.5, 0.5, 0.5]\nspecular = [1.0, 1.0, 1.0]\n[[objects]]");
+    rejects(&text, "11:1", "missing field `shininess`");
+}
+
+#[test]
+fn object_errors() {
+    rejects(&valid_with("segments = 16", "segments = 2"), "13:12", "segments of a sphere must be in 4..=4096, got 2");
+    rejects(&valid_with("material = \"brass\"", "material = \"brass\"\nscale = [1.0, 0.0, 1.0]"), "15:9", "scale components must be non-zero");
+    rejects(&valid_with("mesh = \"sphere\"", "mesh = \"teapot\""), "12:8", "unknown mesh \"teapot\"");
+    rejects(&valid_with("material = \"brass\"\n", ""), "12:8", "this object needs a `material`");
+}
+
+#[test]
+fn camera_errors() {
+    rejects(&valid_with("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 3.0]"), "7:10", "target must differ from eye");
+    rejects(&valid_with("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 0.0]\nup = [0.0, 0.0, 1.0]"), "8:6", "up must not be parallel");
+}
+
+#[test]
+fn missing_scene_file_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = vkshade(dir.path(), &["render", "nope.toml", "-o", "out.png"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("nope.toml: No such file"), "{}", stderr(&out));
+    assert!(!dir.path().join("out.png").exists());
+}
+
+#[test]
+fn bad_usage_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), VALID).unwrap();
+    for args in [&["render", "scene.toml", "--width", "0"][..], &["render", "scene.toml", "--samples", "3"], &["render"], &["frobnicate"], &["render", "scene.toml", "--bogus"]] {
+        let out = vkshade(dir.path(), args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(!dir.path().join("frame.png").exists());
+    }
+}
+
+#[test]
+fn help_for_every_subcommand() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [&["--help"][..], &["render", "--help"], &["plan", "--help"], &["help", "render"]] {
+        let out = vkshade(dir.path(), args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stdout).contains("Usage:"), "{args:?}");
+    }
+}
+
+#[test]
+fn bad_input_leaves_an_existing_output_untouched() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), valid_with("width = 64", "width = -1")).unwrap();
+    std::fs::write(dir.path().join("out.png"), b"previous").unwrap();
+    let out = vkshade(dir.path(), &["render", "scene.toml", "-o", "out.png"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(std::fs::read(dir.path().join("out.png")).unwrap(), b"previous");
+}
+
+#[test]
+fn no_vulkan_driver_is_a_runtime_failure_that_says_what_to_install() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), VALID).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_vkshade"))
+        .args(["render", "scene.toml", "-o", "out.png", "--validation", "off"])
+        .current_dir(dir.path())
+        .env("VK_DRIVER_FILES", dir.path().join("no-such-icd.json"))
+        .env("VK_ICD_FILENAMES", dir.path().join("no-such-icd.json"))
+        .output()
+        .unwrap();
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("no Vulkan device") && err.contains("apt-get install"), "{err}");
+    assert!(!dir.path().join("out.png").exists());
+}
+
+#[test]
+fn renders_the_default_scene_with_no_arguments() {
+    if common::renderer().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = vkshade(dir.path(), &[]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("frame.png: 800x600, 1 sample, on "), "{stdout}");
+    let png = image::open(dir.path().join("frame.png")).unwrap().to_rgb8();
+    assert_eq!(png.dimensions(), (800, 600));
+    // The brass sphere fills the centre; the corners are background.
+    assert_ne!(png.get_pixel(400, 300), png.get_pixel(2, 2));
+}
+
+#[test]
+fn render_overrides_and_replaces_the_output_whole() {
+    if common::renderer().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), VALID).unwrap();
+    std::fs::write(dir.path().join("out.png"), b"previous").unwrap();
+    let out = vkshade(dir.path(), &["render", "scene.toml", "-o", "out.png", "--width", "40", "--height", "30", "--samples", "4", "--validation", "on"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(!stderr(&out).contains("validation"), "{}", stderr(&out));
+    assert_eq!(image::open(dir.path().join("out.png")).unwrap().to_rgb8().dimensions(), (40, 30));
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left.len(), 2, "no temporary file is left: {left:?}");
+}
+
+#[test]
+fn an_unwritable_output_is_a_runtime_failure_and_leaves_nothing() {
+    if common::renderer().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), VALID).unwrap();
+    let out = vkshade(dir.path(), &["render", "scene.toml", "-o", "missing/dir/out.png"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("missing/dir/out.png"), "{}", stderr(&out));
+}
+
+#[test]
+fn plan_says_what_is_left_out() {
+    if common::renderer().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), VALID).unwrap();
+    let out = vkshade(dir.path(), &["plan", "scene.toml"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(stdout.contains("spotlight code (no such light in the scene)"), "{stdout}");
+    assert!(stdout.contains("directional-light code"), "{stdout}");
+    assert!(!stdout.contains("point-light code"), "{stdout}");
+}

@@ -1,0 +1,111 @@
+//! Shared by the integration tests: a renderer with validation required (and fatal), comparison
+//! against the f64 reference, and golden images.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Once};
+
+use vkshade::reference::Reference;
+use vkshade::vk::ValidationLog;
+use vkshade::{Error, Frame, Options, Renderer, Scene, Validation};
+
+const LAVAPIPE_ICD: &str = "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json";
+
+/// A renderer with the Khronos validation layer required. Where no Vulkan device exists this
+/// says so and returns None (the test then skips), except under CI, where it fails.
+pub fn renderer() -> Option<Renderer> {
+    static ICD: Once = Once::new();
+    ICD.call_once(|| {
+        // Only lavapipe answers, as in CI, unless the caller chose a driver.
+        if std::env::var_os("VK_DRIVER_FILES").is_none() && Path::new(LAVAPIPE_ICD).exists() {
+            // SAFETY (of set_var): runs once, before any test thread starts Vulkan.
+            unsafe { std::env::set_var("VK_DRIVER_FILES", LAVAPIPE_ICD) };
+        }
+    });
+    match Renderer::new(Options { validation: Validation::Required }) {
+        Ok(r) => Some(r),
+        Err(Error::NoDevice(why)) if std::env::var_os("CI").is_none() => {
+            eprintln!("SKIPPED: no Vulkan device ({why}); set CI=1 to make this a failure");
+            None
+        }
+        Err(e) => panic!("cannot start Vulkan: {e}"),
+    }
+}
+
+/// Fails on any warning or error the validation layer reported.
+pub fn assert_validation_clean(log: &Arc<ValidationLog>) {
+    let messages = log.messages();
+    assert!(messages.is_empty(), "validation layer reported {} message(s):\n{}", messages.len(), messages.join("\n"));
+}
+
+/// Renders and drops the renderer, then checks the validation log (leaks are reported at
+/// destruction, so the check comes after the drop).
+pub fn render_clean(mut renderer: Renderer, scene: &Scene) -> Frame {
+    let log = renderer.validation_log();
+    let frame = renderer.render(scene).expect("render");
+    drop(renderer);
+    assert_validation_clean(&log);
+    frame
+}
+
+pub fn scene_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name)
+}
+
+pub fn load_scene(name: &str) -> Scene {
+    vkshade::scene::from_path(&scene_path(name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+pub fn scene(text: &str) -> Scene {
+    vkshade::scene::from_str(text, "<test>").unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// GPU against the f64 reference at interior pixels on a grid of `step`.
+#[derive(Debug)]
+pub struct Agreement {
+    pub pixels: usize,
+    /// Largest and mean per-channel difference, in 1/255 units.
+    pub max: f64,
+    pub mean: f64,
+    pub worst: (u32, u32),
+}
+
+pub fn agreement(scene: &Scene, frame: &Frame, step: u32) -> Agreement {
+    let reference = Reference::new(scene);
+    let (mut pixels, mut max, mut sum, mut worst) = (0, 0.0f64, 0.0, (0, 0));
+    for y in (step / 2..frame.height).step_by(step as usize) {
+        for x in (step / 2..frame.width).step_by(step as usize) {
+            if !reference.is_interior(x, y) {
+                continue;
+            }
+            let want = reference.pixel(x, y) * 255.0;
+            let got = frame.pixel(x, y);
+            for c in 0..3 {
+                let d = (got[c] as f64 - want[c]).abs();
+                sum += d;
+                if d > max {
+                    max = d;
+                    worst = (x, y);
+                }
+            }
+            pixels += 1;
+        }
+    }
+    Agreement { pixels, max, mean: sum / (3 * pixels.max(1)) as f64, worst }
+}
+
+/// Asserts the GPU agrees with the f64 twin within `tolerance`/255 at every sampled interior
+/// pixel, and that there were enough of them to mean something.
+pub fn assert_agrees(scene: &Scene, frame: &Frame, step: u32, tolerance: f64, min_pixels: usize) -> Agreement {
+    let a = agreement(scene, frame, step);
+    assert!(a.pixels >= min_pixels, "only {} interior pixels sampled (want {min_pixels})", a.pixels);
+    assert!(
+        a.max <= tolerance,
+        "GPU differs from the f64 twin by {:.2}/255 at {:?} (mean {:.3}/255 over {} pixels); tolerance {tolerance}/255",
+        a.max,
+        a.worst,
+        a.mean,
+        a.pixels
+    );
+    a
+}
