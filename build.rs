@@ -47,13 +47,18 @@ fn main() {
                 let ident = name.replace('.', "_").to_uppercase();
                 write!(out, "pub static {ident}: &[u32] = &{:?};\n", artifact.as_binary()).unwrap();
             }
-            // shaderc's message already reads `path:line: error: ...`.
-            Err(e) => failures.push(e.to_string()),
+            // Each line of shaderc's message reads `path:line: error: ...`. An error in a
+            // shared include shows once, not once per stage that includes it.
+            Err(e) => failures.extend(
+                e.to_string().lines().map(str::trim).filter(|l| l.contains(": error") || l.contains(": warning")).map(String::from),
+            ),
         }
     }
     if !failures.is_empty() {
+        failures.sort();
+        failures.dedup();
         for failure in &failures {
-            println!("cargo:warning={}", failure.replace('\n', " | "));
+            println!("cargo:warning={failure}");
         }
         panic!("GLSL compilation failed:\n{}", failures.join("\n"));
     }

@@ -5,7 +5,7 @@
 use glam::{DMat4, DVec3};
 
 use crate::lighting::{self, Material};
-use crate::scene::Scene;
+use crate::scene::{ColorEncoding, Scene};
 
 struct WorldMesh {
     positions: Vec<DVec3>,
@@ -37,6 +37,7 @@ pub struct Reference {
     global_ambient: DVec3,
     two_sided: bool,
     background: DVec3,
+    color: ColorEncoding,
     eye: DVec3,
     camera_to_world: DMat4,
     tan_half_fov: f64,
@@ -83,6 +84,7 @@ impl Reference {
             global_ambient: scene.shading.global_ambient,
             two_sided: scene.shading.two_sided,
             background: scene.output.background,
+            color: scene.output.color,
             eye: camera.eye,
             camera_to_world: camera.view().inverse(),
             tan_half_fov: (camera.fov_y.to_radians() * 0.5).tan(),
@@ -166,23 +168,31 @@ impl Reference {
         lighting::phong_illumination(&self.lights, self.global_ambient, &object.material, hit.position, n, v)
     }
 
-    /// The colour at the centre of pixel (px, py): the shaded hit, or the background.
+    /// The colour at the centre of pixel (px, py) as the image stores it (in [0, 1], encoded
+    /// to sRGB where the scene asks for it): the shaded hit, or the background.
     pub fn pixel(&self, px: u32, py: u32) -> DVec3 {
-        match self.hit(px as f64 + 0.5, py as f64 + 0.5) {
+        let linear = match self.hit(px as f64 + 0.5, py as f64 + 0.5) {
             Some(hit) => self.shade(&hit),
             None => self.background,
+        };
+        match self.color {
+            ColorEncoding::Linear => linear,
+            ColorEncoding::Srgb => DVec3::from_array(linear.to_array().map(srgb_encode)),
         }
     }
 
-    /// True where the pixel is well inside one object: the rays through its centre and through
-    /// the centres of its 8 neighbours all hit that object. Silhouettes, where the GPU and any
-    /// reference may disagree by a whole pixel, are not interior.
+    /// True where the pixel is well inside one smooth surface: the rays through its centre and
+    /// through the centres of its 8 neighbours all hit the same object, with normals within
+    /// about 25 degrees of each other. Silhouettes (where rasterisers may disagree by a pixel)
+    /// and creases such as a cube's edges (which MSAA blends) are not interior.
     pub fn is_interior(&self, px: u32, py: u32) -> bool {
         let Some(centre) = self.hit(px as f64 + 0.5, py as f64 + 0.5) else { return false };
+        let n = lighting::safe_normalize(centre.normal);
         (-1..=1).all(|dy| {
             (-1..=1).all(|dx| {
-                self.hit(px as f64 + 0.5 + dx as f64, py as f64 + 0.5 + dy as f64)
-                    .is_some_and(|h| h.object == centre.object)
+                self.hit(px as f64 + 0.5 + dx as f64, py as f64 + 0.5 + dy as f64).is_some_and(|h| {
+                    h.object == centre.object && lighting::safe_normalize(h.normal).dot(n) > 0.9
+                })
             })
         })
     }
@@ -191,4 +201,10 @@ impl Reference {
     pub fn to_unorm(c: DVec3) -> [u8; 3] {
         c.to_array().map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
     }
+}
+
+/// The sRGB transfer function (IEC 61966-2-1), as an `_SRGB` attachment applies it on store.
+pub fn srgb_encode(linear: f64) -> f64 {
+    let c = linear.clamp(0.0, 1.0);
+    if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
 }

@@ -99,13 +99,17 @@ impl Renderer {
         self.execute(scene, &meshes, &plan)
     }
 
-    fn pipeline(&mut self, key: PipelineKey) -> Result<(&RenderPass, &GraphicsPipeline)> {
-        let device = &self.device;
-        if !self.passes.contains_key(&key.pass) {
-            let pass = RenderPass::offscreen(device, key.pass.format, DEPTH_FORMAT, plan::sample_flag(key.pass.samples))?;
-            self.passes.insert(key.pass, pass);
+    fn pass(&mut self, key: PassKey) -> Result<&RenderPass> {
+        if !self.passes.contains_key(&key) {
+            let pass = RenderPass::offscreen(&self.device, key.format, DEPTH_FORMAT, plan::sample_flag(key.samples))?;
+            self.passes.insert(key, pass);
         }
-        let pass = &self.passes[&key.pass];
+        Ok(&self.passes[&key])
+    }
+
+    fn pipeline(&mut self, key: PipelineKey) -> Result<&GraphicsPipeline> {
+        self.pass(key.pass)?;
+        let (device, pass) = (&self.device, &self.passes[&key.pass]);
         if !self.pipelines.contains_key(&key) {
             let desc = GraphicsPipelineDesc {
                 vertex: shaders::PHONG_VERT,
@@ -119,7 +123,7 @@ impl Renderer {
             let pipeline = GraphicsPipeline::new(device, &self.pipeline_layout, pass, &desc)?;
             self.pipelines.insert(key, pipeline);
         }
-        Ok((pass, &self.pipelines[&key]))
+        Ok(&self.pipelines[&key])
     }
 
     fn execute(&mut self, scene: &Scene, meshes: &[Mesh], plan: &Plan) -> Result<Frame> {
@@ -192,11 +196,11 @@ impl Renderer {
         let timestamps = Timestamps::new(&device)?;
         let spec = plan.specialization();
         let pass_key = PassKey { format, samples: plan.samples };
-        // Pipelines first (they borrow self mutably), then recording.
+        // The pass and pipelines first (they borrow self mutably), then recording.
         for &(.., cull) in &geometry {
             self.pipeline(PipelineKey { pass: pass_key, specialization: spec, cull_back_faces: cull })?;
         }
-        let pass = &self.passes[&pass_key];
+        let pass = self.pass(pass_key)?;
         let mut attachments = vec![&color, &depth];
         attachments.extend(resolve.as_ref());
         let framebuffer = Framebuffer::new(&device, pass, &attachments)?;

@@ -511,3 +511,54 @@ impl Context<'_> {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = "format = 1\n[camera]\neye = [0.0, 0.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\n";
+
+    #[test]
+    fn defaults_are_those_of_the_format() {
+        let text = format!(
+            "{MINIMAL}[[lights]]\ntype = \"point\"\nposition = [1.0, 2.0, 3.0]\n\
+             [[lights]]\ntype = \"spot\"\nposition = [0.0, 1.0, 0.0]\ndirection = [0.0, -1.0, 0.0]\nouter_angle = 30.0\n\
+             [[lights]]\ntype = \"spot\"\nposition = [0.0, 1.0, 0.0]\ndirection = [0.0, -1.0, 0.0]\ncutoff = 30.0\n\
+             [[objects]]\nmesh = \"sphere\"\nmaterial = \"gold\"\n"
+        );
+        let s = from_str(&text, "t").unwrap();
+        assert_eq!(s.output, Output { width: 800, height: 600, samples: 1, background: DVec3::ZERO, color: ColorEncoding::Linear });
+        assert_eq!((s.camera.up, s.camera.fov_y, s.camera.near, s.camera.far), (DVec3::Y, 45.0, 0.1, None));
+        assert_eq!(s.shading, Shading::default());
+        let l = &s.lights[0];
+        assert_eq!((l.ambient, l.diffuse, l.specular, l.attenuation), (DVec3::ZERO, DVec3::ONE, DVec3::ONE, DVec3::X));
+        assert!(matches!(s.lights[1].kind, LightKind::Spot { cone: Cone::InnerOuter { inner, outer }, .. } if inner == 0.0 && outer == 30.0));
+        assert!(matches!(s.lights[2].kind, LightKind::Spot { cone: Cone::Exponent { cutoff, exponent }, .. } if cutoff == 30.0 && exponent == 0.0));
+        let o = &s.objects[0];
+        assert_eq!((o.segments, o.translation, o.rotation, o.scale), (64, DVec3::ZERO, DVec3::ZERO, DVec3::ONE));
+        assert_eq!(o.material, materials::classic("gold").unwrap());
+    }
+
+    #[test]
+    fn a_materials_table_entry_overrides_a_classic_name() {
+        let text = format!(
+            "{MINIMAL}[materials.gold]\nambient = [0.0, 0.0, 0.0]\ndiffuse = [1.0, 0.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\nshininess = 2.0\n\
+             emission = [0.1, 0.0, 0.0]\n[[objects]]\nmesh = \"cube\"\nmaterial = \"gold\"\n"
+        );
+        let m = &from_str(&text, "t").unwrap().objects[0].material;
+        assert_eq!((m.diffuse, m.shininess, m.emission), (DVec3::X, 2.0, DVec3::new(0.1, 0.0, 0.0)));
+    }
+
+    #[test]
+    fn the_embedded_default_scene_and_the_format_example_load() {
+        let s = Scene::default_scene();
+        assert_eq!(s.lights.len(), 3);
+        assert_eq!(s.objects[0].material_name, "brass");
+    }
+
+    #[test]
+    fn errors_carry_line_and_column() {
+        let err = from_str(&format!("{MINIMAL}fovy = 45"), "x.toml").unwrap_err().to_string();
+        assert!(err.starts_with("x.toml:5:1: unknown field `fovy`"), "{err}");
+    }
+}
