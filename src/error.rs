@@ -56,10 +56,3 @@ impl<T> VkResultExt<T> for std::result::Result<T, vk::Result> {
         self.map_err(|result| Error::Vulkan { call, result })
     }
 }
-
-impl Error {
-    /// True for errors caused by the input (exit code 2 in the CLI), false for runtime failures.
-    pub fn is_bad_input(&self) -> bool {
-        matches!(self, Error::Scene { .. })
-    }
-}

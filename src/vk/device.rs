@@ -8,7 +8,8 @@ use std::mem::ManuallyDrop;
 use std::sync::{Mutex, MutexGuard};
 
 use ash::vk;
-use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme, Allocator, AllocatorCreateDesc};
+use gpu_allocator::MemoryLocation;
 
 use super::instance::{Instance, Validation, ValidationLog};
 use crate::error::{Error, Result, VkResultExt};
@@ -130,6 +131,24 @@ impl Device {
 
     pub fn validated(&self) -> bool {
         self.instance.validated()
+    }
+
+    /// Memory for one buffer (`linear`) or optimally tiled image; the owner frees it in Drop.
+    pub(crate) fn allocate(
+        &self,
+        name: &str,
+        requirements: vk::MemoryRequirements,
+        location: MemoryLocation,
+        linear: bool,
+    ) -> Result<Allocation> {
+        let desc = AllocationCreateDesc {
+            name,
+            requirements,
+            location,
+            linear,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        };
+        Ok(self.allocator().allocate(&desc)?)
     }
 
     pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
