@@ -77,7 +77,7 @@ impl Light {
                 out.kind = LightType::Directional;
                 out.dir = direction;
             }
-            scene::LightKind::Spot { position, cone: scene::Cone::Exponent { cutoff, .. }, .. } if cutoff == 180.0 => {
+            scene::LightKind::Spot { position, cone: scene::Cone::Exponent { cutoff: 180.0, .. }, .. } => {
                 out.pos = position;
             }
             scene::LightKind::Spot { position, direction, cone } => {
