@@ -21,12 +21,16 @@ void main() {
         put3(uLight[i].dir); put(float(uLight[i].spotMode));
     }
     put3(uGlobalAmbient); put(float(uNumLights));
+    put3(uCoolColour); put(uAlpha);
+    put3(uWarmColour); put(uBeta);
+    put(uEdgeThickness); put(uSpecularCutoff); put(uNumOfThresholds); put(float(uGoochMix));
     for (int c = 0; c < 4; c++) put4(uModelViewProjectionMatrix[c]);
     for (int c = 0; c < 4; c++) put4(uModelMatrix[c]);
     for (int c = 0; c < 3; c++) put3(uNormalMatrix[c]);
     put3(uViewpoint);
     put3(uMaterial.Ka); put(uMaterial.shininess);
-    put3(uMaterial.Kd);
+    put3(uMaterial.Kd); put(uMaterial.blinnShininess);
     put3(uMaterial.Ks);
     put3(uMaterial.Ke);
+    put3(uMaterial.surfaceColour);
 }

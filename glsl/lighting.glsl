@@ -20,10 +20,22 @@
 #define SPOT_EXPONENT    1
 
 // What this scene needs: the renderer specialises these, and the driver drops the code of light
-// types the scene does not have.
+// types, models and options the scene does not use.
 layout(constant_id = 0) const bool HAS_POINT_LIGHTS = true;
 layout(constant_id = 1) const bool HAS_DIRECTIONAL_LIGHTS = true;
 layout(constant_id = 2) const bool HAS_SPOTLIGHTS = true;
+layout(constant_id = 3) const bool TWO_SIDED = false;   // light back faces with the flipped normal
+layout(constant_id = 4) const int  MODEL = 0;           // one of the models below
+
+#define MODEL_PHONG       0
+#define MODEL_BLINN_PHONG 1
+#define MODEL_TOON        2
+#define MODEL_GOOCH       3
+#define MODEL_UNLIT       4
+
+// uGoochMix: how l.n becomes the cool-to-warm mix factor
+#define GOOCH_MIX_PAPER   0   // (1 + l.n) / 2, Gooch et al. 1998
+#define GOOCH_MIX_LECTURE 1   // max(l.n, 0), the lecture's code
 
 // std140: each vec3 starts a 16-byte row; the scalar after it fills the row's last 4 bytes.
 struct Light {
@@ -36,16 +48,23 @@ struct Light {
 };
 
 struct Material {
-    vec3 Ka; float shininess;     // Ka ambient reflection coefficient; alpha
-    vec3 Kd;                      // Kd diffuse reflection coefficient
-    vec3 Ks;                      // Ks specular reflection coefficient
-    vec3 Ke;                      // emission
+    vec3 Ka; float shininess;       // Ka ambient reflection coefficient; Phong's alpha
+    vec3 Kd; float blinnShininess;  // Kd diffuse reflection coefficient; Blinn-Phong's beta
+    vec3 Ks;                        // Ks specular reflection coefficient
+    vec3 Ke;                        // emission
+    vec3 surfaceColour;             // Gooch's (and unlit's) surface colour
 };
 
-layout(std140, set = 0, binding = 0) uniform LightBlock {
+layout(std140, set = 0, binding = 0) uniform SceneBlock {
     Light uLight[MAX_LIGHTS];
     vec3  uGlobalAmbient;         // the lecture's global ambient I_a'
     int   uNumLights;
+    vec3  uCoolColour;  float uAlpha;            // Gooch: kCool = cool + alpha * surface
+    vec3  uWarmColour;  float uBeta;             //        kWarm = warm + beta * surface
+    float uEdgeThickness;                        // toon: outline where dot(v, n) < this; 0 = none
+    float uSpecularCutoff;                       // toon: specular only above this factor
+    float uNumOfThresholds;                      // toon: diffuse bands
+    int   uGoochMix;
 };
 
 layout(std140, set = 0, binding = 1) uniform ObjectBlock {
@@ -73,16 +92,36 @@ float attenuation(int i, float d) {
     return 1.0 / max(k.x + k.y * d + k.z * d * d, 1e-6);
 }
 
-// Ia = Ka La, Id = Kd Ld max(l.n, 0), Is = Ks Ls max(r.v, 0)^alpha, for the unit vector l to light i.
+// The specular factor: Phong's max(r.v, 0)^alpha, or with the halfway vector h = (l + v)/|l + v|
+// Blinn-Phong's max(n.h, 0)^beta; toon uses (n.h)^shininess, as on the slide.
+float specular_factor(vec3 l, vec3 n, vec3 v) {
+    if (MODEL == MODEL_BLINN_PHONG || MODEL == MODEL_TOON) {
+        // l = -v makes l + v zero: h is undefined, and safe_normalize gives no highlight.
+        vec3 h = safe_normalize(l + v);
+        float exponent = MODEL == MODEL_TOON ? uMaterial.shininess : uMaterial.blinnShininess;
+        return clamped_pow(dot(n, h), exponent);
+    }
+    vec3 r = reflect(-l, n);  // r = 2 (l.n) n - l
+    return clamped_pow(dot(r, v), uMaterial.shininess);
+}
+
+// Ia = Ka La, Id = Kd Ld max(l.n, 0), Is = Ks Ls (specular factor), for the unit vector l to light i.
 void phong_terms(int i, vec3 l, vec3 n, vec3 v, out vec3 Ia, out vec3 Id, out vec3 Is) {
     float dotLN = dot(l, n);
+    float diffuseFactor = max(dotLN, 0.0);
+    if (MODEL == MODEL_TOON) {
+        // The slide's thresholdFactor: the diffuse term in uNumOfThresholds bands.
+        diffuseFactor = floor(diffuseFactor * uNumOfThresholds) / uNumOfThresholds;
+    }
     Ia = uLight[i].La * uMaterial.Ka;
-    Id = uLight[i].Ld * uMaterial.Kd * max(dotLN, 0.0);
+    Id = uLight[i].Ld * uMaterial.Kd * diffuseFactor;
     Is = vec3(0.0);
     // The slide lets specular leak onto the side facing away from the light: gate it on l.n > 0.
     if (dotLN > 0.0) {
-        vec3 r = reflect(-l, n);  // r = 2 (l.n) n - l
-        Is = uLight[i].Ls * uMaterial.Ks * clamped_pow(dot(r, v), uMaterial.shininess);
+        float specularFactor = specular_factor(l, n, v);
+        if (MODEL != MODEL_TOON || specularFactor > uSpecularCutoff) {
+            Is = uLight[i].Ls * uMaterial.Ks * specularFactor;
+        }
     }
 }
 
@@ -127,6 +166,7 @@ vec3 spotlight(int i, vec3 p, vec3 n, vec3 v) {
 }
 
 // I = Ke + Ka I_a' + sum over lights, clamped to [0, 1]; n and v are unit vectors.
+// Phong, Blinn-Phong and toon share this loop; they differ in phong_terms().
 vec3 phong_illumination(vec3 p, vec3 n, vec3 v) {
     vec3 color = uMaterial.Ke + uMaterial.Ka * uGlobalAmbient;
     for (int i = 0; i < uNumLights; i++) {
@@ -138,6 +178,33 @@ vec3 phong_illumination(vec3 p, vec3 n, vec3 v) {
             color += spotlight(i, p, n, v);
     }
     return clamp(color, 0.0, 1.0);
+}
+
+// Gooch's cool-to-warm tone for the key light (light 0; with no light, a headlight at the eye).
+vec3 gooch(vec3 p, vec3 n, vec3 v) {
+    vec3 l = v;
+    if (uNumLights > 0) {
+        l = uLight[0].type == DIRECTIONAL_LIGHT ? safe_normalize(-uLight[0].dir) : safe_normalize(uLight[0].pos - p);
+    }
+    float dotLN = dot(l, n);
+    float t = uGoochMix == GOOCH_MIX_LECTURE ? max(dotLN, 0.0) : 0.5 * (1.0 + dotLN);
+    vec3 kCool = uCoolColour + uAlpha * uMaterial.surfaceColour;
+    vec3 kWarm = uWarmColour + uBeta * uMaterial.surfaceColour;
+    return clamp(mix(kCool, kWarm, t), 0.0, 1.0);
+}
+
+// The scene's model at point p with unit normal n and unit vector v to the eye.
+vec3 illuminate(vec3 p, vec3 n, vec3 v) {
+    if (MODEL == MODEL_UNLIT) {
+        return clamp(uMaterial.surfaceColour, 0.0, 1.0);  // "without lighting"
+    }
+    if (MODEL == MODEL_GOOCH) {
+        return gooch(p, n, v);
+    }
+    if (MODEL == MODEL_TOON && uEdgeThickness > 0.0 && dot(v, n) < uEdgeThickness) {
+        return vec3(0.0);  // the toon outline
+    }
+    return phong_illumination(p, n, v);
 }
 
 #endif

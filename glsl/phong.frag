@@ -3,9 +3,6 @@
 #version 450
 #include "lighting.glsl"
 
-// Light back faces with the flipped normal ([shading] two_sided).
-layout(constant_id = 3) const bool TWO_SIDED = false;
-
 layout(location = 0) in vec3 vPosition;
 layout(location = 1) in vec3 vNormal;
 
@@ -16,5 +13,5 @@ void main() {
     vec3 n = safe_normalize(vNormal);
     if (TWO_SIDED && !gl_FrontFacing) n = -n;
     vec3 v = safe_normalize(uViewpoint - vPosition);
-    fColor = vec4(phong_illumination(vPosition, n, v), 1.0);
+    fColor = vec4(illuminate(vPosition, n, v), 1.0);
 }

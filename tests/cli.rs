@@ -104,14 +104,23 @@ fn unsupported_format() {
 #[test]
 fn unknown_enum_value() {
     rejects(&valid_with("type = \"point\"", "type = \"area\""), "9:8", "unknown light type \"area\"; expected one of: point, directional, spot");
-    rejects(&valid_with("[[lights]]", "[shading]\nmodel = \"fong\"\n[[lights]]"), "9:9", "unknown shading model \"fong\"");
+    rejects(&valid_with("[[lights]]", "[shading]\nmodel = \"fong\"\n[[lights]]"), "9:9", "unknown shading model \"fong\"; expected one of: phong, blinn-phong, toon, gooch, unlit");
     rejects(&valid_with("height = 48", "height = 48\ncolor = \"cmyk\""), "5:9", "unknown color encoding \"cmyk\"");
+    rejects(&valid_with("[[lights]]", "[shading]\ninterpolation = \"smooth\"\n[[lights]]"), "9:17", "unknown interpolation \"smooth\"; expected one of: flat, gouraud, phong");
+    rejects(&valid_with("[[lights]]", "[shading.gooch]\nmix = \"half\"\n[[lights]]"), "9:7", "unknown Gooch mix \"half\"; expected one of: paper, lecture");
+}
+
+#[test]
+fn toon_and_gooch_parameters() {
+    rejects(&valid_with("[[lights]]", "[shading.toon]\nbands = 0\n[[lights]]"), "9:9", "toon bands must be in 1..=256, got 0");
+    rejects(&valid_with("[[lights]]", "[shading.toon]\nedge_thickness = 1.5\n[[lights]]"), "9:18", "edge_thickness must be in [0, 1], got 1.5");
+    rejects(&valid_with("[[lights]]", "[shading.gooch]\nbeta = -0.5\n[[lights]]"), "9:8", "beta must be in [0, 1], got -0.5");
+    let m = "[materials.mine]\nambient = [0.1, 0.1, 0.1]\ndiffuse = [0.5, 0.5, 0.5]\nspecular = [1.0, 1.0, 1.0]\nshininess = 8.0\nblinn_shininess = -2.0\n[[objects]]";
+    rejects(&valid_with("[[objects]]", m), "16:19", "blinn_shininess must be >= 0, got -2");
 }
 
 #[test]
 fn not_yet_supported() {
-    rejects(&valid_with("[[lights]]", "[shading]\nmodel = \"toon\"\n[[lights]]"), "9:9", "shading model \"toon\" is not yet supported");
-    rejects(&valid_with("[[lights]]", "[shading]\ninterpolation = \"gouraud\"\n[[lights]]"), "9:17", "interpolation \"gouraud\" is not yet supported");
     rejects(&valid_with("mesh = \"sphere\"", "mesh = \"duck.gltf\""), "12:8", "glTF meshes are not yet supported");
 }
 

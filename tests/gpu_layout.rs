@@ -1,10 +1,10 @@
 //! The std140 layout of the uniform blocks, through the GPU: a compute shader reads every field
-//! of `LightBlock` (with its `uLight[MAX_LIGHTS]` array) and `ObjectBlock` and writes them out;
+//! of `SceneBlock` (with its `uLight[MAX_LIGHTS]` array) and `ObjectBlock` and writes them out;
 //! each must equal what the host's #[repr(C)] struct put there.
 
 mod common;
 
-use vkshade::render::gpu::{LightBlock, LightStd140, MaterialStd140, ObjectBlock};
+use vkshade::render::gpu::{SceneBlock, LightStd140, MaterialStd140, ObjectBlock};
 use vkshade::render::probe;
 
 #[test]
@@ -18,7 +18,7 @@ fn uniform_blocks_round_trip_through_the_gpu() {
         next += 1.0;
         next
     };
-    let mut lights = LightBlock::default();
+    let mut lights = SceneBlock::default();
     for (i, l) in lights.lights.iter_mut().enumerate() {
         *l = LightStd140 {
             la: [n(), n(), n()],
@@ -37,6 +37,14 @@ fn uniform_blocks_round_trip_through_the_gpu() {
     }
     lights.global_ambient = [n(), n(), n()];
     lights.num_lights = 7;
+    lights.cool_colour = [n(), n(), n()];
+    lights.alpha = n();
+    lights.warm_colour = [n(), n(), n()];
+    lights.beta = n();
+    lights.edge_thickness = n();
+    lights.specular_cutoff = n();
+    lights.num_of_thresholds = n();
+    lights.gooch_mix = 3;
     let mut object = ObjectBlock::default();
     for column in object.model_view_projection.iter_mut().chain(object.model.iter_mut()) {
         *column = [n(), n(), n(), n()];
@@ -49,8 +57,10 @@ fn uniform_blocks_round_trip_through_the_gpu() {
         ka: [n(), n(), n()],
         shininess: n(),
         kd: [n(), n(), n()],
+        blinn_shininess: n(),
         ks: [n(), n(), n()],
         ke: [n(), n(), n()],
+        surface_colour: [n(), n(), n()],
         ..Default::default()
     };
 
@@ -72,6 +82,11 @@ fn uniform_blocks_round_trip_through_the_gpu() {
     }
     want.extend(lights.global_ambient);
     want.push(lights.num_lights as f32);
+    want.extend(lights.cool_colour);
+    want.push(lights.alpha);
+    want.extend(lights.warm_colour);
+    want.push(lights.beta);
+    want.extend([lights.edge_thickness, lights.specular_cutoff, lights.num_of_thresholds, lights.gooch_mix as f32]);
     for column in object.model_view_projection.iter().chain(&object.model) {
         want.extend(column);
     }
@@ -83,8 +98,10 @@ fn uniform_blocks_round_trip_through_the_gpu() {
     want.extend(m.ka);
     want.push(m.shininess);
     want.extend(m.kd);
+    want.push(m.blinn_shininess);
     want.extend(m.ks);
     want.extend(m.ke);
+    want.extend(m.surface_colour);
     assert_eq!(want.len(), probe::PROBE_LEN);
 
     let got = probe::read_back(renderer.device(), &lights, &object).expect("probe");

@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 
-use crate::scene;
+use crate::scene::{self, GoochMix, Model};
 
 pub use crate::scene::MAX_LIGHTS;
 
@@ -49,8 +49,45 @@ pub struct Material {
     pub Ka: DVec3,
     pub shininess: f64,
     pub Kd: DVec3,
+    pub blinnShininess: f64,
     pub Ks: DVec3,
     pub Ke: DVec3,
+    pub surfaceColour: DVec3,
+}
+
+/// The GLSL `SceneBlock`, plus `MODEL`, the specialization constant that picks the model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneUniforms {
+    pub uLight: Vec<Light>,
+    pub uGlobalAmbient: DVec3,
+    pub uCoolColour: DVec3,
+    pub uAlpha: f64,
+    pub uWarmColour: DVec3,
+    pub uBeta: f64,
+    pub uEdgeThickness: f64,
+    pub uSpecularCutoff: f64,
+    pub uNumOfThresholds: f64,
+    pub uGoochMix: GoochMix,
+    pub MODEL: Model,
+}
+
+impl SceneUniforms {
+    pub fn from_scene(scene: &scene::Scene) -> SceneUniforms {
+        let shading = &scene.shading;
+        SceneUniforms {
+            uLight: scene.lights.iter().map(Light::from_scene).collect(),
+            uGlobalAmbient: shading.global_ambient,
+            uCoolColour: shading.gooch.cool,
+            uAlpha: shading.gooch.alpha,
+            uWarmColour: shading.gooch.warm,
+            uBeta: shading.gooch.beta,
+            uEdgeThickness: shading.toon.edge_thickness,
+            uSpecularCutoff: shading.toon.specular_cutoff,
+            uNumOfThresholds: shading.toon.bands as f64,
+            uGoochMix: shading.gooch.mix,
+            MODEL: shading.model,
+        }
+    }
 }
 
 impl Light {
@@ -103,7 +140,15 @@ impl Light {
 
 impl Material {
     pub fn from_scene(m: &scene::Material) -> Material {
-        Material { Ka: m.ambient, shininess: m.shininess, Kd: m.diffuse, Ks: m.specular, Ke: m.emission }
+        Material {
+            Ka: m.ambient,
+            shininess: m.shininess,
+            Kd: m.diffuse,
+            blinnShininess: m.blinn_phong_exponent(),
+            Ks: m.specular,
+            Ke: m.emission,
+            surfaceColour: m.surface_colour(),
+        }
     }
 }
 
@@ -118,78 +163,145 @@ pub fn clamped_pow(x: f64, e: f64) -> f64 {
     if e == 0.0 { 1.0 } else { x.max(0.0).powf(e) }
 }
 
-/// 1/(a + b d + c d^2); a = 0 with the light on the surface would divide by zero.
-pub fn attenuation(light: &Light, d: f64) -> f64 {
-    let k = light.att;
-    1.0 / (k.x + k.y * d + k.z * d * d).max(1e-6)
-}
-
 /// GLSL's `reflect(i, n) = i - 2 (n.i) n`.
 pub fn reflect(i: DVec3, n: DVec3) -> DVec3 {
     i - 2.0 * n.dot(i) * n
 }
 
-/// (Ia, Id, Is) = (Ka La, Kd Ld max(l.n, 0), Ks Ls max(r.v, 0)^alpha) for the unit vector l.
-pub fn phong_terms(light: &Light, m: &Material, l: DVec3, n: DVec3, v: DVec3) -> (DVec3, DVec3, DVec3) {
-    let dotLN = l.dot(n);
-    let Ia = light.La * m.Ka;
-    let Id = light.Ld * m.Kd * dotLN.max(0.0);
-    let mut Is = DVec3::ZERO;
-    // The slide lets specular leak onto the side facing away from the light: gate it on l.n > 0.
-    if dotLN > 0.0 {
+/// GLSL's `mix(x, y, a)`.
+pub fn mix(x: DVec3, y: DVec3, a: f64) -> DVec3 {
+    x * (1.0 - a) + y * a
+}
+
+/// The shader's view of its uniforms for one object: `uLight[]` and the rest of the scene
+/// block in `u`, and `uMaterial`. Its methods are the GLSL functions, in the same order.
+pub struct Shader<'a> {
+    pub u: &'a SceneUniforms,
+    pub uMaterial: &'a Material,
+}
+
+impl Shader<'_> {
+    /// 1/(a + b d + c d^2); a = 0 with the light on the surface would divide by zero.
+    pub fn attenuation(&self, i: usize, d: f64) -> f64 {
+        let k = self.u.uLight[i].att;
+        1.0 / (k.x + k.y * d + k.z * d * d).max(1e-6)
+    }
+
+    /// Phong's max(r.v, 0)^alpha, or Blinn-Phong's max(n.h, 0)^beta; toon uses (n.h)^shininess.
+    pub fn specular_factor(&self, l: DVec3, n: DVec3, v: DVec3) -> f64 {
+        let m = self.uMaterial;
+        if matches!(self.u.MODEL, Model::BlinnPhong | Model::Toon) {
+            // l = -v makes l + v zero: h is undefined, and safe_normalize gives no highlight.
+            let h = safe_normalize(l + v);
+            let exponent = if self.u.MODEL == Model::Toon { m.shininess } else { m.blinnShininess };
+            return clamped_pow(n.dot(h), exponent);
+        }
         let r = reflect(-l, n); // r = 2 (l.n) n - l
-        Is = light.Ls * m.Ks * clamped_pow(r.dot(v), m.shininess);
+        clamped_pow(r.dot(v), m.shininess)
     }
-    (Ia, Id, Is)
-}
 
-pub fn point_light(light: &Light, m: &Material, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
-    let l = safe_normalize(light.pos - p);
-    let (Ia, Id, Is) = phong_terms(light, m, l, n, v);
-    let dist = (light.pos - p).length();
-    attenuation(light, dist) * (Id + Is) + Ia
-}
-
-pub fn directional_light(light: &Light, m: &Material, _p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
-    let l = safe_normalize(-light.dir);
-    let (Ia, Id, Is) = phong_terms(light, m, l, n, v);
-    Id + Is + Ia
-}
-
-/// The spotlight's falloff for the unit vector l from the point to the light.
-pub fn spot_falloff(light: &Light, l: DVec3) -> f64 {
-    let cosAngle = l.dot(safe_normalize(-light.dir));
-    if light.spotMode == SpotMode::Exponent {
-        return if cosAngle >= light.cosCutoff { clamped_pow(cosAngle, light.exponent) } else { 0.0 };
+    /// (Ia, Id, Is) = (Ka La, Kd Ld max(l.n, 0), Ks Ls (specular factor)) for the unit vector l.
+    pub fn phong_terms(&self, i: usize, l: DVec3, n: DVec3, v: DVec3) -> (DVec3, DVec3, DVec3) {
+        let (light, m) = (&self.u.uLight[i], self.uMaterial);
+        let dotLN = l.dot(n);
+        let mut diffuseFactor = dotLN.max(0.0);
+        if self.u.MODEL == Model::Toon {
+            // The slide's thresholdFactor: the diffuse term in uNumOfThresholds bands.
+            diffuseFactor = (diffuseFactor * self.u.uNumOfThresholds).floor() / self.u.uNumOfThresholds;
+        }
+        let Ia = light.La * m.Ka;
+        let Id = light.Ld * m.Kd * diffuseFactor;
+        let mut Is = DVec3::ZERO;
+        // The slide lets specular leak onto the side facing away from the light: gate it on l.n > 0.
+        if dotLN > 0.0 {
+            let specularFactor = self.specular_factor(l, n, v);
+            if self.u.MODEL != Model::Toon || specularFactor > self.u.uSpecularCutoff {
+                Is = light.Ls * m.Ks * specularFactor;
+            }
+        }
+        (Ia, Id, Is)
     }
-    // acos is undefined outside [-1, 1], where rounding can put cosAngle.
-    let angle = cosAngle.clamp(-1.0, 1.0).acos();
-    let (inner, outer) = (light.innerAngle, light.outerAngle);
-    // inner == outer divides zero by zero: the cone gets a hard edge.
-    if outer <= inner {
-        return if angle <= outer { 1.0 } else { 0.0 };
+
+    pub fn point_light(&self, i: usize, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
+        let light = &self.u.uLight[i];
+        let l = safe_normalize(light.pos - p);
+        let (Ia, Id, Is) = self.phong_terms(i, l, n, v);
+        let dist = (light.pos - p).length();
+        self.attenuation(i, dist) * (Id + Is) + Ia
     }
-    ((outer - angle) / (outer - inner)).clamp(0.0, 1.0)
-}
 
-pub fn spotlight(light: &Light, m: &Material, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
-    let l = safe_normalize(light.pos - p);
-    let (Ia, Id, Is) = phong_terms(light, m, l, n, v);
-    let dist = (light.pos - p).length();
-    attenuation(light, dist) * spot_falloff(light, l) * (Id + Is) + Ia
-}
+    pub fn directional_light(&self, i: usize, _p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
+        let l = safe_normalize(-self.u.uLight[i].dir);
+        let (Ia, Id, Is) = self.phong_terms(i, l, n, v);
+        Id + Is + Ia
+    }
 
-/// I = Ke + Ka I_a' + the sum over lights, clamped to [0, 1]; n and v are unit vectors.
-pub fn phong_illumination(lights: &[Light], global_ambient: DVec3, m: &Material, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
-    let mut color = m.Ke + m.Ka * global_ambient;
-    for light in lights {
-        color += match light.kind {
-            LightType::Point => point_light(light, m, p, n, v),
-            LightType::Directional => directional_light(light, m, p, n, v),
-            LightType::Spot => spotlight(light, m, p, n, v),
+    /// The spotlight's falloff for the unit vector l from the point to the light.
+    pub fn spot_falloff(&self, i: usize, l: DVec3) -> f64 {
+        let light = &self.u.uLight[i];
+        let cosAngle = l.dot(safe_normalize(-light.dir));
+        if light.spotMode == SpotMode::Exponent {
+            return if cosAngle >= light.cosCutoff { clamped_pow(cosAngle, light.exponent) } else { 0.0 };
+        }
+        // acos is undefined outside [-1, 1], where rounding can put cosAngle.
+        let angle = cosAngle.clamp(-1.0, 1.0).acos();
+        let (inner, outer) = (light.innerAngle, light.outerAngle);
+        // inner == outer divides zero by zero: the cone gets a hard edge.
+        if outer <= inner {
+            return if angle <= outer { 1.0 } else { 0.0 };
+        }
+        ((outer - angle) / (outer - inner)).clamp(0.0, 1.0)
+    }
+
+    pub fn spotlight(&self, i: usize, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
+        let light = &self.u.uLight[i];
+        let l = safe_normalize(light.pos - p);
+        let (Ia, Id, Is) = self.phong_terms(i, l, n, v);
+        let dist = (light.pos - p).length();
+        self.attenuation(i, dist) * self.spot_falloff(i, l) * (Id + Is) + Ia
+    }
+
+    /// I = Ke + Ka I_a' + the sum over lights, clamped to [0, 1]; n and v are unit vectors.
+    pub fn phong_illumination(&self, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
+        let m = self.uMaterial;
+        let mut color = m.Ke + m.Ka * self.u.uGlobalAmbient;
+        for (i, light) in self.u.uLight.iter().enumerate() {
+            color += match light.kind {
+                LightType::Point => self.point_light(i, p, n, v),
+                LightType::Directional => self.directional_light(i, p, n, v),
+                LightType::Spot => self.spotlight(i, p, n, v),
+            };
+        }
+        color.clamp(DVec3::ZERO, DVec3::ONE)
+    }
+
+    /// Gooch's cool-to-warm tone for the key light (light 0; with no light, a headlight).
+    pub fn gooch(&self, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
+        let u = self.u;
+        let l = match u.uLight.first() {
+            None => v,
+            Some(light) if light.kind == LightType::Directional => safe_normalize(-light.dir),
+            Some(light) => safe_normalize(light.pos - p),
         };
+        let dotLN = l.dot(n);
+        let t = match u.uGoochMix {
+            GoochMix::Lecture => dotLN.max(0.0),
+            GoochMix::Paper => 0.5 * (1.0 + dotLN),
+        };
+        let kCool = u.uCoolColour + u.uAlpha * self.uMaterial.surfaceColour;
+        let kWarm = u.uWarmColour + u.uBeta * self.uMaterial.surfaceColour;
+        mix(kCool, kWarm, t).clamp(DVec3::ZERO, DVec3::ONE)
     }
-    color.clamp(DVec3::ZERO, DVec3::ONE)
+
+    /// The scene's model at point p with unit normal n and unit vector v to the eye.
+    pub fn illuminate(&self, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
+        match self.u.MODEL {
+            Model::Unlit => self.uMaterial.surfaceColour.clamp(DVec3::ZERO, DVec3::ONE),
+            Model::Gooch => self.gooch(p, n, v),
+            Model::Toon if self.u.uEdgeThickness > 0.0 && v.dot(n) < self.u.uEdgeThickness => DVec3::ZERO,
+            _ => self.phong_illumination(p, n, v),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -213,21 +325,48 @@ mod tests {
         }
     }
 
-    const M: Material = Material { Ka: DVec3::ONE, shininess: 10.0, Kd: DVec3::splat(0.5), Ks: DVec3::splat(0.5), Ke: DVec3::ZERO };
+    const M: Material = Material {
+        Ka: DVec3::ONE,
+        shininess: 10.0,
+        Kd: DVec3::splat(0.5),
+        blinnShininess: 40.0,
+        Ks: DVec3::splat(0.5),
+        Ke: DVec3::ZERO,
+        surfaceColour: DVec3::splat(0.5),
+    };
+
+    fn uniforms(lights: Vec<Light>, model: Model) -> SceneUniforms {
+        SceneUniforms {
+            uLight: lights,
+            uGlobalAmbient: DVec3::ZERO,
+            uCoolColour: DVec3::new(0.0, 0.0, 0.4),
+            uAlpha: 0.2,
+            uWarmColour: DVec3::new(0.4, 0.4, 0.0),
+            uBeta: 0.6,
+            uEdgeThickness: 0.2,
+            uSpecularCutoff: 0.5,
+            uNumOfThresholds: 4.0,
+            uGoochMix: GoochMix::Paper,
+            MODEL: model,
+        }
+    }
 
     #[test]
     fn head_on_point_light_is_ambient_plus_diffuse_plus_full_specular() {
-        let c = point_light(&light(LightType::Point), &M, DVec3::ZERO, DVec3::Y, DVec3::Y);
+        let u = uniforms(vec![light(LightType::Point)], Model::Phong);
+        let c = Shader { u: &u, uMaterial: &M }.point_light(0, DVec3::ZERO, DVec3::Y, DVec3::Y);
         assert!((c - DVec3::splat(0.1 + 0.5 + 0.5)).length() < 1e-12, "{c}");
     }
 
     #[test]
     fn no_specular_leak_behind_the_light() {
-        // Light below the surface, eye along the mirror direction of the slide's leaking r.
         let mut l = light(LightType::Point);
         l.pos = DVec3::new(0.0, -2.0, 0.0);
-        let c = point_light(&l, &M, DVec3::ZERO, DVec3::Y, DVec3::Y);
-        assert!((c - DVec3::splat(0.1)).length() < 1e-12, "{c}");
+        for model in [Model::Phong, Model::BlinnPhong, Model::Toon] {
+            let u = uniforms(vec![l], model);
+            let c = Shader { u: &u, uMaterial: &M }.point_light(0, DVec3::ZERO, DVec3::Y, DVec3::Y);
+            assert!((c - DVec3::splat(0.1)).length() < 1e-12, "{model:?}: {c}");
+        }
     }
 
     #[test]
@@ -237,21 +376,71 @@ mod tests {
         l.att = DVec3::new(0.0, 1.0, 0.0); // a = 0
         l.innerAngle = 0.3; // inner == outer
         let mut m = M;
-        for shininess in [0.0, 1e-9, 1e9, f64::MAX] {
-            m.shininess = shininess;
-            for p in [DVec3::ZERO, DVec3::new(0.0, 1e-300, 0.0), DVec3::new(1e300, 0.0, 0.0)] {
-                let c = phong_illumination(&[l, light(LightType::Point)], DVec3::ZERO, &m, p, DVec3::Y, DVec3::ZERO);
-                assert!(c.is_finite(), "{c} for shininess {shininess} at {p}");
+        for model in [Model::Phong, Model::BlinnPhong, Model::Toon, Model::Gooch, Model::Unlit] {
+            let u = uniforms(vec![l, light(LightType::Point)], model);
+            for shininess in [0.0, 1e-9, 1e9, f64::MAX] {
+                m.shininess = shininess;
+                m.blinnShininess = shininess;
+                for p in [DVec3::ZERO, DVec3::new(0.0, 1e-300, 0.0), DVec3::new(1e300, 0.0, 0.0)] {
+                    // v = 0 (the eye on the surface) and l = -v (h undefined) included.
+                    for v in [DVec3::ZERO, DVec3::Y, DVec3::NEG_Y] {
+                        let c = Shader { u: &u, uMaterial: &m }.illuminate(p, DVec3::Y, v);
+                        assert!(c.is_finite(), "{model:?}: {c} for shininess {shininess} at {p}");
+                    }
+                }
             }
         }
     }
 
     #[test]
     fn spot_inner_outer_is_linear_in_the_angle() {
-        let l = light(LightType::Spot);
-        let at = |angle: f64| spot_falloff(&l, DVec3::new(angle.sin(), angle.cos(), 0.0));
+        let u = uniforms(vec![light(LightType::Spot)], Model::Phong);
+        let s = Shader { u: &u, uMaterial: &M };
+        let at = |angle: f64| s.spot_falloff(0, DVec3::new(angle.sin(), angle.cos(), 0.0));
         assert_eq!(at(0.1), 1.0);
         assert!((at(0.25) - 0.5).abs() < 1e-12);
         assert_eq!(at(0.35), 0.0);
+    }
+
+    #[test]
+    fn blinn_phong_at_4_alpha_matches_phong_near_the_highlight() {
+        // Eye on the mirror direction, then off it by small angles: the two factors agree.
+        let (pu, bu) = (uniforms(vec![], Model::Phong), uniforms(vec![], Model::BlinnPhong));
+        let (phong, blinn) = (Shader { u: &pu, uMaterial: &M }, Shader { u: &bu, uMaterial: &M });
+        let l = DVec3::new(0.3, 1.0, 0.0).normalize();
+        for off in [0.0f64, 0.05, 0.1] {
+            let r = reflect(-l, DVec3::Y);
+            let v = glam::DQuat::from_rotation_z(off) * r;
+            let (a, b) = (phong.specular_factor(l, DVec3::Y, v), blinn.specular_factor(l, DVec3::Y, v));
+            assert!((a - b).abs() < 0.02, "{off}: phong {a}, blinn {b}");
+        }
+    }
+
+    #[test]
+    fn toon_quantises_diffuse_and_cuts_specular() {
+        let u = uniforms(vec![light(LightType::Directional)], Model::Toon);
+        let s = Shader { u: &u, uMaterial: &M };
+        // l.n = cos(50 deg) = 0.64 -> floor(2.57) / 4 = 0.5; the eye far from the highlight.
+        let n = DVec3::new(50f64.to_radians().sin(), 50f64.to_radians().cos(), 0.0);
+        let (_, Id, Is) = s.phong_terms(0, DVec3::Y, n, DVec3::Z);
+        assert!((Id - DVec3::splat(0.25)).length() < 1e-12, "{Id}");
+        assert_eq!(Is, DVec3::ZERO);
+        // The outline: v nearly perpendicular to n.
+        assert_eq!(s.illuminate(DVec3::ZERO, DVec3::Y, DVec3::new(1.0, 0.1, 0.0).normalize()), DVec3::ZERO);
+    }
+
+    #[test]
+    fn gooch_mixes_cool_to_warm() {
+        let mut u = uniforms(vec![light(LightType::Directional)], Model::Gooch);
+        let s = Shader { u: &u, uMaterial: &M };
+        let (warm, cool) = (s.gooch(DVec3::ZERO, DVec3::Y, DVec3::Y), s.gooch(DVec3::ZERO, DVec3::NEG_Y, DVec3::Y));
+        assert!((warm - (u.uWarmColour + 0.6 * M.surfaceColour)).length() < 1e-12);
+        assert!((cool - (u.uCoolColour + 0.2 * M.surfaceColour)).length() < 1e-12);
+        // Side-on: the paper's mapping is half way, the lecture's is all cool.
+        let side = Shader { u: &u, uMaterial: &M }.gooch(DVec3::ZERO, DVec3::X, DVec3::Y);
+        assert!((side - (warm + cool) / 2.0).length() < 1e-12);
+        u.uGoochMix = GoochMix::Lecture;
+        let side = Shader { u: &u, uMaterial: &M }.gooch(DVec3::ZERO, DVec3::X, DVec3::Y);
+        assert!((side - cool).length() < 1e-12);
     }
 }

@@ -1,18 +1,26 @@
 //! The CPU reference renderer: one ray per pixel centre through the same triangles the GPU
-//! draws, the normal interpolated as the rasteriser interpolates it, and the f64 twin of the
-//! lighting evaluated at the hit. Slow and exact; for tests and error reports.
+//! draws, and the f64 twin of the lighting evaluated where the scene's interpolation says:
+//! Phong at the hit, from the normal interpolated as the rasteriser interpolates it; Gouraud at
+//! the triangle's vertices, the colours then interpolated barycentrically; flat once per
+//! triangle, at its first vertex with its face normal. Slow and exact; for tests and error
+//! reports.
 
-use glam::{DMat4, DVec3};
+use glam::{DMat3, DMat4, DVec3};
 
-use crate::lighting::{self, Material};
-use crate::scene::{ColorEncoding, Scene};
+use crate::lighting::{self, Material, SceneUniforms, Shader};
+use crate::scene::{ColorEncoding, Interpolation, Scene};
 
 struct WorldMesh {
+    /// Object space, as the vertex buffer holds them (flat shading's face normals use these).
+    object_positions: Vec<DVec3>,
     positions: Vec<DVec3>,
     /// The vertex stage's `uNormalMatrix * aNormal`: world space, not yet normalised.
     normals: Vec<DVec3>,
     indices: Vec<u32>,
     cull_back_faces: bool,
+    /// det M < 0: the indices were rewound, which turns the face normals' cross product around.
+    mirrored: bool,
+    normal_matrix: DMat3,
     material: Material,
     centre: DVec3,
     radius: f64,
@@ -28,13 +36,15 @@ pub struct Hit {
     pub position: DVec3,
     /// Interpolated vertex normal, not normalised (as the fragment stage receives it).
     pub normal: DVec3,
+    /// Weights of the triangle's three vertices at the hit.
+    pub barycentric: [f64; 3],
     pub front_facing: bool,
 }
 
 pub struct Reference {
     objects: Vec<WorldMesh>,
-    lights: Vec<lighting::Light>,
-    global_ambient: DVec3,
+    uniforms: SceneUniforms,
+    interpolation: Interpolation,
     two_sided: bool,
     background: DVec3,
     color: ColorEncoding,
@@ -57,20 +67,24 @@ impl Reference {
                 let mesh = object.mesh();
                 let model = object.model_matrix();
                 let normal_matrix = object.normal_matrix();
-                let positions: Vec<DVec3> =
-                    mesh.positions.iter().map(|p| model.transform_point3(DVec3::from_array(p.map(f64::from)))).collect();
+                let object_positions: Vec<DVec3> = mesh.positions.iter().map(|p| DVec3::from_array(p.map(f64::from))).collect();
+                let positions: Vec<DVec3> = object_positions.iter().map(|&p| model.transform_point3(p)).collect();
                 let normals = mesh.normals.iter().map(|n| normal_matrix * DVec3::from_array(n.map(f64::from))).collect();
                 let mut indices = mesh.indices.clone();
-                if model.determinant() < 0.0 {
+                let mirrored = model.determinant() < 0.0;
+                if mirrored {
                     indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
                 }
                 let centre = positions.iter().sum::<DVec3>() / positions.len().max(1) as f64;
                 let radius = positions.iter().map(|p| p.distance(centre)).fold(0.0, f64::max);
                 WorldMesh {
+                    object_positions,
                     positions,
                     normals,
                     indices,
                     cull_back_faces: mesh.closed && !scene.shading.two_sided,
+                    mirrored,
+                    normal_matrix,
                     material: Material::from_scene(&object.material),
                     centre,
                     radius,
@@ -80,8 +94,8 @@ impl Reference {
         let camera = &scene.camera;
         Reference {
             objects,
-            lights: scene.lights.iter().map(lighting::Light::from_scene).collect(),
-            global_ambient: scene.shading.global_ambient,
+            uniforms: SceneUniforms::from_scene(scene),
+            interpolation: scene.shading.interpolation,
             two_sided: scene.shading.two_sided,
             background: scene.output.background,
             color: scene.output.color,
@@ -150,6 +164,7 @@ impl Reference {
                     depth,
                     position: self.eye + dir * depth,
                     normal: object.normals[a] * w + object.normals[b] * u + object.normals[c] * v,
+                    barycentric: [w, u, v],
                     front_facing,
                 });
             }
@@ -157,15 +172,37 @@ impl Reference {
         best
     }
 
-    /// The f64 colour of a hit, as the Phong fragment stage computes it.
+    /// The f64 colour of a hit, as the scene's shading stages compute it.
     pub fn shade(&self, hit: &Hit) -> DVec3 {
         let object = &self.objects[hit.object];
-        let mut n = lighting::safe_normalize(hit.normal);
-        if self.two_sided && !hit.front_facing {
-            n = -n;
+        let shader = Shader { u: &self.uniforms, uMaterial: &object.material };
+        let back = self.two_sided && !hit.front_facing;
+        let corners = &object.indices[3 * hit.triangle..3 * hit.triangle + 3];
+        // What the stages compute at a point: the model with the normal turned for back faces.
+        let lit = |p: DVec3, n: DVec3, back: bool| {
+            let n = if back { -n } else { n };
+            shader.illuminate(p, n, lighting::safe_normalize(self.eye - p))
+        };
+        match self.interpolation {
+            Interpolation::Phong => lit(hit.position, lighting::safe_normalize(hit.normal), back),
+            Interpolation::Gouraud => corners
+                .iter()
+                .zip(hit.barycentric)
+                .map(|(&i, weight)| {
+                    let i = i as usize;
+                    weight * lit(object.positions[i], lighting::safe_normalize(object.normals[i]), back)
+                })
+                .sum(),
+            Interpolation::Flat => {
+                let [a, b, c] = [0, 1, 2].map(|k| object.object_positions[corners[k] as usize]);
+                let mut face = (b - a).cross(c - a);
+                if object.mirrored {
+                    face = -face;
+                }
+                let n = lighting::safe_normalize(object.normal_matrix * face);
+                lit(object.positions[corners[0] as usize], n, back)
+            }
         }
-        let v = lighting::safe_normalize(self.eye - hit.position);
-        lighting::phong_illumination(&self.lights, self.global_ambient, &object.material, hit.position, n, v)
     }
 
     /// The colour at the centre of pixel (px, py) as the image stores it (in [0, 1], encoded

@@ -8,6 +8,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, DVec3};
 
 use crate::lighting::{self, MAX_LIGHTS};
+use crate::scene::GoochMix;
 
 fn v3(v: DVec3) -> [f32; 3] {
     v.as_vec3().to_array()
@@ -31,26 +32,36 @@ pub struct LightStd140 {
     pub spot_mode: i32,
 }
 
-/// GLSL `LightBlock`, binding 0.
+/// GLSL `SceneBlock`, binding 0: the lights and the models' parameters.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct LightBlock {
+pub struct SceneBlock {
     pub lights: [LightStd140; MAX_LIGHTS],
     pub global_ambient: [f32; 3],
     pub num_lights: i32,
+    pub cool_colour: [f32; 3],
+    pub alpha: f32,
+    pub warm_colour: [f32; 3],
+    pub beta: f32,
+    pub edge_thickness: f32,
+    pub specular_cutoff: f32,
+    pub num_of_thresholds: f32,
+    pub gooch_mix: i32,
 }
 
-/// GLSL `Material` (64 bytes).
+/// GLSL `Material` (80 bytes).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct MaterialStd140 {
     pub ka: [f32; 3],
     pub shininess: f32,
     pub kd: [f32; 3],
-    pub _pad0: f32,
+    pub blinn_shininess: f32,
     pub ks: [f32; 3],
-    pub _pad1: f32,
+    pub _pad0: f32,
     pub ke: [f32; 3],
+    pub _pad1: f32,
+    pub surface_colour: [f32; 3],
     pub _pad2: f32,
 }
 
@@ -71,15 +82,19 @@ const _: () = {
     assert!(offset_of!(LightStd140, ld) == 16);
     assert!(offset_of!(LightStd140, dir) == 80);
     assert!(offset_of!(LightStd140, spot_mode) == 92);
-    assert!(offset_of!(LightBlock, global_ambient) == 96 * MAX_LIGHTS);
-    assert!(offset_of!(LightBlock, num_lights) == 96 * MAX_LIGHTS + 12);
-    assert!(size_of::<LightBlock>() == 96 * MAX_LIGHTS + 16);
-    assert!(size_of::<MaterialStd140>() == 64);
+    assert!(offset_of!(SceneBlock, global_ambient) == 96 * MAX_LIGHTS);
+    assert!(offset_of!(SceneBlock, num_lights) == 96 * MAX_LIGHTS + 12);
+    assert!(offset_of!(SceneBlock, cool_colour) == 96 * MAX_LIGHTS + 16);
+    assert!(offset_of!(SceneBlock, edge_thickness) == 96 * MAX_LIGHTS + 48);
+    assert!(size_of::<SceneBlock>() == 96 * MAX_LIGHTS + 64);
+    assert!(offset_of!(MaterialStd140, blinn_shininess) == 28);
+    assert!(offset_of!(MaterialStd140, surface_colour) == 64);
+    assert!(size_of::<MaterialStd140>() == 80);
     assert!(offset_of!(ObjectBlock, model) == 64);
     assert!(offset_of!(ObjectBlock, normal) == 128);
     assert!(offset_of!(ObjectBlock, viewpoint) == 176);
     assert!(offset_of!(ObjectBlock, material) == 192);
-    assert!(size_of::<ObjectBlock>() == 256);
+    assert!(size_of::<ObjectBlock>() == 272);
 };
 
 impl From<&lighting::Light> for LightStd140 {
@@ -101,10 +116,25 @@ impl From<&lighting::Light> for LightStd140 {
     }
 }
 
-impl LightBlock {
-    pub fn new(lights: &[lighting::Light], global_ambient: DVec3) -> Self {
-        let mut block = LightBlock { global_ambient: v3(global_ambient), num_lights: lights.len() as i32, ..Default::default() };
-        for (slot, light) in block.lights.iter_mut().zip(lights) {
+impl From<&lighting::SceneUniforms> for SceneBlock {
+    fn from(u: &lighting::SceneUniforms) -> Self {
+        let mut block = SceneBlock {
+            global_ambient: v3(u.uGlobalAmbient),
+            num_lights: u.uLight.len() as i32,
+            cool_colour: v3(u.uCoolColour),
+            alpha: u.uAlpha as f32,
+            warm_colour: v3(u.uWarmColour),
+            beta: u.uBeta as f32,
+            edge_thickness: u.uEdgeThickness as f32,
+            specular_cutoff: u.uSpecularCutoff as f32,
+            num_of_thresholds: u.uNumOfThresholds as f32,
+            gooch_mix: match u.uGoochMix {
+                GoochMix::Paper => 0,
+                GoochMix::Lecture => 1,
+            },
+            ..Default::default()
+        };
+        for (slot, light) in block.lights.iter_mut().zip(&u.uLight) {
             *slot = light.into();
         }
         block
@@ -113,7 +143,16 @@ impl LightBlock {
 
 impl From<&lighting::Material> for MaterialStd140 {
     fn from(m: &lighting::Material) -> Self {
-        MaterialStd140 { ka: v3(m.Ka), shininess: m.shininess as f32, kd: v3(m.Kd), ks: v3(m.Ks), ke: v3(m.Ke), ..Default::default() }
+        MaterialStd140 {
+            ka: v3(m.Ka),
+            shininess: m.shininess as f32,
+            kd: v3(m.Kd),
+            blinn_shininess: m.blinnShininess as f32,
+            ks: v3(m.Ks),
+            ke: v3(m.Ke),
+            surface_colour: v3(m.surfaceColour),
+            ..Default::default()
+        }
     }
 }
 

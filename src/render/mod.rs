@@ -8,7 +8,7 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::{Error, Result};
 use crate::lighting;
-use crate::scene::{Mesh, Scene};
+use crate::scene::{Interpolation, Mesh, Scene};
 use crate::vk::{
     shaders, Buffer, Commands, DescriptorPool, DescriptorSetLayout, Device, Framebuffer, GraphicsPipeline,
     GraphicsPipelineDesc, Image, PipelineLayout, RenderPass, Timestamps, Validation, ValidationLog,
@@ -39,7 +39,8 @@ struct PassKey {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct PipelineKey {
     pass: PassKey,
-    specialization: [u32; 4],
+    interpolation: Interpolation,
+    specialization: [u32; 5],
     cull_back_faces: bool,
 }
 
@@ -56,7 +57,10 @@ pub struct Renderer {
 impl Renderer {
     pub fn new(options: Options) -> Result<Self> {
         let device = Arc::new(Device::new(options.validation)?);
-        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let mut stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        if device.has_geometry_shader() {
+            stages |= vk::ShaderStageFlags::GEOMETRY;
+        }
         let set_layout = DescriptorSetLayout::new(
             &device,
             &[(vk::DescriptorType::UNIFORM_BUFFER, stages), (vk::DescriptorType::UNIFORM_BUFFER, stages)],
@@ -96,6 +100,12 @@ impl Renderer {
                 what: format!("{}x{} exceeds the largest image, {max}x{max}", plan.width, plan.height),
             });
         }
+        if plan.interpolation == Interpolation::Flat && !self.device.has_geometry_shader() {
+            return Err(Error::Unsupported {
+                device: self.device_description(),
+                what: "flat shading needs geometry shaders (the geometryShader feature)".into(),
+            });
+        }
         self.execute(scene, &meshes, &plan)
     }
 
@@ -111,12 +121,22 @@ impl Renderer {
         self.pass(key.pass)?;
         let (device, pass) = (&self.device, &self.passes[&key.pass]);
         if !self.pipelines.contains_key(&key) {
+            let (vertex, geometry, fragment) = match key.interpolation {
+                Interpolation::Flat => (shaders::FLAT_VERT, Some(shaders::FLAT_GEOM), shaders::FLAT_FRAG),
+                Interpolation::Gouraud => (shaders::GOURAUD_VERT, None, shaders::GOURAUD_FRAG),
+                Interpolation::Phong => (shaders::PHONG_VERT, None, shaders::PHONG_FRAG),
+            };
+            let position = (0, vk::Format::R32G32B32_SFLOAT, 0);
+            let normal = (1, vk::Format::R32G32B32_SFLOAT, 12);
+            let (vertex_stride, attributes): (u32, &[_]) =
+                if key.interpolation == Interpolation::Flat { (12, &[position]) } else { (24, &[position, normal]) };
             let desc = GraphicsPipelineDesc {
-                vertex: shaders::PHONG_VERT,
-                fragment: shaders::PHONG_FRAG,
+                vertex,
+                geometry,
+                fragment,
                 specialization: &key.specialization,
-                vertex_stride: 24,
-                attributes: &[(0, vk::Format::R32G32B32_SFLOAT, 0), (1, vk::Format::R32G32B32_SFLOAT, 12)],
+                vertex_stride,
+                attributes,
                 cull_back_faces: key.cull_back_faces,
                 depth_compare: vk::CompareOp::GREATER,
             };
@@ -147,11 +167,10 @@ impl Renderer {
         };
         let readback_image = resolve.as_ref().unwrap_or(&color);
 
-        // Uniforms: the lights once, one ObjectBlock per object at an aligned stride.
-        let lights: Vec<lighting::Light> = scene.lights.iter().map(lighting::Light::from_scene).collect();
-        let light_block = gpu::LightBlock::new(&lights, scene.shading.global_ambient);
-        let light_buffer =
-            Buffer::with_data(&device, "lights", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(&light_block))?;
+        // Uniforms: the scene block once, one ObjectBlock per object at an aligned stride.
+        let scene_block = gpu::SceneBlock::from(&lighting::SceneUniforms::from_scene(scene));
+        let scene_buffer =
+            Buffer::with_data(&device, "scene", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(&scene_block))?;
         let view_projection = scene.camera.projection(plan.width as f64 / plan.height as f64) * scene.camera.view();
         let align = device.min_uniform_offset_alignment();
         let block_size = std::mem::size_of::<gpu::ObjectBlock>() as u64;
@@ -178,12 +197,17 @@ impl Renderer {
             if object_plan.flip_winding {
                 indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
             }
-            let vertices = Buffer::with_data(&device, "vertices", vk::BufferUsageFlags::VERTEX_BUFFER, &mesh.interleaved())?;
+            let usage = vk::BufferUsageFlags::VERTEX_BUFFER;
+            let vertices = if plan.vertex_normals() {
+                Buffer::with_data(&device, "vertices", usage, &mesh.interleaved())?
+            } else {
+                Buffer::with_data(&device, "positions", usage, &mesh.positions)?
+            };
             let indices_buffer = Buffer::with_data(&device, "indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices)?;
             geometry.push((vertices, indices_buffer, indices.len() as u32, object_plan.cull_back_faces));
         }
         for i in 0..scene.objects.len() {
-            pool.write(&self.set_layout, i, &[(&light_buffer, 0, light_buffer.size), (&object_buffer, i as u64 * stride, block_size)]);
+            pool.write(&self.set_layout, i, &[(&scene_buffer, 0, scene_buffer.size), (&object_buffer, i as u64 * stride, block_size)]);
         }
 
         let staging = Buffer::new(
@@ -198,7 +222,7 @@ impl Renderer {
         let pass_key = PassKey { format, samples: plan.samples };
         // The pass and pipelines first (they borrow self mutably), then recording.
         for &(.., cull) in &geometry {
-            self.pipeline(PipelineKey { pass: pass_key, specialization: spec, cull_back_faces: cull })?;
+            self.pipeline(PipelineKey { pass: pass_key, interpolation: plan.interpolation, specialization: spec, cull_back_faces: cull })?;
         }
         let pass = self.pass(pass_key)?;
         let mut attachments = vec![&color, &depth];
@@ -238,7 +262,7 @@ impl Renderer {
             raw.cmd_set_viewport(cmd, 0, &[viewport]);
             raw.cmd_set_scissor(cmd, 0, &[vk::Rect2D { offset: vk::Offset2D::default(), extent }]);
             for (i, (vertices, indices, count, cull)) in geometry.iter().enumerate() {
-                let key = PipelineKey { pass: pass_key, specialization: spec, cull_back_faces: *cull };
+                let key = PipelineKey { pass: pass_key, interpolation: plan.interpolation, specialization: spec, cull_back_faces: *cull };
                 raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipelines[&key].raw);
                 raw.cmd_bind_descriptor_sets(
                     cmd,

@@ -5,7 +5,7 @@ use std::fmt;
 use ash::vk;
 
 use crate::lighting::{self, LightType};
-use crate::scene::{ColorEncoding, Mesh, Scene};
+use crate::scene::{ColorEncoding, Interpolation, Mesh, Model, Scene};
 
 /// The pipeline variant and attachments a scene needs. `Display` prints it, with what was left
 /// out and why.
@@ -17,6 +17,8 @@ pub struct Plan {
     pub requested_samples: u32,
     pub samples: u32,
     pub color: ColorEncoding,
+    pub model: Model,
+    pub interpolation: Interpolation,
     pub num_lights: usize,
     pub point_lights: bool,
     pub directional_lights: bool,
@@ -59,6 +61,8 @@ impl Plan {
             requested_samples: scene.output.samples,
             samples,
             color: scene.output.color,
+            model: scene.shading.model,
+            interpolation: scene.shading.interpolation,
             num_lights: lights.len(),
             point_lights: has(LightType::Point),
             directional_lights: has(LightType::Directional),
@@ -79,14 +83,62 @@ impl Plan {
         }
     }
 
-    /// The specialization constants of the shaders, in `constant_id` order.
-    pub fn specialization(&self) -> [u32; 4] {
-        [self.point_lights, self.directional_lights, self.spotlights, self.two_sided].map(u32::from)
+    /// The specialization constants of the shaders, in `constant_id` order (glsl/lighting.glsl).
+    pub fn specialization(&self) -> [u32; 5] {
+        let model = match self.model {
+            Model::Phong => 0,
+            Model::BlinnPhong => 1,
+            Model::Toon => 2,
+            Model::Gooch => 3,
+            Model::Unlit => 4,
+        };
+        [self.point_lights as u32, self.directional_lights as u32, self.spotlights as u32, self.two_sided as u32, model]
+    }
+
+    /// The shader files of the pipeline: vertex, geometry (if any), fragment.
+    pub fn stages(&self) -> (&'static str, Option<&'static str>, &'static str) {
+        match self.interpolation {
+            Interpolation::Flat => ("flat.vert", Some("flat.geom"), "flat.frag"),
+            Interpolation::Gouraud => ("gouraud.vert", None, "gouraud.frag"),
+            Interpolation::Phong => ("phong.vert", None, "phong.frag"),
+        }
+    }
+
+    /// Whether the vertex buffer carries normals (flat shading uses face normals instead).
+    pub fn vertex_normals(&self) -> bool {
+        self.interpolation != Interpolation::Flat
     }
 
     /// What this scene does not pay for.
     pub fn left_out(&self) -> Vec<String> {
         let mut out = Vec::new();
+        let others: Vec<&str> = [
+            (Model::Phong, "Phong"),
+            (Model::BlinnPhong, "Blinn-Phong"),
+            (Model::Toon, "toon"),
+            (Model::Gooch, "Gooch"),
+            (Model::Unlit, "unlit"),
+        ]
+        .into_iter()
+        .filter(|(m, _)| *m != self.model)
+        .map(|(_, name)| name)
+        .collect();
+        out.push(format!("the {} code (not this scene's model)", others.join(", ")));
+        match self.interpolation {
+            Interpolation::Flat => {
+                out.push("vertex normals (flat shading uses each polygon's face normal)".into());
+                out.push("per-fragment and per-vertex lighting (once per polygon, at its first vertex)".into());
+            }
+            Interpolation::Gouraud => out.push("per-fragment lighting (Gouraud lights the vertices)".into()),
+            Interpolation::Phong => {}
+        }
+        match self.model {
+            Model::Unlit => out.push("all lighting: lights, normals' use, materials but the surface colour (unlit)".into()),
+            Model::Gooch if self.num_lights > 1 => {
+                out.push(format!("lights 2..{} (Gooch shading uses the key light, light 1)", self.num_lights))
+            }
+            _ => {}
+        }
         for (present, what) in [
             (self.point_lights, "point-light code"),
             (self.directional_lights, "directional-light code"),
@@ -136,7 +188,10 @@ impl fmt::Display for Plan {
         } else {
             writeln!(f, "  samples    {} (asked for {}; the most this device offers up to that)", self.samples, self.requested_samples)?;
         }
-        writeln!(f, "  pipeline   phong.vert + phong.frag, lights: {} of {} [{}]", self.num_lights, lighting::MAX_LIGHTS, kinds.join(", "))?;
+        let (vertex, geometry, fragment) = self.stages();
+        let stages = [Some(vertex), geometry, Some(fragment)].into_iter().flatten().collect::<Vec<_>>().join(" + ");
+        writeln!(f, "  shading    {:?} model, {:?} interpolation", self.model, self.interpolation)?;
+        writeln!(f, "  pipeline   {stages}, lights: {} of {} [{}]", self.num_lights, lighting::MAX_LIGHTS, kinds.join(", "))?;
         let triangles: usize = self.objects.iter().map(|o| o.triangles).sum();
         writeln!(f, "  objects    {} ({} triangles)", self.objects.len(), triangles)?;
         writeln!(f, "  left out:")?;

@@ -90,6 +90,7 @@ struct RawGooch {
     warm: Option<S<Vec3>>,
     alpha: Option<S<f64>>,
     beta: Option<S<f64>>,
+    mix: Option<S<String>>,
 }
 
 #[derive(Deserialize)]
@@ -116,6 +117,7 @@ struct RawMaterial {
     diffuse: S<Vec3>,
     specular: S<Vec3>,
     shininess: S<f64>,
+    blinn_shininess: Option<S<f64>>,
     emission: Option<S<Vec3>>,
     surface: Option<S<Vec3>>,
 }
@@ -151,6 +153,12 @@ impl Context<'_> {
     fn finite(&self, value: &S<f64>, what: &str) -> Result<f64> {
         let x = *value.get_ref();
         self.check(value, x.is_finite(), || format!("{what} must be a finite number, got {x}"))?;
+        Ok(x)
+    }
+
+    fn non_negative(&self, value: &S<f64>, what: &str) -> Result<f64> {
+        let x = self.finite(value, what)?;
+        self.check(value, x >= 0.0, || format!("{what} must be >= 0, got {x}"))?;
         Ok(x)
     }
 
@@ -314,18 +322,12 @@ impl Context<'_> {
             &[("phong", Model::Phong), ("blinn-phong", Model::BlinnPhong), ("toon", Model::Toon), ("gooch", Model::Gooch), ("unlit", Model::Unlit)],
             "shading model",
         )?;
-        if let (Some(name), true) = (&raw.model, model != Model::Phong) {
-            return Err(self.error(name.span(), format!("shading model \"{}\" is not yet supported; supported: phong", name.get_ref())));
-        }
         let interpolation = self.choice(
             &raw.interpolation,
             Interpolation::Phong,
             &[("flat", Interpolation::Flat), ("gouraud", Interpolation::Gouraud), ("phong", Interpolation::Phong)],
             "interpolation",
         )?;
-        if let (Some(name), true) = (&raw.interpolation, interpolation != Interpolation::Phong) {
-            return Err(self.error(name.span(), format!("interpolation \"{}\" is not yet supported; supported: phong", name.get_ref())));
-        }
         let toon = match raw.toon {
             Some(t) => Toon {
                 bands: self.integer(&t.bands, 4, 1, 256, "toon bands")? as u32,
@@ -340,6 +342,7 @@ impl Context<'_> {
                 warm: self.color(&g.warm, defaults.gooch.warm, 1.0, "warm")?,
                 alpha: self.number(&g.alpha, 0.2, 0.0, 1.0, "alpha")?,
                 beta: self.number(&g.beta, 0.6, 0.0, 1.0, "beta")?,
+                mix: self.choice(&g.mix, GoochMix::Paper, &[("paper", GoochMix::Paper), ("lecture", GoochMix::Lecture)], "Gooch mix")?,
             },
             None => defaults.gooch,
         };
@@ -432,14 +435,7 @@ impl Context<'_> {
                 self.check(c, (0.0..=90.0).contains(&cutoff) || cutoff == 180.0, || {
                     format!("cutoff must be in [0, 90] degrees, or 180 for a point light; got {cutoff}")
                 })?;
-                let exponent = match &raw.exponent {
-                    Some(e) => {
-                        let x = self.finite(e, "exponent")?;
-                        self.check(e, x >= 0.0, || format!("exponent must be >= 0, got {x}"))?;
-                        x
-                    }
-                    None => 0.0,
-                };
+                let exponent = raw.exponent.as_ref().map_or(Ok(0.0), |e| self.non_negative(e, "exponent"))?;
                 Ok(Cone::Exponent { cutoff, exponent })
             }
             (None, None) => Err(self.error(
@@ -451,13 +447,13 @@ impl Context<'_> {
 
     fn material(&self, raw: &RawMaterial, name: &str) -> Result<Material> {
         let color = |v: &S<Vec3>, what: &str| self.color(&Some(v.clone()), DVec3::ZERO, f64::INFINITY, &format!("material {name}: {what}"));
-        let shininess = self.finite(&raw.shininess, "shininess")?;
-        self.check(&raw.shininess, shininess >= 0.0, || format!("shininess must be >= 0, got {shininess}"))?;
+        let shininess = self.non_negative(&raw.shininess, "shininess")?;
         Ok(Material {
             ambient: color(&raw.ambient, "ambient")?,
             diffuse: color(&raw.diffuse, "diffuse")?,
             specular: color(&raw.specular, "specular")?,
             shininess,
+            blinn_shininess: raw.blinn_shininess.as_ref().map(|b| self.non_negative(b, "blinn_shininess")).transpose()?,
             emission: self.color(&raw.emission, DVec3::ZERO, f64::INFINITY, "emission")?,
             surface: raw.surface.as_ref().map(|s| color(s, "surface")).transpose()?,
         })

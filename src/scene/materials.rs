@@ -54,6 +54,7 @@ pub fn classic(name: &str) -> Option<Material> {
         diffuse: DVec3::from_array(kd),
         specular: DVec3::from_array(ks),
         shininess,
+        blinn_shininess: None,
         emission: DVec3::ZERO,
         surface: None,
     })

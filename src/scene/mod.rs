@@ -83,7 +83,7 @@ impl Camera {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Model {
     Phong,
     BlinnPhong,
@@ -92,7 +92,7 @@ pub enum Model {
     Unlit,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Interpolation {
     Flat,
     Gouraud,
@@ -112,6 +112,17 @@ pub struct Gooch {
     pub warm: DVec3,
     pub alpha: f64,
     pub beta: f64,
+    pub mix: GoochMix,
+}
+
+/// How Gooch shading turns l.n into the cool-to-warm mix factor t.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GoochMix {
+    /// t = (1 + l.n) / 2 (Gooch, Gooch, Shirley & Cohen 1998): the tone runs over the whole
+    /// surface, so the side away from the light keeps its shape.
+    Paper,
+    /// t = max(l.n, 0) (the lecture's code): everything facing away is flat cool.
+    Lecture,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -137,6 +148,7 @@ impl Default for Shading {
                 warm: DVec3::new(0.4, 0.4, 0.0),
                 alpha: 0.2,
                 beta: 0.6,
+                mix: GoochMix::Paper,
             },
         }
     }
@@ -173,10 +185,27 @@ pub struct Material {
     pub ambient: DVec3,
     pub diffuse: DVec3,
     pub specular: DVec3,
+    /// Phong's alpha.
     pub shininess: f64,
+    /// Blinn-Phong's beta; None = 4 alpha (see [`Material::blinn_phong_exponent`]).
+    pub blinn_shininess: Option<f64>,
     pub emission: DVec3,
     /// Gooch surface colour; None = the diffuse colour.
     pub surface: Option<DVec3>,
+}
+
+impl Material {
+    /// Blinn-Phong's exponent beta: the material's own, or 4 alpha. The angle between n and h
+    /// is about half the angle between r and v, and cos(x/2)^(4 alpha) ~ cos(x)^alpha for small
+    /// x, so 4 alpha gives a highlight of the same size (the lecture: 2 to 4 times alpha).
+    pub fn blinn_phong_exponent(&self) -> f64 {
+        self.blinn_shininess.unwrap_or(4.0 * self.shininess)
+    }
+
+    /// The surface colour of Gooch and unlit shading: the material's own, or its diffuse colour.
+    pub fn surface_colour(&self) -> DVec3 {
+        self.surface.unwrap_or(self.diffuse)
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

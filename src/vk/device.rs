@@ -57,6 +57,7 @@ pub struct Device {
     pub(crate) queue_family: u32,
     pub(crate) properties: vk::PhysicalDeviceProperties,
     pub(crate) timestamp_valid_bits: u32,
+    geometry_shader: bool,
     name: String,
     kind: DeviceKind,
     pub(crate) instance: Instance,
@@ -73,11 +74,15 @@ impl Device {
                 instance.raw.get_physical_device_queue_family_properties(physical),
             )
         };
+        // SAFETY: as above.
+        let supported = unsafe { instance.raw.get_physical_device_features(physical) };
+        // Flat shading computes face normals in a geometry shader; everything else needs nothing.
+        let features = vk::PhysicalDeviceFeatures::default().geometry_shader(supported.geometry_shader == vk::TRUE);
         let priorities = [1.0];
         let queue_info = [vk::DeviceQueueCreateInfo::default()
             .queue_family_index(queue_family)
             .queue_priorities(&priorities)];
-        let create_info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info);
+        let create_info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info).enabled_features(&features);
         // SAFETY: create_info points at locals that outlive the call.
         let raw = unsafe { instance.raw.create_device(physical, &create_info, None) }.vk("vkCreateDevice")?;
         // SAFETY: queue 0 of this family was requested above.
@@ -109,6 +114,7 @@ impl Device {
             queue_family,
             properties,
             timestamp_valid_bits: families[queue_family as usize].timestamp_valid_bits,
+            geometry_shader: features.geometry_shader == vk::TRUE,
             kind: DeviceKind::of(properties.device_type),
             name,
             instance,
@@ -170,6 +176,11 @@ impl Device {
     pub fn timestamp_period_ns(&self) -> Option<f64> {
         (self.timestamp_valid_bits > 0 && self.properties.limits.timestamp_period > 0.0)
             .then_some(self.properties.limits.timestamp_period as f64)
+    }
+
+    /// Whether geometry shaders are on (flat shading needs them).
+    pub fn has_geometry_shader(&self) -> bool {
+        self.geometry_shader
     }
 
     pub fn max_image_dimension(&self) -> u32 {

@@ -76,8 +76,9 @@ impl Specialization {
 /// What differs between the graphics pipelines vkshade makes.
 pub struct GraphicsPipelineDesc<'a> {
     pub vertex: &'a [u32],
+    pub geometry: Option<&'a [u32]>,
     pub fragment: &'a [u32],
-    /// Values of constant_id 0, 1, ... shared by both stages.
+    /// Values of constant_id 0, 1, ... shared by all stages.
     pub specialization: &'a [u32],
     pub vertex_stride: u32,
     /// (location, format, offset) of each vertex attribute in binding 0.
@@ -99,22 +100,23 @@ impl GraphicsPipeline {
         pass: &RenderPass,
         desc: &GraphicsPipelineDesc<'_>,
     ) -> Result<Self> {
-        let vertex = ShaderModule::new(device, desc.vertex)?;
-        let fragment = ShaderModule::new(device, desc.fragment)?;
         let specialization = Specialization::new(desc.specialization);
         let spec_info = specialization.info();
-        let stages = [
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::VERTEX)
-                .module(vertex.raw)
-                .name(c"main")
-                .specialization_info(&spec_info),
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::FRAGMENT)
-                .module(fragment.raw)
-                .name(c"main")
-                .specialization_info(&spec_info),
-        ];
+        let mut modules = vec![(vk::ShaderStageFlags::VERTEX, ShaderModule::new(device, desc.vertex)?)];
+        if let Some(geometry) = desc.geometry {
+            modules.push((vk::ShaderStageFlags::GEOMETRY, ShaderModule::new(device, geometry)?));
+        }
+        modules.push((vk::ShaderStageFlags::FRAGMENT, ShaderModule::new(device, desc.fragment)?));
+        let stages: Vec<_> = modules
+            .iter()
+            .map(|(stage, module)| {
+                vk::PipelineShaderStageCreateInfo::default()
+                    .stage(*stage)
+                    .module(module.raw)
+                    .name(c"main")
+                    .specialization_info(&spec_info)
+            })
+            .collect();
         let bindings = [vk::VertexInputBindingDescription {
             binding: 0,
             stride: desc.vertex_stride,
