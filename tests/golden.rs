@@ -11,6 +11,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
+use vkshade::scene::{Interpolation, Model};
 use vkshade::Frame;
 
 const CHANNEL_TOLERANCE: u8 = 2;
@@ -24,7 +25,13 @@ fn check(name: &str) {
     let scene = common::load_scene(&format!("{name}.toml"));
     let Some(renderer) = common::renderer() else { return };
     let frame = common::render_clean(renderer, &scene);
-    let agreement = common::assert_agrees(&scene, &frame, 5, 2.0, 100);
+    // Flat and toon images are discontinuous by design; see tests/models.rs.
+    let discontinuous = scene.shading.interpolation == Interpolation::Flat || scene.shading.model == Model::Toon;
+    let agreement = if discontinuous {
+        common::check_agreement(common::agreement_away_from_edges(&scene, &frame, 5), 2.0, 100)
+    } else {
+        common::assert_agrees(&scene, &frame, 5, 2.0, 100)
+    };
     eprintln!("{name}: against the f64 twin {agreement:?}");
 
     let golden_path = golden_dir().join(format!("{name}.png"));
@@ -69,7 +76,10 @@ fn check(name: &str) {
 }
 
 macro_rules! golden {
-    ($($name:ident),* $(,)?) => { $( #[test] fn $name() { check(stringify!($name)); } )* };
+    ($($name:ident),* $(,)?) => {
+        $( #[test] fn $name() { check(stringify!($name)); } )*
+        const SCENES: &[&str] = &[$(stringify!($name)),*];
+    };
 }
 
 golden!(
@@ -82,18 +92,20 @@ golden!(
     spot_inner_outer,
     multiple_lights,
     materials,
+    flat,
+    gouraud,
+    blinn_phong,
+    toon,
+    gooch,
+    unlit,
 );
 
 #[test]
 fn every_example_scene_has_a_golden_test() {
-    let listed = [
-        "ambient", "diffuse", "specular_sweep", "attenuation", "directional", "spot_exponent", "spot_inner_outer",
-        "multiple_lights", "materials",
-    ];
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
         let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
-        assert!(listed.contains(&stem.as_str()), "scenes/{stem}.toml has no golden test");
+        assert!(SCENES.contains(&stem.as_str()), "scenes/{stem}.toml has no golden test");
     }
 }

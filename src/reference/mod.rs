@@ -234,6 +234,20 @@ impl Reference {
         })
     }
 
+    /// True where the image is continuous at the pixel: the colour a quarter pixel away in
+    /// each direction differs from the centre's by at most `tolerance` (in [0, 1] units). Toon
+    /// bands, flat shading's polygon edges and hard spot edges are not continuous; a GPU and
+    /// any reference may put such an edge on either side of a pixel centre.
+    pub fn is_continuous(&self, px: u32, py: u32, tolerance: f64) -> bool {
+        let at = |dx: f64, dy: f64| {
+            self.hit(px as f64 + 0.5 + dx, py as f64 + 0.5 + dy).map(|h| (h.object, self.shade(&h)))
+        };
+        let Some((object, centre)) = at(0.0, 0.0) else { return false };
+        [(0.25, 0.0), (-0.25, 0.0), (0.0, 0.25), (0.0, -0.25)].iter().all(|&(dx, dy)| {
+            at(dx, dy).is_some_and(|(o, c)| o == object && (c - centre).abs().max_element() <= tolerance)
+        })
+    }
+
     /// 8-bit UNORM of a colour, rounded to nearest as the GPU stores it.
     pub fn to_unorm(c: DVec3) -> [u8; 3] {
         c.to_array().map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)

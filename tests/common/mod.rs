@@ -71,11 +71,21 @@ pub struct Agreement {
 }
 
 pub fn agreement(scene: &Scene, frame: &Frame, step: u32) -> Agreement {
+    agreement_where(scene, frame, step, |_, _, _| true)
+}
+
+/// As [`agreement`], skipping pixels next to a discontinuity of the image (toon bands, flat
+/// shading's polygon edges): there a GPU and the reference may fall on either side.
+pub fn agreement_away_from_edges(scene: &Scene, frame: &Frame, step: u32) -> Agreement {
+    agreement_where(scene, frame, step, |r, x, y| r.is_continuous(x, y, 2.0 / 255.0))
+}
+
+fn agreement_where(scene: &Scene, frame: &Frame, step: u32, keep: impl Fn(&Reference, u32, u32) -> bool) -> Agreement {
     let reference = Reference::new(scene);
     let (mut pixels, mut max, mut sum, mut worst) = (0, 0.0f64, 0.0, (0, 0));
     for y in (step / 2..frame.height).step_by(step as usize) {
         for x in (step / 2..frame.width).step_by(step as usize) {
-            if !reference.is_interior(x, y) {
+            if !reference.is_interior(x, y) || !keep(&reference, x, y) {
                 continue;
             }
             let want = reference.pixel(x, y) * 255.0;
@@ -97,7 +107,10 @@ pub fn agreement(scene: &Scene, frame: &Frame, step: u32) -> Agreement {
 /// Asserts the GPU agrees with the f64 twin within `tolerance`/255 at every sampled interior
 /// pixel, and that there were enough of them to mean something.
 pub fn assert_agrees(scene: &Scene, frame: &Frame, step: u32, tolerance: f64, min_pixels: usize) -> Agreement {
-    let a = agreement(scene, frame, step);
+    check_agreement(agreement(scene, frame, step), tolerance, min_pixels)
+}
+
+pub fn check_agreement(a: Agreement, tolerance: f64, min_pixels: usize) -> Agreement {
     assert!(a.pixels >= min_pixels, "only {} interior pixels sampled (want {min_pixels})", a.pixels);
     assert!(
         a.max <= tolerance,
