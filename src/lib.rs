@@ -19,6 +19,7 @@ pub mod lighting;
 pub mod reference;
 pub mod render;
 pub mod scene;
+pub mod sheet;
 pub mod vk;
 
 pub use error::{Error, Result};

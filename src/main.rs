@@ -29,6 +29,20 @@ enum Command {
     Render(RenderArgs),
     /// Print what a scene needs from the GPU and what is left out, without rendering.
     Plan(PlanArgs),
+    /// Render the lecture's comparison pictures as labelled PNG grids.
+    Sheet(SheetArgs),
+}
+
+#[derive(Args)]
+struct SheetArgs {
+    /// Which sheets (default: all): lighting, interpolation, shininess, blinn-phong, toon, gooch, materials.
+    #[arg(value_parser = clap::builder::PossibleValuesParser::new(vkshade::sheet::NAMES))]
+    names: Vec<String>,
+    /// The folder to write NAME.png into (created if missing).
+    #[arg(short, long, default_value = "sheets")]
+    output: PathBuf,
+    #[command(flatten)]
+    device: DeviceArgs,
 }
 
 #[derive(Args)]
@@ -111,6 +125,7 @@ fn main() -> ExitCode {
         None => render_default(),
         Some(Command::Render(args)) => render(args),
         Some(Command::Plan(args)) => plan(args),
+        Some(Command::Sheet(args)) => sheet(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -161,6 +176,24 @@ fn plan(args: PlanArgs) -> Result<(), Failure> {
     let renderer = renderer(&args.device)?;
     println!("device: {}", renderer.device_description());
     print!("{}", renderer.plan(&scene));
+    Ok(())
+}
+
+fn sheet(args: SheetArgs) -> Result<(), Failure> {
+    let names: Vec<&str> =
+        if args.names.is_empty() { vkshade::sheet::NAMES.to_vec() } else { args.names.iter().map(String::as_str).collect() };
+    let mut renderer = renderer(&args.device)?;
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("cannot create {}", args.output.display()))
+        .map_err(runtime)?;
+    for name in names {
+        let start = Instant::now();
+        let sheet = vkshade::sheet::by_name(name).expect("clap checked the name");
+        let frame = sheet.render(&mut renderer).with_context(|| format!("rendering sheet {name}")).map_err(runtime)?;
+        let path = args.output.join(format!("{name}.png"));
+        frame.save_png(&path).map_err(runtime)?;
+        println!("{}: {}x{}, {} cells, {:.2} s", path.display(), frame.width, frame.height, sheet.cells.len(), start.elapsed().as_secs_f64());
+    }
     Ok(())
 }
 

@@ -1,4 +1,5 @@
-//! The example scenes in scenes/ against golden images in tests/golden/.
+//! The example scenes in scenes/ and the comparison sheets against golden images in
+//! tests/golden/.
 //!
 //! Each render is first checked against the f64 reference at interior pixels (so a golden can
 //! only ever hold a picture the oracle agrees with), then compared with its golden: a pixel
@@ -21,19 +22,41 @@ fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("golden")
 }
 
+/// Checks a render against the f64 twin at interior pixels (away from the edges of flat and
+/// toon shading, which are discontinuous by design; see tests/models.rs).
+fn check_against_twin(scene: &vkshade::Scene, frame: &Frame, step: u32) -> common::Agreement {
+    let discontinuous = scene.shading.interpolation == Interpolation::Flat || scene.shading.model == Model::Toon;
+    if discontinuous {
+        common::check_agreement(common::agreement_away_from_edges(scene, frame, step), 2.0, 100)
+    } else {
+        common::assert_agrees(scene, frame, step, 2.0, 100)
+    }
+}
+
 fn check(name: &str) {
     let scene = common::load_scene(&format!("{name}.toml"));
     let Some(renderer) = common::renderer() else { return };
     let frame = common::render_clean(renderer, &scene);
-    // Flat and toon images are discontinuous by design; see tests/models.rs.
-    let discontinuous = scene.shading.interpolation == Interpolation::Flat || scene.shading.model == Model::Toon;
-    let agreement = if discontinuous {
-        common::check_agreement(common::agreement_away_from_edges(&scene, &frame, 5), 2.0, 100)
-    } else {
-        common::assert_agrees(&scene, &frame, 5, 2.0, 100)
-    };
+    let agreement = check_against_twin(&scene, &frame, 5);
     eprintln!("{name}: against the f64 twin {agreement:?}");
+    compare_with_golden(name, &frame);
+}
 
+/// The comparison sheets: every cell against the twin, then the whole sheet against its golden.
+fn check_sheet(name: &str) {
+    let Some(mut renderer) = common::renderer() else { return };
+    let log = renderer.validation_log();
+    let sheet = vkshade::sheet::by_name(name).unwrap();
+    let frames = sheet.render_cells(&mut renderer).expect("render");
+    drop(renderer);
+    common::assert_validation_clean(&log);
+    for (cell, frame) in sheet.cells.iter().zip(&frames) {
+        check_against_twin(&cell.scene, frame, 4);
+    }
+    compare_with_golden(&format!("sheet-{name}"), &sheet.compose(&frames));
+}
+
+fn compare_with_golden(name: &str, frame: &Frame) {
     let golden_path = golden_dir().join(format!("{name}.png"));
     if std::env::var_os("VKSHADE_UPDATE_GOLDEN").is_some() {
         frame.save_png(&golden_path).unwrap();
@@ -99,6 +122,28 @@ golden!(
     gooch,
     unlit,
 );
+
+macro_rules! sheets {
+    ($($test:ident => $name:literal),* $(,)?) => {
+        $( #[test] fn $test() { check_sheet($name); } )*
+        const SHEETS: &[&str] = &[$($name),*];
+    };
+}
+
+sheets!(
+    sheet_lighting => "lighting",
+    sheet_interpolation => "interpolation",
+    sheet_shininess => "shininess",
+    sheet_blinn_phong => "blinn-phong",
+    sheet_toon => "toon",
+    sheet_gooch => "gooch",
+    sheet_materials => "materials",
+);
+
+#[test]
+fn every_sheet_has_a_golden_test() {
+    assert_eq!(SHEETS, vkshade::sheet::NAMES);
+}
 
 #[test]
 fn every_example_scene_has_a_golden_test() {
