@@ -211,7 +211,7 @@ fn bad_usage_exits_2() {
 #[test]
 fn help_for_every_subcommand() {
     let dir = tempfile::tempdir().unwrap();
-    for args in [&["--help"][..], &["render", "--help"], &["plan", "--help"], &["help", "render"]] {
+    for args in [&["--help"][..], &["render", "--help"], &["plan", "--help"], &["sheet", "--help"], &["help", "render"]] {
         let out = vkshade(dir.path(), args);
         assert_eq!(out.status.code(), Some(0), "{args:?}");
         assert!(String::from_utf8_lossy(&out.stdout).contains("Usage:"), "{args:?}");
@@ -302,4 +302,21 @@ fn plan_says_what_is_left_out() {
     assert!(stdout.contains("spotlight code (no such light in the scene)"), "{stdout}");
     assert!(stdout.contains("directional-light code"), "{stdout}");
     assert!(!stdout.contains("point-light code"), "{stdout}");
+}
+
+#[test]
+fn sheet_writes_labelled_grids() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = vkshade(dir.path(), &["sheet", "nope"]);
+    assert_eq!(out.status.code(), Some(2), "an unknown sheet is bad usage: {}", stderr(&out));
+    if common::renderer().is_none() {
+        return;
+    }
+    let out = vkshade(dir.path(), &["sheet", "toon", "lighting", "-o", "pictures"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    for name in ["toon", "lighting"] {
+        let png = image::open(dir.path().join("pictures").join(format!("{name}.png"))).unwrap();
+        assert!(png.width() > 400 && png.height() > 300, "{name}: {}x{}", png.width(), png.height());
+    }
+    assert!(!dir.path().join("pictures").join("gooch.png").exists(), "only the sheets asked for");
 }

@@ -133,7 +133,7 @@ impl Plan {
             Interpolation::Phong => {}
         }
         match self.model {
-            Model::Unlit => out.push("all lighting: lights, normals' use, materials but the surface colour (unlit)".into()),
+            Model::Unlit => out.push("all lighting (unlit draws the surface colour only)".into()),
             Model::Gooch if self.num_lights > 1 => {
                 out.push(format!("lights 2..{} (Gooch shading uses the key light, light 1)", self.num_lights))
             }
