@@ -102,3 +102,25 @@ fn extreme_scales_and_depth_ranges() {
     // A squashed ellipsoid: the normal matrix with scales 1000 apart.
     check(&sphere_scene(&material("30.0"), POINT, CAMERA, "scale = [1.0, 1e-3, 1.0]\nrotation = [70.0, 0.0, 0.0]"));
 }
+
+#[test]
+fn blinn_phong_halfway_vector_when_the_light_faces_the_eye() {
+    // Seen from below, lit from above: at the centre l = -v, and h = (l + v)/|l + v| is 0/0.
+    for model in ["blinn-phong", "toon"] {
+        let text = format!(
+            "format = 1\n[output]\nwidth = 64\nheight = 64\n[camera]\neye = [0.0, -3.0, 0.0]\ntarget = [0.0, 0.0, 0.0]\nup = [0.0, 0.0, 1.0]\n\
+             [shading]\nmodel = \"{model}\"\nglobal_ambient = [0.3, 0.3, 0.3]\n[[lights]]\ntype = \"directional\"\ndirection = [0.0, -1.0, 0.0]\n\
+             [[objects]]\nmesh = \"plane\"\nsegments = 4\nmaterial = \"chrome\"\nscale = [2.0, 1.0, 2.0]\n"
+        );
+        let Some(r) = renderer() else { return };
+        let scene = scene(&text);
+        let frame = render_clean(r, &scene);
+        let centre = frame.pixel(32, 32);
+        // (Toon draws its outline here, dot(v, n) < 0: black by design.)
+        if model == "blinn-phong" {
+            assert!(centre[..3].iter().all(|&c| c > 0), "{model}: black hole at the centre: {centre:?}");
+        }
+        let a = agreement(&scene, &frame, 2);
+        assert!(a.max <= 2.0, "{model}: {a:?}");
+    }
+}
