@@ -148,68 +148,24 @@ impl Renderer {
 
     fn execute(&mut self, scene: &Scene, meshes: &[Mesh], plan: &Plan) -> Result<Frame> {
         let device = Arc::clone(&self.device);
-        let extent = vk::Extent2D { width: plan.width, height: plan.height };
-        let format = plan.color_format();
-        let samples = plan.sample_count();
-        let msaa = plan.samples > 1;
-
-        // Attachments: what is read back is the colour image, or with MSAA the resolve target.
-        let color_usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
-            | if msaa { vk::ImageUsageFlags::TRANSIENT_ATTACHMENT } else { vk::ImageUsageFlags::TRANSFER_SRC };
-        let color = Image::new(&device, "colour", extent, format, samples, color_usage)?;
-        let depth_usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
-        let depth = Image::new(&device, "depth", extent, DEPTH_FORMAT, samples, depth_usage)?;
-        let resolve = if msaa {
-            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
-            Some(Image::new(&device, "resolve", extent, format, vk::SampleCountFlags::TYPE_1, usage)?)
-        } else {
-            None
+        let pass_key = PassKey { format: plan.color_format(), samples: plan.samples };
+        let key = |cull_back_faces| PipelineKey {
+            pass: pass_key,
+            interpolation: plan.interpolation,
+            specialization: plan.specialization(),
+            cull_back_faces,
         };
-        let readback_image = resolve.as_ref().unwrap_or(&color);
-
-        // Uniforms: the scene block once, one ObjectBlock per object at an aligned stride.
-        let scene_block = gpu::SceneBlock::from(&lighting::SceneUniforms::from_scene(scene));
-        let scene_buffer =
-            Buffer::with_data(&device, "scene", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(&scene_block))?;
-        let view_projection = scene.camera.projection(plan.width as f64 / plan.height as f64) * scene.camera.view();
-        let align = device.min_uniform_offset_alignment();
-        let block_size = std::mem::size_of::<gpu::ObjectBlock>() as u64;
-        let stride = block_size.div_ceil(align) * align;
-        let mut object_buffer = Buffer::new(
-            &device,
-            "objects",
-            stride * scene.objects.len().max(1) as u64,
-            vk::BufferUsageFlags::UNIFORM_BUFFER,
-            MemoryLocation::CpuToGpu,
-        )?;
-        let pool = DescriptorPool::new(&device, &self.set_layout, scene.objects.len() as u32)?;
-        let mut geometry = Vec::with_capacity(meshes.len());
-        for (i, ((object, mesh), object_plan)) in scene.objects.iter().zip(meshes).zip(&plan.objects).enumerate() {
-            let block = gpu::ObjectBlock::new(
-                view_projection,
-                object.model_matrix(),
-                object.normal_matrix(),
-                scene.camera.eye,
-                &lighting::Material::from_scene(&object.material),
-            );
-            object_buffer.write(i * stride as usize, bytemuck::bytes_of(&block));
-            let mut indices = mesh.indices.clone();
-            if object_plan.flip_winding {
-                indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
-            }
-            let usage = vk::BufferUsageFlags::VERTEX_BUFFER;
-            let vertices = if plan.vertex_normals() {
-                Buffer::with_data(&device, "vertices", usage, &mesh.interleaved())?
-            } else {
-                Buffer::with_data(&device, "positions", usage, &mesh.positions)?
-            };
-            let indices_buffer = Buffer::with_data(&device, "indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices)?;
-            geometry.push((vertices, indices_buffer, indices.len() as u32, object_plan.cull_back_faces));
+        // The pass and pipelines first (they borrow self mutably), then the frame's resources.
+        for object in &plan.objects {
+            self.pipeline(key(object.cull_back_faces))?;
         }
-        for i in 0..scene.objects.len() {
-            pool.write(&self.set_layout, i, &[(&scene_buffer, 0, scene_buffer.size), (&object_buffer, i as u64 * stride, block_size)]);
-        }
-
+        let target = Target::new(&device, self.pass(pass_key)?, plan)?;
+        let uniforms = Uniforms::new(&device, &self.set_layout, scene)?;
+        let geometry = meshes
+            .iter()
+            .zip(&plan.objects)
+            .map(|(mesh, object)| Geometry::new(&device, mesh, object, plan.vertex_normals()))
+            .collect::<Result<Vec<_>>>()?;
         let staging = Buffer::new(
             &device,
             "readback",
@@ -218,16 +174,6 @@ impl Renderer {
             MemoryLocation::GpuToCpu,
         )?;
         let timestamps = Timestamps::new(&device)?;
-        let spec = plan.specialization();
-        let pass_key = PassKey { format, samples: plan.samples };
-        // The pass and pipelines first (they borrow self mutably), then recording.
-        for &(.., cull) in &geometry {
-            self.pipeline(PipelineKey { pass: pass_key, interpolation: plan.interpolation, specialization: spec, cull_back_faces: cull })?;
-        }
-        let pass = self.pass(pass_key)?;
-        let mut attachments = vec![&color, &depth];
-        attachments.extend(resolve.as_ref());
-        let framebuffer = Framebuffer::new(&device, pass, &attachments)?;
 
         let commands = Commands::new(&device)?;
         let cmd = commands.buffer;
@@ -235,6 +181,7 @@ impl Renderer {
             t.reset(&commands);
             t.write(&commands, 0);
         }
+        let extent = target.framebuffer.extent;
         let bg = scene.output.background.as_vec3();
         let clear = [
             vk::ClearValue { color: vk::ClearColorValue { float32: [bg.x, bg.y, bg.z, 1.0] } },
@@ -242,8 +189,8 @@ impl Renderer {
             vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } },
         ];
         let begin = vk::RenderPassBeginInfo::default()
-            .render_pass(pass.raw)
-            .framebuffer(framebuffer.raw)
+            .render_pass(self.passes[&pass_key].raw)
+            .framebuffer(target.framebuffer.raw)
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
             .clear_values(&clear);
         let viewport = vk::Viewport {
@@ -261,27 +208,27 @@ impl Renderer {
             raw.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
             raw.cmd_set_viewport(cmd, 0, &[viewport]);
             raw.cmd_set_scissor(cmd, 0, &[vk::Rect2D { offset: vk::Offset2D::default(), extent }]);
-            for (i, (vertices, indices, count, cull)) in geometry.iter().enumerate() {
-                let key = PipelineKey { pass: pass_key, interpolation: plan.interpolation, specialization: spec, cull_back_faces: *cull };
-                raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipelines[&key].raw);
+            for (i, (geometry, object)) in geometry.iter().zip(&plan.objects).enumerate() {
+                let pipeline = &self.pipelines[&key(object.cull_back_faces)];
+                raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
                 raw.cmd_bind_descriptor_sets(
                     cmd,
                     vk::PipelineBindPoint::GRAPHICS,
                     self.pipeline_layout.raw,
                     0,
-                    &[pool.sets[i]],
+                    &[uniforms.pool.sets[i]],
                     &[],
                 );
-                raw.cmd_bind_vertex_buffers(cmd, 0, &[vertices.raw], &[0]);
-                raw.cmd_bind_index_buffer(cmd, indices.raw, 0, vk::IndexType::UINT32);
-                raw.cmd_draw_indexed(cmd, *count, 1, 0, 0, 0);
+                raw.cmd_bind_vertex_buffers(cmd, 0, &[geometry.vertices.raw], &[0]);
+                raw.cmd_bind_index_buffer(cmd, geometry.indices.raw, 0, vk::IndexType::UINT32);
+                raw.cmd_draw_indexed(cmd, geometry.count, 1, 0, 0, 0);
             }
             raw.cmd_end_render_pass(cmd);
         }
         if let Some(t) = &timestamps {
             t.write(&commands, 1);
         }
-        commands.copy_image_to_buffer(readback_image, &staging);
+        commands.copy_image_to_buffer(target.readback_image(), &staging);
         commands.submit_and_wait()?;
 
         Ok(Frame {
@@ -290,5 +237,104 @@ impl Renderer {
             pixels: staging.mapped().to_vec(),
             gpu_time: timestamps.map(|t| t.elapsed()).transpose()?,
         })
+    }
+}
+
+/// The attachments of one frame and their framebuffer. Field order is drop order.
+struct Target {
+    framebuffer: Framebuffer,
+    /// The single-sample image the colour attachment resolves into, with MSAA.
+    resolve: Option<Image>,
+    _depth: Image,
+    color: Image,
+}
+
+impl Target {
+    fn new(device: &Arc<Device>, pass: &RenderPass, plan: &Plan) -> Result<Self> {
+        let extent = vk::Extent2D { width: plan.width, height: plan.height };
+        let (format, samples, msaa) = (plan.color_format(), plan.sample_count(), plan.samples > 1);
+        // Multisampled images never leave the pass: transient. The one read back is a copy source.
+        let color_usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
+            | if msaa { vk::ImageUsageFlags::TRANSIENT_ATTACHMENT } else { vk::ImageUsageFlags::TRANSFER_SRC };
+        let color = Image::new(device, "colour", extent, format, samples, color_usage)?;
+        let depth_usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
+        let depth = Image::new(device, "depth", extent, DEPTH_FORMAT, samples, depth_usage)?;
+        let resolve = if msaa {
+            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+            Some(Image::new(device, "resolve", extent, format, vk::SampleCountFlags::TYPE_1, usage)?)
+        } else {
+            None
+        };
+        let mut attachments = vec![&color, &depth];
+        attachments.extend(resolve.as_ref());
+        let framebuffer = Framebuffer::new(device, pass, &attachments)?;
+        Ok(Target { framebuffer, resolve, _depth: depth, color })
+    }
+
+    /// What is read back: the colour image, or with MSAA the resolve target.
+    fn readback_image(&self) -> &Image {
+        self.resolve.as_ref().unwrap_or(&self.color)
+    }
+}
+
+/// The scene block once and one ObjectBlock per object at an aligned stride, with a descriptor
+/// set per object pointing at both.
+struct Uniforms {
+    pool: DescriptorPool,
+    _objects: Buffer,
+    _scene: Buffer,
+}
+
+impl Uniforms {
+    fn new(device: &Arc<Device>, layout: &DescriptorSetLayout, scene: &Scene) -> Result<Self> {
+        let block = gpu::SceneBlock::from(&lighting::SceneUniforms::from_scene(scene));
+        let scene_buffer = Buffer::with_data(device, "scene", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(&block))?;
+        let aspect = scene.output.width as f64 / scene.output.height as f64;
+        let view_projection = scene.camera.projection(aspect) * scene.camera.view();
+        let align = device.min_uniform_offset_alignment();
+        let block_size = std::mem::size_of::<gpu::ObjectBlock>() as u64;
+        let stride = block_size.div_ceil(align) * align;
+        let size = stride * scene.objects.len().max(1) as u64;
+        let mut objects = Buffer::new(device, "objects", size, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?;
+        let pool = DescriptorPool::new(device, layout, scene.objects.len() as u32)?;
+        for (i, object) in scene.objects.iter().enumerate() {
+            let block = gpu::ObjectBlock::new(
+                view_projection,
+                object.model_matrix(),
+                object.normal_matrix(),
+                scene.camera.eye,
+                &lighting::Material::from_scene(&object.material),
+            );
+            let offset = i as u64 * stride;
+            objects.write(offset as usize, bytemuck::bytes_of(&block));
+            pool.write(layout, i, &[(&scene_buffer, 0, scene_buffer.size), (&objects, offset, block_size)]);
+        }
+        Ok(Uniforms { pool, _objects: objects, _scene: scene_buffer })
+    }
+}
+
+/// One object's vertex and index buffers.
+struct Geometry {
+    vertices: Buffer,
+    indices: Buffer,
+    count: u32,
+}
+
+impl Geometry {
+    /// Positions with normals, or (flat shading) positions only; indices rewound for mirrors.
+    fn new(device: &Arc<Device>, mesh: &Mesh, object: &ObjectPlan, normals: bool) -> Result<Self> {
+        let mut indices = mesh.indices.clone();
+        if object.flip_winding {
+            indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+        }
+        let usage = vk::BufferUsageFlags::VERTEX_BUFFER;
+        let vertices = if normals {
+            Buffer::with_data(device, "vertices", usage, &mesh.interleaved())?
+        } else {
+            Buffer::with_data(device, "positions", usage, &mesh.positions)?
+        };
+        let count = indices.len() as u32;
+        let indices = Buffer::with_data(device, "indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices)?;
+        Ok(Geometry { vertices, indices, count })
     }
 }
