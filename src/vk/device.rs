@@ -240,3 +240,54 @@ fn choose_physical_device(instance: &Instance) -> Result<(vk::PhysicalDevice, u3
     };
     Ok((chosen.3, chosen.4))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // These two provoke validation errors on purpose, so they stay out of the suite (which must
+    // run without a single validation message): `cargo test --release --lib -- --ignored`.
+
+    /// The messenger works: a deliberately invalid call lands in this device's log.
+    #[test]
+    #[ignore = "provokes a validation error on purpose"]
+    fn the_validation_layer_reports_into_the_devices_log() {
+        let device = match Device::new(Validation::Required) {
+            Ok(d) => d,
+            Err(Error::NoDevice(why)) if std::env::var_os("CI").is_none() => {
+                eprintln!("SKIPPED: no Vulkan device ({why})");
+                return;
+            }
+            Err(e) => panic!("{e}"),
+        };
+        let log = device.validation_log();
+        assert!(log.messages().is_empty());
+        let info = vk::BufferCreateInfo::default().size(0).usage(vk::BufferUsageFlags::UNIFORM_BUFFER);
+        // SAFETY: deliberately invalid (size 0, VUID-VkBufferCreateInfo-size-00912); a buffer the
+        // driver creates anyway is destroyed at once.
+        if let Ok(buffer) = unsafe { device.raw.create_buffer(&info, None) } {
+            unsafe { device.raw.destroy_buffer(buffer, None) };
+        }
+        let messages = log.messages();
+        assert!(messages.iter().any(|m| m.contains("VUID-VkBufferCreateInfo-size-00912")), "{messages:?}");
+    }
+
+    /// Leaks are reported too, at destruction: the reason tests check the log after the drop.
+    #[test]
+    #[ignore = "provokes a validation error on purpose"]
+    fn a_leaked_object_is_reported_when_the_device_goes() {
+        let device = match Device::new(Validation::Required) {
+            Ok(d) => d,
+            Err(Error::NoDevice(_)) if std::env::var_os("CI").is_none() => return,
+            Err(e) => panic!("{e}"),
+        };
+        let log = device.validation_log();
+        let info = vk::BufferCreateInfo::default().size(16).usage(vk::BufferUsageFlags::UNIFORM_BUFFER);
+        // SAFETY: a valid create info; the buffer is leaked on purpose.
+        unsafe { device.raw.create_buffer(&info, None) }.unwrap();
+        assert!(log.messages().is_empty());
+        drop(device);
+        let messages = log.messages();
+        assert!(messages.iter().any(|m| m.contains("VUID-vkDestroyDevice-device-00378") && m.contains("VK_OBJECT_TYPE_BUFFER")), "{messages:?}");
+    }
+}
