@@ -2,6 +2,7 @@
 //! against the f64 reference, and golden images.
 #![allow(dead_code)]
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Once};
 
@@ -25,7 +26,8 @@ pub fn renderer() -> Option<Renderer> {
     match Renderer::new(Options { validation: Validation::Required }) {
         Ok(r) => Some(r),
         Err(Error::NoDevice(why)) if std::env::var_os("CI").is_none() => {
-            eprintln!("SKIPPED: no Vulkan device ({why}); set CI=1 to make this a failure");
+            // Straight to stderr, past the test harness's capture, so a skip is never silent.
+            let _ = writeln!(std::io::stderr(), "SKIPPED: no Vulkan device ({why}); set CI=1 to make this a failure");
             None
         }
         Err(e) => panic!("cannot start Vulkan: {e}"),
