@@ -86,13 +86,18 @@ impl Renderer {
 
     /// What rendering `scene` would use and leave out.
     pub fn plan(&self, scene: &Scene) -> Plan {
+        self.meshes_and_plan(scene).1
+    }
+
+    /// The scene's meshes, and the plan made from them for this device.
+    fn meshes_and_plan(&self, scene: &Scene) -> (Vec<Mesh>, Plan) {
         let meshes: Vec<Mesh> = scene.objects.iter().map(|o| o.mesh()).collect();
-        Plan::new(scene, &meshes, self.device.framebuffer_sample_counts())
+        let plan = Plan::new(scene, &meshes, self.device.framebuffer_sample_counts());
+        (meshes, plan)
     }
 
     pub fn render(&mut self, scene: &Scene) -> Result<Frame> {
-        let meshes: Vec<Mesh> = scene.objects.iter().map(|o| o.mesh()).collect();
-        let plan = Plan::new(scene, &meshes, self.device.framebuffer_sample_counts());
+        let (meshes, plan) = self.meshes_and_plan(scene);
         let max = self.device.max_image_dimension();
         if plan.width > max || plan.height > max {
             return Err(Error::Unsupported {

@@ -212,14 +212,7 @@ impl Context<'_> {
         })
     }
 
-    fn not_for(&self, value: &Option<S<Vec3>>, field: &str, kind: &str) -> Result<()> {
-        match value {
-            Some(v) => Err(self.error(v.span(), format!("`{field}` does not apply to a {kind} light"))),
-            None => Ok(()),
-        }
-    }
-
-    fn not_for_f(&self, value: &Option<S<f64>>, field: &str, kind: &str) -> Result<()> {
+    fn not_for<T>(&self, value: &Option<S<T>>, field: &str, kind: &str) -> Result<()> {
         match value {
             Some(v) => Err(self.error(v.span(), format!("`{field}` does not apply to a {kind} light"))),
             None => Ok(()),
@@ -371,7 +364,7 @@ impl Context<'_> {
             "point" => {
                 self.not_for(&raw.direction, "direction", "point")?;
                 for (v, field) in [(&raw.inner_angle, "inner_angle"), (&raw.outer_angle, "outer_angle"), (&raw.cutoff, "cutoff"), (&raw.exponent, "exponent")] {
-                    self.not_for_f(v, field, "point")?;
+                    self.not_for(v, field, "point")?;
                 }
                 LightKind::Point { position: position(&raw.position)? }
             }
@@ -379,7 +372,7 @@ impl Context<'_> {
                 self.not_for(&raw.position, "position", "directional")?;
                 self.not_for(&raw.attenuation, "attenuation", "directional")?;
                 for (v, field) in [(&raw.inner_angle, "inner_angle"), (&raw.outer_angle, "outer_angle"), (&raw.cutoff, "cutoff"), (&raw.exponent, "exponent")] {
-                    self.not_for_f(v, field, "directional")?;
+                    self.not_for(v, field, "directional")?;
                 }
                 LightKind::Directional { direction: required(&raw.direction, "direction")? }
             }
