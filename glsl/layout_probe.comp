@@ -16,7 +16,7 @@ void main() {
         put3(uLight[i].La);  put(float(uLight[i].type));
         put3(uLight[i].Ld);  put(uLight[i].innerAngle);
         put3(uLight[i].Ls);  put(uLight[i].outerAngle);
-        put3(uLight[i].att); put(uLight[i].cosCutoff);
+        put3(uLight[i].att); put(uLight[i].cutoff);
         put3(uLight[i].pos); put(uLight[i].exponent);
         put3(uLight[i].dir); put(float(uLight[i].spotMode));
     }

@@ -42,9 +42,9 @@ struct Light {
     vec3  La;  int   type;        // La intensity of ambient light
     vec3  Ld;  float innerAngle;  // Ld intensity of diffuse light; spot inner half-angle, radians
     vec3  Ls;  float outerAngle;  // Ls intensity of specular light; spot outer half-angle, radians
-    vec3  att; float cosCutoff;   // a, b, c of 1/(a + b d + c d^2); cos(spot cutoff)
+    vec3  att; float cutoff;      // a, b, c of 1/(a + b d + c d^2); spot cutoff half-angle, radians
     vec3  pos; float exponent;    // position (point, spot); spot exponent
-    vec3  dir; int   spotMode;    // direction the light travels (directional, spot)
+    vec3  dir; int   spotMode;    // unit direction the light travels (directional, spot)
 };
 
 struct Material {
@@ -67,42 +67,71 @@ layout(std140, set = 0, binding = 0) uniform SceneBlock {
     int   uGoochMix;
 };
 
+// Lighting happens in the lighting frame: world axes with the origin at the eye. The renderer
+// moves the model matrix, the light positions and the eye there in f64, so a scene far from the
+// world origin keeps f32's precision where it is seen.
 layout(std140, set = 0, binding = 1) uniform ObjectBlock {
     mat4     uModelViewProjectionMatrix;
-    mat4     uModelMatrix;
-    mat3     uNormalMatrix;       // transpose(inverse(M)), upper 3x3
-    vec3     uViewpoint;          // the eye, world space
+    mat4     uModelMatrix;        // object to the lighting frame
+    mat3     uNormalMatrix;       // transpose(inverse(M)), upper 3x3, scaled to a largest entry of 1
+    vec3     uViewpoint;          // the eye in the lighting frame (the origin)
     Material uMaterial;
 };
 
+const float FLT_MIN = 1.17549435e-38;  // the smallest normal f32
+
 // normalize() of a zero vector is NaN: a light or the eye exactly on the surface gives one.
+// dot(x, x) under- or overflows f32 for lengths below 1e-19 or above 1e19: scale x first.
 vec3 safe_normalize(vec3 x) {
-    float len2 = dot(x, x);
-    return len2 > 1e-30 ? x * inversesqrt(len2) : vec3(0.0);
+    float m = max(max(abs(x.x), abs(x.y)), abs(x.z));
+    vec3 y = x / max(m, FLT_MIN);
+    return m >= FLT_MIN ? y * inversesqrt(dot(y, y)) : vec3(0.0);
 }
 
-// pow(0, 0) is undefined in GLSL: shininess 0 (or spot exponent 0) means the factor is 1.
-float clamped_pow(float x, float e) {
-    return e == 0.0 ? 1.0 : pow(max(x, 0.0), e);
+// length() with the same scaling, for the same reason.
+float safe_length(vec3 x) {
+    float m = max(max(abs(x.x), abs(x.y)), abs(x.z));
+    return m >= FLT_MIN ? m * length(x / m) : 0.0;
 }
 
-// 1/(a + b d + c d^2); a = 0 with the light on the surface would divide by zero.
+// max(cos(theta), 0)^e for the angle theta between a and b (any lengths, not zero), with
+// pow(0, 0) = 1: the slide's pow(max(dot(a, b), 0), e). Near theta = 0 a dot product of unit
+// vectors moves in steps of 2^-24, which a large e turns into rings; sin^2 = |a x b|^2 / (|a|^2
+// |b|^2) keeps its relative precision there, and cos^e = exp(e/2 log(1 - sin^2)), with log1p's
+// series where sin^2 is small (GLSL's log has only absolute precision near 1).
+float pow_cos(vec3 a, vec3 b, float e) {
+    float ab2 = dot(a, a) * dot(b, b);
+    float c = dot(a, b) * inversesqrt(ab2);
+    vec3 s = cross(a, b);
+    float s2 = min(dot(s, s) / ab2, 1.0);
+    float series = -s2 * (1.0 + s2 * (1.0 / 2.0 + s2 * (1.0 / 3.0 + s2 * (1.0 / 4.0 + s2 * (1.0 / 5.0 + s2 / 6.0)))));
+    float logCos2 = s2 < 0.015625 ? series : log(1.0 - s2);
+    float near = exp(0.5 * e * logCos2);
+    float far = pow(max(c, 0.0), e);
+    float factor = s2 < 0.5 ? near : far;
+    return e == 0.0 ? 1.0 : (c > 0.0 ? factor : 0.0);
+}
+
+// 1/(a + b d + c d^2). With a = 0 and the light on the surface the sum is 0, and a tiny sum
+// underflows f32: below the smallest normal f32 it is taken as that (no f32 is larger than its
+// inverse); above it the lecture's formula is exact.
 float attenuation(int i, float d) {
     vec3 k = uLight[i].att;
-    return 1.0 / max(k.x + k.y * d + k.z * d * d, 1e-6);
+    return 1.0 / max(k.x + k.y * d + k.z * d * d, FLT_MIN);
 }
 
 // The specular factor: Phong's max(r.v, 0)^alpha, or with the halfway vector h = (l + v)/|l + v|
 // Blinn-Phong's max(n.h, 0)^beta; toon uses (n.h)^shininess, as on the slide.
 float specular_factor(vec3 l, vec3 n, vec3 v) {
     if (MODEL == MODEL_BLINN_PHONG || MODEL == MODEL_TOON) {
-        // l = -v makes l + v zero: h is undefined, and safe_normalize gives no highlight.
-        vec3 h = safe_normalize(l + v);
+        // pow_cos needs only h's direction: l + v itself. l = -v makes it zero: h is undefined,
+        // and there is no highlight.
+        vec3 h = l + v;
         float exponent = MODEL == MODEL_TOON ? uMaterial.shininess : uMaterial.blinnShininess;
-        return clamped_pow(dot(n, h), exponent);
+        return dot(h, h) > 0.0 ? pow_cos(n, h, exponent) : (exponent == 0.0 ? 1.0 : 0.0);
     }
     vec3 r = reflect(-l, n);  // r = 2 (l.n) n - l
-    return clamped_pow(dot(r, v), uMaterial.shininess);
+    return pow_cos(r, v, uMaterial.shininess);
 }
 
 // Ia = Ka La, Id = Kd Ld max(l.n, 0), Is = Ks Ls (specular factor), for the unit vector l to light i.
@@ -129,25 +158,27 @@ vec3 point_light(int i, vec3 p, vec3 n, vec3 v) {
     vec3 l = safe_normalize(uLight[i].pos - p);
     vec3 Ia, Id, Is;
     phong_terms(i, l, n, v, Ia, Id, Is);
-    float dist = length(uLight[i].pos - p);
+    float dist = safe_length(uLight[i].pos - p);
     return attenuation(i, dist) * (Id + Is) + Ia;
 }
 
 vec3 directional_light(int i, vec3 p, vec3 n, vec3 v) {
-    vec3 l = safe_normalize(-uLight[i].dir);
+    vec3 l = -uLight[i].dir;  // dir was normalised in f64 on the CPU
     vec3 Ia, Id, Is;
     phong_terms(i, l, n, v, Ia, Id, Is);
     return Id + Is + Ia;
 }
 
-// The spotlight's falloff for the unit vector l from p to the light.
+// The spotlight's falloff for the unit vector l from p to the light. The angle to the axis is
+// atan(|l x a|, l.a): acos(l.a) has no result below ~0.02 degrees in f32 (cos rounds to 1) and
+// acos is undefined outside [-1, 1], where rounding can put l.a.
 float spot_falloff(int i, vec3 l) {
-    float cosAngle = dot(l, safe_normalize(-uLight[i].dir));
+    vec3 axis = -uLight[i].dir;  // unit, normalised in f64 on the CPU
+    // l = 0 (the light at p) has no angle, and atan(0, 0) is undefined: take it as on the axis.
+    float angle = dot(l, l) > 0.0 ? atan(length(cross(l, axis)), dot(l, axis)) : 0.0;
     if (uLight[i].spotMode == SPOT_EXPONENT) {
-        return cosAngle >= uLight[i].cosCutoff ? clamped_pow(cosAngle, uLight[i].exponent) : 0.0;
+        return angle <= uLight[i].cutoff ? pow_cos(l, axis, uLight[i].exponent) : 0.0;
     }
-    // acos is undefined outside [-1, 1], where rounding can put cosAngle.
-    float angle = acos(clamp(cosAngle, -1.0, 1.0));
     float inner = uLight[i].innerAngle;
     float outer = uLight[i].outerAngle;
     // inner == outer divides zero by zero: the cone gets a hard edge.
@@ -161,7 +192,7 @@ vec3 spotlight(int i, vec3 p, vec3 n, vec3 v) {
     vec3 l = safe_normalize(uLight[i].pos - p);
     vec3 Ia, Id, Is;
     phong_terms(i, l, n, v, Ia, Id, Is);
-    float dist = length(uLight[i].pos - p);
+    float dist = safe_length(uLight[i].pos - p);
     return attenuation(i, dist) * spot_falloff(i, l) * (Id + Is) + Ia;
 }
 
@@ -184,7 +215,7 @@ vec3 phong_illumination(vec3 p, vec3 n, vec3 v) {
 vec3 gooch(vec3 p, vec3 n, vec3 v) {
     vec3 l = v;
     if (uNumLights > 0) {
-        l = uLight[0].type == DIRECTIONAL_LIGHT ? safe_normalize(-uLight[0].dir) : safe_normalize(uLight[0].pos - p);
+        l = uLight[0].type == DIRECTIONAL_LIGHT ? -uLight[0].dir : safe_normalize(uLight[0].pos - p);
     }
     float dotLN = dot(l, n);
     float t = uGoochMix == GOOCH_MIX_LECTURE ? max(dotLN, 0.0) : 0.5 * (1.0 + dotLN);

@@ -40,7 +40,7 @@ pub enum Error {
     Io { path: PathBuf, source: std::io::Error },
 
     /// Encoding an image failed.
-    #[error("{}: cannot encode PNG: {source}", path.display())]
+    #[error("{}: cannot encode the image: {source}", path.display())]
     Image { path: PathBuf, source: image::ImageError },
 }
 

@@ -63,12 +63,8 @@ impl Sheet {
             let text_y = y + ch + GAP + (LABEL_SCALE - scale) * 4;
             canvas.text(&label, x + cw.saturating_sub(text_w) / 2, text_y, scale);
         }
-        Frame {
-            width: width as u32,
-            height: height as u32,
-            pixels: canvas.pixels.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect(),
-            gpu_time: frames.iter().map(|f| f.gpu_time).sum(),
-        }
+        let pixels = canvas.pixels.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect();
+        Frame { gpu_time: frames.iter().map(|f| f.gpu_time).sum(), ..Frame::from_rgba8(width as u32, height as u32, pixels) }
     }
 
     pub fn render(&self, renderer: &mut Renderer) -> Result<Frame> {

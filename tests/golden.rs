@@ -83,7 +83,7 @@ fn compare_with_golden(name: &str, frame: &Frame) {
         let actual_path = golden_dir().join(format!("{name}-actual.png"));
         let difference_path = golden_dir().join(format!("{name}-difference.png"));
         frame.save_png(&actual_path).unwrap();
-        Frame { pixels: difference.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect(), ..frame.clone() }
+        Frame::from_rgba8(frame.width, frame.height, difference.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect())
             .save_png(&difference_path)
             .unwrap();
         panic!(

@@ -28,7 +28,7 @@ fn uniform_blocks_round_trip_through_the_gpu() {
             ls: [n(), n(), n()],
             outer_angle: n(),
             att: [n(), n(), n()],
-            cos_cutoff: n(),
+            cutoff: n(),
             pos: [n(), n(), n()],
             exponent: n(),
             dir: [n(), n(), n()],
@@ -74,7 +74,7 @@ fn uniform_blocks_round_trip_through_the_gpu() {
         want.extend(l.ls);
         want.push(l.outer_angle);
         want.extend(l.att);
-        want.push(l.cos_cutoff);
+        want.push(l.cutoff);
         want.extend(l.pos);
         want.push(l.exponent);
         want.extend(l.dir);

@@ -75,7 +75,9 @@ fn odd_sizes_and_an_empty_scene() {
     let empty = scene("format = 1\n[output]\nwidth = 1\nheight = 333\nbackground = [1.0, 0.5, 0.0]\n[camera]\neye = [0.0, 0.0, 1.0]\ntarget = [0.0, 0.0, 0.0]\n");
     let frame = render_clean(r, &empty);
     assert_eq!((frame.width, frame.height), (1, 333));
-    assert!(frame.pixels.chunks_exact(4).all(|p| p == [255, 128, 0, 255]), "{:?}", frame.pixel(0, 0));
+    // Nothing covers it: the background, with alpha (the covered share) 0.
+    assert!(frame.rgb().chunks_exact(3).all(|p| p == [255, 128, 0]), "{:?}", frame.pixel(0, 0));
+    assert_eq!(frame.coverage(0, 0), 0.0);
 }
 
 #[test]

@@ -36,9 +36,11 @@ pub struct Light {
     pub Ls: DVec3,
     pub outerAngle: f64,
     pub att: DVec3,
-    pub cosCutoff: f64,
+    /// The spot cutoff half-angle (exponent approach), radians.
+    pub cutoff: f64,
     pub pos: DVec3,
     pub exponent: f64,
+    /// The unit direction the light travels (normalised here, in f64).
     pub dir: DVec3,
     pub spotMode: SpotMode,
 }
@@ -102,7 +104,7 @@ impl Light {
             Ls: light.specular,
             outerAngle: 0.0,
             att: light.attenuation,
-            cosCutoff: -1.0,
+            cutoff: std::f64::consts::PI,
             pos: DVec3::ZERO,
             exponent: 0.0,
             dir: DVec3::ZERO,
@@ -112,7 +114,7 @@ impl Light {
             scene::LightKind::Point { position } => out.pos = position,
             scene::LightKind::Directional { direction } => {
                 out.kind = LightType::Directional;
-                out.dir = direction;
+                out.dir = direction.normalize();
             }
             scene::LightKind::Spot { position, cone: scene::Cone::Exponent { cutoff: 180.0, .. }, .. } => {
                 out.pos = position;
@@ -120,7 +122,7 @@ impl Light {
             scene::LightKind::Spot { position, direction, cone } => {
                 out.kind = LightType::Spot;
                 out.pos = position;
-                out.dir = direction;
+                out.dir = direction.normalize();
                 match cone {
                     scene::Cone::InnerOuter { inner, outer } => {
                         out.innerAngle = inner.to_radians();
@@ -128,7 +130,7 @@ impl Light {
                     }
                     scene::Cone::Exponent { cutoff, exponent } => {
                         out.spotMode = SpotMode::Exponent;
-                        out.cosCutoff = cutoff.to_radians().cos();
+                        out.cutoff = cutoff.to_radians();
                         out.exponent = exponent;
                     }
                 }
@@ -152,15 +154,43 @@ impl Material {
     }
 }
 
+/// The smallest normal f32: where the shader's arithmetic ends, and so the twin's guards.
+pub const FLT_MIN: f64 = f32::MIN_POSITIVE as f64;
+
 /// `normalize()` of a zero vector is NaN: a light or the eye exactly on the surface gives one.
+/// The shader scales `x` by its largest component first, because its f32 `dot(x, x)` under- or
+/// overflows for lengths below 1e-19 or above 1e19; the twin does the same.
 pub fn safe_normalize(x: DVec3) -> DVec3 {
-    let len2 = x.dot(x);
-    if len2 > 1e-30 { x / len2.sqrt() } else { DVec3::ZERO }
+    let m = x.abs().max_element();
+    if m >= FLT_MIN {
+        let y = x / m;
+        y / y.length()
+    } else {
+        DVec3::ZERO
+    }
 }
 
-/// `pow(0, 0)` is undefined in GLSL: shininess 0 (or spot exponent 0) means the factor is 1.
-pub fn clamped_pow(x: f64, e: f64) -> f64 {
-    if e == 0.0 { 1.0 } else { x.max(0.0).powf(e) }
+/// `length()` with the same scaling.
+pub fn safe_length(x: DVec3) -> f64 {
+    let m = x.abs().max_element();
+    if m >= FLT_MIN { m * (x / m).length() } else { 0.0 }
+}
+
+/// `max(cos(theta), 0)^e` for the angle theta between `a` and `b` (any lengths, not zero), with
+/// `pow(0, 0) = 1`: the slide's `pow(max(dot(a, b), 0), e)`. Near theta = 0 the shader takes
+/// sin^2 from the cross product, where a dot product near 1 would step in rings, and
+/// cos^e = exp(e/2 log(1 - sin^2)); the twin uses the same form (in f64, `ln_1p` is exact).
+pub fn pow_cos(a: DVec3, b: DVec3, e: f64) -> f64 {
+    if e == 0.0 {
+        return 1.0;
+    }
+    let ab2 = a.length_squared() * b.length_squared();
+    let c = a.dot(b) / ab2.sqrt();
+    if !(c > 0.0) {
+        return 0.0;
+    }
+    let s2 = (a.cross(b).length_squared() / ab2).min(1.0);
+    if s2 < 0.5 { (0.5 * e * (-s2).ln_1p()).exp() } else { c.powf(e) }
 }
 
 /// GLSL's `reflect(i, n) = i - 2 (n.i) n`.
@@ -181,23 +211,25 @@ pub struct Shader<'a> {
 }
 
 impl Shader<'_> {
-    /// 1/(a + b d + c d^2); a = 0 with the light on the surface would divide by zero.
+    /// 1/(a + b d + c d^2); a = 0 with the light on the surface makes the sum 0. Below the
+    /// smallest normal f32, where the shader's sum underflows, the sum is taken as that.
     pub fn attenuation(&self, i: usize, d: f64) -> f64 {
         let k = self.u.uLight[i].att;
-        1.0 / (k.x + k.y * d + k.z * d * d).max(1e-6)
+        1.0 / (k.x + k.y * d + k.z * d * d).max(FLT_MIN)
     }
 
     /// Phong's max(r.v, 0)^alpha, or Blinn-Phong's max(n.h, 0)^beta; toon uses (n.h)^shininess.
     pub fn specular_factor(&self, l: DVec3, n: DVec3, v: DVec3) -> f64 {
         let m = self.uMaterial;
         if matches!(self.u.MODEL, Model::BlinnPhong | Model::Toon) {
-            // l = -v makes l + v zero: h is undefined, and safe_normalize gives no highlight.
-            let h = safe_normalize(l + v);
+            // pow_cos needs only h's direction: l + v itself. l = -v makes it zero: h is
+            // undefined, and there is no highlight.
+            let h = l + v;
             let exponent = if self.u.MODEL == Model::Toon { m.shininess } else { m.blinnShininess };
-            return clamped_pow(n.dot(h), exponent);
+            return if h.length_squared() > 0.0 { pow_cos(n, h, exponent) } else if exponent == 0.0 { 1.0 } else { 0.0 };
         }
         let r = reflect(-l, n); // r = 2 (l.n) n - l
-        clamped_pow(r.dot(v), m.shininess)
+        pow_cos(r, v, m.shininess)
     }
 
     /// (Ia, Id, Is) = (Ka La, Kd Ld max(l.n, 0), Ks Ls (specular factor)) for the unit vector l.
@@ -226,25 +258,26 @@ impl Shader<'_> {
         let light = &self.u.uLight[i];
         let l = safe_normalize(light.pos - p);
         let (Ia, Id, Is) = self.phong_terms(i, l, n, v);
-        let dist = (light.pos - p).length();
+        let dist = safe_length(light.pos - p);
         self.attenuation(i, dist) * (Id + Is) + Ia
     }
 
     pub fn directional_light(&self, i: usize, _p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
-        let l = safe_normalize(-self.u.uLight[i].dir);
+        let l = -self.u.uLight[i].dir; // dir is a unit vector
         let (Ia, Id, Is) = self.phong_terms(i, l, n, v);
         Id + Is + Ia
     }
 
-    /// The spotlight's falloff for the unit vector l from the point to the light.
+    /// The spotlight's falloff for the unit vector l from the point to the light. The angle to
+    /// the axis is atan2(|l x a|, l.a), as in the shader (where acos fails for tiny cones).
     pub fn spot_falloff(&self, i: usize, l: DVec3) -> f64 {
         let light = &self.u.uLight[i];
-        let cosAngle = l.dot(safe_normalize(-light.dir));
+        let axis = -light.dir; // a unit vector
+        // l = 0 (the light at the point) has no angle: taken as on the axis.
+        let angle = if l.length_squared() > 0.0 { l.cross(axis).length().atan2(l.dot(axis)) } else { 0.0 };
         if light.spotMode == SpotMode::Exponent {
-            return if cosAngle >= light.cosCutoff { clamped_pow(cosAngle, light.exponent) } else { 0.0 };
+            return if angle <= light.cutoff { pow_cos(l, axis, light.exponent) } else { 0.0 };
         }
-        // acos is undefined outside [-1, 1], where rounding can put cosAngle.
-        let angle = cosAngle.clamp(-1.0, 1.0).acos();
         let (inner, outer) = (light.innerAngle, light.outerAngle);
         // inner == outer divides zero by zero: the cone gets a hard edge.
         if outer <= inner {
@@ -257,7 +290,7 @@ impl Shader<'_> {
         let light = &self.u.uLight[i];
         let l = safe_normalize(light.pos - p);
         let (Ia, Id, Is) = self.phong_terms(i, l, n, v);
-        let dist = (light.pos - p).length();
+        let dist = safe_length(light.pos - p);
         self.attenuation(i, dist) * self.spot_falloff(i, l) * (Id + Is) + Ia
     }
 
@@ -280,7 +313,7 @@ impl Shader<'_> {
         let u = self.u;
         let l = match u.uLight.first() {
             None => v,
-            Some(light) if light.kind == LightType::Directional => safe_normalize(-light.dir),
+            Some(light) if light.kind == LightType::Directional => -light.dir,
             Some(light) => safe_normalize(light.pos - p),
         };
         let dotLN = l.dot(n);
@@ -317,7 +350,7 @@ mod tests {
             Ls: DVec3::ONE,
             outerAngle: 0.3,
             att: DVec3::X,
-            cosCutoff: -1.0,
+            cutoff: std::f64::consts::PI,
             pos: DVec3::new(0.0, 2.0, 0.0),
             exponent: 0.0,
             dir: DVec3::NEG_Y,

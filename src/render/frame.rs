@@ -1,62 +1,212 @@
-//! A rendered frame in host memory, and writing it as a PNG, whole or not at all.
+//! A rendered frame in host memory, 8-bit or float, and writing it as PNG or OpenEXR, whole or
+//! not at all.
 
-use std::io::Write;
+use std::io::{BufWriter, Write};
 use std::path::Path;
 use std::time::Duration;
 
+use image::codecs::openexr::OpenExrEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
 
 use crate::error::{Error, Result};
+use crate::scene::ColorEncoding;
+
+/// A frame's pixels, row 0 at the top, in the format of the target they were read back from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Pixels {
+    /// RGBA8 as the target stored it (sRGB-encoded where the scene asks for it).
+    Rgba8(Vec<u8>),
+    /// RGBA32F, linear: errors below 1/255 and non-finite values stay visible.
+    Rgba32F(Vec<f32>),
+}
+
+/// The file formats a frame can be written as, chosen by the file's extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileFormat {
+    /// 8-bit RGB PNG.
+    Png,
+    /// RGBA32F OpenEXR (linear).
+    Exr,
+}
+
+impl FileFormat {
+    /// `.png` or `.exr` (any case); None for anything else.
+    pub fn of(path: &Path) -> Option<FileFormat> {
+        let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+        match extension.as_str() {
+            "png" => Some(FileFormat::Png),
+            "exr" => Some(FileFormat::Exr),
+            _ => None,
+        }
+    }
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
     pub width: u32,
     pub height: u32,
-    /// RGBA8, row 0 at the top.
-    pub pixels: Vec<u8>,
+    pub pixels: Pixels,
+    /// How float values become 8-bit ones (`pixel`, `rgb`, PNG): the scene's colour encoding.
+    /// An 8-bit target has applied it already.
+    pub color: ColorEncoding,
     /// GPU time of the render pass (timestamps), where the device can tell.
     pub gpu_time: Option<Duration>,
 }
 
 impl Frame {
-    /// The RGBA8 value at (x, y), y = 0 at the top.
+    /// An 8-bit frame from RGBA8 bytes (linear encoding), for pictures composed on the CPU.
+    pub fn from_rgba8(width: u32, height: u32, pixels: Vec<u8>) -> Frame {
+        Frame { width, height, pixels: Pixels::Rgba8(pixels), color: ColorEncoding::Linear, gpu_time: None }
+    }
+
+    pub fn is_float(&self) -> bool {
+        matches!(self.pixels, Pixels::Rgba32F(_))
+    }
+
+    fn index(&self, x: u32, y: u32) -> usize {
+        4 * (y as usize * self.width as usize + x as usize)
+    }
+
+    /// The RGBA8 value at (x, y), y = 0 at the top: a float frame encoded and rounded to nearest.
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
-        let i = 4 * (y as usize * self.width as usize + x as usize);
-        [self.pixels[i], self.pixels[i + 1], self.pixels[i + 2], self.pixels[i + 3]]
+        let i = self.index(x, y);
+        match &self.pixels {
+            Pixels::Rgba8(p) => [p[i], p[i + 1], p[i + 2], p[i + 3]],
+            Pixels::Rgba32F(p) => {
+                let c = |k: usize, encode: bool| {
+                    let v = if encode && self.color == ColorEncoding::Srgb { srgb_encode(p[i + k]) } else { p[i + k] };
+                    unorm8(v)
+                };
+                [c(0, true), c(1, true), c(2, true), c(3, false)]
+            }
+        }
     }
 
-    /// RGB8 rows, top first (the alpha channel is always opaque).
+    /// The value at (x, y) as stored: linear floats, or 8-bit values / 255.
+    pub fn value(&self, x: u32, y: u32) -> [f32; 4] {
+        let i = self.index(x, y);
+        match &self.pixels {
+            Pixels::Rgba8(p) => [0, 1, 2, 3].map(|k| p[i + k] as f32 / 255.0),
+            Pixels::Rgba32F(p) => [p[i], p[i + 1], p[i + 2], p[i + 3]],
+        }
+    }
+
+    /// The share of the pixel the scene's objects cover (its alpha: the target is cleared to
+    /// alpha 0 and every object writes 1, so with MSAA it is the covered share of samples).
+    pub fn coverage(&self, x: u32, y: u32) -> f32 {
+        self.value(x, y)[3]
+    }
+
+    /// Pixels with a NaN or infinite channel (never any in an 8-bit frame).
+    pub fn non_finite(&self) -> usize {
+        match &self.pixels {
+            Pixels::Rgba8(_) => 0,
+            Pixels::Rgba32F(p) => p.chunks_exact(4).filter(|c| c.iter().any(|x| !x.is_finite())).count(),
+        }
+    }
+
+    /// RGB8 rows, top first.
     pub fn rgb(&self) -> Vec<u8> {
-        self.pixels.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()
+        (0..self.height).flat_map(|y| (0..self.width).map(move |x| (x, y))).flat_map(|(x, y)| {
+            let p = self.pixel(x, y);
+            [p[0], p[1], p[2]]
+        })
+        .collect()
     }
 
-    /// Writes an RGB PNG (fast compression) to a temporary file beside `path` and renames it
-    /// into place, so `path` is either the old file or the complete new one, never a part.
-    pub fn save_png(&self, path: &Path) -> Result<()> {
-        let io_error = |source| Error::Io { path: path.to_path_buf(), source };
-        let dir = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p,
-            _ => Path::new("."),
-        };
-        let mut builder = tempfile::Builder::new();
-        builder.prefix(".vkshade-").suffix(".png.part");
-        #[cfg(unix)]
-        {
-            // As a plain create would make it (the temporary file's own default is 0600).
-            use std::os::unix::fs::PermissionsExt;
-            builder.permissions(std::fs::Permissions::from_mode(0o666));
+    /// Opaque RGBA32F rows, top first, linear (8-bit sRGB values are decoded).
+    pub fn rgba32f(&self) -> Vec<f32> {
+        match &self.pixels {
+            Pixels::Rgba32F(p) => p.chunks_exact(4).flat_map(|c| [c[0], c[1], c[2], 1.0]).collect(),
+            Pixels::Rgba8(p) => p
+                .chunks_exact(4)
+                .flat_map(|c| {
+                    let f = |v: u8| {
+                        let v = v as f32 / 255.0;
+                        if self.color == ColorEncoding::Srgb { srgb_decode(v) } else { v }
+                    };
+                    [f(c[0]), f(c[1]), f(c[2]), 1.0]
+                })
+                .collect(),
         }
-        let mut file = builder.tempfile_in(dir).map_err(io_error)?;
-        {
-            let mut writer = std::io::BufWriter::new(file.as_file_mut());
-            PngEncoder::new_with_quality(&mut writer, CompressionType::Fast, FilterType::Adaptive)
-                .write_image(&self.rgb(), self.width, self.height, ExtendedColorType::Rgb8)
-                .map_err(|source| Error::Image { path: path.to_path_buf(), source })?;
-            writer.flush().map_err(io_error)?;
-        }
-        file.as_file().sync_all().map_err(io_error)?;
-        file.persist(path).map_err(|e| io_error(e.error))?;
-        Ok(())
     }
+
+    /// Writes the frame in the format its extension names (`.png`, `.exr`).
+    pub fn save(&self, path: &Path) -> Result<()> {
+        match FileFormat::of(path) {
+            Some(FileFormat::Png) => self.save_png(path),
+            Some(FileFormat::Exr) => self.save_exr(path),
+            None => Err(Error::Io {
+                path: path.to_path_buf(),
+                source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "unknown image format; use .png or .exr"),
+            }),
+        }
+    }
+
+    /// An RGB PNG (fast compression), written atomically (see [`write_atomically`]).
+    pub fn save_png(&self, path: &Path) -> Result<()> {
+        write_atomically(path, ".png.part", |writer| {
+            PngEncoder::new_with_quality(writer, CompressionType::Fast, FilterType::Adaptive).write_image(
+                &self.rgb(),
+                self.width,
+                self.height,
+                ExtendedColorType::Rgb8,
+            )
+        })
+    }
+
+    /// An RGBA32F OpenEXR (linear values, opaque alpha), written atomically.
+    pub fn save_exr(&self, path: &Path) -> Result<()> {
+        let data = self.rgba32f();
+        write_atomically(path, ".exr.part", |writer| {
+            OpenExrEncoder::new(writer).write_image(bytemuck::cast_slice(&data), self.width, self.height, ExtendedColorType::Rgba32F)
+        })
+    }
+}
+
+/// Encodes into a temporary file beside `path` and renames it into place, so `path` is either
+/// the old file or the complete new one, never a part.
+fn write_atomically(
+    path: &Path,
+    suffix: &str,
+    encode: impl FnOnce(&mut BufWriter<&mut std::fs::File>) -> image::ImageResult<()>,
+) -> Result<()> {
+    let io_error = |source| Error::Io { path: path.to_path_buf(), source };
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".vkshade-").suffix(suffix);
+    #[cfg(unix)]
+    {
+        // As a plain create would make it (the temporary file's own default is 0600).
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let mut file = builder.tempfile_in(dir).map_err(io_error)?;
+    {
+        let mut writer = BufWriter::new(file.as_file_mut());
+        encode(&mut writer).map_err(|source| Error::Image { path: path.to_path_buf(), source })?;
+        writer.flush().map_err(io_error)?;
+    }
+    file.as_file().sync_all().map_err(io_error)?;
+    file.persist(path).map_err(|e| io_error(e.error))?;
+    Ok(())
+}
+
+/// A value in [0, 1] as 8-bit UNORM, rounded to nearest as a GPU stores it.
+pub fn unorm8(v: f32) -> u8 {
+    (v.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+/// The sRGB transfer function (IEC 61966-2-1).
+pub fn srgb_encode(linear: f32) -> f32 {
+    let c = linear.clamp(0.0, 1.0);
+    if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+}
+
+fn srgb_decode(encoded: f32) -> f32 {
+    if encoded <= 0.04045 { encoded / 12.92 } else { ((encoded + 0.055) / 1.055).powf(2.4) }
 }

@@ -25,7 +25,7 @@ pub struct LightStd140 {
     pub ls: [f32; 3],
     pub outer_angle: f32,
     pub att: [f32; 3],
-    pub cos_cutoff: f32,
+    pub cutoff: f32,
     pub pos: [f32; 3],
     pub exponent: f32,
     pub dir: [f32; 3],
@@ -107,7 +107,7 @@ impl From<&lighting::Light> for LightStd140 {
             ls: v3(l.Ls),
             outer_angle: l.outerAngle as f32,
             att: v3(l.att),
-            cos_cutoff: l.cosCutoff as f32,
+            cutoff: l.cutoff as f32,
             pos: v3(l.pos),
             exponent: l.exponent as f32,
             dir: v3(l.dir),
@@ -116,8 +116,10 @@ impl From<&lighting::Light> for LightStd140 {
     }
 }
 
-impl From<&lighting::SceneUniforms> for SceneBlock {
-    fn from(u: &lighting::SceneUniforms) -> Self {
+impl SceneBlock {
+    /// The block for the lighting frame whose origin is `origin` (the eye): light positions are
+    /// moved there in f64, before they are rounded to f32.
+    pub fn new(u: &lighting::SceneUniforms, origin: DVec3) -> Self {
         let mut block = SceneBlock {
             global_ambient: v3(u.uGlobalAmbient),
             num_lights: u.uLight.len() as i32,
@@ -135,7 +137,7 @@ impl From<&lighting::SceneUniforms> for SceneBlock {
             ..Default::default()
         };
         for (slot, light) in block.lights.iter_mut().zip(&u.uLight) {
-            *slot = light.into();
+            *slot = (&lighting::Light { pos: light.pos - origin, ..*light }).into();
         }
         block
     }
@@ -157,13 +159,19 @@ impl From<&lighting::Material> for MaterialStd140 {
 }
 
 impl ObjectBlock {
-    pub fn new(view_projection: DMat4, model: DMat4, normal: DMat3, viewpoint: DVec3, material: &lighting::Material) -> Self {
-        let n = normal.as_mat3();
+    /// The block of one object, in the lighting frame whose origin is the eye: the model matrix
+    /// is moved there in f64 (a scene far from the world origin keeps its precision), and the
+    /// normal matrix is scaled to a largest entry of 1 (only its directions matter, and extreme
+    /// scales would otherwise push normals towards f32's limits).
+    pub fn new(view_projection: DMat4, model: DMat4, normal: DMat3, eye: DVec3, material: &lighting::Material) -> Self {
+        let largest = normal.to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let n = (normal * (1.0 / largest)).as_mat3();
+        let model_in_frame = DMat4::from_translation(-eye) * model;
         ObjectBlock {
             model_view_projection: (view_projection * model).as_mat4().to_cols_array_2d(),
-            model: model.as_mat4().to_cols_array_2d(),
+            model: model_in_frame.as_mat4().to_cols_array_2d(),
             normal: [n.x_axis.extend(0.0).to_array(), n.y_axis.extend(0.0).to_array(), n.z_axis.extend(0.0).to_array()],
-            viewpoint: v3(viewpoint),
+            viewpoint: [0.0; 3],
             material: material.into(),
             ..Default::default()
         }

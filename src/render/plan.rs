@@ -5,7 +5,7 @@ use std::fmt;
 use ash::vk;
 
 use crate::lighting::{self, LightType};
-use crate::scene::{ColorEncoding, Interpolation, Mesh, Model, Scene};
+use crate::scene::{ColorEncoding, Interpolation, Mesh, Model, PixelFormat, Scene};
 
 /// The pipeline variant and attachments a scene needs. `Display` prints it, with what was left
 /// out and why.
@@ -17,6 +17,7 @@ pub struct Plan {
     pub requested_samples: u32,
     pub samples: u32,
     pub color: ColorEncoding,
+    pub format: PixelFormat,
     pub model: Model,
     pub interpolation: Interpolation,
     pub num_lights: usize,
@@ -61,6 +62,7 @@ impl Plan {
             requested_samples: scene.output.samples,
             samples,
             color: scene.output.color,
+            format: scene.output.format,
             model: scene.shading.model,
             interpolation: scene.shading.interpolation,
             num_lights: lights.len(),
@@ -76,10 +78,20 @@ impl Plan {
         sample_flag(self.samples)
     }
 
+    /// The colour target: 8-bit (encoded to sRGB on store where asked), or linear float.
     pub fn color_format(&self) -> vk::Format {
-        match self.color {
-            ColorEncoding::Linear => vk::Format::R8G8B8A8_UNORM,
-            ColorEncoding::Srgb => vk::Format::R8G8B8A8_SRGB,
+        match (self.format, self.color) {
+            (PixelFormat::Rgba32F, _) => vk::Format::R32G32B32A32_SFLOAT,
+            (PixelFormat::Rgba8, ColorEncoding::Linear) => vk::Format::R8G8B8A8_UNORM,
+            (PixelFormat::Rgba8, ColorEncoding::Srgb) => vk::Format::R8G8B8A8_SRGB,
+        }
+    }
+
+    /// Bytes per pixel of the colour target, as read back.
+    pub fn bytes_per_pixel(&self) -> u64 {
+        match self.format {
+            PixelFormat::Rgba8 => 4,
+            PixelFormat::Rgba32F => 16,
         }
     }
 

@@ -28,6 +28,17 @@ pub fn from_str(text: &str, path: &str) -> Result<Scene> {
 type S<T> = Spanned<T>;
 type Vec3 = [f64; 3];
 
+/// The largest colour component: the product of two (a light's colour and a material's) stays
+/// below f32's largest value, so the shader never computes inf * 0.
+const COLOUR_MAX: f64 = 1e18;
+
+/// Numbers go to the GPU as f32: 0, or a normal f32 (no overflow to inf, no flush to 0).
+const F32_RANGE: &str = "1.2e-38 to 3.4e38";
+
+fn fits_f32(x: f64) -> bool {
+    x == 0.0 || (f32::MIN_POSITIVE as f64..=f32::MAX as f64).contains(&x.abs())
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScene {
@@ -51,6 +62,7 @@ struct RawOutput {
     samples: Option<S<i64>>,
     background: Option<S<Vec3>>,
     color: Option<S<String>>,
+    format: Option<S<String>>,
 }
 
 #[derive(Deserialize)]
@@ -153,6 +165,7 @@ impl Context<'_> {
     fn finite(&self, value: &S<f64>, what: &str) -> Result<f64> {
         let x = *value.get_ref();
         self.check(value, x.is_finite(), || format!("{what} must be a finite number, got {x}"))?;
+        self.check(value, fits_f32(x), || format!("{what} must be 0 or of magnitude {F32_RANGE} (the GPU computes in f32), got {x:e}"))?;
         Ok(x)
     }
 
@@ -180,6 +193,9 @@ impl Context<'_> {
     fn vector(&self, value: &S<Vec3>, what: &str) -> Result<DVec3> {
         let v = *value.get_ref();
         self.check(value, v.iter().all(|c| c.is_finite()), || format!("{what} must be three finite numbers, got {v:?}"))?;
+        self.check(value, v.iter().all(|&c| fits_f32(c)), || {
+            format!("{what} components must be 0 or of magnitude {F32_RANGE} (the GPU computes in f32), got {v:?}")
+        })?;
         Ok(DVec3::from_array(v))
     }
 
@@ -195,10 +211,12 @@ impl Context<'_> {
         let v = self.vector(value, what)?;
         let ok = v.to_array().iter().all(|c| (0.0..=max).contains(c));
         self.check(value, ok, || {
-            if max.is_finite() {
+            if max < COLOUR_MAX {
                 format!("{what} components must be in [0, {max}], got {:?}", v.to_array())
-            } else {
+            } else if v.min_element() < 0.0 {
                 format!("{what} components must be >= 0, got {:?}", v.to_array())
+            } else {
+                format!("{what} components must be at most 1e18 (a light's colour times a material's must stay finite in f32), got {:?}", v.to_array())
             }
         })?;
         Ok(v)
@@ -244,7 +262,14 @@ impl Context<'_> {
 
     fn output(&self, raw: Option<RawOutput>) -> Result<Output> {
         let Some(raw) = raw else {
-            return Ok(Output { width: 800, height: 600, samples: 1, background: DVec3::ZERO, color: ColorEncoding::Linear });
+            return Ok(Output {
+                width: 800,
+                height: 600,
+                samples: 1,
+                background: DVec3::ZERO,
+                color: ColorEncoding::Linear,
+                format: PixelFormat::Rgba8,
+            });
         };
         let samples = raw.samples.as_ref().map_or(Ok::<u32, Error>(1), |s| {
             let n = *s.get_ref();
@@ -257,6 +282,7 @@ impl Context<'_> {
             samples,
             background: self.color(&raw.background, DVec3::ZERO, 1.0, "background")?,
             color: self.choice(&raw.color, ColorEncoding::Linear, &[("linear", ColorEncoding::Linear), ("srgb", ColorEncoding::Srgb)], "color encoding")?,
+            format: self.choice(&raw.format, PixelFormat::Rgba8, &[("rgba8", PixelFormat::Rgba8), ("rgba32f", PixelFormat::Rgba32F)], "pixel format")?,
         })
     }
 
@@ -342,7 +368,7 @@ impl Context<'_> {
         Ok(Shading {
             model,
             interpolation,
-            global_ambient: self.color(&raw.global_ambient, DVec3::ZERO, f64::INFINITY, "global_ambient")?,
+            global_ambient: self.color(&raw.global_ambient, DVec3::ZERO, COLOUR_MAX, "global_ambient")?,
             two_sided: raw.two_sided.unwrap_or(false),
             toon,
             gooch,
@@ -396,9 +422,9 @@ impl Context<'_> {
         };
         Ok(Light {
             kind,
-            ambient: self.color(&raw.ambient, DVec3::ZERO, f64::INFINITY, "ambient")?,
-            diffuse: self.color(&raw.diffuse, DVec3::ONE, f64::INFINITY, "diffuse")?,
-            specular: self.color(&raw.specular, DVec3::ONE, f64::INFINITY, "specular")?,
+            ambient: self.color(&raw.ambient, DVec3::ZERO, COLOUR_MAX, "ambient")?,
+            diffuse: self.color(&raw.diffuse, DVec3::ONE, COLOUR_MAX, "diffuse")?,
+            specular: self.color(&raw.specular, DVec3::ONE, COLOUR_MAX, "specular")?,
             attenuation,
         })
     }
@@ -439,7 +465,7 @@ impl Context<'_> {
     }
 
     fn material(&self, raw: &RawMaterial, name: &str) -> Result<Material> {
-        let color = |v: &S<Vec3>, what: &str| self.color(&Some(v.clone()), DVec3::ZERO, f64::INFINITY, &format!("material {name}: {what}"));
+        let color = |v: &S<Vec3>, what: &str| self.color(&Some(v.clone()), DVec3::ZERO, COLOUR_MAX, &format!("material {name}: {what}"));
         let shininess = self.non_negative(&raw.shininess, "shininess")?;
         Ok(Material {
             ambient: color(&raw.ambient, "ambient")?,
@@ -447,7 +473,7 @@ impl Context<'_> {
             specular: color(&raw.specular, "specular")?,
             shininess,
             blinn_shininess: raw.blinn_shininess.as_ref().map(|b| self.non_negative(b, "blinn_shininess")).transpose()?,
-            emission: self.color(&raw.emission, DVec3::ZERO, f64::INFINITY, "emission")?,
+            emission: self.color(&raw.emission, DVec3::ZERO, COLOUR_MAX, "emission")?,
             surface: raw.surface.as_ref().map(|s| color(s, "surface")).transpose()?,
         })
     }
@@ -516,7 +542,15 @@ mod tests {
              [[objects]]\nmesh = \"sphere\"\nmaterial = \"gold\"\n"
         );
         let s = from_str(&text, "t").unwrap();
-        assert_eq!(s.output, Output { width: 800, height: 600, samples: 1, background: DVec3::ZERO, color: ColorEncoding::Linear });
+        let output = Output {
+            width: 800,
+            height: 600,
+            samples: 1,
+            background: DVec3::ZERO,
+            color: ColorEncoding::Linear,
+            format: PixelFormat::Rgba8,
+        };
+        assert_eq!(s.output, output);
         assert_eq!((s.camera.up, s.camera.fov_y, s.camera.near, s.camera.far), (DVec3::Y, 45.0, 0.1, None));
         assert_eq!(s.shading, Shading::default());
         let l = &s.lights[0];

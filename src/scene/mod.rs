@@ -36,6 +36,15 @@ pub enum ColorEncoding {
     Srgb,
 }
 
+/// What the frame is rendered into and read back as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PixelFormat {
+    /// 8 bits per channel (PNG).
+    Rgba8,
+    /// 32-bit float per channel, linear (OpenEXR): errors below 1/255 and NaN stay visible.
+    Rgba32F,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Output {
     pub width: u32,
@@ -44,6 +53,7 @@ pub struct Output {
     pub samples: u32,
     pub background: DVec3,
     pub color: ColorEncoding,
+    pub format: PixelFormat,
 }
 
 #[derive(Clone, Debug, PartialEq)]

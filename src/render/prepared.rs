@@ -1,0 +1,261 @@
+//! A scene's GPU resources, made once and drawn as often as wanted: the pipelines its plan
+//! names, its attachments, uniforms and geometry, and the readback buffer.
+//!
+//! `Renderer::render` is `prepare` then [`Prepared::draw`]. Drawing one `Prepared` again costs
+//! only the frame itself, which is what timing needs (the study, the stability suite, benches);
+//! [`Prepared::record`] puts the render pass into any command buffer.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use super::{gpu, Frame, ObjectPlan, Pixels, Plan, DEPTH_FORMAT};
+use crate::error::Result;
+use crate::lighting;
+use crate::scene::{Mesh, PixelFormat, Scene};
+use crate::vk::{
+    Buffer, Commands, DescriptorPool, DescriptorSetLayout, Device, Framebuffer, GraphicsPipeline, Image, PipelineLayout,
+    RenderPass, Timestamps,
+};
+
+/// Everything one frame of a scene needs on the device. Field order is drop order; the GPU is
+/// idle whenever a `Prepared` can be dropped, since [`Prepared::draw`] waits for its frame.
+pub struct Prepared {
+    pub plan: Plan,
+    /// Wall time spent creating the pipelines this scene needed that were not cached yet: the
+    /// driver's shader compile, kept out of frame times.
+    pub compile_time: Duration,
+    timestamps: Option<Timestamps>,
+    staging: Buffer,
+    geometry: Vec<Geometry>,
+    uniforms: Uniforms,
+    target: Target,
+    /// Per object, the pipeline it is drawn with.
+    pipelines: Vec<Arc<GraphicsPipeline>>,
+    pipeline_layout: Arc<PipelineLayout>,
+    pass: Arc<RenderPass>,
+    clear: [vk::ClearValue; 2],
+    device: Arc<Device>,
+}
+
+/// What `Prepared::new` needs from the renderer's caches.
+pub(super) struct Parts<'a> {
+    pub device: &'a Arc<Device>,
+    pub set_layout: &'a DescriptorSetLayout,
+    pub pipeline_layout: &'a Arc<PipelineLayout>,
+    pub pass: Arc<RenderPass>,
+    pub pipelines: Vec<Arc<GraphicsPipeline>>,
+    pub compile_time: Duration,
+}
+
+impl Prepared {
+    pub(super) fn new(parts: Parts<'_>, scene: &Scene, meshes: &[Mesh], plan: Plan) -> Result<Self> {
+        let device = parts.device;
+        let target = Target::new(device, &parts.pass, &plan)?;
+        let uniforms = Uniforms::new(device, parts.set_layout, scene)?;
+        let geometry = meshes
+            .iter()
+            .zip(&plan.objects)
+            .map(|(mesh, object)| Geometry::new(device, mesh, object, plan.vertex_normals()))
+            .collect::<Result<Vec<_>>>()?;
+        let staging = Buffer::new(
+            device,
+            "readback",
+            plan.bytes_per_pixel() * plan.width as u64 * plan.height as u64,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?;
+        let bg = scene.output.background.as_vec3();
+        let clear = [
+            // Alpha 0: a pixel's alpha is then the share of it the objects cover.
+            vk::ClearValue { color: vk::ClearColorValue { float32: [bg.x, bg.y, bg.z, 0.0] } },
+            // Reversed Z: the far plane (or infinity) is 0.
+            vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } },
+        ];
+        Ok(Prepared {
+            plan,
+            compile_time: parts.compile_time,
+            timestamps: Timestamps::new(device)?,
+            staging,
+            geometry,
+            uniforms,
+            target,
+            pipelines: parts.pipelines,
+            pipeline_layout: Arc::clone(parts.pipeline_layout),
+            pass: parts.pass,
+            clear,
+            device: Arc::clone(device),
+        })
+    }
+
+    /// Records the render pass, begin to end, into `cmd` (outside any render pass). The target
+    /// ends ready for a transfer read.
+    pub fn record(&self, cmd: vk::CommandBuffer) {
+        let extent = self.target.framebuffer.extent;
+        let begin = vk::RenderPassBeginInfo::default()
+            .render_pass(self.pass.raw)
+            .framebuffer(self.target.framebuffer.raw)
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .clear_values(&self.clear);
+        let viewport = vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: extent.width as f32,
+            height: extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        // SAFETY: `cmd` is recording (the caller's promise); every handle used is owned by self,
+        // which the caller keeps alive until the GPU has finished with the command buffer.
+        unsafe {
+            let raw = &self.device.raw;
+            raw.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
+            raw.cmd_set_viewport(cmd, 0, &[viewport]);
+            raw.cmd_set_scissor(cmd, 0, &[vk::Rect2D { offset: vk::Offset2D::default(), extent }]);
+            for (i, (geometry, pipeline)) in self.geometry.iter().zip(&self.pipelines).enumerate() {
+                raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
+                raw.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.pipeline_layout.raw,
+                    0,
+                    &[self.uniforms.pool.sets[i]],
+                    &[],
+                );
+                raw.cmd_bind_vertex_buffers(cmd, 0, &[geometry.vertices.raw], &[0]);
+                raw.cmd_bind_index_buffer(cmd, geometry.indices.raw, 0, vk::IndexType::UINT32);
+                raw.cmd_draw_indexed(cmd, geometry.count, 1, 0, 0, 0);
+            }
+            raw.cmd_end_render_pass(cmd);
+        }
+    }
+
+    /// Renders one frame, waits for it and reads it back, with the GPU time of the render pass.
+    pub fn draw(&self) -> Result<Frame> {
+        let commands = Commands::new(&self.device)?;
+        if let Some(t) = &self.timestamps {
+            t.reset(&commands);
+            t.write(&commands, 0);
+        }
+        self.record(commands.buffer);
+        if let Some(t) = &self.timestamps {
+            t.write(&commands, 1);
+        }
+        commands.copy_image_to_buffer(self.target.readback_image(), &self.staging);
+        commands.submit_and_wait()?;
+        let bytes = self.staging.mapped();
+        let pixels = match self.plan.format {
+            PixelFormat::Rgba8 => Pixels::Rgba8(bytes.to_vec()),
+            PixelFormat::Rgba32F => Pixels::Rgba32F(bytemuck::pod_collect_to_vec(bytes)),
+        };
+        Ok(Frame {
+            width: self.plan.width,
+            height: self.plan.height,
+            pixels,
+            color: self.plan.color,
+            gpu_time: self.timestamps.as_ref().map(|t| t.elapsed()).transpose()?,
+        })
+    }
+}
+
+/// The attachments of one frame and their framebuffer. Field order is drop order.
+struct Target {
+    framebuffer: Framebuffer,
+    /// The single-sample image the colour attachment resolves into, with MSAA.
+    resolve: Option<Image>,
+    _depth: Image,
+    color: Image,
+}
+
+impl Target {
+    fn new(device: &Arc<Device>, pass: &RenderPass, plan: &Plan) -> Result<Self> {
+        let extent = vk::Extent2D { width: plan.width, height: plan.height };
+        let (format, samples, msaa) = (plan.color_format(), plan.sample_count(), plan.samples > 1);
+        // Multisampled images never leave the pass: transient. The one read back is a copy source.
+        let color_usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
+            | if msaa { vk::ImageUsageFlags::TRANSIENT_ATTACHMENT } else { vk::ImageUsageFlags::TRANSFER_SRC };
+        let color = Image::new(device, "colour", extent, format, samples, color_usage)?;
+        let depth_usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
+        let depth = Image::new(device, "depth", extent, DEPTH_FORMAT, samples, depth_usage)?;
+        let resolve = if msaa {
+            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+            Some(Image::new(device, "resolve", extent, format, vk::SampleCountFlags::TYPE_1, usage)?)
+        } else {
+            None
+        };
+        let mut attachments = vec![&color, &depth];
+        attachments.extend(resolve.as_ref());
+        let framebuffer = Framebuffer::new(device, pass, &attachments)?;
+        Ok(Target { framebuffer, resolve, _depth: depth, color })
+    }
+
+    /// What is read back: the colour image, or with MSAA the resolve target.
+    fn readback_image(&self) -> &Image {
+        self.resolve.as_ref().unwrap_or(&self.color)
+    }
+}
+
+/// The scene block once and one ObjectBlock per object at an aligned stride, with a descriptor
+/// set per object pointing at both.
+struct Uniforms {
+    pool: DescriptorPool,
+    _objects: Buffer,
+    _scene: Buffer,
+}
+
+impl Uniforms {
+    fn new(device: &Arc<Device>, layout: &DescriptorSetLayout, scene: &Scene) -> Result<Self> {
+        let eye = scene.camera.eye;
+        let block = gpu::SceneBlock::new(&lighting::SceneUniforms::from_scene(scene), eye);
+        let scene_buffer = Buffer::with_data(device, "scene", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(&block))?;
+        let aspect = scene.output.width as f64 / scene.output.height as f64;
+        let view_projection = scene.camera.projection(aspect) * scene.camera.view();
+        let align = device.min_uniform_offset_alignment();
+        let block_size = std::mem::size_of::<gpu::ObjectBlock>() as u64;
+        let stride = block_size.div_ceil(align) * align;
+        let size = stride * scene.objects.len().max(1) as u64;
+        let mut objects = Buffer::new(device, "objects", size, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?;
+        let pool = DescriptorPool::new(device, layout, scene.objects.len() as u32)?;
+        for (i, object) in scene.objects.iter().enumerate() {
+            let block = gpu::ObjectBlock::new(
+                view_projection,
+                object.model_matrix(),
+                object.normal_matrix(),
+                eye,
+                &lighting::Material::from_scene(&object.material),
+            );
+            let offset = i as u64 * stride;
+            objects.write(offset as usize, bytemuck::bytes_of(&block));
+            pool.write(layout, i, &[(&scene_buffer, 0, scene_buffer.size), (&objects, offset, block_size)]);
+        }
+        Ok(Uniforms { pool, _objects: objects, _scene: scene_buffer })
+    }
+}
+
+/// One object's vertex and index buffers.
+struct Geometry {
+    vertices: Buffer,
+    indices: Buffer,
+    count: u32,
+}
+
+impl Geometry {
+    /// Positions with normals, or (flat shading) positions only; indices rewound for mirrors.
+    fn new(device: &Arc<Device>, mesh: &Mesh, object: &ObjectPlan, normals: bool) -> Result<Self> {
+        let mut indices = mesh.indices.clone();
+        if object.flip_winding {
+            indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+        }
+        let usage = vk::BufferUsageFlags::VERTEX_BUFFER;
+        let vertices = if normals {
+            Buffer::with_data(device, "vertices", usage, &mesh.interleaved())?
+        } else {
+            Buffer::with_data(device, "positions", usage, &mesh.positions)?
+        };
+        let count = indices.len() as u32;
+        let indices = Buffer::with_data(device, "indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices)?;
+        Ok(Geometry { vertices, indices, count })
+    }
+}
