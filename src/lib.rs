@@ -20,6 +20,7 @@ pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod sheet;
+pub mod study;
 pub mod vk;
 
 pub use error::{Error, Result};

@@ -150,6 +150,9 @@ fn every_example_scene_has_a_golden_test() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue; // scenes/study/ is the study's set (tests/study.rs)
+        }
         let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
         assert!(SCENES.contains(&stem.as_str()), "scenes/{stem}.toml has no golden test");
     }

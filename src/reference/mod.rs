@@ -1,14 +1,24 @@
-//! The CPU reference renderer: one ray per pixel centre through the same triangles the GPU
-//! draws, and the f64 twin of the lighting evaluated where the scene's interpolation says:
-//! Phong at the hit, from the normal interpolated as the rasteriser interpolates it; Gouraud at
-//! the triangle's vertices, the colours then interpolated barycentrically; flat once per
-//! triangle, at its first vertex with its face normal. Slow and exact; for tests and error
-//! reports.
+//! The CPU references, in f64 with the twin of the lighting (`crate::lighting`).
+//!
+//! [`Reference`] (this file) casts one ray per pixel centre through the same triangles the GPU
+//! draws, and evaluates the lighting where the scene's interpolation says: Phong at the hit,
+//! from the normal interpolated as the rasteriser interpolates it; Gouraud at the triangle's
+//! vertices, the colours then interpolated barycentrically; flat once per triangle, at its
+//! first vertex with its face normal. It checks that the GPU computes what it should; it cannot
+//! see tessellation error. [`exact::Exact`] intersects the built-in shapes themselves and
+//! lights the exact surface: the image every shading choice approximates.
 
-use glam::{DMat3, DMat4, DVec3};
+use glam::{DMat3, DVec3};
 
 use crate::lighting::{self, Material, SceneUniforms, Shader};
 use crate::scene::{ColorEncoding, Interpolation, Scene};
+
+pub mod exact;
+mod rays;
+mod shapes;
+
+pub use exact::{standard_sample_positions, Exact, ExactImage};
+use rays::Rays;
 
 struct WorldMesh {
     /// Object space, as the vertex buffer holds them (flat shading's face normals use these).
@@ -48,14 +58,7 @@ pub struct Reference {
     two_sided: bool,
     background: DVec3,
     color: ColorEncoding,
-    eye: DVec3,
-    camera_to_world: DMat4,
-    tan_half_fov: f64,
-    aspect: f64,
-    near: f64,
-    far: f64,
-    width: u32,
-    height: u32,
+    rays: Rays,
 }
 
 impl Reference {
@@ -91,7 +94,6 @@ impl Reference {
                 }
             })
             .collect();
-        let camera = &scene.camera;
         Reference {
             objects,
             uniforms: SceneUniforms::from_scene(scene),
@@ -99,34 +101,19 @@ impl Reference {
             two_sided: scene.shading.two_sided,
             background: scene.output.background,
             color: scene.output.color,
-            eye: camera.eye,
-            camera_to_world: camera.view().inverse(),
-            tan_half_fov: (camera.fov_y.to_radians() * 0.5).tan(),
-            aspect: scene.output.width as f64 / scene.output.height as f64,
-            near: camera.near,
-            far: camera.far.unwrap_or(f64::INFINITY),
-            width: scene.output.width,
-            height: scene.output.height,
+            rays: Rays::new(scene),
         }
-    }
-
-    /// The world-space direction through the image point (x, y) in pixels (y down), scaled so
-    /// that its component along the view axis is 1: the ray parameter is the view depth.
-    fn ray(&self, x: f64, y: f64) -> DVec3 {
-        let ndc_x = 2.0 * x / self.width as f64 - 1.0;
-        let ndc_y = 2.0 * y / self.height as f64 - 1.0;
-        let view = DVec3::new(ndc_x * self.tan_half_fov * self.aspect, -ndc_y * self.tan_half_fov, -1.0);
-        self.camera_to_world.transform_vector3(view)
     }
 
     /// The nearest surface through the image point (x, y), in pixels.
     pub fn hit(&self, x: f64, y: f64) -> Option<Hit> {
-        let dir = self.ray(x, y);
+        let dir = self.rays.dir(x, y);
+        let eye = self.rays.eye;
         let unit = dir.normalize();
         let mut best: Option<Hit> = None;
         for (index, object) in self.objects.iter().enumerate() {
             // Skip objects whose bounding sphere the ray misses.
-            let to_centre = object.centre - self.eye;
+            let to_centre = object.centre - eye;
             let along = to_centre.dot(unit);
             if to_centre.length_squared() - along * along > object.radius * object.radius * 1.0001 + 1e-12 {
                 continue;
@@ -146,7 +133,7 @@ impl Reference {
                 if det.abs() < 1e-300 {
                     continue;
                 }
-                let tvec = self.eye - p0;
+                let tvec = eye - p0;
                 let u = tvec.dot(pvec) / det;
                 let qvec = tvec.cross(e1);
                 let v = dir.dot(qvec) / det;
@@ -154,7 +141,7 @@ impl Reference {
                     continue;
                 }
                 let depth = e2.dot(qvec) / det;
-                if depth < self.near || depth > self.far || best.is_some_and(|h| h.depth <= depth) {
+                if depth < self.rays.near || depth > self.rays.far || best.is_some_and(|h| h.depth <= depth) {
                     continue;
                 }
                 let w = 1.0 - u - v;
@@ -162,7 +149,7 @@ impl Reference {
                     object: index,
                     triangle,
                     depth,
-                    position: self.eye + dir * depth,
+                    position: eye + dir * depth,
                     normal: object.normals[a] * w + object.normals[b] * u + object.normals[c] * v,
                     barycentric: [w, u, v],
                     front_facing,
@@ -181,7 +168,7 @@ impl Reference {
         // What the stages compute at a point: the model with the normal turned for back faces.
         let lit = |p: DVec3, n: DVec3, back: bool| {
             let n = if back { -n } else { n };
-            shader.illuminate(p, n, lighting::safe_normalize(self.eye - p))
+            shader.illuminate(p, n, lighting::safe_normalize(self.rays.eye - p))
         };
         match self.interpolation {
             Interpolation::Phong => lit(hit.position, lighting::safe_normalize(hit.normal), back),
@@ -212,10 +199,7 @@ impl Reference {
             Some(hit) => self.shade(&hit),
             None => self.background,
         };
-        match self.color {
-            ColorEncoding::Linear => linear,
-            ColorEncoding::Srgb => DVec3::from_array(linear.to_array().map(srgb_encode)),
-        }
+        encode(linear, self.color)
     }
 
     /// True where the pixel is well inside one smooth surface: the rays through its centre and
@@ -251,6 +235,14 @@ impl Reference {
     /// 8-bit UNORM of a colour, rounded to nearest as the GPU stores it.
     pub fn to_unorm(c: DVec3) -> [u8; 3] {
         c.to_array().map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
+    }
+}
+
+/// A linear colour as an image with `color` encoding stores it.
+pub fn encode(linear: DVec3, color: ColorEncoding) -> DVec3 {
+    match color {
+        ColorEncoding::Linear => linear,
+        ColorEncoding::Srgb => DVec3::from_array(linear.to_array().map(srgb_encode)),
     }
 }
 

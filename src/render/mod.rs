@@ -87,6 +87,25 @@ impl Renderer {
         self.device.validation_log()
     }
 
+    /// The MSAA sample counts the device offers for colour and depth together, ascending.
+    pub fn sample_counts(&self) -> Vec<u32> {
+        let offered = self.device.framebuffer_sample_counts();
+        [1, 2, 4, 8].into_iter().filter(|&n| offered.contains(plan::sample_flag(n))).collect()
+    }
+
+    /// Where in a pixel the device puts `samples` MSAA samples (x right, y down, in [0, 1)).
+    pub fn sample_positions(&self, samples: u32) -> Result<&'static [(f64, f64)]> {
+        let standard = if samples == 1 || self.device.standard_sample_locations() {
+            crate::reference::standard_sample_positions(samples)
+        } else {
+            None
+        };
+        standard.ok_or_else(|| Error::Unsupported {
+            device: self.device_description(),
+            what: format!("{samples}x MSAA at Vulkan's standard sample positions"),
+        })
+    }
+
     /// What rendering `scene` would use and leave out.
     pub fn plan(&self, scene: &Scene) -> Plan {
         self.meshes_and_plan(scene).1

@@ -335,18 +335,8 @@ impl Context<'_> {
     fn shading(&self, raw: Option<RawShading>) -> Result<Shading> {
         let defaults = Shading::default();
         let Some(raw) = raw else { return Ok(defaults) };
-        let model = self.choice(
-            &raw.model,
-            Model::Phong,
-            &[("phong", Model::Phong), ("blinn-phong", Model::BlinnPhong), ("toon", Model::Toon), ("gooch", Model::Gooch), ("unlit", Model::Unlit)],
-            "shading model",
-        )?;
-        let interpolation = self.choice(
-            &raw.interpolation,
-            Interpolation::Phong,
-            &[("flat", Interpolation::Flat), ("gouraud", Interpolation::Gouraud), ("phong", Interpolation::Phong)],
-            "interpolation",
-        )?;
+        let model = self.choice(&raw.model, Model::Phong, MODELS, "shading model")?;
+        let interpolation = self.choice(&raw.interpolation, Interpolation::Phong, INTERPOLATIONS, "interpolation")?;
         let toon = match raw.toon {
             Some(t) => Toon {
                 bands: self.integer(&t.bands, 4, 1, 256, "toon bands")? as u32,
@@ -481,11 +471,11 @@ impl Context<'_> {
     fn object(&self, spanned: &S<RawObject>, materials: &BTreeMap<&str, Material>) -> Result<Object> {
         let raw = spanned.get_ref();
         let name = raw.mesh.get_ref().as_str();
-        let (mesh, min_segments) = match name {
-            "sphere" => (MeshSource::Sphere, 4),
-            "cube" => (MeshSource::Cube, 1),
-            "plane" => (MeshSource::Plane, 1),
-            "torus" => (MeshSource::Torus, 6),
+        let mesh = match name {
+            "sphere" => MeshSource::Sphere,
+            "cube" => MeshSource::Cube,
+            "plane" => MeshSource::Plane,
+            "torus" => MeshSource::Torus,
             path if path.ends_with(".gltf") || path.ends_with(".glb") => {
                 return Err(self.error(raw.mesh.span(), "glTF meshes are not yet supported; built-in meshes: sphere, cube, plane, torus"))
             }
@@ -493,7 +483,8 @@ impl Context<'_> {
                 return Err(self.error(raw.mesh.span(), format!("unknown mesh \"{other}\"; expected sphere, cube, plane, torus or a .gltf/.glb path")))
             }
         };
-        let segments = self.integer(&raw.segments, 64, min_segments, 4096, &format!("segments of a {name}"))? as u32;
+        let (min, max) = (mesh.min_segments() as i64, MAX_SEGMENTS as i64);
+        let segments = self.integer(&raw.segments, 64, min, max, &format!("segments of a {name}"))? as u32;
         let Some(material_name) = &raw.material else {
             return Err(self.error(raw.mesh.span(), "this object needs a `material` (a classic table name or a [materials] key)"));
         };

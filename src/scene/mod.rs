@@ -109,6 +109,31 @@ pub enum Interpolation {
     Phong,
 }
 
+/// The scene file's names of the models, in the lecture's order.
+pub const MODELS: &[(&str, Model)] = &[
+    ("phong", Model::Phong),
+    ("blinn-phong", Model::BlinnPhong),
+    ("toon", Model::Toon),
+    ("gooch", Model::Gooch),
+    ("unlit", Model::Unlit),
+];
+
+/// The scene file's names of the interpolations.
+pub const INTERPOLATIONS: &[(&str, Interpolation)] =
+    &[("flat", Interpolation::Flat), ("gouraud", Interpolation::Gouraud), ("phong", Interpolation::Phong)];
+
+impl Model {
+    pub fn name(self) -> &'static str {
+        MODELS.iter().find(|m| m.1 == self).expect("every model is listed").0
+    }
+}
+
+impl Interpolation {
+    pub fn name(self) -> &'static str {
+        INTERPOLATIONS.iter().find(|m| m.1 == self).expect("every interpolation is listed").0
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Toon {
     pub bands: u32,
@@ -225,6 +250,30 @@ pub enum MeshSource {
     Plane,
     Torus,
 }
+
+impl MeshSource {
+    /// The scene file's name of the mesh.
+    pub fn name(&self) -> &'static str {
+        match self {
+            MeshSource::Sphere => "sphere",
+            MeshSource::Cube => "cube",
+            MeshSource::Plane => "plane",
+            MeshSource::Torus => "torus",
+        }
+    }
+
+    /// The fewest `segments` the mesh can be built with (the cube ignores them).
+    pub fn min_segments(&self) -> u32 {
+        match self {
+            MeshSource::Sphere => 4,
+            MeshSource::Cube | MeshSource::Plane => 1,
+            MeshSource::Torus => 6,
+        }
+    }
+}
+
+/// The most `segments` a built-in mesh may have.
+pub const MAX_SEGMENTS: u32 = 4096;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {

@@ -183,6 +183,11 @@ impl Device {
         self.geometry_shader
     }
 
+    /// Whether multisampled images use Vulkan's standard sample positions.
+    pub fn standard_sample_locations(&self) -> bool {
+        self.properties.limits.standard_sample_locations == vk::TRUE
+    }
+
     pub fn max_image_dimension(&self) -> u32 {
         self.properties.limits.max_image_dimension2_d
     }

@@ -1,0 +1,118 @@
+//! Error of a frame against the exact image, in 8-bit steps (1/255).
+//!
+//! Two sets of pixels: **all** the pixels the exact image or the frame covers (silhouette error
+//! included: a tessellated outline, MSAA's coverage), and the **interior**, pixels whose 5 x 5
+//! neighbourhood of pixel centres lies on one smooth piece of one object in the exact image
+//! (only shading error: interpolation, tessellation of the normals and positions). Per pixel,
+//! the error is the largest of its three channel errors; RMSE runs over every channel value.
+
+use crate::reference::ExactImage;
+use crate::render::Frame;
+
+/// The half-width of the interior's neighbourhood: 2 makes it 5 x 5.
+pub const INTERIOR_RADIUS: u32 = 2;
+
+/// Error figures over one set of pixels, in 8-bit steps.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Errors {
+    pub pixels: usize,
+    pub rmse: f64,
+    pub max: f64,
+    /// 99th percentile of the per-pixel error.
+    pub p99: f64,
+    /// Shares (0..1) of pixels whose error exceeds 2 and 8 steps.
+    pub over2: f64,
+    pub over8: f64,
+}
+
+impl Errors {
+    /// 20 log10(255 / RMSE); infinite for an exact match.
+    pub fn psnr_db(&self) -> f64 {
+        20.0 * (255.0 / self.rmse).log10()
+    }
+
+    fn of(mut per_pixel: Vec<f64>, sum_squares: f64) -> Errors {
+        let pixels = per_pixel.len();
+        if pixels == 0 {
+            return Errors::default();
+        }
+        per_pixel.sort_by(f64::total_cmp);
+        let share = |limit: f64| per_pixel.iter().filter(|&&e| e > limit).count() as f64 / pixels as f64;
+        // Nearest rank: the smallest error that at least 99 % of pixels do not exceed.
+        let rank = ((0.99 * pixels as f64).ceil() as usize).clamp(1, pixels) - 1;
+        Errors {
+            pixels,
+            rmse: (sum_squares / (3 * pixels) as f64).sqrt(),
+            max: per_pixel[pixels - 1],
+            p99: per_pixel[rank],
+            over2: share(2.0),
+            over8: share(8.0),
+        }
+    }
+}
+
+/// A frame's error over all covered pixels and over the interior.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Measured {
+    pub all: Errors,
+    pub interior: Errors,
+}
+
+/// The frame's error against the exact image. An 8-bit frame is compared as stored (encoded
+/// where the scene asks for sRGB); a float frame in linear values. A non-finite channel counts
+/// as the largest error there is (255 steps).
+pub fn measure(frame: &Frame, exact: &ExactImage) -> Measured {
+    assert_eq!((frame.width, frame.height), (exact.width, exact.height), "frame and exact image differ in size");
+    let (mut all, mut interior) = ((Vec::new(), 0.0), (Vec::new(), 0.0));
+    for y in 0..frame.height {
+        for x in 0..frame.width {
+            let pixel = exact.at(x, y);
+            if pixel.coverage == 0.0 && frame.coverage(x, y) <= 0.0 {
+                continue;
+            }
+            let want = if frame.is_float() { pixel.linear } else { exact.encoded(x, y) } * 255.0;
+            let got = frame.value(x, y);
+            let (mut worst, mut squares) = (0.0f64, 0.0);
+            for c in 0..3 {
+                let e = (got[c] as f64 * 255.0 - want[c]).abs();
+                let e = if e.is_finite() { e } else { 255.0 };
+                worst = worst.max(e);
+                squares += e * e;
+            }
+            all.0.push(worst);
+            all.1 += squares;
+            if exact.is_interior(x, y, INTERIOR_RADIUS) {
+                interior.0.push(worst);
+                interior.1 += squares;
+            }
+        }
+    }
+    Measured { all: Errors::of(all.0, all.1), interior: Errors::of(interior.0, interior.1) }
+}
+
+/// FLIP (NVIDIA's perceptual difference, LDR, at 67 pixels per degree) between the 8-bit frame
+/// and the exact image rounded to 8 bits, averaged over the pixels either covers. The images
+/// are taken as displayed: their 8-bit values as sRGB.
+pub fn flip_mean(frame: &Frame, exact: &ExactImage) -> f64 {
+    let (w, h) = (frame.width, frame.height);
+    let reference: Vec<u8> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .flat_map(|(x, y)| exact.encoded(x, y).to_array().map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8))
+        .collect();
+    let map = nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(w, h, &reference),
+        nv_flip::FlipImageRgb8::with_data(w, h, &frame.rgb()),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    )
+    .to_vec();
+    let (mut sum, mut n) = (0.0, 0usize);
+    for y in 0..h {
+        for x in 0..w {
+            if exact.at(x, y).coverage > 0.0 || frame.coverage(x, y) > 0.0 {
+                sum += map[(y * w + x) as usize] as f64;
+                n += 1;
+            }
+        }
+    }
+    if n == 0 { 0.0 } else { sum / n as f64 }
+}

@@ -1,0 +1,299 @@
+//! The error-against-run-time study: for every shading choice (model x interpolation x
+//! tessellation x MSAA samples, and resolution for one scene), the GPU time of a frame and its
+//! error against the exact image ([`crate::reference::Exact`]), so a user can pick the cheapest
+//! choice within an error budget.
+//!
+//! Each configuration is rendered twice: 8-bit (the PNG that `Config::command` reproduces; its
+//! frames are the ones timed) and RGBA32F (the error before rounding to 8 bits, and the count of
+//! non-finite pixels). `report` writes the tables, `plot` the error-against-time plots.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use crate::error::{Error, Result};
+use crate::reference::{Exact, ExactImage};
+use crate::render::{timing, Renderer};
+use crate::scene::{Interpolation, Model, PixelFormat, Scene};
+
+pub mod metrics;
+mod plot;
+mod report;
+
+
+pub mod stiff;
+
+pub use metrics::{Errors, Measured};
+pub use plot::plot;
+pub use report::{write_csv, write_markdown, CSV_HEADER};
+
+/// A scene of the study, as loaded from its file.
+pub struct StudyScene {
+    /// The file's stem: `point_sphere`.
+    pub name: String,
+    pub path: PathBuf,
+    pub scene: Scene,
+}
+
+impl StudyScene {
+    /// Every `*.toml` in `dir`, by name.
+    pub fn load_dir(dir: &Path) -> Result<Vec<StudyScene>> {
+        let io = |source| Error::Io { path: dir.to_path_buf(), source };
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+            .map_err(io)?
+            .map(|entry| entry.map(|e| e.path()).map_err(io))
+            .collect::<Result<Vec<_>>>()?;
+        paths.retain(|p| p.extension().is_some_and(|e| e == "toml"));
+        paths.sort();
+        paths
+            .into_iter()
+            .map(|path| {
+                let scene = crate::scene::from_path(&path)?;
+                let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+                Ok(StudyScene { name, path, scene })
+            })
+            .collect()
+    }
+}
+
+/// What is varied, and how frames are timed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid {
+    pub models: Vec<Model>,
+    pub interpolations: Vec<Interpolation>,
+    pub segments: Vec<u32>,
+    pub samples: Vec<u32>,
+    /// Sizes besides each scene's own, measured on `resolution_scene` (or the first scene) with
+    /// the first model.
+    pub resolutions: Vec<(u32, u32)>,
+    pub resolution_scene: String,
+    pub warmup: usize,
+    pub frames: usize,
+}
+
+impl Grid {
+    /// Everything: segments 8 to 1024, doubling; every sample count the device offers; both
+    /// models of the lecture's reflection; the first scene also at half and twice its size.
+    pub fn full(samples: Vec<u32>) -> Grid {
+        Grid {
+            models: vec![Model::Phong, Model::BlinnPhong],
+            interpolations: vec![Interpolation::Flat, Interpolation::Gouraud, Interpolation::Phong],
+            segments: (3..=10).map(|k| 1 << k).collect(),
+            samples,
+            resolutions: vec![(160, 120), (640, 480)],
+            resolution_scene: "point_sphere".into(),
+            warmup: 1,
+            frames: 5,
+        }
+    }
+
+    /// A reduced grid (about a minute here): segments 8, 32, 128, no extra resolutions.
+    pub fn quick(samples: Vec<u32>) -> Grid {
+        Grid { segments: vec![8, 32, 128], resolutions: Vec::new(), ..Grid::full(samples) }
+    }
+}
+
+/// One configuration of the grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config {
+    pub scene: String,
+    pub path: PathBuf,
+    pub model: Model,
+    pub interpolation: Interpolation,
+    pub segments: u32,
+    pub samples: u32,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Config {
+    /// The scene with this configuration applied, in the given pixel format.
+    pub fn apply(&self, scene: &Scene, format: PixelFormat) -> Scene {
+        let mut scene = scene.clone();
+        scene.shading.model = self.model;
+        scene.shading.interpolation = self.interpolation;
+        scene.output.samples = self.samples;
+        scene.output.width = self.width;
+        scene.output.height = self.height;
+        scene.output.format = format;
+        for object in &mut scene.objects {
+            object.segments = self.segments.max(object.mesh.min_segments());
+        }
+        scene
+    }
+
+    /// The command that renders the image this configuration measured (8-bit; `.exr` instead
+    /// of `.png` gives the float one).
+    pub fn command(&self) -> String {
+        format!(
+            "vkshade render {} --model {} --interpolation {} --segments {} --samples {} --width {} --height {} -o x.png",
+            self.path.display(),
+            self.model.name(),
+            self.interpolation.name(),
+            self.segments,
+            self.samples,
+            self.width,
+            self.height
+        )
+    }
+}
+
+/// What one configuration measured.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    pub config: Config,
+    pub triangles: usize,
+    /// Median GPU time of the timed 8-bit frames.
+    pub gpu: Duration,
+    /// Creating the pipelines this configuration needed first (zero when cached).
+    pub compile: Duration,
+    /// The warm-up frame.
+    pub first: Duration,
+    /// The 8-bit frame's error (what the PNG holds).
+    pub errors: Measured,
+    /// The float frame's error, before rounding to 8 bits.
+    pub errors_f32: Measured,
+    pub flip: f64,
+    /// Non-finite pixels of the float frame.
+    pub nonfinite: usize,
+}
+
+/// The study's result.
+pub struct Study {
+    pub device: String,
+    pub grid: Grid,
+    pub rows: Vec<Row>,
+    pub elapsed: Duration,
+}
+
+/// Where the study is: `done` of `total` configurations, and the one now measured.
+pub struct Progress<'a> {
+    pub done: usize,
+    pub total: usize,
+    pub config: &'a Config,
+}
+
+/// Every configuration, in the order measured: per scene and size, per model and sample count
+/// (which fix the exact image), every interpolation and tessellation.
+pub fn configurations(scenes: &[StudyScene], grid: &Grid) -> Vec<Config> {
+    let mut out = Vec::new();
+    let resolution_scene = scenes.iter().position(|s| s.name == grid.resolution_scene).unwrap_or(0);
+    for (index, s) in scenes.iter().enumerate() {
+        let own = (s.scene.output.width, s.scene.output.height);
+        let mut sizes = vec![(own, grid.models.clone())];
+        if index == resolution_scene {
+            sizes.extend(grid.resolutions.iter().filter(|&&r| r != own).map(|&r| (r, grid.models[..1].to_vec())));
+        }
+        for ((width, height), models) in sizes {
+            for &model in &models {
+                for &samples in &grid.samples {
+                    for &interpolation in &grid.interpolations {
+                        for &segments in &grid.segments {
+                            out.push(Config {
+                                scene: s.name.clone(),
+                                path: s.path.clone(),
+                                model,
+                                interpolation,
+                                segments,
+                                samples,
+                                width,
+                                height,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Measures every configuration of `grid` on `scenes`.
+pub fn run(renderer: &mut Renderer, scenes: &[StudyScene], grid: &Grid, progress: &mut dyn FnMut(Progress<'_>)) -> Result<Study> {
+    let start = Instant::now();
+    let configs = configurations(scenes, grid);
+    let mut rows = Vec::with_capacity(configs.len());
+    // The exact image depends on the scene, size, model and samples only: made once for each.
+    let mut exact: Option<(Config, ExactImage)> = None;
+    for (done, config) in configs.iter().enumerate() {
+        progress(Progress { done, total: configs.len(), config });
+        let base = &scenes.iter().find(|s| s.name == config.scene).expect("configured from these scenes").scene;
+        let same_image = |c: &Config| {
+            (&c.scene, c.model, c.samples, c.width, c.height) == (&config.scene, config.model, config.samples, config.width, config.height)
+        };
+        if !exact.as_ref().is_some_and(|(c, _)| same_image(c)) {
+            let positions = renderer.sample_positions(renderer.plan(&config.apply(base, PixelFormat::Rgba8)).samples)?;
+            exact = Some((config.clone(), Exact::new(&config.apply(base, PixelFormat::Rgba8)).image(positions)));
+        }
+        let image = &exact.as_ref().expect("made above").1;
+        rows.push(measure(renderer, base, config, grid, image)?);
+    }
+    progress(Progress { done: configs.len(), total: configs.len(), config: configs.last().expect("a grid is never empty") });
+    Ok(Study { device: renderer.device_description(), grid: grid.clone(), rows, elapsed: start.elapsed() })
+}
+
+fn measure(renderer: &mut Renderer, base: &Scene, config: &Config, grid: &Grid, exact: &ExactImage) -> Result<Row> {
+    let prepared = renderer.prepare(&config.apply(base, PixelFormat::Rgba8))?;
+    let (frame, timing) = timing::time_frames(&prepared, grid.warmup, grid.frames)?;
+    let triangles = prepared.plan.objects.iter().map(|o| o.triangles).sum();
+    drop(prepared);
+    let float = renderer.prepare(&config.apply(base, PixelFormat::Rgba32F))?.draw()?;
+    Ok(Row {
+        config: config.clone(),
+        triangles,
+        gpu: timing.median(),
+        compile: timing.compile,
+        first: timing.warmup.first().copied().unwrap_or_default(),
+        errors: metrics::measure(&frame, exact),
+        errors_f32: metrics::measure(&float, exact),
+        flip: metrics::flip_mean(&frame, exact),
+        nonfinite: float.non_finite(),
+    })
+}
+
+/// The indices of the rows that no other row beats on both GPU time and `error`, fastest first:
+/// where a user should choose.
+pub fn pareto(rows: &[&Row], error: impl Fn(&Row) -> f64) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    order.sort_by(|&a, &b| rows[a].gpu.cmp(&rows[b].gpu).then(error(rows[a]).total_cmp(&error(rows[b]))));
+    let (mut front, mut best) = (Vec::new(), f64::INFINITY);
+    for i in order {
+        let e = error(rows[i]);
+        if e < best {
+            front.push(i);
+            best = e;
+        }
+    }
+    front
+}
+
+/// The rows of one plot: one scene, model and image size.
+pub struct PlotGroup<'a> {
+    pub scene: String,
+    pub model: Model,
+    pub size: (u32, u32),
+    pub rows: Vec<&'a Row>,
+}
+
+impl PlotGroup<'_> {
+    /// File-name friendly: `point_sphere-phong-320x240`.
+    pub fn stem(&self) -> String {
+        format!("{}-{}-{}x{}", self.scene, self.model.name(), self.size.0, self.size.1)
+    }
+
+    pub fn title(&self) -> String {
+        format!("{}: {} model, {}x{}, error against GPU time", self.scene, self.model.name(), self.size.0, self.size.1)
+    }
+}
+
+/// The study's rows by scene, model and size, in the order measured.
+pub fn plot_groups(study: &Study) -> Vec<PlotGroup<'_>> {
+    let mut groups: Vec<PlotGroup<'_>> = Vec::new();
+    for row in &study.rows {
+        let c = &row.config;
+        match groups.iter_mut().find(|g| g.scene == c.scene && g.model == c.model && g.size == (c.width, c.height)) {
+            Some(g) => g.rows.push(row),
+            None => groups.push(PlotGroup { scene: c.scene.clone(), model: c.model, size: (c.width, c.height), rows: vec![row] }),
+        }
+    }
+    groups
+}
