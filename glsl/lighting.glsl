@@ -67,14 +67,15 @@ layout(std140, set = 0, binding = 0) uniform SceneBlock {
     int   uGoochMix;
 };
 
-// Lighting happens in the lighting frame: world axes with the origin at the eye. The renderer
-// moves the model matrix, the light positions and the eye there in f64, so a scene far from the
-// world origin keeps f32's precision where it is seen.
+// Lighting happens in the object's lighting frame: world axes with the origin at the object's
+// own origin. The renderer moves the model matrix, the light positions and the eye there in
+// f64, so a scene far from the world origin, or an object far from the eye, keeps f32's
+// precision in l and v (the differences that lighting takes).
 layout(std140, set = 0, binding = 1) uniform ObjectBlock {
     mat4     uModelViewProjectionMatrix;
     mat4     uModelMatrix;        // object to the lighting frame
     mat3     uNormalMatrix;       // transpose(inverse(M)), upper 3x3, scaled to a largest entry of 1
-    vec3     uViewpoint;          // the eye in the lighting frame (the origin)
+    vec3     uViewpoint;          // the eye in the lighting frame
     Material uMaterial;
 };
 

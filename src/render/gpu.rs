@@ -116,9 +116,16 @@ impl From<&lighting::Light> for LightStd140 {
     }
 }
 
+/// The origin of an object's lighting frame (world axes): the object's own origin, in world
+/// space. There the object's points are small numbers, and so are the vectors to its lights and
+/// to the eye, however far all of them are from the world origin.
+pub fn lighting_origin(model: DMat4) -> DVec3 {
+    model.w_axis.truncate()
+}
+
 impl SceneBlock {
-    /// The block for the lighting frame whose origin is `origin` (the eye): light positions are
-    /// moved there in f64, before they are rounded to f32.
+    /// The block for the lighting frame whose origin is `origin` (see [`lighting_origin`]):
+    /// light positions are moved there in f64, before they are rounded to f32.
     pub fn new(u: &lighting::SceneUniforms, origin: DVec3) -> Self {
         let mut block = SceneBlock {
             global_ambient: v3(u.uGlobalAmbient),
@@ -159,19 +166,20 @@ impl From<&lighting::Material> for MaterialStd140 {
 }
 
 impl ObjectBlock {
-    /// The block of one object, in the lighting frame whose origin is the eye: the model matrix
-    /// is moved there in f64 (a scene far from the world origin keeps its precision), and the
-    /// normal matrix is scaled to a largest entry of 1 (only its directions matter, and extreme
-    /// scales would otherwise push normals towards f32's limits).
+    /// The block of one object, in its lighting frame (see [`lighting_origin`]): the model
+    /// matrix and the eye are moved there in f64, and the normal matrix is scaled to a largest
+    /// entry of 1 (only its directions matter, and extreme scales would otherwise push normals
+    /// towards f32's limits).
     pub fn new(view_projection: DMat4, model: DMat4, normal: DMat3, eye: DVec3, material: &lighting::Material) -> Self {
         let largest = normal.to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let n = (normal * (1.0 / largest)).as_mat3();
-        let model_in_frame = DMat4::from_translation(-eye) * model;
+        let origin = lighting_origin(model);
+        let model_in_frame = DMat4::from_translation(-origin) * model;
         ObjectBlock {
             model_view_projection: (view_projection * model).as_mat4().to_cols_array_2d(),
             model: model_in_frame.as_mat4().to_cols_array_2d(),
             normal: [n.x_axis.extend(0.0).to_array(), n.y_axis.extend(0.0).to_array(), n.z_axis.extend(0.0).to_array()],
-            viewpoint: [0.0; 3],
+            viewpoint: v3(eye - origin),
             material: material.into(),
             ..Default::default()
         }

@@ -197,40 +197,44 @@ impl Target {
     }
 }
 
-/// The scene block once and one ObjectBlock per object at an aligned stride, with a descriptor
-/// set per object pointing at both.
+/// Per object, a scene block (the lights in the object's lighting frame) and an object block,
+/// each at an aligned stride, and a descriptor set pointing at both.
 struct Uniforms {
     pool: DescriptorPool,
     _objects: Buffer,
-    _scene: Buffer,
+    _scenes: Buffer,
 }
 
 impl Uniforms {
     fn new(device: &Arc<Device>, layout: &DescriptorSetLayout, scene: &Scene) -> Result<Self> {
         let eye = scene.camera.eye;
-        let block = gpu::SceneBlock::new(&lighting::SceneUniforms::from_scene(scene), eye);
-        let scene_buffer = Buffer::with_data(device, "scene", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(&block))?;
+        let lights = lighting::SceneUniforms::from_scene(scene);
         let aspect = scene.output.width as f64 / scene.output.height as f64;
         let view_projection = scene.camera.projection(aspect) * scene.camera.view();
         let align = device.min_uniform_offset_alignment();
-        let block_size = std::mem::size_of::<gpu::ObjectBlock>() as u64;
-        let stride = block_size.div_ceil(align) * align;
-        let size = stride * scene.objects.len().max(1) as u64;
-        let mut objects = Buffer::new(device, "objects", size, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?;
+        let stride = |size: usize| (size as u64).div_ceil(align) * align;
+        let (scene_size, object_size) = (std::mem::size_of::<gpu::SceneBlock>(), std::mem::size_of::<gpu::ObjectBlock>());
+        let count = scene.objects.len().max(1) as u64;
+        let usage = vk::BufferUsageFlags::UNIFORM_BUFFER;
+        let mut scenes = Buffer::new(device, "scene blocks", stride(scene_size) * count, usage, MemoryLocation::CpuToGpu)?;
+        let mut objects = Buffer::new(device, "object blocks", stride(object_size) * count, usage, MemoryLocation::CpuToGpu)?;
         let pool = DescriptorPool::new(device, layout, scene.objects.len() as u32)?;
         for (i, object) in scene.objects.iter().enumerate() {
-            let block = gpu::ObjectBlock::new(
+            let model = object.model_matrix();
+            let scene_block = gpu::SceneBlock::new(&lights, gpu::lighting_origin(model));
+            let object_block = gpu::ObjectBlock::new(
                 view_projection,
-                object.model_matrix(),
+                model,
                 object.normal_matrix(),
                 eye,
                 &lighting::Material::from_scene(&object.material),
             );
-            let offset = i as u64 * stride;
-            objects.write(offset as usize, bytemuck::bytes_of(&block));
-            pool.write(layout, i, &[(&scene_buffer, 0, scene_buffer.size), (&objects, offset, block_size)]);
+            let (scene_offset, object_offset) = (i as u64 * stride(scene_size), i as u64 * stride(object_size));
+            scenes.write(scene_offset as usize, bytemuck::bytes_of(&scene_block));
+            objects.write(object_offset as usize, bytemuck::bytes_of(&object_block));
+            pool.write(layout, i, &[(&scenes, scene_offset, scene_size as u64), (&objects, object_offset, object_size as u64)]);
         }
-        Ok(Uniforms { pool, _objects: objects, _scene: scene_buffer })
+        Ok(Uniforms { pool, _objects: objects, _scenes: scenes })
     }
 }
 
