@@ -86,6 +86,24 @@ fn not_finite() {
 }
 
 #[test]
+fn values_beyond_f32() {
+    // The GPU computes in f32: 1e39 would upload as inf (and inf * 0 is NaN), 1e-39 as 0.
+    rejects(&valid_with("position = [2.0, 2.0, 2.0]", "position = [1e39, 2.0, 2.0]"), "10:12", "position components must be 0 or of magnitude 1.2e-38 to 3.4e38");
+    let near = valid_with("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 0.0]\nnear = 1e-39");
+    rejects(&near, "8:8", "near must be 0 or of magnitude 1.2e-38 to 3.4e38 (the GPU computes in f32), got 1e-39");
+    let m = "[materials.big]\nambient = [0.1, 0.1, 0.1]\ndiffuse = [0.5, 0.5, 0.5]\nspecular = [1.0, 1.0, 1.0]\nshininess = 4e38\n[[objects]]";
+    rejects(&valid_with("[[objects]]", m), "15:13", "shininess must be 0 or of magnitude");
+    // A colour's product with another must stay finite: at most 1e18.
+    let bright = valid_with("position = [2.0, 2.0, 2.0]", "position = [2.0, 2.0, 2.0]\ndiffuse = [1e19, 1.0, 1.0]");
+    rejects(&bright, "11:11", "diffuse components must be at most 1e18");
+}
+
+#[test]
+fn unknown_pixel_format() {
+    rejects(&valid_with("height = 48", "height = 48\nformat = \"rgba16\""), "5:10", "unknown pixel format \"rgba16\"; expected one of: rgba8, rgba32f");
+}
+
+#[test]
 fn vector_of_wrong_length() {
     rejects(&valid_with("eye = [0.0, 0.0, 3.0]", "eye = [0.0, 3.0]"), "6:7", "invalid length 2");
 }

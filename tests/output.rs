@@ -92,3 +92,82 @@ fn one_renderer_renders_many_frames_and_variants() {
     drop(r);
     common::assert_validation_clean(&log);
 }
+
+/// Runs the vkshade binary in `dir`.
+fn vkshade(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_vkshade")).args(args).current_dir(dir).output().unwrap()
+}
+
+#[test]
+fn float_output_is_an_openexr_that_the_8_bit_frame_rounds() {
+    if renderer().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), text("width = 96\nheight = 72\nsamples = 4")).unwrap();
+    let out = vkshade(dir.path(), &["render", "scene.toml", "-o", "frame.exr"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("frame.exr: 96x72, 4 samples, rgba32f, 0 non-finite pixels, on "), "{stdout}");
+    assert!(vkshade(dir.path(), &["render", "scene.toml", "-o", "frame.png"]).status.success());
+    // Read back by an independent decoder (the exr crate behind image), as a viewer would.
+    let exr = image::open(dir.path().join("frame.exr")).unwrap();
+    assert_eq!(exr.color(), image::ColorType::Rgba32F);
+    let (exr, png) = (exr.to_rgba32f(), image::open(dir.path().join("frame.png")).unwrap().to_rgb8());
+    assert_eq!(exr.dimensions(), (96, 72));
+    let mut below_a_step = 0;
+    for (f, b) in exr.pixels().zip(png.pixels()) {
+        assert_eq!(f[3], 1.0, "opaque");
+        for c in 0..3 {
+            let d = (f[c] * 255.0 - b[c] as f32).abs();
+            assert!(d <= 1.0, "the 8-bit frame is the float one rounded: {f:?} against {b:?}");
+            below_a_step += (d > 0.0 && d < 0.5) as usize;
+        }
+    }
+    assert!(below_a_step > 1000, "the float frame holds what 8 bits cannot: {below_a_step}");
+}
+
+#[test]
+fn a_non_finite_pixel_is_counted() {
+    let mut frame = vkshade::Frame::from_rgba8(2, 1, vec![0; 8]);
+    frame.pixels = vkshade::render::Pixels::Rgba32F(vec![0.5, f32::NAN, 0.0, 1.0, 0.1, 0.2, f32::INFINITY, 1.0]);
+    assert_eq!(frame.non_finite(), 2);
+    frame.pixels = vkshade::render::Pixels::Rgba32F(vec![0.5; 8]);
+    assert_eq!(frame.non_finite(), 0);
+}
+
+#[test]
+fn the_extension_decides_the_format_and_an_unknown_one_is_refused_before_rendering() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), text("width = 8\nheight = 8")).unwrap();
+    for name in ["frame.jpg", "frame", "frame.png.tmp"] {
+        let out = vkshade(dir.path(), &["render", "scene.toml", "-o", name]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(&format!("{name}: unknown image format; the extension decides: .png (8-bit) or .exr (RGBA32F)")), "{err}");
+        assert!(!dir.path().join(name).exists());
+    }
+}
+
+#[test]
+fn command_line_overrides_reach_the_plan() {
+    if renderer().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let scene = text("width = 64\nheight = 48").replace("mesh = \"cube\"", "mesh = \"sphere\"\nsegments = 64");
+    std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
+    let args = ["plan", "scene.toml", "--model", "blinn-phong", "--interpolation", "gouraud", "--segments", "8", "--samples", "4"];
+    let out = vkshade(dir.path(), &args);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // 8 slices x 4 stacks x 2, less one triangle per slice at each pole.
+    assert!(stdout.contains("BlinnPhong model, Gouraud interpolation") && stdout.contains("(48 triangles)"), "{stdout}");
+    assert!(stdout.contains("  samples    4\n"), "{stdout}");
+    let torus = text("width = 8\nheight = 8").replace("mesh = \"cube\"", "mesh = \"torus\"");
+    std::fs::write(dir.path().join("torus.toml"), torus).unwrap();
+    let out = vkshade(dir.path(), &["render", "torus.toml", "--segments", "4", "-o", "x.png"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--segments 4: a torus needs at least 6"));
+    assert!(!dir.path().join("x.png").exists());
+}
