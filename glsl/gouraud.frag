@@ -8,5 +8,8 @@ layout(location = 1) in vec3 vBackColor;
 layout(location = 0) out vec4 fColor;
 
 void main() {
-    fColor = vec4(TWO_SIDED && !gl_FrontFacing ? vBackColor : vColor, 1.0);
+    // With MSAA a pixel's centre can lie outside the triangle that covers some of its samples;
+    // there the vertex colours are extrapolated, past [0, 1]. Inside the triangle they stay in it.
+    vec3 color = TWO_SIDED && !gl_FrontFacing ? vBackColor : vColor;
+    fColor = vec4(clamp(color, 0.0, 1.0), 1.0);
 }

@@ -6,13 +6,19 @@
 //! let scene = vkshade::scene::from_path("scenes/spot_inner_outer.toml".as_ref())?;
 //! let mut renderer = vkshade::Renderer::new(Default::default())?;
 //! let frame = renderer.render(&scene)?;
-//! frame.save_png("frame.png".as_ref())?;
+//! frame.save("frame.png".as_ref())?;
+//!
+//! // A scene's GPU resources, kept for as many frames as wanted, and timed.
+//! let prepared = renderer.prepare(&scene)?;
+//! let (frame, timing) = vkshade::render::timing::time_frames(&prepared, 1, 5)?;
+//! println!("median {:?}, compile {:?}, {} non-finite", timing.median(), timing.compile, frame.non_finite());
 //! # Ok::<(), vkshade::Error>(())
 //! ```
 //!
 //! Data flows one way: `scene` (validated plain data) → `render::Plan` (what this scene needs)
-//! → `vk` (explicit Vulkan) → [`Frame`]. `lighting` is the f64 twin of `glsl/lighting.glsl`, and
-//! `reference` renders with it on the CPU.
+//! → `vk` (explicit Vulkan) → [`Frame`]. `lighting` is the f64 twin of `glsl/lighting.glsl`;
+//! `reference` renders with it on the CPU, through the same triangles or through the exact
+//! shapes; `study` measures every shading choice's GPU time and error against the exact image.
 
 pub mod error;
 pub mod lighting;

@@ -338,3 +338,20 @@ fn sheet_writes_labelled_grids() {
     }
     assert!(!dir.path().join("pictures").join("gooch.png").exists(), "only the sheets asked for");
 }
+
+#[test]
+fn the_readme_shows_what_the_program_prints() {
+    if common::renderer().is_none() {
+        return;
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let command = "$ vkshade plan scenes/spot_exponent.toml\n";
+    let start = readme.find(command).expect("the README shows a plan") + command.len();
+    let shown = &readme[start..start + readme[start..].find("```").unwrap()];
+    let out = vkshade(root, &["plan", "scenes/spot_exponent.toml"]);
+    let printed = String::from_utf8_lossy(&out.stdout);
+    // All but the device's name, which depends on the driver's version.
+    let body = |text: &str| text.lines().skip(1).map(String::from).collect::<Vec<_>>();
+    assert_eq!(body(shown), body(&printed), "README.md's plan example is not what `vkshade plan` prints");
+}

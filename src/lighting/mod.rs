@@ -186,7 +186,8 @@ pub fn pow_cos(a: DVec3, b: DVec3, e: f64) -> f64 {
     }
     let ab2 = a.length_squared() * b.length_squared();
     let c = a.dot(b) / ab2.sqrt();
-    if !(c > 0.0) {
+    // Also when c is NaN: a zero vector has no angle (the shader's select does the same).
+    if c.is_nan() || c <= 0.0 {
         return 0.0;
     }
     let s2 = (a.cross(b).length_squared() / ab2).min(1.0);

@@ -118,15 +118,15 @@ pub fn write_markdown(study: &Study, path: &Path, plots: &[(String, String)]) ->
             convergence_table(w, &rows);
             let front = pareto(&rows, |r| r.errors_f32.all.rmse);
             let _ = writeln!(w, "Pareto front (no other configuration is both faster and more exact):\n");
-            row_table(w, front.iter().map(|&i| rows[i]));
+            row_table(w, front.iter().map(|&i| rows[i]), false);
         }
         let sizes: Vec<&Row> = rows.iter().copied().filter(|r| !is_base_size(r, &rows)).collect();
         if !sizes.is_empty() {
             let _ = writeln!(w, "### Other image sizes ({} model)\n", sizes[0].config.model.name());
             resolution_table(w, &rows);
         }
-        let _ = writeln!(w, "<details><summary>Every configuration of {scene}</summary>\n");
-        row_table(w, rows.iter().copied());
+        let _ = writeln!(w, "<details><summary>Every configuration of {scene}, with the command that renders its image</summary>\n");
+        row_table(w, rows.iter().copied(), true);
         let _ = writeln!(w, "</details>\n");
     }
     write_whole(path, &md)
@@ -182,6 +182,7 @@ fn reading(w: &mut String, rows: &[&Row]) {
             }
         }
     }
+    msaa(w, rows);
     for interpolation in [Interpolation::Flat, Interpolation::Gouraud, Interpolation::Phong] {
         let first_within = rows
             .iter()
@@ -198,6 +199,47 @@ fn reading(w: &mut String, rows: &[&Row]) {
         }
     }
     let _ = writeln!(w, "\n");
+}
+
+/// What MSAA buys with Phong interpolation: up to which tessellation it lowers the error over
+/// all pixels, and at what cost.
+fn msaa(w: &mut String, rows: &[&Row]) {
+    let phong = |segments: u32, samples: u32| {
+        rows.iter().find(|r| (r.config.interpolation, r.config.segments, r.config.samples) == (Interpolation::Phong, segments, samples))
+    };
+    let Some(&most) = rows.iter().map(|r| r.config.samples).collect::<Vec<_>>().iter().max() else { return };
+    if most == 1 {
+        return;
+    }
+    let mut segments: Vec<u32> = rows.iter().map(|r| r.config.segments).collect();
+    segments.sort();
+    segments.dedup();
+    let helps: Vec<u32> = segments
+        .iter()
+        .copied()
+        .filter(|&s| matches!((phong(s, 1), phong(s, most)), (Some(a), Some(b)) if b.errors_f32.all.rmse < a.errors_f32.all.rmse))
+        .collect();
+    let cost: Vec<f64> = segments
+        .iter()
+        .filter_map(|&s| Some(ms(phong(s, most)?.gpu) / ms(phong(s, 1)?.gpu)))
+        .collect();
+    let cost = cost.iter().sum::<f64>() / cost.len().max(1) as f64;
+    match helps.last() {
+        Some(_) if helps.len() == segments.len() => {
+            let _ = write!(w, "{most}x MSAA lowers the error at every tessellation, at {cost:.1} times the GPU time. ");
+        }
+        Some(up_to) => {
+            let _ = write!(
+                w,
+                "{most}x MSAA (at {cost:.1} times the GPU time) lowers the error up to {up_to} segments, where the coarse \
+                 silhouette dominates; finer than that it does not pay: it samples coverage, but shades once per pixel, \
+                 at its centre. "
+            );
+        }
+        None => {
+            let _ = write!(w, "{most}x MSAA does not lower the error here (it shades once per pixel), at {cost:.1} times the GPU time. ");
+        }
+    }
 }
 
 fn capital(s: &str) -> String {
@@ -281,17 +323,20 @@ fn resolution_table(w: &mut String, rows: &[&Row]) {
     let _ = writeln!(w);
 }
 
-fn row_table<'a>(w: &mut String, rows: impl Iterator<Item = &'a Row>) {
+fn row_table<'a>(w: &mut String, rows: impl Iterator<Item = &'a Row>, commands: bool) {
     let _ = writeln!(
         w,
-        "| interpolation | segments | samples | size | triangles | GPU ms | RMSE 8-bit | max | p99 | FLIP | >2 | >8 | interior RMSE | RMSE float | interior float |"
+        "| model | interpolation | segments | samples | size | triangles | GPU ms | RMSE 8-bit | max | p99 | FLIP | >2 | >8 | interior RMSE | RMSE float | interior float |{}",
+        if commands { " command |" } else { "" }
     );
-    let _ = writeln!(w, "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    let _ = writeln!(w, "|{}", " --- |".repeat(16 + commands as usize));
     for r in rows {
         let (c, e, f) = (&r.config, &r.errors, &r.errors_f32);
+        let command = if commands { format!(" `{}` |", c.command()) } else { String::new() };
         let _ = writeln!(
             w,
-            "| {} | {} | {} | {}x{} | {} | {:.2} | {:.3} | {:.1} | {:.2} | {:.4} | {:.2}% | {:.2}% | {:.3} | {:.3} | {:.3} |",
+            "| {} | {} | {} | {} | {}x{} | {} | {:.2} | {:.3} | {:.1} | {:.2} | {:.4} | {:.2}% | {:.2}% | {:.3} | {:.3} | {:.3} |{command}",
+            c.model.name(),
             c.interpolation.name(),
             c.segments,
             c.samples,
