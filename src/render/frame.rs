@@ -1,7 +1,6 @@
 //! A rendered frame in host memory, 8-bit or float, and writing it as PNG or OpenEXR, whole or
 //! not at all.
 
-use std::io::{BufWriter, Write};
 use std::path::Path;
 use std::time::Duration;
 
@@ -9,6 +8,7 @@ use image::codecs::openexr::OpenExrEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
 
+use crate::atomic;
 use crate::error::{Error, Result};
 use crate::scene::ColorEncoding;
 
@@ -144,56 +144,24 @@ impl Frame {
         }
     }
 
-    /// An RGB PNG (fast compression), written atomically (see [`write_atomically`]).
+    /// An RGB PNG (fast compression), written whole or not at all (`crate::atomic`).
     pub fn save_png(&self, path: &Path) -> Result<()> {
-        write_atomically(path, ".png.part", |writer| {
-            PngEncoder::new_with_quality(writer, CompressionType::Fast, FilterType::Adaptive).write_image(
-                &self.rgb(),
-                self.width,
-                self.height,
-                ExtendedColorType::Rgb8,
-            )
+        atomic::write(path, |writer| {
+            PngEncoder::new_with_quality(writer, CompressionType::Fast, FilterType::Adaptive)
+                .write_image(&self.rgb(), self.width, self.height, ExtendedColorType::Rgb8)
+                .map_err(|source| Error::Image { path: path.to_path_buf(), source })
         })
     }
 
-    /// An RGBA32F OpenEXR (linear values, opaque alpha), written atomically.
+    /// An RGBA32F OpenEXR (linear values, opaque alpha), written whole or not at all.
     pub fn save_exr(&self, path: &Path) -> Result<()> {
         let data = self.rgba32f();
-        write_atomically(path, ".exr.part", |writer| {
-            OpenExrEncoder::new(writer).write_image(bytemuck::cast_slice(&data), self.width, self.height, ExtendedColorType::Rgba32F)
+        atomic::write(path, |writer| {
+            OpenExrEncoder::new(writer)
+                .write_image(bytemuck::cast_slice(&data), self.width, self.height, ExtendedColorType::Rgba32F)
+                .map_err(|source| Error::Image { path: path.to_path_buf(), source })
         })
     }
-}
-
-/// Encodes into a temporary file beside `path` and renames it into place, so `path` is either
-/// the old file or the complete new one, never a part.
-fn write_atomically(
-    path: &Path,
-    suffix: &str,
-    encode: impl FnOnce(&mut BufWriter<&mut std::fs::File>) -> image::ImageResult<()>,
-) -> Result<()> {
-    let io_error = |source| Error::Io { path: path.to_path_buf(), source };
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".vkshade-").suffix(suffix);
-    #[cfg(unix)]
-    {
-        // As a plain create would make it (the temporary file's own default is 0600).
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(std::fs::Permissions::from_mode(0o666));
-    }
-    let mut file = builder.tempfile_in(dir).map_err(io_error)?;
-    {
-        let mut writer = BufWriter::new(file.as_file_mut());
-        encode(&mut writer).map_err(|source| Error::Image { path: path.to_path_buf(), source })?;
-        writer.flush().map_err(io_error)?;
-    }
-    file.as_file().sync_all().map_err(io_error)?;
-    file.persist(path).map_err(|e| io_error(e.error))?;
-    Ok(())
 }
 
 /// A value in [0, 1] as 8-bit UNORM, rounded to nearest as a GPU stores it.

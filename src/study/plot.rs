@@ -8,7 +8,6 @@ use std::sync::OnceLock;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::report::write_whole;
 use super::{pareto, Row};
 use crate::error::{Error, Result};
 use crate::scene::Interpolation;
@@ -68,7 +67,7 @@ pub fn plot(rows: &[&Row], title: &str, png: &Path, svg: &Path) -> Result<()> {
         draw(&root, rows, title).map_err(|e| failed("SVG", svg, e))?;
         root.present().map_err(|e| failed("SVG", svg, e.to_string()))?;
     }
-    write_whole(svg, &text)
+    crate::atomic::write_text(svg, &text)
 }
 
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[&Row], title: &str) -> Result<(), String> {

@@ -5,7 +5,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::{pareto, Row, Study};
-use crate::error::{Error, Result};
+use crate::atomic;
+use crate::error::Result;
 use crate::scene::{Interpolation, Model};
 
 /// The columns of `report.csv`, in order.
@@ -57,16 +58,7 @@ pub fn write_csv(study: &Study, path: &Path) -> Result<()> {
         )
         .expect("writing to a String");
     }
-    write_whole(path, &out)
-}
-
-pub(super) fn write_whole(path: &Path, text: &str) -> Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let io = |source| Error::Io { path: path.to_path_buf(), source };
-    let mut file = tempfile::Builder::new().prefix(".vkshade-").tempfile_in(dir).map_err(io)?;
-    std::io::Write::write_all(&mut file, text.as_bytes()).map_err(io)?;
-    file.persist(path).map_err(|e| io(e.error))?;
-    Ok(())
+    atomic::write_text(path, &out)
 }
 
 /// The error budgets the report answers for, in 8-bit steps of float RMSE over all pixels.
@@ -129,7 +121,7 @@ pub fn write_markdown(study: &Study, path: &Path, plots: &[(String, String)]) ->
         row_table(w, rows.iter().copied(), true);
         let _ = writeln!(w, "</details>\n");
     }
-    write_whole(path, &md)
+    atomic::write_text(path, &md)
 }
 
 fn scene_names(study: &Study) -> Vec<String> {
