@@ -93,8 +93,10 @@ impl Renderer {
         [1, 2, 4, 8].into_iter().filter(|&n| offered.contains(plan::sample_flag(n))).collect()
     }
 
-    /// Where in a pixel the device puts `samples` MSAA samples (x right, y down, in [0, 1)).
-    pub fn sample_positions(&self, samples: u32) -> Result<&'static [(f64, f64)]> {
+    /// Where in a pixel the device puts its samples when a scene asks for `requested` (it uses
+    /// the most it offers up to that): x right, y down, in [0, 1).
+    pub fn sample_positions(&self, requested: u32) -> Result<&'static [(f64, f64)]> {
+        let samples = plan::usable_samples(requested, self.device.framebuffer_sample_counts());
         let standard = if samples == 1 || self.device.standard_sample_locations() {
             crate::reference::standard_sample_positions(samples)
         } else {

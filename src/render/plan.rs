@@ -41,10 +41,7 @@ impl Plan {
     pub fn new(scene: &Scene, meshes: &[Mesh], device_samples: vk::SampleCountFlags) -> Plan {
         let lights: Vec<lighting::Light> = scene.lights.iter().map(lighting::Light::from_scene).collect();
         let has = |kind| lights.iter().any(|l| l.kind == kind);
-        let samples = [8, 4, 2, 1]
-            .into_iter()
-            .find(|&n| n <= scene.output.samples && device_samples.contains(sample_flag(n)))
-            .unwrap_or(1);
+        let samples = usable_samples(scene.output.samples, device_samples);
         let two_sided = scene.shading.two_sided;
         let objects = scene
             .objects
@@ -176,6 +173,11 @@ impl Plan {
         out.push("depth store (depth is never read back)".into());
         out
     }
+}
+
+/// The most samples the device offers up to `requested`.
+pub(crate) fn usable_samples(requested: u32, device_samples: vk::SampleCountFlags) -> u32 {
+    [8, 4, 2, 1].into_iter().find(|&n| n <= requested && device_samples.contains(sample_flag(n))).unwrap_or(1)
 }
 
 pub(crate) fn sample_flag(n: u32) -> vk::SampleCountFlags {

@@ -261,28 +261,20 @@ impl Context<'_> {
     }
 
     fn output(&self, raw: Option<RawOutput>) -> Result<Output> {
-        let Some(raw) = raw else {
-            return Ok(Output {
-                width: 800,
-                height: 600,
-                samples: 1,
-                background: DVec3::ZERO,
-                color: ColorEncoding::Linear,
-                format: PixelFormat::Rgba8,
-            });
-        };
-        let samples = raw.samples.as_ref().map_or(Ok::<u32, Error>(1), |s| {
+        let defaults = Output::default();
+        let Some(raw) = raw else { return Ok(defaults) };
+        let samples = raw.samples.as_ref().map_or(Ok::<u32, Error>(defaults.samples), |s| {
             let n = *s.get_ref();
             self.check(s, [1, 2, 4, 8].contains(&n), || format!("samples must be 1, 2, 4 or 8, got {n}"))?;
             Ok(n as u32)
         })?;
         Ok(Output {
-            width: self.integer(&raw.width, 800, 1, 16384, "width")? as u32,
-            height: self.integer(&raw.height, 600, 1, 16384, "height")? as u32,
+            width: self.integer(&raw.width, defaults.width as i64, 1, 16384, "width")? as u32,
+            height: self.integer(&raw.height, defaults.height as i64, 1, 16384, "height")? as u32,
             samples,
-            background: self.color(&raw.background, DVec3::ZERO, 1.0, "background")?,
-            color: self.choice(&raw.color, ColorEncoding::Linear, &[("linear", ColorEncoding::Linear), ("srgb", ColorEncoding::Srgb)], "color encoding")?,
-            format: self.choice(&raw.format, PixelFormat::Rgba8, &[("rgba8", PixelFormat::Rgba8), ("rgba32f", PixelFormat::Rgba32F)], "pixel format")?,
+            background: self.color(&raw.background, defaults.background, 1.0, "background")?,
+            color: self.choice(&raw.color, defaults.color, &[("linear", ColorEncoding::Linear), ("srgb", ColorEncoding::Srgb)], "color encoding")?,
+            format: self.choice(&raw.format, defaults.format, &[("rgba8", PixelFormat::Rgba8), ("rgba32f", PixelFormat::Rgba32F)], "pixel format")?,
         })
     }
 

@@ -56,6 +56,13 @@ pub struct Output {
     pub format: PixelFormat,
 }
 
+impl Default for Output {
+    /// The scene format's defaults: 800 x 600, one sample, black, linear, 8 bits.
+    fn default() -> Self {
+        Output { width: 800, height: 600, samples: 1, background: DVec3::ZERO, color: ColorEncoding::Linear, format: PixelFormat::Rgba8 }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Camera {
     pub eye: DVec3,

@@ -165,7 +165,7 @@ pub struct Study {
     pub elapsed: Duration,
 }
 
-/// Where the study is: `done` of `total` configurations, and the one now measured.
+/// Where the study is: `done` of `total` configurations, and the one measured next.
 pub struct Progress<'a> {
     pub done: usize,
     pub total: usize,
@@ -221,13 +221,12 @@ pub fn run(renderer: &mut Renderer, scenes: &[StudyScene], grid: &Grid, progress
             (&c.scene, c.model, c.samples, c.width, c.height) == (&config.scene, config.model, config.samples, config.width, config.height)
         };
         if !exact.as_ref().is_some_and(|(c, _)| same_image(c)) {
-            let positions = renderer.sample_positions(renderer.plan(&config.apply(base, PixelFormat::Rgba8)).samples)?;
+            let positions = renderer.sample_positions(config.samples)?;
             exact = Some((config.clone(), Exact::new(&config.apply(base, PixelFormat::Rgba8)).image(positions)));
         }
         let image = &exact.as_ref().expect("made above").1;
         rows.push(measure(renderer, base, config, grid, image)?);
     }
-    progress(Progress { done: configs.len(), total: configs.len(), config: configs.last().expect("a grid is never empty") });
     Ok(Study { device: renderer.device_description(), grid: grid.clone(), rows, elapsed: start.elapsed() })
 }
 

@@ -55,8 +55,7 @@ pub fn check(renderer: &mut Renderer, name: &str, scene: &Scene) -> Result<Outco
     };
     let float = renderer.render(&with(PixelFormat::Rgba32F))?;
     let bytes = renderer.render(&with(PixelFormat::Rgba8))?;
-    let samples = renderer.plan(scene).samples;
-    let exact = Exact::new(scene).image(renderer.sample_positions(samples)?);
+    let exact = Exact::new(scene).image(renderer.sample_positions(scene.output.samples)?);
     let (mean_f32, max_f32, _) = errors(&float, &exact);
     let (mean, max, over8) = errors(&bytes, &exact);
     let (speckles, holes) = speckles_and_holes(&float, &exact);
