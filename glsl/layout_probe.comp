@@ -33,4 +33,5 @@ void main() {
     put3(uMaterial.Ks);
     put3(uMaterial.Ke);
     put3(uMaterial.surfaceColour);
+    put3(uAmbient);
 }

@@ -19,13 +19,32 @@
 #define SPOT_INNER_OUTER 0
 #define SPOT_EXPONENT    1
 
-// What this scene needs: the renderer specialises these, and the driver drops the code of light
-// types, models and options the scene does not use.
-layout(constant_id = 0) const bool HAS_POINT_LIGHTS = true;
-layout(constant_id = 1) const bool HAS_DIRECTIONAL_LIGHTS = true;
-layout(constant_id = 2) const bool HAS_SPOTLIGHTS = true;
-layout(constant_id = 3) const bool TWO_SIDED = false;   // light back faces with the flipped normal
-layout(constant_id = 4) const int  MODEL = 0;           // one of the models below
+// What this object needs: the renderer specialises these (render::Plan), and the driver drops
+// the code the object does not use.
+layout(constant_id = 0) const bool TWO_SIDED = false;   // light back faces with the flipped normal
+layout(constant_id = 1) const int  MODEL = 0;           // one of the models below
+// The lights, as constants: how many, and the kind of each slot (below), so the loop over them
+// unrolls with no dynamic indexing and no type switch. NUM_LIGHTS = -1 is the uber pipeline,
+// which reads both from the uniforms (uNumLights, uLight[i].type), as the lecture's loop does.
+layout(constant_id = 2) const int  NUM_LIGHTS = -1;
+layout(constant_id = 3) const int  LIGHT_0 = 0;
+layout(constant_id = 4) const int  LIGHT_1 = 0;
+layout(constant_id = 5) const int  LIGHT_2 = 0;
+layout(constant_id = 6) const int  LIGHT_3 = 0;
+layout(constant_id = 7) const int  LIGHT_4 = 0;
+layout(constant_id = 8) const int  LIGHT_5 = 0;
+layout(constant_id = 9) const int  LIGHT_6 = 0;
+// A specular exponent above 1000, where f32's rounding of cos near 1 would show: cos^e by
+// pow_cos() (below). Otherwise the slide's pow() is exact to 6e-5 of the highlight.
+layout(constant_id = 10) const bool PRECISE_SPECULAR = true;
+
+// A slot's kind: the light's type, and what the whole object can leave out for it.
+#define KIND_TYPE           3   // the bits of POINT_LIGHT, DIRECTIONAL_LIGHT or SPOTLIGHT
+#define KIND_EXPONENT       4   // a spotlight of the exponent approach
+#define KIND_UNATTENUATED   8   // a, b, c = 1, 0, 0: the attenuation is 1
+#define KIND_NO_SPECULAR   16   // Ks Ls = 0: no specular term
+#define KIND_PRECISE_SPOT  32   // a cone under 2 degrees or an exponent above 1000: see spot_falloff()
+#define KIND_FAR           64   // over 1e18 units of the lighting frame away: see to_light()
 
 #define MODEL_PHONG       0
 #define MODEL_BLINN_PHONG 1
@@ -77,22 +96,48 @@ layout(std140, set = 0, binding = 1) uniform ObjectBlock {
     mat3     uNormalMatrix;       // transpose(inverse(M)), upper 3x3, scaled to a largest entry of 1
     vec3     uViewpoint;          // the eye in the lighting frame
     Material uMaterial;
+    vec3     uAmbient;            // Ke + Ka I_a' + the sum of Ka La over every light, in f64
 };
 
 const float FLT_MIN = 1.17549435e-38;  // the smallest normal f32
+
+// The specialised pipelines add all ambient light once, folded on the CPU into uAmbient; the
+// uber pipeline adds it per light, as the lecture does.
+const bool FOLDED_AMBIENT = NUM_LIGHTS >= 0;
+
+// The kind of light slot i: a constant in a specialised pipeline, from the uniforms in the uber one.
+int light_kind(int i) {
+    if (NUM_LIGHTS < 0) {
+        return uLight[i].type | (uLight[i].spotMode == SPOT_EXPONENT ? KIND_EXPONENT : 0) | KIND_PRECISE_SPOT | KIND_FAR;
+    }
+    return i == 0 ? LIGHT_0 : i == 1 ? LIGHT_1 : i == 2 ? LIGHT_2 : i == 3 ? LIGHT_3 : i == 4 ? LIGHT_4 : i == 5 ? LIGHT_5 : LIGHT_6;
+}
 
 // normalize() of a zero vector is NaN: a light or the eye exactly on the surface gives one.
 // dot(x, x) under- or overflows f32 for lengths below 1e-19 or above 1e19: scale x first.
 vec3 safe_normalize(vec3 x) {
     float m = max(max(abs(x.x), abs(x.y)), abs(x.z));
-    vec3 y = x / max(m, FLT_MIN);
+    vec3 y = x * (1.0 / max(m, FLT_MIN));
     return m >= FLT_MIN ? y * inversesqrt(dot(y, y)) : vec3(0.0);
 }
 
-// length() with the same scaling, for the same reason.
-float safe_length(vec3 x) {
-    float m = max(max(abs(x.x), abs(x.y)), abs(x.z));
-    return m >= FLT_MIN ? m * length(x / m) : 0.0;
+// The unit vector l from p to light i and the distance between them. In the lighting frame the
+// object is about 1 across, so dot(x, x) cannot overflow unless the light is over 1e18 units
+// away (KIND_FAR: then x is scaled as in safe_normalize first); it is 0 with the light at p.
+void to_light(int i, vec3 p, out vec3 l, out float dist) {
+    vec3 x = uLight[i].pos - p;
+    if ((light_kind(i) & KIND_FAR) != 0) {
+        float m = max(max(abs(x.x), abs(x.y)), abs(x.z));
+        vec3 y = x * (1.0 / max(m, FLT_MIN));
+        float len = length(y);
+        l = m >= FLT_MIN ? y * (1.0 / len) : vec3(0.0);
+        dist = m >= FLT_MIN ? m * len : 0.0;
+        return;
+    }
+    float len2 = dot(x, x);
+    float inverse = inversesqrt(len2);
+    l = len2 > 0.0 ? x * inverse : vec3(0.0);
+    dist = len2 > 0.0 ? len2 * inverse : 0.0;
 }
 
 // max(cos(theta), 0)^e for the angle theta between a and b (any lengths, not zero), with
@@ -101,22 +146,29 @@ float safe_length(vec3 x) {
 // |b|^2) keeps its relative precision there, and cos^e = exp(e/2 log(1 - sin^2)), with log1p's
 // series where sin^2 is small (GLSL's log has only absolute precision near 1).
 float pow_cos(vec3 a, vec3 b, float e) {
-    float ab2 = dot(a, a) * dot(b, b);
-    float c = dot(a, b) * inversesqrt(ab2);
+    float inverse = inversesqrt(dot(a, a) * dot(b, b));
+    float c = dot(a, b) * inverse;
     vec3 s = cross(a, b);
-    float s2 = min(dot(s, s) / ab2, 1.0);
+    float s2 = min(dot(s, s) * inverse * inverse, 1.0);
     float series = -s2 * (1.0 + s2 * (1.0 / 2.0 + s2 * (1.0 / 3.0 + s2 * (1.0 / 4.0 + s2 * (1.0 / 5.0 + s2 / 6.0)))));
-    float logCos2 = s2 < 0.015625 ? series : log(1.0 - s2);
-    float near = exp(0.5 * e * logCos2);
-    float far = pow(max(c, 0.0), e);
-    float factor = s2 < 0.5 ? near : far;
+    // Beyond 45 degrees cos^2 itself is the better-rounded of the two.
+    float logCos2 = s2 < 0.015625 ? series : log(s2 < 0.5 ? 1.0 - s2 : c * c);
+    float factor = exp(0.5 * e * logCos2);
     return e == 0.0 ? 1.0 : (c > 0.0 ? factor : 0.0);
+}
+
+// pow(0, 0) is undefined in GLSL: shininess 0 (or spot exponent 0) means the factor is 1.
+float clamped_pow(float x, float e) {
+    return e == 0.0 ? 1.0 : pow(max(x, 0.0), e);
 }
 
 // 1/(a + b d + c d^2). With a = 0 and the light on the surface the sum is 0, and a tiny sum
 // underflows f32: below the smallest normal f32 it is taken as that (no f32 is larger than its
 // inverse); above it the lecture's formula is exact.
 float attenuation(int i, float d) {
+    if ((light_kind(i) & KIND_UNATTENUATED) != 0) {
+        return 1.0;
+    }
     vec3 k = uLight[i].att;
     return 1.0 / max(k.x + k.y * d + k.z * d * d, FLT_MIN);
 }
@@ -125,14 +177,15 @@ float attenuation(int i, float d) {
 // Blinn-Phong's max(n.h, 0)^beta; toon uses (n.h)^shininess, as on the slide.
 float specular_factor(vec3 l, vec3 n, vec3 v) {
     if (MODEL == MODEL_BLINN_PHONG || MODEL == MODEL_TOON) {
-        // pow_cos needs only h's direction: l + v itself. l = -v makes it zero: h is undefined,
-        // and there is no highlight.
+        // l = -v makes l + v zero: h is undefined, and there is no highlight. (pow_cos needs
+        // only h's direction: l + v itself.)
         vec3 h = l + v;
         float exponent = MODEL == MODEL_TOON ? uMaterial.shininess : uMaterial.blinnShininess;
-        return dot(h, h) > 0.0 ? pow_cos(n, h, exponent) : (exponent == 0.0 ? 1.0 : 0.0);
+        if (dot(h, h) == 0.0) return exponent == 0.0 ? 1.0 : 0.0;
+        return PRECISE_SPECULAR ? pow_cos(n, h, exponent) : clamped_pow(dot(n, normalize(h)), exponent);
     }
     vec3 r = reflect(-l, n);  // r = 2 (l.n) n - l
-    return pow_cos(r, v, uMaterial.shininess);
+    return PRECISE_SPECULAR ? pow_cos(r, v, uMaterial.shininess) : clamped_pow(dot(r, v), uMaterial.shininess);
 }
 
 // Ia = Ka La, Id = Kd Ld max(l.n, 0), Is = Ks Ls (specular factor), for the unit vector l to light i.
@@ -143,11 +196,11 @@ void phong_terms(int i, vec3 l, vec3 n, vec3 v, out vec3 Ia, out vec3 Id, out ve
         // The slide's thresholdFactor: the diffuse term in uNumOfThresholds bands.
         diffuseFactor = floor(diffuseFactor * uNumOfThresholds) / uNumOfThresholds;
     }
-    Ia = uLight[i].La * uMaterial.Ka;
+    Ia = FOLDED_AMBIENT ? vec3(0.0) : uLight[i].La * uMaterial.Ka;
     Id = uLight[i].Ld * uMaterial.Kd * diffuseFactor;
     Is = vec3(0.0);
     // The slide lets specular leak onto the side facing away from the light: gate it on l.n > 0.
-    if (dotLN > 0.0) {
+    if (dotLN > 0.0 && (light_kind(i) & KIND_NO_SPECULAR) == 0) {
         float specularFactor = specular_factor(l, n, v);
         if (MODEL != MODEL_TOON || specularFactor > uSpecularCutoff) {
             Is = uLight[i].Ls * uMaterial.Ks * specularFactor;
@@ -156,10 +209,11 @@ void phong_terms(int i, vec3 l, vec3 n, vec3 v, out vec3 Ia, out vec3 Id, out ve
 }
 
 vec3 point_light(int i, vec3 p, vec3 n, vec3 v) {
-    vec3 l = safe_normalize(uLight[i].pos - p);
+    vec3 l;
+    float dist;
+    to_light(i, p, l, dist);
     vec3 Ia, Id, Is;
     phong_terms(i, l, n, v, Ia, Id, Is);
-    float dist = safe_length(uLight[i].pos - p);
     return attenuation(i, dist) * (Id + Is) + Ia;
 }
 
@@ -170,15 +224,19 @@ vec3 directional_light(int i, vec3 p, vec3 n, vec3 v) {
     return Id + Is + Ia;
 }
 
-// The spotlight's falloff for the unit vector l from p to the light. The angle to the axis is
-// atan(|l x a|, l.a): acos(l.a) has no result below ~0.02 degrees in f32 (cos rounds to 1) and
-// acos is undefined outside [-1, 1], where rounding can put l.a.
+// The spotlight's falloff for the unit vector l from p to the light. For a narrow cone the angle
+// to the axis is atan(|l x a|, l.a): acos(l.a) has no result below ~0.02 degrees in f32 (cos
+// rounds to 1); from 2 degrees up acos is exact to 1e-4 degrees. acos is undefined outside
+// [-1, 1], where rounding can put l.a.
 float spot_falloff(int i, vec3 l) {
     vec3 axis = -uLight[i].dir;  // unit, normalised in f64 on the CPU
+    bool narrow = (light_kind(i) & KIND_PRECISE_SPOT) != 0;
+    float cosAngle = dot(l, axis);
     // l = 0 (the light at p) has no angle, and atan(0, 0) is undefined: take it as on the axis.
-    float angle = dot(l, l) > 0.0 ? atan(length(cross(l, axis)), dot(l, axis)) : 0.0;
-    if (uLight[i].spotMode == SPOT_EXPONENT) {
-        return angle <= uLight[i].cutoff ? pow_cos(l, axis, uLight[i].exponent) : 0.0;
+    float angle = !narrow ? acos(clamp(cosAngle, -1.0, 1.0)) : dot(l, l) > 0.0 ? atan(length(cross(l, axis)), cosAngle) : 0.0;
+    if ((light_kind(i) & KIND_EXPONENT) != 0) {
+        float falloff = narrow ? pow_cos(l, axis, uLight[i].exponent) : clamped_pow(cosAngle, uLight[i].exponent);
+        return angle <= uLight[i].cutoff ? falloff : 0.0;
     }
     float inner = uLight[i].innerAngle;
     float outer = uLight[i].outerAngle;
@@ -190,25 +248,41 @@ float spot_falloff(int i, vec3 l) {
 }
 
 vec3 spotlight(int i, vec3 p, vec3 n, vec3 v) {
-    vec3 l = safe_normalize(uLight[i].pos - p);
+    vec3 l;
+    float dist;
+    to_light(i, p, l, dist);
     vec3 Ia, Id, Is;
     phong_terms(i, l, n, v, Ia, Id, Is);
-    float dist = safe_length(uLight[i].pos - p);
     return attenuation(i, dist) * spot_falloff(i, l) * (Id + Is) + Ia;
+}
+
+// Light i's part of the sum, by its kind.
+vec3 light_contribution(int i, vec3 p, vec3 n, vec3 v) {
+    int type = light_kind(i) & KIND_TYPE;
+    if (type == POINT_LIGHT) return point_light(i, p, n, v);
+    if (type == DIRECTIONAL_LIGHT) return directional_light(i, p, n, v);
+    return spotlight(i, p, n, v);
 }
 
 // I = Ke + Ka I_a' + sum over lights, clamped to [0, 1]; n and v are unit vectors.
 // Phong, Blinn-Phong and toon share this loop; they differ in phong_terms().
 vec3 phong_illumination(vec3 p, vec3 n, vec3 v) {
-    vec3 color = uMaterial.Ke + uMaterial.Ka * uGlobalAmbient;
-    for (int i = 0; i < uNumLights; i++) {
-        if (HAS_POINT_LIGHTS && uLight[i].type == POINT_LIGHT)
-            color += point_light(i, p, n, v);
-        else if (HAS_DIRECTIONAL_LIGHTS && uLight[i].type == DIRECTIONAL_LIGHT)
-            color += directional_light(i, p, n, v);
-        else if (HAS_SPOTLIGHTS && uLight[i].type == SPOTLIGHT)
-            color += spotlight(i, p, n, v);
+    if (NUM_LIGHTS < 0) {
+        vec3 color = uMaterial.Ke + uMaterial.Ka * uGlobalAmbient;
+        for (int i = 0; i < uNumLights; i++)
+            color += light_contribution(i, p, n, v);
+        return clamp(color, 0.0, 1.0);
     }
+    // Unrolled by hand (the driver does not unroll the loop): each slot's index and kind are
+    // constants, and a slot past NUM_LIGHTS is no code at all.
+    vec3 color = uAmbient;
+    if (NUM_LIGHTS > 0) color += light_contribution(0, p, n, v);
+    if (NUM_LIGHTS > 1) color += light_contribution(1, p, n, v);
+    if (NUM_LIGHTS > 2) color += light_contribution(2, p, n, v);
+    if (NUM_LIGHTS > 3) color += light_contribution(3, p, n, v);
+    if (NUM_LIGHTS > 4) color += light_contribution(4, p, n, v);
+    if (NUM_LIGHTS > 5) color += light_contribution(5, p, n, v);
+    if (NUM_LIGHTS > 6) color += light_contribution(6, p, n, v);
     return clamp(color, 0.0, 1.0);
 }
 

@@ -48,7 +48,7 @@ struct StudyArgs {
     /// tests/stiff with --stiff].
     #[arg(long)]
     scenes: Option<PathBuf>,
-    /// A reduced grid (segments 8, 32, 128; no extra image sizes): about a minute.
+    /// A reduced grid (the Phong model; segments 8, 32, 128; no extra image sizes): under a minute.
     #[arg(long)]
     quick: bool,
     /// Run the stability suite (the stiff scenes, against the exact reference) and print its
@@ -76,6 +76,10 @@ struct DeviceArgs {
     /// Khronos validation layer: on when installed (auto), required (on), or off.
     #[arg(long, value_enum, default_value_t = ValidationArg::Auto)]
     validation: ValidationArg,
+    /// Draw with the uniform-driven pipeline (the lecture's loop over uNumLights with its type
+    /// switch) and leave nothing out: to measure what the specialised plan is worth.
+    #[arg(long)]
+    uber: bool,
 }
 
 #[derive(Args)]
@@ -98,6 +102,11 @@ struct Overrides {
     /// Tessellation of every built-in mesh (overrides each object's segments).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SEGMENTS as i64))]
     segments: Option<u32>,
+    /// Leave a light out of an object where all such lights together add at most this many
+    /// 8-bit steps to any of its pixels (overrides [shading] light_cull_threshold; 0: only
+    /// lights that add nothing).
+    #[arg(long, value_parser = parse_threshold)]
+    light_cull_threshold: Option<f64>,
 }
 
 #[derive(Args)]
@@ -132,6 +141,13 @@ enum ValidationArg {
     Auto,
     On,
     Off,
+}
+
+fn parse_threshold(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.0..=255.0).contains(&x) => Ok(x),
+        _ => Err(format!("must be a number of 8-bit steps in [0, 255], got {s}")),
+    }
 }
 
 fn parse_samples(s: &str) -> Result<u32, String> {
@@ -190,6 +206,9 @@ fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure> {
     if let Some(name) = &overrides.interpolation {
         scene.shading.interpolation = INTERPOLATIONS.iter().find(|m| m.0 == name).expect("clap checked the name").1;
     }
+    if let Some(threshold) = overrides.light_cull_threshold {
+        scene.shading.light_cull_threshold = threshold;
+    }
     if let Some(segments) = overrides.segments {
         for object in &mut scene.objects {
             let min = object.mesh.min_segments();
@@ -208,12 +227,12 @@ fn renderer(device: &DeviceArgs) -> Result<Renderer, Failure> {
         ValidationArg::On => Validation::Required,
         ValidationArg::Off => Validation::Off,
     };
-    Renderer::new(Options { validation }).context("cannot start Vulkan").map_err(runtime)
+    Renderer::new(Options { validation, uber: device.uber }).context("cannot start Vulkan").map_err(runtime)
 }
 
 fn render_default() -> Result<(), Failure> {
     let scene = Scene::default_scene();
-    let renderer = renderer(&DeviceArgs { validation: ValidationArg::Auto })?;
+    let renderer = renderer(&DeviceArgs { validation: ValidationArg::Auto, uber: false })?;
     draw(renderer, &scene, "the default scene", Path::new("frame.png"), false)
 }
 

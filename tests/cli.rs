@@ -317,7 +317,7 @@ fn plan_says_what_is_left_out() {
     let out = vkshade(dir.path(), &["plan", "scene.toml"]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    assert!(stdout.contains("spotlight code (no such light in the scene)"), "{stdout}");
+    assert!(stdout.contains("spotlight code (no object is lit by such a light)"), "{stdout}");
     assert!(stdout.contains("directional-light code"), "{stdout}");
     assert!(!stdout.contains("point-light code"), "{stdout}");
 }

@@ -12,7 +12,6 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use vkshade::scene::{Interpolation, Model};
 use vkshade::Frame;
 
 const CHANNEL_TOLERANCE: u8 = 2;
@@ -22,22 +21,11 @@ fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("golden")
 }
 
-/// Checks a render against the f64 twin at interior pixels (away from the edges of flat and
-/// toon shading, which are discontinuous by design; see tests/models.rs).
-fn check_against_twin(scene: &vkshade::Scene, frame: &Frame, step: u32) -> common::Agreement {
-    let discontinuous = scene.shading.interpolation == Interpolation::Flat || scene.shading.model == Model::Toon;
-    if discontinuous {
-        common::check_agreement(common::agreement_away_from_edges(scene, frame, step), 2.0, 100)
-    } else {
-        common::assert_agrees(scene, frame, step, 2.0, 100)
-    }
-}
-
 fn check(name: &str) {
     let scene = common::load_scene(&format!("{name}.toml"));
     let Some(renderer) = common::renderer() else { return };
     let frame = common::render_clean(renderer, &scene);
-    let agreement = check_against_twin(&scene, &frame, 5);
+    let agreement = common::check_against_twin(&scene, &frame, 5);
     eprintln!("{name}: against the f64 twin {agreement:?}");
     compare_with_golden(name, &frame);
 }
@@ -51,7 +39,7 @@ fn check_sheet(name: &str) {
     drop(renderer);
     common::assert_validation_clean(&log);
     for (cell, frame) in sheet.cells.iter().zip(&frames) {
-        check_against_twin(&cell.scene, frame, 4);
+        common::check_against_twin(&cell.scene, frame, 4);
     }
     compare_with_golden(&format!("sheet-{name}"), &sheet.compose(&frames));
 }
@@ -121,6 +109,7 @@ golden!(
     toon,
     gooch,
     unlit,
+    culling,
 );
 
 macro_rules! sheets {

@@ -63,6 +63,7 @@ fn uniform_blocks_round_trip_through_the_gpu() {
         surface_colour: [n(), n(), n()],
         ..Default::default()
     };
+    object.ambient = [n(), n(), n()];
 
     // What the probe must see, in its write order.
     let mut want = Vec::new();
@@ -102,6 +103,7 @@ fn uniform_blocks_round_trip_through_the_gpu() {
     want.extend(m.ks);
     want.extend(m.ke);
     want.extend(m.surface_colour);
+    want.extend(object.ambient);
     assert_eq!(want.len(), probe::PROBE_LEN);
 
     let got = probe::read_back(renderer.device(), &lights, &object).expect("probe");

@@ -93,7 +93,7 @@ fn the_study_is_deterministic() {
         StudyScene::load_dir(&root().join("scenes/study")).unwrap().into_iter().filter(|s| s.name == "torus").collect();
     let grid = Grid { segments: vec![16], samples: renderer.sample_counts(), ..Grid::quick(Vec::new()) };
     let runs: Vec<_> = (0..2).map(|_| study::run(&mut renderer, &scenes, &grid, &mut |_| {}).unwrap()).collect();
-    assert_eq!(runs[0].rows.len(), 12);
+    assert_eq!(runs[0].rows.len(), 6);
     for (a, b) in runs[0].rows.iter().zip(&runs[1].rows) {
         assert_eq!((&a.errors, &a.errors_f32, a.flip), (&b.errors, &b.errors_f32, b.flip), "{:?}", a.config);
     }
@@ -162,7 +162,7 @@ fn quick_study_writes_a_report_whose_rows_are_reproduced_by_their_commands() {
             .unwrap_or_else(|| panic!("no row {scene} {model} {interpolation} {segments} {samples}"))
     };
     for s in &scenes {
-        for model in [Model::Phong, Model::BlinnPhong].map(Model::name) {
+        for model in [Model::Phong.name()] {
             for interpolation in [Interpolation::Flat, Interpolation::Gouraud, Interpolation::Phong].map(Interpolation::name) {
                 let (coarse, fine) = (find(&s.name, model, interpolation, 8, 1), find(&s.name, model, interpolation, 128, 1));
                 assert!(
@@ -187,7 +187,7 @@ fn quick_study_writes_a_report_whose_rows_are_reproduced_by_their_commands() {
     assert!(md.contains("Within 2 steps, take") && md.contains("Pareto front"), "{md}");
     let plots: Vec<_> = std::fs::read_dir(out.path().join("plots")).unwrap().map(|e| e.unwrap().path()).collect();
     let pngs: Vec<_> = plots.iter().filter(|p| p.extension().unwrap() == "png").collect();
-    assert_eq!(pngs.len(), 2 * scenes.len());
+    assert_eq!(pngs.len(), scenes.len());
     for png in &pngs {
         let image = image::open(png).unwrap();
         assert_eq!((image.width(), image.height()), (960, 640));

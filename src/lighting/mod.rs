@@ -194,6 +194,12 @@ pub fn pow_cos(a: DVec3, b: DVec3, e: f64) -> f64 {
     if s2 < 0.5 { (0.5 * e * (-s2).ln_1p()).exp() } else { c.powf(e) }
 }
 
+/// The ambient light of the whole scene on a material, `Ke + Ka I_a' + sum of Ka La`: what the
+/// specialised pipelines add once (`uAmbient`) instead of per light.
+pub fn folded_ambient(u: &SceneUniforms, m: &Material) -> DVec3 {
+    u.uLight.iter().fold(m.Ke + m.Ka * u.uGlobalAmbient, |sum, light| sum + light.La * m.Ka)
+}
+
 /// GLSL's `reflect(i, n) = i - 2 (n.i) n`.
 pub fn reflect(i: DVec3, n: DVec3) -> DVec3 {
     i - 2.0 * n.dot(i) * n

@@ -5,9 +5,11 @@
 use std::mem::{offset_of, size_of};
 
 use bytemuck::{Pod, Zeroable};
-use glam::{DMat3, DMat4, DVec3};
+use glam::{DMat4, DVec3};
 
+use super::Bounds;
 use crate::lighting::{self, MAX_LIGHTS};
+use crate::scene::Object;
 use crate::scene::GoochMix;
 
 fn v3(v: DVec3) -> [f32; 3] {
@@ -75,6 +77,8 @@ pub struct ObjectBlock {
     pub viewpoint: [f32; 3],
     pub _pad0: f32,
     pub material: MaterialStd140,
+    pub ambient: [f32; 3],
+    pub _pad1: f32,
 }
 
 const _: () = {
@@ -94,7 +98,8 @@ const _: () = {
     assert!(offset_of!(ObjectBlock, normal) == 128);
     assert!(offset_of!(ObjectBlock, viewpoint) == 176);
     assert!(offset_of!(ObjectBlock, material) == 192);
-    assert!(size_of::<ObjectBlock>() == 272);
+    assert!(offset_of!(ObjectBlock, ambient) == 272);
+    assert!(size_of::<ObjectBlock>() == 288);
 };
 
 impl From<&lighting::Light> for LightStd140 {
@@ -116,20 +121,49 @@ impl From<&lighting::Light> for LightStd140 {
     }
 }
 
-/// The origin of an object's lighting frame (world axes): the object's own origin, in world
-/// space. There the object's points are small numbers, and so are the vectors to its lights and
-/// to the eye, however far all of them are from the world origin.
-pub fn lighting_origin(model: DMat4) -> DVec3 {
-    model.w_axis.truncate()
+/// An object's lighting frame: world axes, the origin at the object's own origin, and lengths in
+/// units of the power of two nearest the object's size (a scaling that is exact in floating
+/// point). There the object's points, and the vectors to its lights and the eye, are numbers
+/// near 1 however large, small or far from the world origin the scene is, so the shader can
+/// square them in f32. The renderer moves everything there in f64.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightingFrame {
+    pub origin: DVec3,
+    /// World length of one unit of the frame.
+    pub unit: f64,
+}
+
+impl LightingFrame {
+    pub fn of(object: &Object) -> LightingFrame {
+        let bounds = Bounds::of(object);
+        LightingFrame { origin: bounds.centre, unit: 2f64.powi(bounds.radius.log2().round() as i32) }
+    }
+
+    /// A world point in the frame.
+    pub fn point(&self, p: DVec3) -> DVec3 {
+        (p - self.origin) / self.unit
+    }
+
+    /// World to frame.
+    pub fn matrix(&self) -> DMat4 {
+        DMat4::from_scale(DVec3::splat(1.0 / self.unit)) * DMat4::from_translation(-self.origin)
+    }
+
+    /// A light's a, b, c for distances in frame units (d_world = unit d), kept finite in f32
+    /// (a sum that overflows is an attenuation of 0 either way).
+    pub fn attenuation(&self, k: DVec3) -> DVec3 {
+        let f32_max = f32::MAX as f64;
+        DVec3::new(k.x, (k.y * self.unit).min(f32_max), (k.z * self.unit * self.unit).min(f32_max))
+    }
 }
 
 impl SceneBlock {
-    /// The block for the lighting frame whose origin is `origin` (see [`lighting_origin`]):
-    /// light positions are moved there in f64, before they are rounded to f32.
-    pub fn new(u: &lighting::SceneUniforms, origin: DVec3) -> Self {
+    /// The block of one object: the scene's lights `lights` (indices, in slot order) in the
+    /// object's lighting frame, moved there in f64 before they are rounded to f32.
+    pub fn new(u: &lighting::SceneUniforms, lights: &[usize], frame: &LightingFrame) -> Self {
         let mut block = SceneBlock {
             global_ambient: v3(u.uGlobalAmbient),
-            num_lights: u.uLight.len() as i32,
+            num_lights: lights.len() as i32,
             cool_colour: v3(u.uCoolColour),
             alpha: u.uAlpha as f32,
             warm_colour: v3(u.uWarmColour),
@@ -143,8 +177,9 @@ impl SceneBlock {
             },
             ..Default::default()
         };
-        for (slot, light) in block.lights.iter_mut().zip(&u.uLight) {
-            *slot = (&lighting::Light { pos: light.pos - origin, ..*light }).into();
+        for (slot, &index) in block.lights.iter_mut().zip(lights) {
+            let light = &u.uLight[index];
+            *slot = (&lighting::Light { pos: frame.point(light.pos), att: frame.attenuation(light.att), ..*light }).into();
         }
         block
     }
@@ -166,21 +201,22 @@ impl From<&lighting::Material> for MaterialStd140 {
 }
 
 impl ObjectBlock {
-    /// The block of one object, in its lighting frame (see [`lighting_origin`]): the model
-    /// matrix and the eye are moved there in f64, and the normal matrix is scaled to a largest
-    /// entry of 1 (only its directions matter, and extreme scales would otherwise push normals
-    /// towards f32's limits).
-    pub fn new(view_projection: DMat4, model: DMat4, normal: DMat3, eye: DVec3, material: &lighting::Material) -> Self {
+    /// The block of one object, in its lighting frame: the model matrix and the eye are moved
+    /// there in f64, and the normal matrix is scaled to a largest entry of 1 (only its
+    /// directions matter, and extreme scales would otherwise push normals towards f32's limits).
+    pub fn new(object: &Object, view_projection: DMat4, eye: DVec3, material: &lighting::Material, ambient: DVec3) -> Self {
+        let (model, normal) = (object.model_matrix(), object.normal_matrix());
         let largest = normal.to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let n = (normal * (1.0 / largest)).as_mat3();
-        let origin = lighting_origin(model);
-        let model_in_frame = DMat4::from_translation(-origin) * model;
+        let frame = LightingFrame::of(object);
+        let model_in_frame = frame.matrix() * model;
         ObjectBlock {
             model_view_projection: (view_projection * model).as_mat4().to_cols_array_2d(),
             model: model_in_frame.as_mat4().to_cols_array_2d(),
             normal: [n.x_axis.extend(0.0).to_array(), n.y_axis.extend(0.0).to_array(), n.z_axis.extend(0.0).to_array()],
-            viewpoint: v3(eye - origin),
+            viewpoint: v3(frame.point(eye)),
             material: material.into(),
+            ambient: v3(ambient),
             ..Default::default()
         }
     }

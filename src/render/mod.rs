@@ -14,15 +14,18 @@ use crate::vk::{
     Validation, ValidationLog,
 };
 
+mod cull;
 mod frame;
 pub mod gpu;
 mod plan;
+mod plan_text;
 mod prepared;
 pub mod probe;
 pub mod timing;
 
 pub use frame::{srgb_encode, unorm8, FileFormat, Frame, Pixels};
-pub use plan::{ObjectPlan, Plan};
+pub use cull::{Bounds, Reason};
+pub use plan::{Culled, ObjectPlan, Plan, Slot};
 pub use prepared::Prepared;
 
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
@@ -31,25 +34,30 @@ const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Options {
     pub validation: Validation,
+    /// Draw with the uniform-driven pipeline (the lecture's loop over `uNumLights`), leaving
+    /// nothing out that the specialised plan would: to measure what the plan is worth.
+    pub uber: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct PassKey {
     format: vk::Format,
     samples: u32,
+    depth: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct PipelineKey {
     pass: PassKey,
     interpolation: Interpolation,
-    specialization: [u32; 5],
+    specialization: [u32; 11],
     cull_back_faces: bool,
 }
 
 /// Renders scenes offscreen on one Vulkan device. Render passes and pipelines are kept for the
 /// next scene that needs the same variant.
 pub struct Renderer {
+    uber: bool,
     pipelines: HashMap<PipelineKey, Arc<GraphicsPipeline>>,
     passes: HashMap<PassKey, Arc<RenderPass>>,
     pipeline_layout: Arc<PipelineLayout>,
@@ -69,7 +77,7 @@ impl Renderer {
             &[(vk::DescriptorType::UNIFORM_BUFFER, stages), (vk::DescriptorType::UNIFORM_BUFFER, stages)],
         )?;
         let pipeline_layout = Arc::new(PipelineLayout::new(&device, &[&set_layout])?);
-        Ok(Renderer { pipelines: HashMap::new(), passes: HashMap::new(), pipeline_layout, set_layout, device })
+        Ok(Renderer { uber: options.uber, pipelines: HashMap::new(), passes: HashMap::new(), pipeline_layout, set_layout, device })
     }
 
     pub fn device(&self) -> &Arc<Device> {
@@ -116,7 +124,7 @@ impl Renderer {
     /// The scene's meshes, and the plan made from them for this device.
     fn meshes_and_plan(&self, scene: &Scene) -> (Vec<Mesh>, Plan) {
         let meshes: Vec<Mesh> = scene.objects.iter().map(|o| o.mesh()).collect();
-        let plan = Plan::new(scene, &meshes, self.device.framebuffer_sample_counts());
+        let plan = Plan::new(scene, &meshes, self.device.framebuffer_sample_counts(), self.uber);
         (meshes, plan)
     }
 
@@ -137,14 +145,14 @@ impl Renderer {
                 what: "flat shading needs geometry shaders (the geometryShader feature)".into(),
             });
         }
-        let pass_key = PassKey { format: plan.color_format(), samples: plan.samples };
+        let pass_key = PassKey { format: plan.color_format(), samples: plan.samples, depth: plan.depth };
         let mut compile_time = Duration::ZERO;
         let mut pipelines = Vec::with_capacity(plan.objects.len());
-        for object in &plan.objects {
+        for (index, object) in plan.objects.iter().enumerate() {
             let key = PipelineKey {
                 pass: pass_key,
                 interpolation: plan.interpolation,
-                specialization: plan.specialization(),
+                specialization: plan.specialization(index),
                 cull_back_faces: object.cull_back_faces,
             };
             let started = Instant::now();
@@ -173,7 +181,8 @@ impl Renderer {
 
     fn pass(&mut self, key: PassKey) -> Result<Arc<RenderPass>> {
         if !self.passes.contains_key(&key) {
-            let pass = RenderPass::offscreen(&self.device, key.format, DEPTH_FORMAT, plan::sample_flag(key.samples))?;
+            let depth = key.depth.then_some(DEPTH_FORMAT);
+            let pass = RenderPass::offscreen(&self.device, key.format, depth, plan::sample_flag(key.samples))?;
             self.passes.insert(key, Arc::new(pass));
         }
         Ok(Arc::clone(&self.passes[&key]))
@@ -202,7 +211,7 @@ impl Renderer {
             vertex_stride,
             attributes,
             cull_back_faces: key.cull_back_faces,
-            depth_compare: vk::CompareOp::GREATER,
+            depth_compare: key.pass.depth.then_some(vk::CompareOp::GREATER),
         };
         let pipeline = Arc::new(GraphicsPipeline::new(&self.device, &self.pipeline_layout, &pass, &desc)?);
         self.pipelines.insert(key, Arc::clone(&pipeline));

@@ -1,13 +1,13 @@
 //! What one scene needs from the GPU, decided before anything is created, and what is left out.
 
-use std::fmt;
-
 use ash::vk;
 
+use super::cull;
+use super::gpu::LightingFrame;
 use crate::lighting::{self, LightType};
-use crate::scene::{ColorEncoding, Interpolation, Mesh, Model, PixelFormat, Scene};
+use crate::scene::{ColorEncoding, Interpolation, Mesh, MeshSource, Model, Object, PixelFormat, Scene};
 
-/// The pipeline variant and attachments a scene needs. `Display` prints it, with what was left
+/// The pipeline variants and attachments a scene needs. `Display` prints it, with what was left
 /// out and why.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
@@ -20,53 +20,126 @@ pub struct Plan {
     pub format: PixelFormat,
     pub model: Model,
     pub interpolation: Interpolation,
+    /// The scene's lights.
     pub num_lights: usize,
-    pub point_lights: bool,
-    pub directional_lights: bool,
-    pub spotlights: bool,
     pub two_sided: bool,
+    /// The uniform-driven pipeline (the lecture's loop over `uNumLights` with its type switch),
+    /// with none of what the specialised plan leaves out; kept to measure against.
+    pub uber: bool,
+    /// Whether the pass has a depth attachment: not for one convex object whose back faces are
+    /// culled (or a plane), where nothing can hide anything.
+    pub depth: bool,
+    /// The most, in 8-bit steps, that the lights culled from an object may change a pixel.
+    pub light_cull_threshold: f64,
     pub objects: Vec<ObjectPlan>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjectPlan {
+    /// The mesh's name: `sphere`, `cube`, ...
+    pub mesh: &'static str,
     pub triangles: usize,
     /// Closed meshes seen from outside never show back faces: the rasteriser drops them.
     pub cull_back_faces: bool,
     /// A mirroring transform (det M < 0) turns the winding inside out; the indices are flipped.
     pub flip_winding: bool,
+    /// The lights this object's pipeline evaluates, in slot order.
+    pub slots: Vec<Slot>,
+    /// The lights left out of this object's pipeline, with their largest contribution to it.
+    pub culled: Vec<Culled>,
+    /// A specular exponent above [`PRECISE_EXPONENT`]: cos^e from sin^2.
+    pub precise_specular: bool,
 }
 
+/// A light slot of an object's pipeline: which of the scene's lights, and its kind (a
+/// specialisation constant, `KIND_*` in glsl/lighting.glsl).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Slot {
+    pub light: usize,
+    pub kind: u32,
+}
+
+/// A light culled from an object: its largest possible contribution there, in 8-bit steps, and
+/// why it is small.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Culled {
+    pub light: usize,
+    pub bound: f64,
+    pub reason: cull::Reason,
+}
+
+// The bits of a slot's kind, as in glsl/lighting.glsl.
+pub const KIND_EXPONENT: u32 = 4;
+pub const KIND_UNATTENUATED: u32 = 8;
+pub const KIND_NO_SPECULAR: u32 = 16;
+pub const KIND_PRECISE_SPOT: u32 = 32;
+pub const KIND_FAR: u32 = 64;
+
+/// Above this exponent (specular or spot), f32's rounding of cos near 1 would show in the slide's
+/// pow(): the shader takes cos^e from sin^2 instead (glsl/lighting.glsl, pow_cos).
+pub const PRECISE_EXPONENT: f64 = 1000.0;
+/// Below this cone angle (radians; 2 degrees), acos of a rounded cosine is not exact enough.
+pub const PRECISE_CONE: f64 = 2.0 * std::f64::consts::PI / 180.0;
+
 impl Plan {
-    pub fn new(scene: &Scene, meshes: &[Mesh], device_samples: vk::SampleCountFlags) -> Plan {
+    pub fn new(scene: &Scene, meshes: &[Mesh], device_samples: vk::SampleCountFlags, uber: bool) -> Plan {
         let lights: Vec<lighting::Light> = scene.lights.iter().map(lighting::Light::from_scene).collect();
-        let has = |kind| lights.iter().any(|l| l.kind == kind);
-        let samples = usable_samples(scene.output.samples, device_samples);
         let two_sided = scene.shading.two_sided;
-        let objects = scene
+        let threshold = scene.shading.light_cull_threshold;
+        // Gooch and unlit shading have no loop over the lights: nothing to specialise or cull.
+        let loops_over_lights = !matches!(scene.shading.model, Model::Gooch | Model::Unlit);
+        let objects: Vec<ObjectPlan> = scene
             .objects
             .iter()
             .zip(meshes)
-            .map(|(object, mesh)| ObjectPlan {
-                triangles: mesh.triangle_count(),
-                cull_back_faces: mesh.closed && !two_sided,
-                flip_winding: object.model_matrix().determinant() < 0.0,
+            .map(|(object, mesh)| {
+                let material = lighting::Material::from_scene(&object.material);
+                let bounds = cull::Bounds::of(object);
+                let bounds_and_reasons: Vec<(f64, cull::Reason)> = lights
+                    .iter()
+                    .map(|l| {
+                        let (most, reason) = cull::largest_contribution(l, &material, &bounds, two_sided);
+                        (255.0 * most.max_element(), reason)
+                    })
+                    .collect();
+                let steps: Vec<f64> = bounds_and_reasons.iter().map(|b| b.0).collect();
+                let culled = if uber || !loops_over_lights { Vec::new() } else { cull::choose(&steps, threshold) };
+                let slots = (0..lights.len())
+                    .filter(|i| !culled.contains(i))
+                    .map(|i| Slot { light: i, kind: slot_kind(&lights[i], &material, &bounds, &LightingFrame::of(object)) })
+                    .collect();
+                ObjectPlan {
+                    mesh: object.mesh.name(),
+                    triangles: mesh.triangle_count(),
+                    cull_back_faces: mesh.closed && !two_sided,
+                    flip_winding: object.model_matrix().determinant() < 0.0,
+                    slots,
+                    culled: culled.into_iter().map(|i| Culled { light: i, bound: steps[i], reason: bounds_and_reasons[i].1 }).collect(),
+                    precise_specular: precise_specular(scene.shading.model, &material),
+                }
             })
             .collect();
+        // One object cannot hide itself where it is convex and only its front faces are drawn.
+        let self_hiding = |o: &Object, p: &ObjectPlan| match o.mesh {
+            MeshSource::Plane => false,
+            MeshSource::Sphere | MeshSource::Cube => !p.cull_back_faces,
+            MeshSource::Torus => true,
+        };
+        let depth = uber || objects.len() > 1 || scene.objects.iter().zip(&objects).any(|(o, p)| self_hiding(o, p));
         Plan {
             width: scene.output.width,
             height: scene.output.height,
             requested_samples: scene.output.samples,
-            samples,
+            samples: usable_samples(scene.output.samples, device_samples),
             color: scene.output.color,
             format: scene.output.format,
             model: scene.shading.model,
             interpolation: scene.shading.interpolation,
             num_lights: lights.len(),
-            point_lights: has(LightType::Point),
-            directional_lights: has(LightType::Directional),
-            spotlights: has(LightType::Spot),
             two_sided,
+            uber,
+            depth,
+            light_cull_threshold: threshold,
             objects,
         }
     }
@@ -92,8 +165,10 @@ impl Plan {
         }
     }
 
-    /// The specialization constants of the shaders, in `constant_id` order (glsl/lighting.glsl).
-    pub fn specialization(&self) -> [u32; 5] {
+    /// The specialization constants of an object's shaders, in `constant_id` order
+    /// (glsl/lighting.glsl): two-sided, the model, the light count (-1: the uber pipeline's
+    /// uniforms), each slot's kind, and whether the specular exponent needs pow_cos.
+    pub fn specialization(&self, object: usize) -> [u32; 11] {
         let model = match self.model {
             Model::Phong => 0,
             Model::BlinnPhong => 1,
@@ -101,7 +176,16 @@ impl Plan {
             Model::Gooch => 3,
             Model::Unlit => 4,
         };
-        [self.point_lights as u32, self.directional_lights as u32, self.spotlights as u32, self.two_sided as u32, model]
+        let mut constants = [0u32; 11];
+        constants[0] = self.two_sided as u32;
+        constants[1] = model;
+        let slots = &self.objects[object].slots;
+        constants[2] = if self.uber { -1i32 as u32 } else { slots.len() as u32 };
+        for (constant, slot) in constants[3..10].iter_mut().zip(slots) {
+            *constant = if self.uber { 0 } else { slot.kind };
+        }
+        constants[10] = (self.uber || self.objects[object].precise_specular) as u32;
+        constants
     }
 
     /// The shader files of the pipeline: vertex, geometry (if any), fragment.
@@ -118,61 +202,38 @@ impl Plan {
         self.interpolation != Interpolation::Flat
     }
 
-    /// What this scene does not pay for.
-    pub fn left_out(&self) -> Vec<String> {
-        let mut out = Vec::new();
-        let others: Vec<&str> = [
-            (Model::Phong, "Phong"),
-            (Model::BlinnPhong, "Blinn-Phong"),
-            (Model::Toon, "toon"),
-            (Model::Gooch, "Gooch"),
-            (Model::Unlit, "unlit"),
-        ]
-        .into_iter()
-        .filter(|(m, _)| *m != self.model)
-        .map(|(_, name)| name)
-        .collect();
-        out.push(format!("the {} code (not this scene's model)", others.join(", ")));
-        match self.interpolation {
-            Interpolation::Flat => {
-                out.push("vertex normals (flat shading uses each polygon's face normal)".into());
-                out.push("per-fragment and per-vertex lighting (once per polygon, at its first vertex)".into());
-            }
-            Interpolation::Gouraud => out.push("per-fragment lighting (Gouraud lights the vertices)".into()),
-            Interpolation::Phong => {}
-        }
-        match self.model {
-            Model::Unlit => out.push("all lighting (unlit draws the surface colour only)".into()),
-            Model::Gooch if self.num_lights > 1 => {
-                out.push(format!("lights 2..{} (Gooch shading uses the key light, light 1)", self.num_lights))
-            }
-            _ => {}
-        }
-        for (present, what) in [
-            (self.point_lights, "point-light code"),
-            (self.directional_lights, "directional-light code"),
-            (self.spotlights, "spotlight code"),
-        ] {
-            if !present {
-                out.push(format!("{what} (no such light in the scene)"));
-            }
-        }
-        if self.num_lights < lighting::MAX_LIGHTS {
-            out.push(format!("light slots {}..{} (uNumLights = {})", self.num_lights, lighting::MAX_LIGHTS, self.num_lights));
-        }
-        if !self.two_sided {
-            out.push("back-face normal flip (two_sided = false)".into());
-        }
-        if self.samples == 1 {
-            out.push("multisampled colour and depth, and the resolve attachment (samples = 1)".into());
-        }
-        let culled = self.objects.iter().filter(|o| o.cull_back_faces).count();
-        if culled > 0 {
-            out.push(format!("back faces of {culled} closed mesh(es) (culled)"));
-        }
-        out.push("depth store (depth is never read back)".into());
-        out
+}
+
+/// A slot's kind for `light` on an object of `material`: its type, and what it can leave out.
+fn slot_kind(light: &lighting::Light, material: &lighting::Material, bounds: &cull::Bounds, frame: &LightingFrame) -> u32 {
+    let mut kind = light.kind as u32;
+    if light.kind == LightType::Spot && light.spotMode == lighting::SpotMode::Exponent {
+        kind |= KIND_EXPONENT;
     }
+    if light.kind == LightType::Directional || light.att == glam::DVec3::X {
+        kind |= KIND_UNATTENUATED;
+    }
+    if (light.Ls * material.Ks).max_element() == 0.0 {
+        kind |= KIND_NO_SPECULAR;
+    }
+    let narrow = match light.spotMode {
+        lighting::SpotMode::Exponent => light.cutoff < PRECISE_CONE || light.exponent > PRECISE_EXPONENT,
+        lighting::SpotMode::InnerOuter => light.outerAngle < PRECISE_CONE,
+    };
+    if light.kind == LightType::Spot && narrow {
+        kind |= KIND_PRECISE_SPOT;
+    }
+    // Squares of lengths over about 1e19 overflow f32.
+    if light.kind != LightType::Directional && (light.pos.distance(bounds.centre) + bounds.radius) / frame.unit > 1e18 {
+        kind |= KIND_FAR;
+    }
+    kind
+}
+
+/// Whether an object's specular exponent needs pow_cos (see [`PRECISE_EXPONENT`]).
+pub(crate) fn precise_specular(model: Model, material: &lighting::Material) -> bool {
+    let exponent = if model == Model::BlinnPhong { material.blinnShininess } else { material.shininess };
+    exponent > PRECISE_EXPONENT
 }
 
 /// The most samples the device offers up to `requested`.
@@ -186,32 +247,5 @@ pub(crate) fn sample_flag(n: u32) -> vk::SampleCountFlags {
         4 => vk::SampleCountFlags::TYPE_4,
         8 => vk::SampleCountFlags::TYPE_8,
         _ => vk::SampleCountFlags::TYPE_1,
-    }
-}
-
-impl fmt::Display for Plan {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let kinds: Vec<&str> = [(self.point_lights, "point"), (self.directional_lights, "directional"), (self.spotlights, "spot")]
-            .into_iter()
-            .filter_map(|(on, name)| on.then_some(name))
-            .collect();
-        writeln!(f, "plan:")?;
-        writeln!(f, "  target     {}x{} {:?}, depth D32_SFLOAT (reversed Z)", self.width, self.height, self.color_format())?;
-        if self.samples == self.requested_samples {
-            writeln!(f, "  samples    {}", self.samples)?;
-        } else {
-            writeln!(f, "  samples    {} (asked for {}; the most this device offers up to that)", self.samples, self.requested_samples)?;
-        }
-        let (vertex, geometry, fragment) = self.stages();
-        let stages = [Some(vertex), geometry, Some(fragment)].into_iter().flatten().collect::<Vec<_>>().join(" + ");
-        writeln!(f, "  shading    {:?} model, {:?} interpolation", self.model, self.interpolation)?;
-        writeln!(f, "  pipeline   {stages}, lights: {} of {} [{}]", self.num_lights, lighting::MAX_LIGHTS, kinds.join(", "))?;
-        let triangles: usize = self.objects.iter().map(|o| o.triangles).sum();
-        writeln!(f, "  objects    {} ({} triangles)", self.objects.len(), triangles)?;
-        writeln!(f, "  left out:")?;
-        for item in self.left_out() {
-            writeln!(f, "    - {item}")?;
-        }
-        Ok(())
     }
 }

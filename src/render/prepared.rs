@@ -54,7 +54,7 @@ impl Prepared {
     pub(super) fn new(parts: Parts<'_>, scene: &Scene, meshes: &[Mesh], plan: Plan) -> Result<Self> {
         let device = parts.device;
         let target = Target::new(device, &parts.pass, &plan)?;
-        let uniforms = Uniforms::new(device, parts.set_layout, scene)?;
+        let uniforms = Uniforms::new(device, parts.set_layout, scene, &plan)?;
         let geometry = meshes
             .iter()
             .zip(&plan.objects)
@@ -165,7 +165,7 @@ struct Target {
     framebuffer: Framebuffer,
     /// The single-sample image the colour attachment resolves into, with MSAA.
     resolve: Option<Image>,
-    _depth: Image,
+    _depth: Option<Image>,
     color: Image,
 }
 
@@ -178,14 +178,15 @@ impl Target {
             | if msaa { vk::ImageUsageFlags::TRANSIENT_ATTACHMENT } else { vk::ImageUsageFlags::TRANSFER_SRC };
         let color = Image::new(device, "colour", extent, format, samples, color_usage)?;
         let depth_usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
-        let depth = Image::new(device, "depth", extent, DEPTH_FORMAT, samples, depth_usage)?;
+        let depth = plan.depth.then(|| Image::new(device, "depth", extent, DEPTH_FORMAT, samples, depth_usage)).transpose()?;
         let resolve = if msaa {
             let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
             Some(Image::new(device, "resolve", extent, format, vk::SampleCountFlags::TYPE_1, usage)?)
         } else {
             None
         };
-        let mut attachments = vec![&color, &depth];
+        let mut attachments = vec![&color];
+        attachments.extend(depth.as_ref());
         attachments.extend(resolve.as_ref());
         let framebuffer = Framebuffer::new(device, pass, &attachments)?;
         Ok(Target { framebuffer, resolve, _depth: depth, color })
@@ -206,7 +207,7 @@ struct Uniforms {
 }
 
 impl Uniforms {
-    fn new(device: &Arc<Device>, layout: &DescriptorSetLayout, scene: &Scene) -> Result<Self> {
+    fn new(device: &Arc<Device>, layout: &DescriptorSetLayout, scene: &Scene, plan: &Plan) -> Result<Self> {
         let eye = scene.camera.eye;
         let lights = lighting::SceneUniforms::from_scene(scene);
         let aspect = scene.output.width as f64 / scene.output.height as f64;
@@ -219,16 +220,12 @@ impl Uniforms {
         let mut scenes = Buffer::new(device, "scene blocks", stride(scene_size) * count, usage, MemoryLocation::CpuToGpu)?;
         let mut objects = Buffer::new(device, "object blocks", stride(object_size) * count, usage, MemoryLocation::CpuToGpu)?;
         let pool = DescriptorPool::new(device, layout, scene.objects.len() as u32)?;
-        for (i, object) in scene.objects.iter().enumerate() {
-            let model = object.model_matrix();
-            let scene_block = gpu::SceneBlock::new(&lights, gpu::lighting_origin(model));
-            let object_block = gpu::ObjectBlock::new(
-                view_projection,
-                model,
-                object.normal_matrix(),
-                eye,
-                &lighting::Material::from_scene(&object.material),
-            );
+        for (i, (object, object_plan)) in scene.objects.iter().zip(&plan.objects).enumerate() {
+            let slots: Vec<usize> = object_plan.slots.iter().map(|s| s.light).collect();
+            let scene_block = gpu::SceneBlock::new(&lights, &slots, &gpu::LightingFrame::of(object));
+            let material = lighting::Material::from_scene(&object.material);
+            let ambient = lighting::folded_ambient(&lights, &material);
+            let object_block = gpu::ObjectBlock::new(object, view_projection, eye, &material, ambient);
             let (scene_offset, object_offset) = (i as u64 * stride(scene_size), i as u64 * stride(object_size));
             scenes.write(scene_offset as usize, bytemuck::bytes_of(&scene_block));
             objects.write(object_offset as usize, bytemuck::bytes_of(&object_block));

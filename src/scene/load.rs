@@ -83,6 +83,7 @@ struct RawShading {
     interpolation: Option<S<String>>,
     global_ambient: Option<S<Vec3>>,
     two_sided: Option<bool>,
+    light_cull_threshold: Option<S<f64>>,
     toon: Option<RawToon>,
     gooch: Option<RawGooch>,
 }
@@ -352,6 +353,7 @@ impl Context<'_> {
             interpolation,
             global_ambient: self.color(&raw.global_ambient, DVec3::ZERO, COLOUR_MAX, "global_ambient")?,
             two_sided: raw.two_sided.unwrap_or(false),
+            light_cull_threshold: self.number(&raw.light_cull_threshold, defaults.light_cull_threshold, 0.0, 255.0, "light_cull_threshold")?,
             toon,
             gooch,
         })

@@ -173,6 +173,9 @@ pub struct Shading {
     pub interpolation: Interpolation,
     pub global_ambient: DVec3,
     pub two_sided: bool,
+    /// The most, in 8-bit steps (1/255), that the lights culled from an object may change any of
+    /// its pixels; 0 culls only lights that add nothing to it.
+    pub light_cull_threshold: f64,
     pub toon: Toon,
     pub gooch: Gooch,
 }
@@ -184,6 +187,7 @@ impl Default for Shading {
             interpolation: Interpolation::Phong,
             global_ambient: DVec3::ZERO,
             two_sided: false,
+            light_cull_threshold: 0.5,
             toon: Toon { bands: 4, edge_thickness: 0.2, specular_cutoff: 0.5 },
             gooch: Gooch {
                 cool: DVec3::new(0.0, 0.0, 0.4),

@@ -86,9 +86,10 @@ impl Grid {
         }
     }
 
-    /// A reduced grid (about a minute here): segments 8, 32, 128, no extra resolutions.
+    /// A reduced grid (under a minute here): the Phong model, segments 8, 32, 128, no extra
+    /// image sizes.
     pub fn quick(samples: Vec<u32>) -> Grid {
-        Grid { segments: vec![8, 32, 128], resolutions: Vec::new(), ..Grid::full(samples) }
+        Grid { models: vec![Model::Phong], segments: vec![8, 32, 128], resolutions: Vec::new(), ..Grid::full(samples) }
     }
 }
 

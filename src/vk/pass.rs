@@ -1,8 +1,9 @@
 //! The offscreen render pass and its framebuffer.
 //!
-//! Attachments: 0 colour, 1 depth, and with MSAA 2 the single-sample resolve target. The image
-//! that is read back (colour, or the resolve target) ends in `TRANSFER_SRC_OPTIMAL`, ready for
-//! the copy; nothing else is stored (depth and multisampled colour are `DONT_CARE`).
+//! Attachments: colour, then depth (where the scene needs a depth test), then with MSAA the
+//! single-sample resolve target. The image that is read back (colour, or the resolve target)
+//! ends in `TRANSFER_SRC_OPTIMAL`, ready for the copy; nothing else is stored (depth and
+//! multisampled colour are `DONT_CARE`).
 
 use std::sync::Arc;
 
@@ -21,7 +22,7 @@ impl RenderPass {
     pub fn offscreen(
         device: &Arc<Device>,
         color_format: vk::Format,
-        depth_format: vk::Format,
+        depth_format: Option<vk::Format>,
         samples: vk::SampleCountFlags,
     ) -> Result<Self> {
         let msaa = samples != vk::SampleCountFlags::TYPE_1;
@@ -37,7 +38,7 @@ impl RenderPass {
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL
             });
         let depth = vk::AttachmentDescription::default()
-            .format(depth_format)
+            .format(depth_format.unwrap_or(vk::Format::UNDEFINED))
             .samples(samples)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::DONT_CARE)
@@ -50,17 +51,25 @@ impl RenderPass {
             .store_op(vk::AttachmentStoreOp::STORE)
             .initial_layout(vk::ImageLayout::UNDEFINED)
             .final_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
-        let attachments = [color, depth, resolve];
-        let attachments = if msaa { &attachments[..] } else { &attachments[..2] };
+        let mut attachments = vec![color];
+        if depth_format.is_some() {
+            attachments.push(depth);
+        }
+        let resolve_index = attachments.len() as u32;
+        if msaa {
+            attachments.push(resolve);
+        }
 
         let color_ref = [vk::AttachmentReference { attachment: 0, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
         let depth_ref =
             vk::AttachmentReference { attachment: 1, layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
-        let resolve_ref = [vk::AttachmentReference { attachment: 2, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
-        let mut subpass = vk::SubpassDescription::default()
-            .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
-            .color_attachments(&color_ref)
-            .depth_stencil_attachment(&depth_ref);
+        let resolve_ref =
+            [vk::AttachmentReference { attachment: resolve_index, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
+        let mut subpass =
+            vk::SubpassDescription::default().pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS).color_attachments(&color_ref);
+        if depth_format.is_some() {
+            subpass = subpass.depth_stencil_attachment(&depth_ref);
+        }
         if msaa {
             subpass = subpass.resolve_attachments(&resolve_ref);
         }
@@ -88,7 +97,7 @@ impl RenderPass {
         ];
         let subpasses = [subpass];
         let info = vk::RenderPassCreateInfo::default()
-            .attachments(attachments)
+            .attachments(&attachments)
             .subpasses(&subpasses)
             .dependencies(&dependencies);
         // SAFETY: info points at locals that outlive the call.
@@ -112,7 +121,8 @@ pub struct Framebuffer {
 }
 
 impl Framebuffer {
-    /// `attachments` in the render pass's order: colour, depth, then the resolve target if any.
+    /// `attachments` in the render pass's order: colour, depth if any, then the resolve target
+    /// if any.
     pub fn new(device: &Arc<Device>, pass: &RenderPass, attachments: &[&Image]) -> Result<Self> {
         let extent = attachments[0].extent;
         let views: Vec<vk::ImageView> = attachments.iter().map(|a| a.view).collect();

@@ -84,8 +84,9 @@ pub struct GraphicsPipelineDesc<'a> {
     /// (location, format, offset) of each vertex attribute in binding 0.
     pub attributes: &'a [(u32, vk::Format, u32)],
     pub cull_back_faces: bool,
-    /// Reversed Z: depth 1 at the near plane, 0 at the far one; nearer is greater.
-    pub depth_compare: vk::CompareOp,
+    /// The depth test, where the pass has a depth attachment. Reversed Z: depth 1 at the near
+    /// plane, 0 at the far one; nearer is greater.
+    pub depth_compare: Option<vk::CompareOp>,
 }
 
 pub struct GraphicsPipeline {
@@ -142,9 +143,9 @@ impl GraphicsPipeline {
             .line_width(1.0);
         let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(pass.samples);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
-            .depth_test_enable(true)
-            .depth_write_enable(true)
-            .depth_compare_op(desc.depth_compare);
+            .depth_test_enable(desc.depth_compare.is_some())
+            .depth_write_enable(desc.depth_compare.is_some())
+            .depth_compare_op(desc.depth_compare.unwrap_or(vk::CompareOp::ALWAYS));
         let blend_attachments = [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];

@@ -15,6 +15,15 @@ const LAVAPIPE_ICD: &str = "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json";
 /// A renderer with the Khronos validation layer required. Where no Vulkan device exists this
 /// says so and returns None (the test then skips), except under CI, where it fails.
 pub fn renderer() -> Option<Renderer> {
+    renderer_with(Options { validation: Validation::Required, uber: false })
+}
+
+/// The uniform-driven uber pipeline, with the validation layer required.
+pub fn uber_renderer() -> Option<Renderer> {
+    renderer_with(Options { validation: Validation::Required, uber: true })
+}
+
+fn renderer_with(options: Options) -> Option<Renderer> {
     static ICD: Once = Once::new();
     ICD.call_once(|| {
         // Only lavapipe answers, as in CI, unless the caller chose a driver.
@@ -23,7 +32,7 @@ pub fn renderer() -> Option<Renderer> {
             unsafe { std::env::set_var("VK_DRIVER_FILES", LAVAPIPE_ICD) };
         }
     });
-    match Renderer::new(Options { validation: Validation::Required }) {
+    match Renderer::new(options) {
         Ok(r) => Some(r),
         Err(Error::NoDevice(why)) if std::env::var_os("CI").is_none() => {
             // Straight to stderr, past the test harness's capture, so a skip is never silent.
@@ -123,4 +132,16 @@ pub fn check_agreement(a: Agreement, tolerance: f64, min_pixels: usize) -> Agree
         a.pixels
     );
     a
+}
+
+/// Checks a render against the f64 twin at interior pixels within 2/255 (away from the edges of
+/// flat and toon shading, which are discontinuous by design; see tests/models.rs).
+pub fn check_against_twin(scene: &Scene, frame: &Frame, step: u32) -> Agreement {
+    use vkshade::scene::{Interpolation, Model};
+    let discontinuous = scene.shading.interpolation == Interpolation::Flat || scene.shading.model == Model::Toon;
+    if discontinuous {
+        check_agreement(agreement_away_from_edges(scene, frame, step), 2.0, 100)
+    } else {
+        assert_agrees(scene, frame, step, 2.0, 100)
+    }
 }
