@@ -10,7 +10,7 @@
 //!
 //! // A scene's GPU resources, kept for as many frames as wanted, and timed.
 //! let prepared = renderer.prepare(&scene)?;
-//! let (frame, timing) = vkshade::render::timing::time_frames(&prepared, 1, 5)?;
+//! let (frame, timing) = vkshade::render::timing::time_frames(&prepared, 1, 5, false)?;
 //! println!("median {:?}, compile {:?}, {} non-finite", timing.median(), timing.compile, frame.non_finite());
 //! # Ok::<(), vkshade::Error>(())
 //! ```

@@ -1,6 +1,7 @@
 //! A rendered frame in host memory, 8-bit or float, and writing it as PNG or OpenEXR, whole or
 //! not at all.
 
+use std::io::Write;
 use std::path::Path;
 use std::time::Duration;
 
@@ -144,13 +145,19 @@ impl Frame {
         }
     }
 
+    /// The frame as an RGB PNG (fast compression), in memory.
+    pub fn encode_png(&self) -> Result<Vec<u8>> {
+        let mut png = Vec::new();
+        PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::Adaptive)
+            .write_image(&self.rgb(), self.width, self.height, ExtendedColorType::Rgb8)
+            .map_err(|source| Error::Image { path: "<memory>".into(), source })?;
+        Ok(png)
+    }
+
     /// An RGB PNG (fast compression), written whole or not at all (`crate::atomic`).
     pub fn save_png(&self, path: &Path) -> Result<()> {
-        atomic::write(path, |writer| {
-            PngEncoder::new_with_quality(writer, CompressionType::Fast, FilterType::Adaptive)
-                .write_image(&self.rgb(), self.width, self.height, ExtendedColorType::Rgb8)
-                .map_err(|source| Error::Image { path: path.to_path_buf(), source })
-        })
+        let png = self.encode_png()?;
+        atomic::write(path, |writer| writer.write_all(&png).map_err(|source| Error::Io { path: path.to_path_buf(), source }))
     }
 
     /// An RGBA32F OpenEXR (linear values, opaque alpha), written whole or not at all.

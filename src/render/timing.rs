@@ -1,11 +1,45 @@
-//! The one timing harness (the study, the stability suite and benchmarks share it): warm-up
-//! frames first, then the median of several, GPU time from timestamps. The pipeline compile is
-//! not in any frame: it happened in `prepare`, and is reported on its own.
+//! The one timing harness (the study, the stability suite and `vkshade bench` share it):
+//! warm-up frames first, then several timed ones, each with its GPU time (timestamps), its frame
+//! time (submit to pixels in host memory) and, where asked, the time to encode it as a PNG. The
+//! pipeline compile is not in any frame: it happened in `prepare`, and is reported on its own.
 
 use std::time::{Duration, Instant};
 
 use super::{Frame, Prepared};
 use crate::error::Result;
+
+/// One frame's times.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameTime {
+    /// The render pass on the GPU (timestamps), or the frame time where the device cannot time.
+    pub gpu: Duration,
+    /// Recording, submitting, waiting and reading back: submit to pixels in host memory.
+    pub frame: Duration,
+    /// Encoding the frame as a PNG in memory, where asked.
+    pub encode: Option<Duration>,
+}
+
+/// The median, least and most of some times.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stats {
+    pub median: Duration,
+    pub min: Duration,
+    pub max: Duration,
+}
+
+impl Stats {
+    pub fn of(times: impl IntoIterator<Item = Duration>) -> Option<Stats> {
+        let mut sorted: Vec<Duration> = times.into_iter().collect();
+        sorted.sort();
+        let n = sorted.len();
+        let median = match n {
+            0 => return None,
+            n if n % 2 == 1 => sorted[n / 2],
+            n => (sorted[n / 2 - 1] + sorted[n / 2]) / 2,
+        };
+        Some(Stats { median, min: sorted[0], max: sorted[n - 1] })
+    }
+}
 
 /// How a prepared scene was timed.
 #[derive(Clone, Debug, PartialEq)]
@@ -13,38 +47,55 @@ pub struct Timing {
     /// Creating the pipelines that were not cached yet (the driver's compile).
     pub compile: Duration,
     /// The warm-up frames (the driver may still specialise on the first).
-    pub warmup: Vec<Duration>,
+    pub warmup: Vec<FrameTime>,
     /// The timed frames, in the order drawn.
-    pub frames: Vec<Duration>,
-    /// Whether the times are the GPU's (timestamps) or, where the device cannot time, the wall
-    /// clock around each frame's submission.
-    pub gpu: bool,
+    pub frames: Vec<FrameTime>,
+    /// Whether `gpu` is the GPU's time (timestamps) or, where the device cannot time, the frame
+    /// time.
+    pub gpu_timestamps: bool,
 }
 
 impl Timing {
-    /// The median of the timed frames.
+    /// The median GPU time of the timed frames.
     pub fn median(&self) -> Duration {
-        let mut sorted = self.frames.clone();
-        sorted.sort();
-        match sorted.len() {
-            0 => Duration::ZERO,
-            n if n % 2 == 1 => sorted[n / 2],
-            n => (sorted[n / 2 - 1] + sorted[n / 2]) / 2,
-        }
+        self.gpu().map_or(Duration::ZERO, |s| s.median)
+    }
+
+    pub fn gpu(&self) -> Option<Stats> {
+        Stats::of(self.frames.iter().map(|f| f.gpu))
+    }
+
+    pub fn frame(&self) -> Option<Stats> {
+        Stats::of(self.frames.iter().map(|f| f.frame))
+    }
+
+    pub fn encode(&self) -> Option<Stats> {
+        Stats::of(self.frames.iter().filter_map(|f| f.encode))
     }
 }
 
-/// Draws `warmup` frames, then `frames` timed ones, and returns the last frame with the times.
-pub fn time_frames(prepared: &Prepared, warmup: usize, frames: usize) -> Result<(Frame, Timing)> {
-    let mut timing = Timing { compile: prepared.compile_time, warmup: Vec::new(), frames: Vec::new(), gpu: true };
+/// Draws `warmup` frames, then `frames` timed ones (at least one), and returns the last frame
+/// with the times; with `encode`, each frame is also encoded as a PNG in memory, and timed.
+pub fn time_frames(prepared: &Prepared, warmup: usize, frames: usize, encode: bool) -> Result<(Frame, Timing)> {
+    let mut timing =
+        Timing { compile: prepared.compile_time, warmup: Vec::new(), frames: Vec::new(), gpu_timestamps: true };
     let mut last = None;
     for i in 0..warmup + frames.max(1) {
         let start = Instant::now();
         let frame = prepared.draw()?;
-        let time = frame.gpu_time.unwrap_or_else(|| {
-            timing.gpu = false;
-            start.elapsed()
+        let frame_time = start.elapsed();
+        let encode = if encode {
+            let start = Instant::now();
+            std::hint::black_box(frame.encode_png()?);
+            Some(start.elapsed())
+        } else {
+            None
+        };
+        let gpu = frame.gpu_time.unwrap_or_else(|| {
+            timing.gpu_timestamps = false;
+            frame_time
         });
+        let time = FrameTime { gpu, frame: frame_time, encode };
         if i < warmup { timing.warmup.push(time) } else { timing.frames.push(time) }
         last = Some(frame);
     }

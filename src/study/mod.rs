@@ -233,7 +233,7 @@ pub fn run(renderer: &mut Renderer, scenes: &[StudyScene], grid: &Grid, progress
 
 fn measure(renderer: &mut Renderer, base: &Scene, config: &Config, grid: &Grid, exact: &ExactImage) -> Result<Row> {
     let prepared = renderer.prepare(&config.apply(base, PixelFormat::Rgba8))?;
-    let (frame, timing) = timing::time_frames(&prepared, grid.warmup, grid.frames)?;
+    let (frame, timing) = timing::time_frames(&prepared, grid.warmup, grid.frames, false)?;
     let triangles = prepared.plan.objects.iter().map(|o| o.triangles).sum();
     drop(prepared);
     let float = renderer.prepare(&config.apply(base, PixelFormat::Rgba32F))?.draw()?;
@@ -242,7 +242,7 @@ fn measure(renderer: &mut Renderer, base: &Scene, config: &Config, grid: &Grid, 
         triangles,
         gpu: timing.median(),
         compile: timing.compile,
-        first: timing.warmup.first().copied().unwrap_or_default(),
+        first: timing.warmup.first().map(|f| f.gpu).unwrap_or_default(),
         errors: metrics::measure(&frame, exact),
         errors_f32: metrics::measure(&float, exact),
         flip: metrics::flip_mean(&frame, exact),

@@ -1,0 +1,110 @@
+//! `vkshade bench`: a scene's frames timed, warm, as a table or one JSON object.
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use anyhow::Context as _;
+use clap::Args;
+use vkshade::render::timing::{self, Stats};
+
+use super::{load, renderer, runtime, DeviceArgs, Failure, Overrides};
+
+#[derive(Args)]
+pub(crate) struct BenchArgs {
+    /// The scene file (TOML, format 1).
+    pub(crate) scene: PathBuf,
+    /// Timed frames.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub(crate) frames: u32,
+    /// Frames drawn first and not timed (the driver may still specialise on the first).
+    #[arg(long, default_value_t = 2)]
+    pub(crate) warmup: u32,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub(crate) json: bool,
+    #[command(flatten)]
+    pub(crate) overrides: Overrides,
+    #[command(flatten)]
+    pub(crate) device: DeviceArgs,
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+fn json_stats(s: Option<Stats>) -> String {
+    match s {
+        Some(s) => format!("{{\"median\": {:.3}, \"min\": {:.3}, \"max\": {:.3}}}", ms(s.median), ms(s.min), ms(s.max)),
+        None => "null".into(),
+    }
+}
+
+fn text_stats(s: Option<Stats>) -> String {
+    match s {
+        Some(s) => format!("median {:8.2}   min {:8.2}   max {:8.2}", ms(s.median), ms(s.min), ms(s.max)),
+        None => "-".into(),
+    }
+}
+
+/// A JSON string (the scene's path and the device's name are the only free text).
+fn json_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
+    let scene = load(&args.scene, &args.overrides)?;
+    let mut renderer = renderer(&args.device)?;
+    let start = Instant::now();
+    let prepared = renderer.prepare(&scene).context("preparing the scene failed").map_err(runtime)?;
+    let prepare = start.elapsed();
+    let (_, timing) = timing::time_frames(&prepared, args.warmup as usize, args.frames as usize, true)
+        .context("rendering failed")
+        .map_err(runtime)?;
+    let plan = &prepared.plan;
+    let variant = if plan.uber { "uber" } else { "specialised" };
+    let scene_name = args.scene.display().to_string();
+    if args.json {
+        println!(
+            "{{\"scene\": {}, \"device\": {}, \"width\": {}, \"height\": {}, \"samples\": {}, \"frames\": {}, \"warmup\": {}, \
+             \"gpu_ms\": {}, \"frame_ms\": {}, \"encode_ms\": {}, \"pipeline_ms\": {:.3}, \"prepare_ms\": {:.3}, \
+             \"gpu_timestamps\": {}, \"variant\": \"{variant}\"}}",
+            json_string(&scene_name),
+            json_string(&renderer.device_description()),
+            plan.width,
+            plan.height,
+            plan.samples,
+            timing.frames.len(),
+            timing.warmup.len(),
+            json_stats(timing.gpu()),
+            json_stats(timing.frame()),
+            json_stats(timing.encode()),
+            ms(timing.compile),
+            ms(prepare),
+            timing.gpu_timestamps,
+        );
+        return Ok(());
+    }
+    println!("{scene_name}: {}x{}, {} sample(s), {variant}, on {}", plan.width, plan.height, plan.samples, renderer.device_description());
+    println!(
+        "  {} frames after {} warm-up; pipelines {:.1} ms, prepare {:.1} ms (ms below)",
+        timing.frames.len(),
+        timing.warmup.len(),
+        ms(timing.compile),
+        ms(prepare)
+    );
+    let gpu = if timing.gpu_timestamps { "gpu" } else { "gpu (no timestamps: frame time)" };
+    println!("  {gpu:<7} {}", text_stats(timing.gpu()));
+    println!("  {:<7} {}", "frame", text_stats(timing.frame()));
+    println!("  {:<7} {}", "encode", text_stats(timing.encode()));
+    Ok(())
+}

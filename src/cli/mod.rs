@@ -1,0 +1,130 @@
+//! What the commands share: their device and scene options, loading a scene with them, starting
+//! the renderer, and the failures and exit codes.
+
+use std::path::Path;
+
+use anyhow::Context as _;
+use clap::builder::PossibleValuesParser;
+use clap::{Args, ValueEnum};
+use vkshade::scene::{INTERPOLATIONS, MAX_SEGMENTS, MODELS};
+use vkshade::{Options, Renderer, Scene, Validation};
+
+pub mod bench;
+pub mod render;
+pub mod sheet;
+pub mod study;
+
+#[derive(Args)]
+pub(crate) struct DeviceArgs {
+    /// Khronos validation layer: on when installed (auto), required (on), or off.
+    #[arg(long, value_enum, default_value_t = ValidationArg::Auto)]
+    pub(crate) validation: ValidationArg,
+    /// Draw with the uniform-driven pipeline (the lecture's loop over uNumLights with its type
+    /// switch) and leave nothing out: to measure what the specialised plan is worth.
+    #[arg(long)]
+    pub(crate) uber: bool,
+}
+
+#[derive(Args)]
+pub(crate) struct Overrides {
+    /// Image width in pixels (overrides [output] width).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub(crate) width: Option<u32>,
+    /// Image height in pixels (overrides [output] height).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub(crate) height: Option<u32>,
+    /// MSAA samples: 1, 2, 4 or 8 (overrides [output] samples).
+    #[arg(long, value_parser = parse_samples)]
+    pub(crate) samples: Option<u32>,
+    /// The shading model (overrides [shading] model).
+    #[arg(long, value_parser = PossibleValuesParser::new(MODELS.iter().map(|m| m.0)))]
+    pub(crate) model: Option<String>,
+    /// Where the model is evaluated (overrides [shading] interpolation).
+    #[arg(long, value_parser = PossibleValuesParser::new(INTERPOLATIONS.iter().map(|m| m.0)))]
+    pub(crate) interpolation: Option<String>,
+    /// Tessellation of every built-in mesh (overrides each object's segments).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SEGMENTS as i64))]
+    pub(crate) segments: Option<u32>,
+    /// Leave a light out of an object where all such lights together add at most this many
+    /// 8-bit steps to any of its pixels (overrides [shading] light_cull_threshold; 0: only
+    /// lights that add nothing).
+    #[arg(long, value_parser = parse_threshold)]
+    pub(crate) light_cull_threshold: Option<f64>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum ValidationArg {
+    Auto,
+    On,
+    Off,
+}
+
+pub(crate) fn parse_threshold(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.0..=255.0).contains(&x) => Ok(x),
+        _ => Err(format!("must be a number of 8-bit steps in [0, 255], got {s}")),
+    }
+}
+
+pub(crate) fn parse_samples(s: &str) -> Result<u32, String> {
+    match s.parse::<u32>() {
+        Ok(n @ (1 | 2 | 4 | 8)) => Ok(n),
+        _ => Err(format!("must be 1, 2, 4 or 8, got {s}")),
+    }
+}
+
+/// A failure and the exit code it maps to.
+pub(crate) struct Failure {
+    pub(crate) code: u8,
+    pub(crate) error: anyhow::Error,
+}
+
+pub(crate) fn bad_input(error: impl Into<anyhow::Error>) -> Failure {
+    Failure { code: 2, error: error.into() }
+}
+
+pub(crate) fn runtime(error: impl Into<anyhow::Error>) -> Failure {
+    Failure { code: 1, error: error.into() }
+}
+
+pub(crate) fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure> {
+    let mut scene = vkshade::scene::from_path(path).map_err(bad_input)?;
+    if let Some(w) = overrides.width {
+        scene.output.width = w;
+    }
+    if let Some(h) = overrides.height {
+        scene.output.height = h;
+    }
+    if let Some(s) = overrides.samples {
+        scene.output.samples = s;
+    }
+    if let Some(name) = &overrides.model {
+        scene.shading.model = MODELS.iter().find(|m| m.0 == name).expect("clap checked the name").1;
+    }
+    if let Some(name) = &overrides.interpolation {
+        scene.shading.interpolation = INTERPOLATIONS.iter().find(|m| m.0 == name).expect("clap checked the name").1;
+    }
+    if let Some(threshold) = overrides.light_cull_threshold {
+        scene.shading.light_cull_threshold = threshold;
+    }
+    if let Some(segments) = overrides.segments {
+        for object in &mut scene.objects {
+            let min = object.mesh.min_segments();
+            if segments < min {
+                return Err(bad_input(anyhow::anyhow!("--segments {segments}: a {} needs at least {min}", object.mesh.name())));
+            }
+            object.segments = segments;
+        }
+    }
+    Ok(scene)
+}
+
+pub(crate) fn renderer(device: &DeviceArgs) -> Result<Renderer, Failure> {
+    let validation = match device.validation {
+        ValidationArg::Auto => Validation::IfInstalled,
+        ValidationArg::On => Validation::Required,
+        ValidationArg::Off => Validation::Off,
+    };
+    Renderer::new(Options { validation, uber: device.uber }).context("cannot start Vulkan").map_err(runtime)
+}
+

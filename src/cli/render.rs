@@ -1,0 +1,112 @@
+//! `vkshade` (the default scene), `vkshade render` and `vkshade plan`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::Context as _;
+use clap::Args;
+use vkshade::render::FileFormat;
+use vkshade::scene::PixelFormat;
+use vkshade::{Renderer, Scene};
+
+use super::{bad_input, load, renderer, runtime, DeviceArgs, Failure, Overrides, ValidationArg};
+
+#[derive(Args)]
+pub(crate) struct RenderArgs {
+    /// The scene file (TOML, format 1).
+    pub(crate) scene: PathBuf,
+    /// Where to write the frame: .png (8-bit) or .exr (RGBA32F, linear); replaced only by a
+    /// complete file.
+    #[arg(short, long, default_value = "frame.png")]
+    pub(crate) output: PathBuf,
+    #[command(flatten)]
+    pub(crate) overrides: Overrides,
+    /// Also print the plan: what the scene needs and what is left out.
+    #[arg(long)]
+    pub(crate) plan: bool,
+    #[command(flatten)]
+    pub(crate) device: DeviceArgs,
+}
+
+#[derive(Args)]
+pub(crate) struct PlanArgs {
+    /// The scene file (TOML, format 1).
+    pub(crate) scene: PathBuf,
+    #[command(flatten)]
+    pub(crate) overrides: Overrides,
+    #[command(flatten)]
+    pub(crate) device: DeviceArgs,
+}
+
+pub(crate) fn render_default() -> Result<(), Failure> {
+    let scene = Scene::default_scene();
+    let renderer = renderer(&DeviceArgs { validation: ValidationArg::Auto, uber: false })?;
+    draw(renderer, &scene, "the default scene", Path::new("frame.png"), false)
+}
+
+pub(crate) fn render(args: RenderArgs) -> Result<(), Failure> {
+    let Some(format) = FileFormat::of(&args.output) else {
+        return Err(bad_input(anyhow::anyhow!(
+            "{}: unknown image format; the extension decides: .png (8-bit) or .exr (RGBA32F)",
+            args.output.display()
+        )));
+    };
+    let mut scene = load(&args.scene, &args.overrides)?;
+    if format == FileFormat::Exr {
+        scene.output.format = PixelFormat::Rgba32F;
+    }
+    let renderer = renderer(&args.device)?;
+    draw(renderer, &scene, &args.scene.display().to_string(), &args.output, args.plan)
+}
+
+pub(crate) fn plan(args: PlanArgs) -> Result<(), Failure> {
+    let scene = load(&args.scene, &args.overrides)?;
+    let renderer = renderer(&args.device)?;
+    println!("device: {}", renderer.device_description());
+    print!("{}", renderer.plan(&scene));
+    Ok(())
+}
+
+pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, output: &Path, show_plan: bool) -> Result<(), Failure> {
+    let start = Instant::now();
+    let plan = renderer.plan(scene);
+    if show_plan {
+        print!("{plan}");
+    }
+    if plan.samples != plan.requested_samples {
+        eprintln!(
+            "vkshade: note: {} offers no {}x MSAA; using {}x",
+            renderer.device_description(),
+            plan.requested_samples,
+            plan.samples
+        );
+    }
+    let frame = renderer.render(scene).context("rendering failed").map_err(runtime)?;
+    frame.save(output).map_err(runtime)?;
+    let gpu = frame.gpu_time.map(|t| format!(", GPU {:.1} ms", t.as_secs_f64() * 1e3)).unwrap_or_default();
+    let non_finite = frame.non_finite();
+    let float = if frame.is_float() { format!(", rgba32f, {non_finite} non-finite pixels") } else { String::new() };
+    println!(
+        "{name} -> {}: {}x{}, {} sample{}{float}, on {}, {:.2} s{gpu}",
+        output.display(),
+        frame.width,
+        frame.height,
+        plan.samples,
+        if plan.samples == 1 { "" } else { "s" },
+        renderer.device_description(),
+        start.elapsed().as_secs_f64(),
+    );
+    if non_finite > 0 {
+        // Every accepted scene has finite, bounded colours: a NaN or infinity is the renderer's fault.
+        return Err(runtime(anyhow::anyhow!(
+            "{non_finite} pixels are not finite (NaN or infinity); that is a bug in vkshade, not in the scene: \
+             please report it with the scene ({} holds the frame)",
+            output.display()
+        )));
+    }
+    let messages = renderer.validation_log().messages();
+    if !messages.is_empty() {
+        eprintln!("vkshade: warning: the validation layer reported {} message(s)", messages.len());
+    }
+    Ok(())
+}

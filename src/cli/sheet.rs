@@ -1,0 +1,40 @@
+//! `vkshade sheet`: the lecture's comparison pictures.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Context as _;
+use clap::Args;
+
+use super::{renderer, runtime, DeviceArgs, Failure};
+
+#[derive(Args)]
+pub(crate) struct SheetArgs {
+    /// Which sheets (default: all): lighting, interpolation, shininess, blinn-phong, toon, gooch, materials.
+    #[arg(value_parser = clap::builder::PossibleValuesParser::new(vkshade::sheet::NAMES))]
+    pub(crate) names: Vec<String>,
+    /// The folder to write NAME.png into (created if missing).
+    #[arg(short, long, default_value = "sheets")]
+    pub(crate) output: PathBuf,
+    #[command(flatten)]
+    pub(crate) device: DeviceArgs,
+}
+
+pub(crate) fn sheet(args: SheetArgs) -> Result<(), Failure> {
+    let names: Vec<&str> =
+        if args.names.is_empty() { vkshade::sheet::NAMES.to_vec() } else { args.names.iter().map(String::as_str).collect() };
+    let mut renderer = renderer(&args.device)?;
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("cannot create {}", args.output.display()))
+        .map_err(runtime)?;
+    for name in names {
+        let start = Instant::now();
+        let sheet = vkshade::sheet::by_name(name).expect("clap checked the name");
+        let frame = sheet.render(&mut renderer).with_context(|| format!("rendering sheet {name}")).map_err(runtime)?;
+        let path = args.output.join(format!("{name}.png"));
+        frame.save_png(&path).map_err(runtime)?;
+        println!("{}: {}x{}, {} cells, {:.2} s", path.display(), frame.width, frame.height, sheet.cells.len(), start.elapsed().as_secs_f64());
+    }
+    Ok(())
+}
+

@@ -1,0 +1,107 @@
+//! `vkshade study`: error against run time for every shading choice; `--stiff`, the stability
+//! suite.
+
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+use clap::Args;
+
+use super::{bad_input, renderer, runtime, DeviceArgs, Failure};
+
+#[derive(Args)]
+pub(crate) struct StudyArgs {
+    /// The folder to write report.md, report.csv and plots/ into (created if missing).
+    #[arg(short, long, default_value = "study")]
+    pub(crate) output: PathBuf,
+    /// The scene files to study: every *.toml in this folder [default: scenes/study, or
+    /// tests/stiff with --stiff].
+    #[arg(long)]
+    pub(crate) scenes: Option<PathBuf>,
+    /// A reduced grid (the Phong model; segments 8, 32, 128; no extra image sizes): under a minute.
+    #[arg(long)]
+    pub(crate) quick: bool,
+    /// Run the stability suite (the stiff scenes, against the exact reference) and print its
+    /// table instead of the study.
+    #[arg(long)]
+    pub(crate) stiff: bool,
+    #[command(flatten)]
+    pub(crate) device: DeviceArgs,
+}
+
+pub(crate) fn study(args: StudyArgs) -> Result<(), Failure> {
+    use vkshade::study::{self, Grid, StudyScene};
+    if args.stiff {
+        return stiff(&args);
+    }
+    let dir = args.scenes.clone().unwrap_or_else(|| PathBuf::from("scenes/study"));
+    let scenes = StudyScene::load_dir(&dir).map_err(bad_input)?;
+    if scenes.is_empty() {
+        return Err(bad_input(anyhow::anyhow!("{}: no *.toml scene files to study", dir.display())));
+    }
+    let mut renderer = renderer(&args.device)?;
+    let plots_dir = args.output.join("plots");
+    std::fs::create_dir_all(&plots_dir).with_context(|| format!("cannot create {}", plots_dir.display())).map_err(runtime)?;
+    let samples = renderer.sample_counts();
+    let grid = if args.quick { Grid::quick(samples) } else { Grid::full(samples) };
+    let total = study::configurations(&scenes, &grid).len() as u64;
+    let bar = indicatif::ProgressBar::new(total).with_style(
+        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg} (about {eta} left)")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    let result = study::run(&mut renderer, &scenes, &grid, &mut |p| {
+        bar.set_position(p.done as u64);
+        let c = p.config;
+        bar.set_message(format!("{} {} {} {}seg {}x", c.scene, c.model.name(), c.interpolation.name(), c.segments, c.samples));
+    });
+    bar.finish_and_clear();
+    let result = result.context("the study failed").map_err(runtime)?;
+    let mut plots = Vec::new();
+    for group in study::plot_groups(&result) {
+        let stem = group.stem();
+        let (png, svg) = (plots_dir.join(format!("{stem}.png")), plots_dir.join(format!("{stem}.svg")));
+        study::plot(&group.rows, &group.title(), &png, &svg).map_err(runtime)?;
+        plots.push((group.scene.clone(), format!("plots/{stem}.png")));
+    }
+    study::write_csv(&result, &args.output.join("report.csv")).map_err(runtime)?;
+    study::write_markdown(&result, &args.output.join("report.md"), &plots).map_err(runtime)?;
+    println!(
+        "{} configurations of {} scenes in {:.0} s -> {}/report.md, report.csv, {} plots",
+        result.rows.len(),
+        scenes.len(),
+        result.elapsed.as_secs_f64(),
+        args.output.display(),
+        plots.len()
+    );
+    Ok(())
+}
+
+/// The stability suite: every stiff scene against the exact reference, as a table; exit 1 when a
+/// case that is not ill-posed fails.
+pub(crate) fn stiff(args: &StudyArgs) -> Result<(), Failure> {
+    use vkshade::study::stiff;
+    let dir = args.scenes.clone().unwrap_or_else(|| PathBuf::from("tests/stiff"));
+    let cases = stiff::load_cases(&dir).map_err(bad_input)?;
+    if cases.is_empty() {
+        return Err(bad_input(anyhow::anyhow!("{}: no *.toml stiff scenes", dir.display())));
+    }
+    let mut renderer = renderer(&args.device)?;
+    let mut outcomes = Vec::new();
+    for case in &cases {
+        let outcome = stiff::check(&mut renderer, &case.name, &case.scene).with_context(|| format!("case {}", case.name)).map_err(runtime)?;
+        outcomes.push((outcome, case.ill_posed));
+    }
+    print!("{}", stiff::table(&outcomes));
+    let failed = outcomes.iter().filter(|(o, ill_posed)| !ill_posed && !o.passed()).count();
+    println!(
+        "{} cases, {failed} failed (bounds: mean <= {} steps, at most {} pixels over 8 steps, no non-finite pixel, speckle or hole)",
+        outcomes.len(),
+        stiff::MEAN_LIMIT,
+        stiff::OVER8_LIMIT
+    );
+    if failed > 0 {
+        return Err(runtime(anyhow::anyhow!("{failed} stiff case(s) failed")));
+    }
+    Ok(())
+}
+
