@@ -70,6 +70,7 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
     let (_, timing) = timing::time_frames(&prepared, args.warmup as usize, args.frames as usize, true)
         .context("rendering failed")
         .map_err(runtime)?;
+    super::save_pipeline_cache(&renderer);
     let plan = &prepared.plan;
     let variant = if plan.uber { "uber" } else { "specialised" };
     let scene_name = args.scene.display().to_string();

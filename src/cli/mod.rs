@@ -23,6 +23,9 @@ pub(crate) struct DeviceArgs {
     /// switch) and leave nothing out: to measure what the specialised plan is worth.
     #[arg(long)]
     pub(crate) uber: bool,
+    /// Neither read nor write the pipeline cache ($XDG_CACHE_HOME/vkshade, else ~/.cache/vkshade).
+    #[arg(long)]
+    pub(crate) no_pipeline_cache: bool,
 }
 
 #[derive(Args)]
@@ -125,6 +128,30 @@ pub(crate) fn renderer(device: &DeviceArgs) -> Result<Renderer, Failure> {
         ValidationArg::On => Validation::Required,
         ValidationArg::Off => Validation::Off,
     };
-    Renderer::new(Options { validation, uber: device.uber }).context("cannot start Vulkan").map_err(runtime)
+    let pipeline_cache_dir = if device.no_pipeline_cache { None } else { cache_dir() };
+    let renderer = Renderer::new(Options { validation, uber: device.uber, pipeline_cache_dir })
+        .context("cannot start Vulkan")
+        .map_err(runtime)?;
+    for note in renderer.notes() {
+        eprintln!("vkshade: note: {note}");
+    }
+    Ok(renderer)
+}
+
+/// The pipeline cache's folder: $XDG_CACHE_HOME/vkshade, else ~/.cache/vkshade (the XDG base
+/// directory rules; a relative $XDG_CACHE_HOME is ignored, as they say).
+fn cache_dir() -> Option<std::path::PathBuf> {
+    let absolute = |v: std::ffi::OsString| Some(std::path::PathBuf::from(v)).filter(|p| p.is_absolute());
+    let base = std::env::var_os("XDG_CACHE_HOME")
+        .and_then(absolute)
+        .or_else(|| std::env::var_os("HOME").and_then(absolute).map(|h| h.join(".cache")))?;
+    Some(base.join("vkshade"))
+}
+
+/// Saves the pipeline cache for the next run; failing to is a note, not a failure.
+pub(crate) fn save_pipeline_cache(renderer: &Renderer) {
+    if let Err(e) = renderer.save_pipeline_cache() {
+        eprintln!("vkshade: note: the pipeline cache was not saved: {e}");
+    }
 }
 

@@ -40,7 +40,7 @@ pub(crate) struct PlanArgs {
 
 pub(crate) fn render_default() -> Result<(), Failure> {
     let scene = Scene::default_scene();
-    let renderer = renderer(&DeviceArgs { validation: ValidationArg::Auto, uber: false })?;
+    let renderer = renderer(&DeviceArgs { validation: ValidationArg::Auto, uber: false, no_pipeline_cache: false })?;
     draw(renderer, &scene, "the default scene", Path::new("frame.png"), false)
 }
 
@@ -82,6 +82,7 @@ pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, output: &P
         );
     }
     let frame = renderer.render(scene).context("rendering failed").map_err(runtime)?;
+    super::save_pipeline_cache(&renderer);
     frame.save(output).map_err(runtime)?;
     let gpu = frame.gpu_time.map(|t| format!(", GPU {:.1} ms", t.as_secs_f64() * 1e3)).unwrap_or_default();
     let non_finite = frame.non_finite();

@@ -35,6 +35,7 @@ pub(crate) fn sheet(args: SheetArgs) -> Result<(), Failure> {
         frame.save_png(&path).map_err(runtime)?;
         println!("{}: {}x{}, {} cells, {:.2} s", path.display(), frame.width, frame.height, sheet.cells.len(), start.elapsed().as_secs_f64());
     }
+    super::save_pipeline_cache(&renderer);
     Ok(())
 }
 

@@ -56,6 +56,7 @@ pub(crate) fn study(args: StudyArgs) -> Result<(), Failure> {
     });
     bar.finish_and_clear();
     let result = result.context("the study failed").map_err(runtime)?;
+    super::save_pipeline_cache(&renderer);
     let mut plots = Vec::new();
     for group in study::plot_groups(&result) {
         let stem = group.stem();
@@ -91,6 +92,7 @@ pub(crate) fn stiff(args: &StudyArgs) -> Result<(), Failure> {
         let outcome = stiff::check(&mut renderer, &case.name, &case.scene).with_context(|| format!("case {}", case.name)).map_err(runtime)?;
         outcomes.push((outcome, case.ill_posed));
     }
+    super::save_pipeline_cache(&renderer);
     print!("{}", stiff::table(&outcomes));
     let failed = outcomes.iter().filter(|(o, ill_posed)| !ill_posed && !o.passed()).count();
     println!(

@@ -2,6 +2,7 @@
 //! makes it ([`Prepared`]), and [`Prepared::draw`] renders a frame of it.
 
 use std::collections::HashMap;
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -10,8 +11,8 @@ use ash::vk;
 use crate::error::{Error, Result};
 use crate::scene::{Interpolation, Mesh, Scene};
 use crate::vk::{
-    shaders, DescriptorSetLayout, Device, GraphicsPipeline, GraphicsPipelineDesc, PipelineLayout, RenderPass,
-    Validation, ValidationLog,
+    shaders, DescriptorSetLayout, Device, GraphicsPipeline, GraphicsPipelineDesc, PipelineCache, PipelineLayout,
+    RenderPass, Validation, ValidationLog,
 };
 
 mod cull;
@@ -31,12 +32,15 @@ pub use prepared::Prepared;
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
 /// How to set up a [`Renderer`].
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct Options {
     pub validation: Validation,
     /// Draw with the uniform-driven pipeline (the lecture's loop over `uNumLights`), leaving
     /// nothing out that the specialised plan would: to measure what the plan is worth.
     pub uber: bool,
+    /// A folder for the pipeline cache (`pipelines-<driver's cache UUID>.bin`): read when the
+    /// renderer starts, written by [`Renderer::save_pipeline_cache`].
+    pub pipeline_cache_dir: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -58,7 +62,11 @@ struct PipelineKey {
 /// next scene that needs the same variant.
 pub struct Renderer {
     uber: bool,
+    notes: Vec<String>,
+    /// Where the pipeline cache is saved, and the cache.
+    cache_file: Option<PathBuf>,
     pipelines: HashMap<PipelineKey, Arc<GraphicsPipeline>>,
+    cache: PipelineCache,
     passes: HashMap<PassKey, Arc<RenderPass>>,
     pipeline_layout: Arc<PipelineLayout>,
     set_layout: DescriptorSetLayout,
@@ -77,7 +85,33 @@ impl Renderer {
             &[(vk::DescriptorType::UNIFORM_BUFFER, stages), (vk::DescriptorType::UNIFORM_BUFFER, stages)],
         )?;
         let pipeline_layout = Arc::new(PipelineLayout::new(&device, &[&set_layout])?);
-        Ok(Renderer { uber: options.uber, pipelines: HashMap::new(), passes: HashMap::new(), pipeline_layout, set_layout, device })
+        let mut notes = Vec::new();
+        let cache_file = options.pipeline_cache_dir.map(|dir| dir.join(format!("pipelines-{}.bin", device.pipeline_cache_uuid())));
+        let saved = match &cache_file {
+            Some(file) if file.exists() => match std::fs::read(file) {
+                Ok(data) => Some(data),
+                Err(e) => {
+                    notes.push(format!("pipeline cache {} is not readable ({e}): starting without it", file.display()));
+                    None
+                }
+            },
+            _ => None,
+        };
+        let (cache, refused) = PipelineCache::new(&device, saved.as_deref())?;
+        if let (Some(why), Some(file)) = (refused, &cache_file) {
+            notes.push(format!("pipeline cache {} is {why}: ignored, and replaced when saved", file.display()));
+        }
+        Ok(Renderer {
+            uber: options.uber,
+            notes,
+            cache_file,
+            pipelines: HashMap::new(),
+            cache,
+            passes: HashMap::new(),
+            pipeline_layout,
+            set_layout,
+            device,
+        })
     }
 
     pub fn device(&self) -> &Arc<Device> {
@@ -93,6 +127,23 @@ impl Renderer {
     /// about leaks at destruction can be checked after a drop).
     pub fn validation_log(&self) -> Arc<ValidationLog> {
         self.device.validation_log()
+    }
+
+    /// What the renderer noticed and worked around (an unusable pipeline cache file, ...), for
+    /// its user to tell.
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+
+    /// Writes the pipeline cache to its file (whole or not at all), where the options named a
+    /// folder; returns the file.
+    pub fn save_pipeline_cache(&self) -> Result<Option<PathBuf>> {
+        let Some(file) = &self.cache_file else { return Ok(None) };
+        let data = self.cache.data()?;
+        let dir = file.parent().expect("a file in a folder");
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.to_path_buf(), source })?;
+        crate::atomic::write(file, |w| std::io::Write::write_all(w, &data).map_err(|source| Error::Io { path: file.clone(), source }))?;
+        Ok(Some(file.clone()))
     }
 
     /// The MSAA sample counts the device offers for colour and depth together, ascending.
@@ -213,7 +264,7 @@ impl Renderer {
             cull_back_faces: key.cull_back_faces,
             depth_compare: key.pass.depth.then_some(vk::CompareOp::GREATER),
         };
-        let pipeline = Arc::new(GraphicsPipeline::new(&self.device, &self.pipeline_layout, &pass, &desc)?);
+        let pipeline = Arc::new(GraphicsPipeline::new(&self.device, &self.pipeline_layout, &pass, Some(&self.cache), &desc)?);
         self.pipelines.insert(key, Arc::clone(&pipeline));
         Ok((pipeline, true))
     }

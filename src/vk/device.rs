@@ -183,6 +183,11 @@ impl Device {
         self.geometry_shader
     }
 
+    /// The driver's pipeline-cache UUID, in hex: what a saved pipeline cache must match.
+    pub fn pipeline_cache_uuid(&self) -> String {
+        self.properties.pipeline_cache_uuid.iter().map(|b| format!("{b:02x}")).collect()
+    }
+
     /// Whether multisampled images use Vulkan's standard sample positions.
     pub fn standard_sample_locations(&self) -> bool {
         self.properties.limits.standard_sample_locations == vk::TRUE

@@ -7,6 +7,7 @@
 //! instance it owns) outlive every resource made from them.
 
 pub mod buffer;
+pub mod cache;
 pub mod commands;
 pub mod descriptors;
 pub mod device;
@@ -17,6 +18,7 @@ pub mod pipeline;
 pub mod shaders;
 
 pub use buffer::Buffer;
+pub use cache::PipelineCache;
 pub use commands::{Commands, Timestamps};
 pub use descriptors::{DescriptorPool, DescriptorSetLayout};
 pub use device::{Device, DeviceKind};

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use super::{DescriptorSetLayout, Device, RenderPass};
+use super::{DescriptorSetLayout, Device, PipelineCache, RenderPass};
 use crate::error::{Result, VkResultExt};
 
 pub struct PipelineLayout {
@@ -99,6 +99,7 @@ impl GraphicsPipeline {
         device: &Arc<Device>,
         layout: &PipelineLayout,
         pass: &RenderPass,
+        cache: Option<&PipelineCache>,
         desc: &GraphicsPipelineDesc<'_>,
     ) -> Result<Self> {
         let specialization = Specialization::new(desc.specialization);
@@ -164,7 +165,8 @@ impl GraphicsPipeline {
             .render_pass(pass.raw)
             .subpass(0);
         // SAFETY: every state struct and module is alive for the call.
-        let raw = unsafe { device.raw.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+        let cache = cache.map_or(vk::PipelineCache::null(), |c| c.raw);
+        let raw = unsafe { device.raw.create_graphics_pipelines(cache, &[info], None) }
             .map_err(|(_, result)| result)
             .vk("vkCreateGraphicsPipelines")?[0];
         Ok(GraphicsPipeline { raw, device: Arc::clone(device) })

@@ -15,12 +15,12 @@ const LAVAPIPE_ICD: &str = "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json";
 /// A renderer with the Khronos validation layer required. Where no Vulkan device exists this
 /// says so and returns None (the test then skips), except under CI, where it fails.
 pub fn renderer() -> Option<Renderer> {
-    renderer_with(Options { validation: Validation::Required, uber: false })
+    renderer_with(Options { validation: Validation::Required, ..Default::default() })
 }
 
 /// The uniform-driven uber pipeline, with the validation layer required.
 pub fn uber_renderer() -> Option<Renderer> {
-    renderer_with(Options { validation: Validation::Required, uber: true })
+    renderer_with(Options { validation: Validation::Required, uber: true, ..Default::default() })
 }
 
 fn renderer_with(options: Options) -> Option<Renderer> {
