@@ -39,6 +39,11 @@ pub enum Error {
     #[error("{}: {source}", path.display())]
     Io { path: PathBuf, source: std::io::Error },
 
+    /// A float frame holds NaN or infinite pixels: every accepted scene has finite, bounded
+    /// colours, so this is the renderer's fault, never the scene's.
+    #[error("{count} pixels are not finite (NaN or infinity); that is a bug in vkshade, not in the scene: please report it with the scene")]
+    NonFinite { count: usize },
+
     /// Encoding an image failed.
     #[error("{}: cannot encode the image: {source}", path.display())]
     Image { path: PathBuf, source: image::ImageError },

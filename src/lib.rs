@@ -21,6 +21,7 @@
 //! shapes; `study` measures every shading choice's GPU time and error against the exact image.
 
 pub mod atomic;
+pub mod capture;
 pub mod error;
 pub mod lighting;
 pub mod reference;

@@ -10,6 +10,7 @@ use vkshade::scene::{INTERPOLATIONS, MAX_SEGMENTS, MODELS};
 use vkshade::{Options, Renderer, Scene, Validation};
 
 pub mod bench;
+pub mod capture;
 pub mod render;
 pub mod sheet;
 pub mod study;

@@ -13,12 +13,30 @@ use super::{bad_input, load, renderer, runtime, DeviceArgs, Failure, Overrides, 
 
 #[derive(Args)]
 pub(crate) struct RenderArgs {
-    /// The scene file (TOML, format 1).
-    pub(crate) scene: PathBuf,
-    /// Where to write the frame: .png (8-bit) or .exr (RGBA32F, linear); replaced only by a
-    /// complete file.
+    /// The scene files (TOML, format 1); several are a batch, written into the folder -o names.
+    #[arg(required = true)]
+    pub(crate) scenes: Vec<PathBuf>,
+    /// Where to write the frame: .png (8-bit) or .exr (RGBA32F, linear), replaced only by a
+    /// complete file; a folder (DIR/) for several scenes (DIR/NAME.png); a pattern with %d for a
+    /// sequence (out/frame_%04d.png).
     #[arg(short, long, default_value = "frame.png")]
     pub(crate) output: PathBuf,
+    /// Render a sequence of this many frames (needs a pattern for -o).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    pub(crate) frames: u32,
+    /// Turn the camera this many degrees about its target, around its up axis, over the sequence.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub(crate) orbit: f64,
+    /// Render only every N-th frame of the sequence from frame I (I/N, 0 <= I < N): shards
+    /// together write every frame once.
+    #[arg(long, value_parser = vkshade::capture::Shard::parse)]
+    pub(crate) shard: Option<vkshade::capture::Shard>,
+    /// Print one JSON line per written frame (instead of the progress bar and the summary).
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Threads encoding and writing frames while the next renders [default: the CPU count].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub(crate) workers: Option<u32>,
     #[command(flatten)]
     pub(crate) overrides: Overrides,
     /// Also print the plan: what the scene needs and what is left out.
@@ -45,18 +63,21 @@ pub(crate) fn render_default() -> Result<(), Failure> {
 }
 
 pub(crate) fn render(args: RenderArgs) -> Result<(), Failure> {
+    if super::capture::is_capture(&args) || vkshade::capture::Pattern::is_pattern(&args.output.to_string_lossy()) {
+        return super::capture::capture(args);
+    }
     let Some(format) = FileFormat::of(&args.output) else {
         return Err(bad_input(anyhow::anyhow!(
             "{}: unknown image format; the extension decides: .png (8-bit) or .exr (RGBA32F)",
             args.output.display()
         )));
     };
-    let mut scene = load(&args.scene, &args.overrides)?;
+    let mut scene = load(&args.scenes[0], &args.overrides)?;
     if format == FileFormat::Exr {
         scene.output.format = PixelFormat::Rgba32F;
     }
     let renderer = renderer(&args.device)?;
-    draw(renderer, &scene, &args.scene.display().to_string(), &args.output, args.plan)
+    draw(renderer, &scene, &args.scenes[0].display().to_string(), &args.output, args.plan)
 }
 
 pub(crate) fn plan(args: PlanArgs) -> Result<(), Failure> {

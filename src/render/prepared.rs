@@ -90,6 +90,12 @@ impl Prepared {
         })
     }
 
+    /// Moves the camera to `scene`'s, for the next frame: `scene` must be the prepared one but
+    /// for its camera (a sequence's next frame), so nothing else is made or uploaded again.
+    pub fn set_camera(&mut self, scene: &Scene) {
+        self.uniforms.write_objects(scene);
+    }
+
     /// Records the render pass, begin to end, into `cmd` (outside any render pass). The target
     /// ends ready for a transfer read.
     pub fn record(&self, cmd: vk::CommandBuffer) {
@@ -202,36 +208,45 @@ impl Target {
 /// each at an aligned stride, and a descriptor set pointing at both.
 struct Uniforms {
     pool: DescriptorPool,
-    _objects: Buffer,
+    objects: Buffer,
+    object_stride: u64,
     _scenes: Buffer,
 }
 
 impl Uniforms {
     fn new(device: &Arc<Device>, layout: &DescriptorSetLayout, scene: &Scene, plan: &Plan) -> Result<Self> {
-        let eye = scene.camera.eye;
         let lights = lighting::SceneUniforms::from_scene(scene);
-        let aspect = scene.output.width as f64 / scene.output.height as f64;
-        let view_projection = scene.camera.projection(aspect) * scene.camera.view();
         let align = device.min_uniform_offset_alignment();
         let stride = |size: usize| (size as u64).div_ceil(align) * align;
         let (scene_size, object_size) = (std::mem::size_of::<gpu::SceneBlock>(), std::mem::size_of::<gpu::ObjectBlock>());
         let count = scene.objects.len().max(1) as u64;
         let usage = vk::BufferUsageFlags::UNIFORM_BUFFER;
         let mut scenes = Buffer::new(device, "scene blocks", stride(scene_size) * count, usage, MemoryLocation::CpuToGpu)?;
-        let mut objects = Buffer::new(device, "object blocks", stride(object_size) * count, usage, MemoryLocation::CpuToGpu)?;
+        let objects = Buffer::new(device, "object blocks", stride(object_size) * count, usage, MemoryLocation::CpuToGpu)?;
         let pool = DescriptorPool::new(device, layout, scene.objects.len() as u32)?;
         for (i, (object, object_plan)) in scene.objects.iter().zip(&plan.objects).enumerate() {
             let slots: Vec<usize> = object_plan.slots.iter().map(|s| s.light).collect();
             let scene_block = gpu::SceneBlock::new(&lights, &slots, &gpu::LightingFrame::of(object));
-            let material = lighting::Material::from_scene(&object.material);
-            let ambient = lighting::folded_ambient(&lights, &material);
-            let object_block = gpu::ObjectBlock::new(object, view_projection, eye, &material, ambient);
             let (scene_offset, object_offset) = (i as u64 * stride(scene_size), i as u64 * stride(object_size));
             scenes.write(scene_offset as usize, bytemuck::bytes_of(&scene_block));
-            objects.write(object_offset as usize, bytemuck::bytes_of(&object_block));
             pool.write(layout, i, &[(&scenes, scene_offset, scene_size as u64), (&objects, object_offset, object_size as u64)]);
         }
-        Ok(Uniforms { pool, _objects: objects, _scenes: scenes })
+        let mut uniforms = Uniforms { pool, objects, object_stride: stride(object_size), _scenes: scenes };
+        uniforms.write_objects(scene);
+        Ok(uniforms)
+    }
+
+    /// The object blocks: what depends on the camera (the matrices, the eye) and the materials.
+    fn write_objects(&mut self, scene: &Scene) {
+        let lights = lighting::SceneUniforms::from_scene(scene);
+        let aspect = scene.output.width as f64 / scene.output.height as f64;
+        let view_projection = scene.camera.projection(aspect) * scene.camera.view();
+        for (i, object) in scene.objects.iter().enumerate() {
+            let material = lighting::Material::from_scene(&object.material);
+            let ambient = lighting::folded_ambient(&lights, &material);
+            let block = gpu::ObjectBlock::new(object, view_projection, scene.camera.eye, &material, ambient);
+            self.objects.write((i as u64 * self.object_stride) as usize, bytemuck::bytes_of(&block));
+        }
     }
 }
 

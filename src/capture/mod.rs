@@ -1,0 +1,210 @@
+//! The frame-capture tool: batches of scenes and sequences of frames written as files, with
+//! encoding overlapped with rendering.
+//!
+//! A capture is a list of [`Request`]s, each one frame of one scene to one file. [`run`] renders
+//! them in order on the calling thread, reusing what it can (the device and pipelines always; a
+//! sequence's whole prepared scene, with only its camera moved), and hands each frame to encode
+//! workers through a bounded queue, so memory stays bounded however long the capture. The first
+//! failure stops it, with the frame's file named: never a silent gap.
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use glam::DQuat;
+
+use crate::error::{Error, Result};
+use crate::render::{Frame, Prepared, Renderer};
+use crate::scene::{Camera, Scene};
+
+mod pattern;
+
+pub use pattern::Pattern;
+
+/// One frame to render and where to write it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Request {
+    /// The scene's name (its file's stem), for messages.
+    pub name: String,
+    /// The frame's number in its sequence (0 in a batch).
+    pub frame: u32,
+    pub scene: Scene,
+    pub path: PathBuf,
+}
+
+/// Every `count`-th frame from `index` (`I/N`, 0 <= I < N): shards of one capture split it with
+/// no overlap and no gap.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: u32,
+    pub count: u32,
+}
+
+impl Shard {
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// `I/N` with 0 <= I < N.
+    pub fn parse(text: &str) -> std::result::Result<Shard, String> {
+        let parsed = text.split_once('/').and_then(|(i, n)| Some((i.trim().parse().ok()?, n.trim().parse().ok()?)));
+        match parsed {
+            Some((index, count)) if count > 0 && index < count => Ok(Shard { index, count }),
+            _ => Err(format!("{text}: a shard is I/N with 0 <= I < N, e.g. 0/4")),
+        }
+    }
+
+    pub fn has(&self, frame: u32) -> bool {
+        frame % self.count == self.index
+    }
+}
+
+/// The camera turned by `degrees` about its target, around its up axis.
+pub fn orbit(camera: &Camera, degrees: f64) -> Camera {
+    let turn = DQuat::from_axis_angle(camera.up.normalize(), degrees.to_radians());
+    Camera { eye: camera.target + turn * (camera.eye - camera.target), ..camera.clone() }
+}
+
+/// One file per scene in `dir`: `dir/NAME.EXT`.
+pub fn batch(scenes: Vec<(String, Scene)>, dir: &Path, extension: &str) -> Vec<Request> {
+    scenes
+        .into_iter()
+        .map(|(name, scene)| Request { path: dir.join(format!("{name}.{extension}")), name, frame: 0, scene })
+        .collect()
+}
+
+/// `frames` frames of `scene`, the camera turning `orbit_degrees` about its target over the whole
+/// sequence (frame k at `orbit_degrees * k / frames`), the frames of `shard` only.
+pub fn sequence(name: &str, scene: &Scene, frames: u32, orbit_degrees: f64, pattern: &Pattern, shard: Shard) -> Vec<Request> {
+    (0..frames)
+        .filter(|&k| shard.has(k))
+        .map(|k| {
+            let mut s = scene.clone();
+            s.camera = orbit(&scene.camera, orbit_degrees * k as f64 / frames as f64);
+            Request { name: name.to_string(), frame: k, scene: s, path: pattern.path(k) }
+        })
+        .collect()
+}
+
+/// A frame that was written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Written {
+    pub frame: u32,
+    pub name: String,
+    pub path: PathBuf,
+    pub width: u32,
+    pub height: u32,
+    pub gpu: Option<Duration>,
+    /// Submit to pixels in host memory.
+    pub render: Duration,
+    /// Encoding and writing the file.
+    pub encode: Duration,
+    /// Frames written so far, this one included, of `total`.
+    pub done: usize,
+    pub total: usize,
+}
+
+/// A capture stopped by a frame that failed.
+#[derive(Debug, thiserror::Error)]
+#[error("frame {frame} ({}): {source}", path.display())]
+pub struct Failed {
+    pub frame: u32,
+    pub path: PathBuf,
+    #[source]
+    pub source: Error,
+}
+
+/// A frame an encode worker has finished with: its request, the frame, how long it took to
+/// render, and the time to encode and write it or why that failed.
+type Finished = (usize, Frame, Duration, Result<Duration>);
+
+/// Whether `b` is `a` but for the camera (a sequence's next frame).
+fn same_but_camera(a: &Scene, b: &Scene) -> bool {
+    Scene { camera: b.camera.clone(), ..a.clone() } == *b
+}
+
+/// Renders every request in order and writes its file, encoding on `workers` threads (at least
+/// one) while the next frame renders; at most `2 * workers` frames wait in memory. Calls
+/// `written` for each file, in order of completion.
+pub fn run(
+    renderer: &mut Renderer,
+    requests: &[Request],
+    workers: usize,
+    written: &mut dyn FnMut(&Written),
+) -> std::result::Result<(), Failed> {
+    let workers = workers.max(1);
+    let total = requests.len();
+    let (to_workers, jobs) = mpsc::sync_channel::<(usize, Frame, Duration)>(2 * workers);
+    let jobs = std::sync::Mutex::new(jobs);
+    let (to_main, results) = mpsc::channel::<Finished>();
+    std::thread::scope(|scope| {
+        for _ in 0..workers {
+            let (jobs, to_main) = (&jobs, to_main.clone());
+            scope.spawn(move || loop {
+                let job = jobs.lock().unwrap_or_else(|p| p.into_inner()).recv();
+                let Ok((index, frame, render)) = job else { break };
+                let start = Instant::now();
+                let saved = frame.save(&requests[index].path).map(|()| start.elapsed());
+                if to_main.send((index, frame, render, saved)).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(to_main);
+        let mut done = 0;
+        let mut failure: Option<Failed> = None;
+        let mut report = |(index, frame, render, saved): Finished| {
+            let request: &Request = &requests[index];
+            match saved {
+                Ok(encode) => {
+                    done += 1;
+                    written(&Written {
+                        frame: request.frame,
+                        name: request.name.clone(),
+                        path: request.path.clone(),
+                        width: frame.width,
+                        height: frame.height,
+                        gpu: frame.gpu_time,
+                        render,
+                        encode,
+                        done,
+                        total,
+                    });
+                    None
+                }
+                Err(source) => Some(Failed { frame: request.frame, path: request.path.clone(), source }),
+            }
+        };
+        let mut prepared: Option<Prepared> = None;
+        let mut previous: Option<&Scene> = None;
+        for (index, request) in requests.iter().enumerate() {
+            // Files finished meanwhile; the first failure stops the capture.
+            while let Ok(result) = results.try_recv() {
+                failure = failure.or(report(result));
+            }
+            if failure.is_some() {
+                break;
+            }
+            let fail = |source| Failed { frame: request.frame, path: request.path.clone(), source };
+            let start = Instant::now();
+            match (&mut prepared, previous) {
+                (Some(p), Some(prev)) if same_but_camera(prev, &request.scene) => p.set_camera(&request.scene),
+                _ => {
+                    drop(prepared.take()); // its resources go before the next scene's are made
+                    prepared = Some(renderer.prepare(&request.scene).map_err(fail)?);
+                }
+            }
+            let frame = prepared.as_ref().expect("prepared above").draw().map_err(fail)?;
+            if frame.non_finite() > 0 {
+                return Err(fail(Error::NonFinite { count: frame.non_finite() }));
+            }
+            previous = Some(&request.scene);
+            if to_workers.send((index, frame, start.elapsed())).is_err() {
+                break;
+            }
+        }
+        drop(to_workers);
+        for result in results {
+            failure = failure.or(report(result));
+        }
+        failure.map_or(Ok(()), Err)
+    })
+}
