@@ -61,6 +61,14 @@ fn json_string(s: &str) -> String {
     out
 }
 
+/// The process's peak resident memory (Linux: VmHWM), in MB.
+fn peak_rss_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
 pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
     let scene = load(&args.scene, &args.overrides)?;
     let mut renderer = renderer(&args.device)?;
@@ -78,7 +86,7 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
         println!(
             "{{\"scene\": {}, \"device\": {}, \"width\": {}, \"height\": {}, \"samples\": {}, \"frames\": {}, \"warmup\": {}, \
              \"gpu_ms\": {}, \"frame_ms\": {}, \"encode_ms\": {}, \"pipeline_ms\": {:.3}, \"prepare_ms\": {:.3}, \
-             \"gpu_timestamps\": {}, \"variant\": \"{variant}\"}}",
+             \"gpu_timestamps\": {}, \"variant\": \"{variant}\", \"peak_rss_mb\": {}}}",
             json_string(&scene_name),
             json_string(&renderer.device_description()),
             plan.width,
@@ -92,6 +100,7 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
             ms(timing.compile),
             ms(prepare),
             timing.gpu_timestamps,
+            peak_rss_mb().map_or("null".into(), |m| format!("{m:.1}")),
         );
         return Ok(());
     }
@@ -107,5 +116,8 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
     println!("  {gpu:<7} {}", text_stats(timing.gpu()));
     println!("  {:<7} {}", "frame", text_stats(timing.frame()));
     println!("  {:<7} {}", "encode", text_stats(timing.encode()));
+    if let Some(mb) = peak_rss_mb() {
+        println!("  peak resident memory {mb:.0} MB");
+    }
     Ok(())
 }

@@ -5,7 +5,7 @@
 //! only the frame itself, which is what timing needs (the study, the stability suite, benches);
 //! [`Prepared::record`] puts the render pass into any command buffer.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use ash::vk;
@@ -27,6 +27,8 @@ pub struct Prepared {
     /// Wall time spent creating the pipelines this scene needed that were not cached yet: the
     /// driver's shader compile, kept out of frame times.
     pub compile_time: Duration,
+    /// A frame's commands: pool, buffer and fence, kept across frames.
+    commands: Mutex<Commands>,
     timestamps: Option<Timestamps>,
     staging: Buffer,
     geometry: Vec<Geometry>,
@@ -55,11 +57,16 @@ impl Prepared {
         let device = parts.device;
         let target = Target::new(device, &parts.pass, &plan)?;
         let uniforms = Uniforms::new(device, parts.set_layout, scene, &plan)?;
+        // Meshes go to device-local memory once, through staging buffers, in one submission.
+        let mut upload = Commands::new(device)?;
+        let mut staging = Vec::new();
         let geometry = meshes
             .iter()
             .zip(&plan.objects)
-            .map(|(mesh, object)| Geometry::new(device, mesh, object, plan.vertex_normals()))
+            .map(|(mesh, object)| Geometry::new(device, &upload, &mut staging, mesh, object, plan.vertex_normals()))
             .collect::<Result<Vec<_>>>()?;
+        upload.submit_and_wait()?;
+        drop(staging);
         let staging = Buffer::new(
             device,
             "readback",
@@ -77,6 +84,7 @@ impl Prepared {
         Ok(Prepared {
             plan,
             compile_time: parts.compile_time,
+            commands: Mutex::new(upload),
             timestamps: Timestamps::new(device)?,
             staging,
             geometry,
@@ -140,7 +148,8 @@ impl Prepared {
 
     /// Renders one frame, waits for it and reads it back, with the GPU time of the render pass.
     pub fn draw(&self) -> Result<Frame> {
-        let commands = Commands::new(&self.device)?;
+        let mut commands = self.commands.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        commands.restart()?;
         if let Some(t) = &self.timestamps {
             t.reset(&commands);
             t.write(&commands, 0);
@@ -259,19 +268,28 @@ struct Geometry {
 
 impl Geometry {
     /// Positions with normals, or (flat shading) positions only; indices rewound for mirrors.
-    fn new(device: &Arc<Device>, mesh: &Mesh, object: &ObjectPlan, normals: bool) -> Result<Self> {
+    /// The buffers are device-local, their copies recorded into `upload` from staging buffers
+    /// pushed to `staging` (which must live until `upload` has run).
+    fn new(
+        device: &Arc<Device>,
+        upload: &Commands,
+        staging: &mut Vec<Buffer>,
+        mesh: &Mesh,
+        object: &ObjectPlan,
+        normals: bool,
+    ) -> Result<Self> {
         let mut indices = mesh.indices.clone();
         if object.flip_winding {
             indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
         }
         let usage = vk::BufferUsageFlags::VERTEX_BUFFER;
         let vertices = if normals {
-            Buffer::with_data(device, "vertices", usage, &mesh.interleaved())?
+            Buffer::device_local(device, "vertices", usage, &mesh.interleaved(), upload, staging)?
         } else {
-            Buffer::with_data(device, "positions", usage, &mesh.positions)?
+            Buffer::device_local(device, "positions", usage, &mesh.positions, upload, staging)?
         };
         let count = indices.len() as u32;
-        let indices = Buffer::with_data(device, "indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices)?;
+        let indices = Buffer::device_local(device, "indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices, upload, staging)?;
         Ok(Geometry { vertices, indices, count })
     }
 }

@@ -35,7 +35,7 @@ pub fn read_back(device: &Arc<Device>, lights: &SceneBlock, object: &ObjectBlock
         0,
         &[(&light_buffer, 0, light_buffer.size), (&object_buffer, 0, object_buffer.size), (&out, 0, out.size)],
     );
-    let commands = Commands::new(device)?;
+    let mut commands = Commands::new(device)?;
     let to_host = vk::MemoryBarrier::default().src_access_mask(vk::AccessFlags::SHADER_WRITE).dst_access_mask(vk::AccessFlags::HOST_READ);
     // SAFETY: recording; every handle lives until submit_and_wait returns.
     unsafe {

@@ -6,7 +6,7 @@ use ash::vk;
 use gpu_allocator::vulkan::Allocation;
 use gpu_allocator::MemoryLocation;
 
-use super::Device;
+use super::{Commands, Device};
 use crate::error::{Result, VkResultExt};
 
 pub struct Buffer {
@@ -52,6 +52,45 @@ impl Buffer {
         let bytes: &[u8] = bytemuck::cast_slice(data);
         let mut buffer = Self::new(device, name, bytes.len() as u64, usage, MemoryLocation::CpuToGpu)?;
         buffer.write(0, bytes);
+        Ok(buffer)
+    }
+
+    /// A device-local buffer holding `data`: the copy from a staging buffer (pushed to `staging`,
+    /// which must live until `commands` has run) is recorded into `commands`, with the barrier
+    /// that makes it visible to vertex input.
+    pub fn device_local<T: bytemuck::Pod>(
+        device: &Arc<Device>,
+        name: &str,
+        usage: vk::BufferUsageFlags,
+        data: &[T],
+        commands: &Commands,
+        staging: &mut Vec<Buffer>,
+    ) -> Result<Self> {
+        let source = Self::with_data(device, "staging", vk::BufferUsageFlags::TRANSFER_SRC, data)?;
+        let buffer = Self::new(device, name, source.size, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
+        let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: source.size.max(4) };
+        let to_vertex_input = vk::BufferMemoryBarrier::default()
+            .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
+            .dst_access_mask(vk::AccessFlags::VERTEX_ATTRIBUTE_READ | vk::AccessFlags::INDEX_READ)
+            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .buffer(buffer.raw)
+            .size(vk::WHOLE_SIZE);
+        // SAFETY: `commands` is recording; both buffers live until it has run (the caller keeps
+        // the staging buffer; the destination is returned).
+        unsafe {
+            device.raw.cmd_copy_buffer(commands.buffer, source.raw, buffer.raw, &[region]);
+            device.raw.cmd_pipeline_barrier(
+                commands.buffer,
+                vk::PipelineStageFlags::TRANSFER,
+                vk::PipelineStageFlags::VERTEX_INPUT,
+                vk::DependencyFlags::empty(),
+                &[],
+                &[to_vertex_input],
+                &[],
+            );
+        }
+        staging.push(source);
         Ok(buffer)
     }
 

@@ -12,8 +12,12 @@ use crate::error::{Error, Result, VkResultExt};
 /// How long a submission may run before it is treated as a hang.
 pub const FENCE_TIMEOUT: Duration = Duration::from_secs(120);
 
+/// A command pool with one primary buffer and a fence, used again and again: [`Commands::new`]
+/// starts recording, [`Commands::submit_and_wait`] runs what was recorded, and
+/// [`Commands::restart`] starts recording anew (a frame's commands, kept across frames).
 pub struct Commands {
     pub(crate) buffer: vk::CommandBuffer,
+    fence: vk::Fence,
     pool: vk::CommandPool,
     device: Arc<Device>,
 }
@@ -25,33 +29,46 @@ impl Commands {
             .flags(vk::CommandPoolCreateFlags::TRANSIENT);
         // SAFETY: a valid create info on a live device.
         let pool = unsafe { device.raw.create_command_pool(&info, None) }.vk("vkCreateCommandPool")?;
-        let mut commands = Commands { buffer: vk::CommandBuffer::null(), pool, device: Arc::clone(device) };
+        let mut commands =
+            Commands { buffer: vk::CommandBuffer::null(), fence: vk::Fence::null(), pool, device: Arc::clone(device) };
         let alloc = vk::CommandBufferAllocateInfo::default()
             .command_pool(pool)
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
         // SAFETY: the pool is live; the buffer is freed with it.
         commands.buffer = unsafe { device.raw.allocate_command_buffers(&alloc) }.vk("vkAllocateCommandBuffers")?[0];
-        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-        // SAFETY: a fresh buffer in the initial state.
-        unsafe { device.raw.begin_command_buffer(commands.buffer, &begin) }.vk("vkBeginCommandBuffer")?;
+        // SAFETY: a valid create info; the fence is destroyed in Drop.
+        commands.fence = unsafe { device.raw.create_fence(&vk::FenceCreateInfo::default(), None) }.vk("vkCreateFence")?;
+        commands.begin()?;
         Ok(commands)
     }
 
+    fn begin(&self) -> Result<()> {
+        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: the buffer is in the initial state (fresh, or its pool was reset).
+        unsafe { self.device.raw.begin_command_buffer(self.buffer, &begin) }.vk("vkBeginCommandBuffer")
+    }
+
+    /// Starts recording again, after a [`Commands::submit_and_wait`] has returned.
+    pub fn restart(&mut self) -> Result<()> {
+        // SAFETY: the last submission was waited for, so the pool's buffer is not in use.
+        unsafe { self.device.raw.reset_command_pool(self.pool, vk::CommandPoolResetFlags::empty()) }.vk("vkResetCommandPool")?;
+        self.begin()
+    }
+
     /// Ends recording, submits, and waits for the GPU with [`FENCE_TIMEOUT`].
-    pub fn submit_and_wait(self) -> Result<()> {
+    pub fn submit_and_wait(&mut self) -> Result<()> {
         let device = &self.device.raw;
-        // SAFETY: the buffer is in the recording state; the fence is waited for (or the device
-        // is waited idle) before the pool and fence are destroyed.
+        // SAFETY: the buffer is recording; the fence is unsignalled (new, or reset below after
+        // its last wait); on any failure the device is waited idle, so nothing is left in use.
         unsafe {
             device.end_command_buffer(self.buffer).vk("vkEndCommandBuffer")?;
-            let fence = device.create_fence(&vk::FenceCreateInfo::default(), None).vk("vkCreateFence")?;
             let buffers = [self.buffer];
             let submit = vk::SubmitInfo::default().command_buffers(&buffers);
             let result = device
-                .queue_submit(self.device.queue, &[submit], fence)
+                .queue_submit(self.device.queue, &[submit], self.fence)
                 .vk("vkQueueSubmit")
-                .and_then(|()| match device.wait_for_fences(&[fence], true, FENCE_TIMEOUT.as_nanos() as u64) {
+                .and_then(|()| match device.wait_for_fences(&[self.fence], true, FENCE_TIMEOUT.as_nanos() as u64) {
                     Ok(()) => Ok(()),
                     Err(vk::Result::TIMEOUT) => Err(Error::Timeout { seconds: FENCE_TIMEOUT.as_secs() }),
                     Err(result) => Err(Error::Vulkan { call: "vkWaitForFences", result }),
@@ -60,8 +77,8 @@ impl Commands {
                 // Nothing may be destroyed while the GPU might still use it.
                 let _ = device.device_wait_idle();
             }
-            device.destroy_fence(fence, None);
-            result
+            result?;
+            device.reset_fences(&[self.fence]).vk("vkResetFences")
         }
     }
 
@@ -108,7 +125,10 @@ impl Commands {
 impl Drop for Commands {
     fn drop(&mut self) {
         // SAFETY: submit_and_wait waited for the GPU; an unsubmitted buffer was never in use.
-        unsafe { self.device.raw.destroy_command_pool(self.pool, None) };
+        unsafe {
+            self.device.raw.destroy_fence(self.fence, None);
+            self.device.raw.destroy_command_pool(self.pool, None);
+        }
     }
 }
 

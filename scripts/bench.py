@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""vkshade against its peers, measured interleaved in one run, and its scaling tables.
+
+Run by `./dev bench` (which installs the peers' Python packages in .venv-peers and builds
+vkshade first):
+
+    ./dev bench [--peers DIR] [--rounds N] [--quick]
+
+Prints markdown: the peer table (medians over the rounds, each round running every contender
+once, in turn, so machine noise falls on all alike), then the scaling tables (time per frame
+and peak resident memory against pixels, triangles, lights and objects). The numbers mean
+something only as ratios within one run.
+"""
+import argparse, json, os, platform, re, subprocess, sys, tempfile, time
+from datetime import date
+from statistics import median
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+VKSHADE = os.path.join(ROOT, "target", "release", "vkshade")
+
+
+def run(cmd, **kw):
+    out = subprocess.run(cmd, capture_output=True, text=True, **kw)
+    if out.returncode != 0:
+        sys.exit(f"bench: {' '.join(cmd)} failed:\n{out.stderr}")
+    return out.stdout
+
+
+def vkshade_bench(scene, frames, extra=()):
+    """One `vkshade bench --json` run: its parsed object."""
+    cmd = [VKSHADE, "bench", scene, "--frames", str(frames), "--warmup", "2", "--json", "--validation", "off", *extra]
+    return json.loads(run(cmd).strip().splitlines()[-1])
+
+
+def peer_ms(python, peers, script, args):
+    """A peer's median frame time (ms) from its printed line."""
+    text = run([python, os.path.join(peers, script), *map(str, args)])
+    m = re.search(r"frame_ms median=([0-9.]+)", text)
+    return float(m.group(1))
+
+
+def vtk_batch_fps(python, peers, w, h, frames, out):
+    text = run([python, os.path.join(peers, "vtk_batch.py"), str(w), str(h), str(frames), out])
+    return float(re.search(r"fps=([0-9.]+)", text).group(1))
+
+
+def vkshade_turntable_fps(scene, w, h, frames, out):
+    t0 = time.perf_counter()
+    run([VKSHADE, "render", scene, "--width", str(w), "--height", str(h), "--frames", str(frames), "--orbit", "360",
+         "-o", os.path.join(out, "f%04d.png"), "--validation", "off", "--json"])
+    return frames / (time.perf_counter() - t0)
+
+
+def peers_table(args, python, bench_scene, tmp):
+    W, H, N = 1920, 1080, args.frames
+    rows = {k: [] for k in ["vk", "vk_uber", "gl_seed", "vtk", "gl_floor", "vk_turntable", "vtk_turntable"]}
+    for r in range(args.rounds):
+        rows["vk"].append(vkshade_bench(bench_scene, N)["frame_ms"]["median"])
+        rows["vtk"].append(peer_ms(python, args.peers, "vtk_phong.py", [W, H, N, 256]))
+        rows["gl_seed"].append(peer_ms(python, args.peers, "gl_seed.py", [W, H, N, 256]))
+        rows["gl_floor"].append(peer_ms(python, args.peers, "gl_floor.py", [W, H, N, 256]))
+        rows["vk_uber"].append(vkshade_bench(bench_scene, N, ["--uber"])["frame_ms"]["median"])
+        frames = 120 if not args.quick else 30
+        rows["vk_turntable"].append(vkshade_turntable_fps(bench_scene, 1280, 720, frames, os.path.join(tmp, f"vk{r}")))
+        rows["vtk_turntable"].append(vtk_batch_fps(python, args.peers, 1280, 720, frames, os.path.join(tmp, f"vtk{r}")))
+        print(f"bench: round {r + 1}/{args.rounds} done", file=sys.stderr)
+    m = {k: median(v) for k, v in rows.items()}
+    print(f"Bench scene `seven_lights_1080p.toml` (1920x1080, 65k triangles, 7 lights), warm frames "
+          f"(render + readback), median of {N} frames, median of {args.rounds} interleaved rounds:\n")
+    print("| renderer | ms per frame | vkshade's ratio to it |")
+    print("| --- | --- | --- |")
+    print(f"| vkshade (specialised) | {m['vk']:.1f} | 1 |")
+    for key, name in [("vk_uber", "vkshade --uber (uniform-driven)"), ("vtk", "VTK (vtk_phong.py)"),
+                      ("gl_seed", "the lecture's GLSL on OpenGL (gl_seed.py)"), ("gl_floor", "the floor: trivial shader on OpenGL (gl_floor.py)")]:
+        print(f"| {name} | {m[key]:.1f} | {m['vk'] / m[key]:.2f} |")
+    print(f"\nTurntable to PNG files, 1280x720, {120 if not args.quick else 30} frames: vkshade {m['vk_turntable']:.1f} frames/s, "
+          f"VTK (vtk_batch.py) {m['vtk_turntable']:.1f} frames/s: {m['vk_turntable'] / m['vtk_turntable']:.2f} times VTK's rate.\n")
+
+
+BENCH_LIGHTS = None
+
+
+def scene_text(bench_scene, lights=None, objects=1, segments=256):
+    """The bench scene with its first `lights` lights, `objects` spheres in a grid."""
+    text = open(bench_scene).read()
+    head, *blocks = re.split(r"(?m)^\[\[lights\]\]\n", text)
+    last = blocks[-1]
+    obj_at = last.index("[[objects]]")
+    blocks[-1] = last[:obj_at]
+    light_blocks = blocks if lights is None else blocks[:lights]
+    out = head + "".join("[[lights]]\n" + b for b in light_blocks)
+    side = max(1, round(objects ** 0.5 + 0.4999))
+    scale = 1.0 / side
+    for i in range(objects):
+        x, y = i % side, i // side
+        tx, ty = (x - (side - 1) / 2) * 2.2 * scale, (y - (side - 1) / 2) * 2.2 * scale
+        out += (f"[[objects]]\nmesh = \"sphere\"\nsegments = {segments}\nmaterial = \"brass\"\n"
+                f"translation = [{tx:.4f}, {ty:.4f}, 0.0]\nscale = [{scale:.4f}, {scale:.4f}, {scale:.4f}]\n")
+    return out
+
+
+def scaling(args, bench_scene, tmp):
+    N = max(3, args.frames // 2)
+
+    def measure(text, extra=()):
+        path = os.path.join(tmp, "scaling.toml")
+        open(path, "w").write(text)
+        j = vkshade_bench(path, N, extra)
+        return j["frame_ms"]["median"], j["gpu_ms"]["median"], j.get("peak_rss_mb")
+
+    def table(title, header, cases):
+        print(f"{title}:\n")
+        print(f"| {header} | frame ms | GPU ms | peak memory MB |")
+        print("| --- | --- | --- | --- |")
+        for label, text, extra in cases:
+            frame, gpu, rss = measure(text, extra)
+            print(f"| {label} | {frame:.1f} | {gpu:.1f} | {rss:.0f} |")
+        print()
+
+    full = scene_text(bench_scene)
+    sizes = [(256, 256), (512, 512), (1024, 1024), (1920, 1080), (3840, 2160)]
+    table("Pixels (the bench scene)", "size", [(f"{w}x{h}", full, ["--width", str(w), "--height", str(h)]) for w, h in sizes])
+    segs = [32, 64, 128, 256, 512, 1024, 2048] if not args.quick else [32, 256, 1024]
+    table("Triangles (the bench scene's sphere, 1920x1080)", "triangles",
+          [(f"{s * (s // 2) * 2 - 2 * s:,} ({s} segments)", scene_text(bench_scene, segments=s), []) for s in segs])
+    table("Lights (the bench scene's first k lights, 1920x1080)", "lights",
+          [(str(k), scene_text(bench_scene, lights=k), []) for k in range(0, 8)])
+    counts = [1, 10, 100, 1000] if not args.quick else [1, 100]
+    table("Objects (spheres of 32 segments in a grid, the 7 lights, 1920x1080)", "objects",
+          [(str(n), scene_text(bench_scene, objects=n, segments=32), []) for n in counts])
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--peers", default=os.path.join(ROOT, "..", "shared", "peers"))
+    p.add_argument("--bench-scene", default=None)
+    p.add_argument("--python", default=os.path.join(ROOT, ".venv-peers", "bin", "python"))
+    p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--frames", type=int, default=10)
+    p.add_argument("--quick", action="store_true", help="fewer rounds, frames and scaling points")
+    p.add_argument("--no-peers", action="store_true", help="the scaling tables only")
+    args = p.parse_args()
+    if args.quick:
+        args.rounds, args.frames = 1, 4
+    bench_scene = args.bench_scene or os.path.join(args.peers, "..", "bench", "seven_lights_1080p.toml")
+    device = vkshade_bench(bench_scene, 1)["device"]
+    print(f"# vkshade against its peers\n\n{date.today().isoformat()}, {platform.node()}: {os.cpu_count()} CPUs, "
+          f"{platform.processor() or platform.machine()}; vkshade on {device}; the peers on Mesa's llvmpipe too.\n")
+    with tempfile.TemporaryDirectory() as tmp:
+        if not args.no_peers:
+            peers_table(args, args.python, bench_scene, tmp)
+        scaling(args, bench_scene, tmp)
+
+
+if __name__ == "__main__":
+    main()
