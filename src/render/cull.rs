@@ -8,7 +8,7 @@
 use glam::DVec3;
 
 use crate::lighting::{self, Light, LightType, Material, SpotMode};
-use crate::scene::{MeshSource, Object};
+use crate::scene::{MeshSource, Object, Scene};
 
 /// Where an object can be: a sphere around it, and for a plane its one normal.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,6 +93,40 @@ pub fn largest_contribution(light: &Light, material: &Material, bounds: &Bounds,
         1.0
     };
     (most * attenuation * spot, if spot == 0.0 { Reason::OutsideCone } else { Reason::Weak })
+}
+
+/// A light culled from an object: its largest possible contribution there, in 8-bit steps, and
+/// why it is small.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Culled {
+    pub light: usize,
+    pub bound: f64,
+    pub reason: Reason,
+}
+
+/// Per object of `scene`, the lights culled from it within `[shading] light_cull_threshold`.
+pub fn culled_lights(scene: &Scene) -> Vec<Vec<Culled>> {
+    let lights: Vec<Light> = scene.lights.iter().map(Light::from_scene).collect();
+    scene
+        .objects
+        .iter()
+        .map(|object| {
+            let material = Material::from_scene(&object.material);
+            let bounds = Bounds::of(object);
+            let found: Vec<(f64, Reason)> = lights
+                .iter()
+                .map(|l| {
+                    let (most, reason) = largest_contribution(l, &material, &bounds, scene.shading.two_sided);
+                    (255.0 * most.max_element(), reason)
+                })
+                .collect();
+            let steps: Vec<f64> = found.iter().map(|f| f.0).collect();
+            choose(&steps, scene.shading.light_cull_threshold)
+                .into_iter()
+                .map(|i| Culled { light: i, bound: found[i].0, reason: found[i].1 })
+                .collect()
+        })
+        .collect()
 }
 
 /// Which of `bounds` (each a light's largest contribution, in 8-bit steps) to leave out: the

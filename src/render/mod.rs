@@ -25,8 +25,8 @@ pub mod probe;
 pub mod timing;
 
 pub use frame::{srgb_encode, unorm8, FileFormat, Frame, Pixels};
-pub use cull::{Bounds, Reason};
-pub use plan::{Culled, ObjectPlan, Plan, Slot};
+pub use cull::{culled_lights, Bounds, Culled, Reason};
+pub use plan::{ObjectPlan, Plan, Slot};
 pub use prepared::Prepared;
 
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;

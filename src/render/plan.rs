@@ -2,7 +2,7 @@
 
 use ash::vk;
 
-use super::cull;
+use super::cull::{self, Culled};
 use super::gpu::LightingFrame;
 use crate::lighting::{self, LightType};
 use crate::scene::{ColorEncoding, Interpolation, Mesh, MeshSource, Model, Object, PixelFormat, Scene};
@@ -59,15 +59,6 @@ pub struct Slot {
     pub kind: u32,
 }
 
-/// A light culled from an object: its largest possible contribution there, in 8-bit steps, and
-/// why it is small.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Culled {
-    pub light: usize,
-    pub bound: f64,
-    pub reason: cull::Reason,
-}
-
 // The bits of a slot's kind, as in glsl/lighting.glsl.
 pub const KIND_EXPONENT: u32 = 4;
 pub const KIND_UNATTENUATED: u32 = 8;
@@ -85,27 +76,19 @@ impl Plan {
     pub fn new(scene: &Scene, meshes: &[Mesh], device_samples: vk::SampleCountFlags, uber: bool) -> Plan {
         let lights: Vec<lighting::Light> = scene.lights.iter().map(lighting::Light::from_scene).collect();
         let two_sided = scene.shading.two_sided;
-        let threshold = scene.shading.light_cull_threshold;
         // Gooch and unlit shading have no loop over the lights: nothing to specialise or cull.
         let loops_over_lights = !matches!(scene.shading.model, Model::Gooch | Model::Unlit);
+        let culled = if uber || !loops_over_lights { vec![Vec::new(); scene.objects.len()] } else { cull::culled_lights(scene) };
         let objects: Vec<ObjectPlan> = scene
             .objects
             .iter()
             .zip(meshes)
-            .map(|(object, mesh)| {
+            .zip(culled)
+            .map(|((object, mesh), culled)| {
                 let material = lighting::Material::from_scene(&object.material);
                 let bounds = cull::Bounds::of(object);
-                let bounds_and_reasons: Vec<(f64, cull::Reason)> = lights
-                    .iter()
-                    .map(|l| {
-                        let (most, reason) = cull::largest_contribution(l, &material, &bounds, two_sided);
-                        (255.0 * most.max_element(), reason)
-                    })
-                    .collect();
-                let steps: Vec<f64> = bounds_and_reasons.iter().map(|b| b.0).collect();
-                let culled = if uber || !loops_over_lights { Vec::new() } else { cull::choose(&steps, threshold) };
                 let slots = (0..lights.len())
-                    .filter(|i| !culled.contains(i))
+                    .filter(|&i| !culled.iter().any(|c| c.light == i))
                     .map(|i| Slot { light: i, kind: slot_kind(&lights[i], &material, &bounds, &LightingFrame::of(object)) })
                     .collect();
                 ObjectPlan {
@@ -114,7 +97,7 @@ impl Plan {
                     cull_back_faces: mesh.closed && !two_sided,
                     flip_winding: object.model_matrix().determinant() < 0.0,
                     slots,
-                    culled: culled.into_iter().map(|i| Culled { light: i, bound: steps[i], reason: bounds_and_reasons[i].1 }).collect(),
+                    culled,
                     precise_specular: precise_specular(scene.shading.model, &material),
                 }
             })
@@ -139,7 +122,7 @@ impl Plan {
             two_sided,
             uber,
             depth,
-            light_cull_threshold: threshold,
+            light_cull_threshold: scene.shading.light_cull_threshold,
             objects,
         }
     }

@@ -66,6 +66,9 @@ pub struct Grid {
     /// the first model.
     pub resolutions: Vec<(u32, u32)>,
     pub resolution_scene: String,
+    /// Light-cull thresholds (8-bit steps), measured on the scenes where they cull differently
+    /// (elsewhere each scene's own threshold).
+    pub cull_thresholds: Vec<f64>,
     pub warmup: usize,
     pub frames: usize,
 }
@@ -81,6 +84,7 @@ impl Grid {
             samples,
             resolutions: vec![(160, 120), (640, 480)],
             resolution_scene: "point_sphere".into(),
+            cull_thresholds: vec![0.0, 0.5, 8.0],
             warmup: 1,
             frames: 5,
         }
@@ -104,6 +108,9 @@ pub struct Config {
     pub samples: u32,
     pub width: u32,
     pub height: u32,
+    pub light_cull_threshold: f64,
+    /// Whether that is the scene file's own threshold (the other rows measure culling).
+    pub own_threshold: bool,
 }
 
 impl Config {
@@ -116,6 +123,7 @@ impl Config {
         scene.output.width = self.width;
         scene.output.height = self.height;
         scene.output.format = format;
+        scene.shading.light_cull_threshold = self.light_cull_threshold;
         for object in &mut scene.objects {
             object.segments = self.segments.max(object.mesh.min_segments());
         }
@@ -126,14 +134,15 @@ impl Config {
     /// of `.png` gives the float one).
     pub fn command(&self) -> String {
         format!(
-            "vkshade render {} --model {} --interpolation {} --segments {} --samples {} --width {} --height {} -o x.png",
+            "vkshade render {} --model {} --interpolation {} --segments {} --samples {} --width {} --height {} --light-cull-threshold {} -o x.png",
             self.path.display(),
             self.model.name(),
             self.interpolation.name(),
             self.segments,
             self.samples,
             self.width,
-            self.height
+            self.height,
+            self.light_cull_threshold
         )
     }
 }
@@ -143,6 +152,8 @@ impl Config {
 pub struct Row {
     pub config: Config,
     pub triangles: usize,
+    /// Object-light pairs left out by light culling.
+    pub culled_lights: usize,
     /// Median GPU time of the timed 8-bit frames.
     pub gpu: Duration,
     /// Creating the pipelines this configuration needed first (zero when cached).
@@ -184,21 +195,41 @@ pub fn configurations(scenes: &[StudyScene], grid: &Grid) -> Vec<Config> {
         if index == resolution_scene {
             sizes.extend(grid.resolutions.iter().filter(|&&r| r != own).map(|&r| (r, grid.models[..1].to_vec())));
         }
+        // The thresholds where they change what is culled here; else the scene's own.
+        let culled_at = |t: f64| {
+            let mut s = s.scene.clone();
+            s.shading.light_cull_threshold = t;
+            crate::render::culled_lights(&s).iter().map(Vec::len).sum::<usize>()
+        };
+        let own = s.scene.shading.light_cull_threshold;
+        let mut thresholds = grid.cull_thresholds.clone();
+        if !thresholds.contains(&own) {
+            thresholds.push(own);
+            thresholds.sort_by(f64::total_cmp);
+        }
+        let counts: Vec<usize> = thresholds.iter().map(|&t| culled_at(t)).collect();
+        if counts.windows(2).all(|w| w[0] == w[1]) {
+            thresholds = vec![own];
+        }
         for ((width, height), models) in sizes {
-            for &model in &models {
-                for &samples in &grid.samples {
-                    for &interpolation in &grid.interpolations {
-                        for &segments in &grid.segments {
-                            out.push(Config {
-                                scene: s.name.clone(),
-                                path: s.path.clone(),
-                                model,
-                                interpolation,
-                                segments,
-                                samples,
-                                width,
-                                height,
-                            });
+            for &light_cull_threshold in &thresholds {
+                for &model in &models {
+                    for &samples in &grid.samples {
+                        for &interpolation in &grid.interpolations {
+                            for &segments in &grid.segments {
+                                out.push(Config {
+                                    scene: s.name.clone(),
+                                    path: s.path.clone(),
+                                    model,
+                                    interpolation,
+                                    segments,
+                                    samples,
+                                    width,
+                                    height,
+                                    light_cull_threshold,
+                                    own_threshold: light_cull_threshold == own,
+                                });
+                            }
                         }
                     }
                 }
@@ -218,6 +249,7 @@ pub fn run(renderer: &mut Renderer, scenes: &[StudyScene], grid: &Grid, progress
     for (done, config) in configs.iter().enumerate() {
         progress(Progress { done, total: configs.len(), config });
         let base = &scenes.iter().find(|s| s.name == config.scene).expect("configured from these scenes").scene;
+        // (Culling changes the frame, not the exact image.)
         let same_image = |c: &Config| {
             (&c.scene, c.model, c.samples, c.width, c.height) == (&config.scene, config.model, config.samples, config.width, config.height)
         };
@@ -235,11 +267,13 @@ fn measure(renderer: &mut Renderer, base: &Scene, config: &Config, grid: &Grid, 
     let prepared = renderer.prepare(&config.apply(base, PixelFormat::Rgba8))?;
     let (frame, timing) = timing::time_frames(&prepared, grid.warmup, grid.frames, false)?;
     let triangles = prepared.plan.objects.iter().map(|o| o.triangles).sum();
+    let culled_lights = prepared.plan.objects.iter().map(|o| o.culled.len()).sum();
     drop(prepared);
     let float = renderer.prepare(&config.apply(base, PixelFormat::Rgba32F))?.draw()?;
     Ok(Row {
         config: config.clone(),
         triangles,
+        culled_lights,
         gpu: timing.median(),
         compile: timing.compile,
         first: timing.warmup.first().map(|f| f.gpu).unwrap_or_default(),
@@ -288,7 +322,7 @@ impl PlotGroup<'_> {
 /// The study's rows by scene, model and size, in the order measured.
 pub fn plot_groups(study: &Study) -> Vec<PlotGroup<'_>> {
     let mut groups: Vec<PlotGroup<'_>> = Vec::new();
-    for row in &study.rows {
+    for row in study.rows.iter().filter(|r| r.config.own_threshold) {
         let c = &row.config;
         match groups.iter_mut().find(|g| g.scene == c.scene && g.model == c.model && g.size == (c.width, c.height)) {
             Some(g) => g.rows.push(row),

@@ -10,7 +10,7 @@ use crate::error::Result;
 use crate::scene::{Interpolation, Model};
 
 /// The columns of `report.csv`, in order.
-pub const CSV_HEADER: &str = "scene,model,interpolation,segments,samples,width,height,triangles,gpu_ms,compile_ms,first_ms,\
+pub const CSV_HEADER: &str = "scene,model,interpolation,segments,samples,width,height,triangles,light_cull_threshold,culled_lights,gpu_ms,compile_ms,first_ms,\
 rmse,max,p99,psnr_db,flip,over2,over8,nonfinite,rmse_interior,max_interior,\
 rmse_f32,max_f32,rmse_interior_f32,max_interior_f32,pixels,interior_pixels,reference,command";
 
@@ -26,7 +26,7 @@ pub fn write_csv(study: &Study, path: &Path) -> Result<()> {
         let (c, e, f) = (&row.config, &row.errors, &row.errors_f32);
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{:.3},{:.1},{:.3},{:.4},{:.4},{:.4},{:.3},{:.5},{:.6},{:.6},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},exact,{}",
+            "{},{},{},{},{},{},{},{},{},{},{:.3},{:.1},{:.3},{:.4},{:.4},{:.4},{:.3},{:.5},{:.6},{:.6},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},exact,{}",
             c.scene,
             c.model.name(),
             c.interpolation.name(),
@@ -35,6 +35,8 @@ pub fn write_csv(study: &Study, path: &Path) -> Result<()> {
             c.width,
             c.height,
             row.triangles,
+            c.light_cull_threshold,
+            row.culled_lights,
             ms(row.gpu),
             ms(row.compile),
             ms(row.first),
@@ -100,7 +102,8 @@ pub fn write_markdown(study: &Study, path: &Path, plots: &[(String, String)]) ->
             let _ = writeln!(w, "![{name}]({file})\n");
         }
         for model in [Model::Phong, Model::BlinnPhong] {
-            let rows: Vec<&Row> = rows.iter().copied().filter(|r| r.config.model == model && is_base_size(r, &rows)).collect();
+            let rows: Vec<&Row> =
+                rows.iter().copied().filter(|r| r.config.model == model && r.config.own_threshold && is_base_size(r, &rows)).collect();
             if rows.is_empty() {
                 continue;
             }
@@ -112,6 +115,7 @@ pub fn write_markdown(study: &Study, path: &Path, plots: &[(String, String)]) ->
             let _ = writeln!(w, "Pareto front (no other configuration is both faster and more exact):\n");
             row_table(w, front.iter().map(|&i| rows[i]), false);
         }
+        culling_table(w, &rows);
         let sizes: Vec<&Row> = rows.iter().copied().filter(|r| !is_base_size(r, &rows)).collect();
         if !sizes.is_empty() {
             let _ = writeln!(w, "### Other image sizes ({} model)\n", sizes[0].config.model.name());
@@ -289,6 +293,43 @@ fn convergence_table(w: &mut String, rows: &[&Row]) {
             })
             .collect();
         let _ = writeln!(w, "| {s} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(w);
+}
+
+/// Where the scene's rows differ in light-cull threshold: what culling buys and costs, at one
+/// sample and about 64 segments.
+fn culling_table(w: &mut String, rows: &[&Row]) {
+    let mut thresholds: Vec<f64> = rows.iter().map(|r| r.config.light_cull_threshold).collect();
+    thresholds.sort_by(f64::total_cmp);
+    thresholds.dedup();
+    if thresholds.len() < 2 {
+        return;
+    }
+    // The tessellation nearest 64 segments that the grid has.
+    let segments = rows.iter().map(|r| r.config.segments).min_by_key(|&s| (s as i64 - 64).abs()).unwrap_or(64);
+    let _ = writeln!(w, "### Light culling\n");
+    let _ = writeln!(
+        w,
+        "The same configurations with lights culled per object within each threshold (their bounds add up to at most \
+         that many steps on any pixel; 0 culls only lights that add nothing), at {segments} segments and one sample:\n"
+    );
+    let _ = writeln!(w, "| threshold | model | interpolation | culled object-light pairs | GPU ms | RMSE (float) | max (float) |");
+    let _ = writeln!(w, "| --- | --- | --- | --- | --- | --- | --- |");
+    let picked = rows.iter().filter(|r| r.config.segments == segments && r.config.samples == 1 && is_base_size(r, rows));
+    for r in picked {
+        let c = &r.config;
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} | {:.2} | {:.3} | {:.2} |",
+            c.light_cull_threshold,
+            c.model.name(),
+            c.interpolation.name(),
+            r.culled_lights,
+            ms(r.gpu),
+            r.errors_f32.all.rmse,
+            r.errors_f32.all.max
+        );
     }
     let _ = writeln!(w);
 }
