@@ -19,6 +19,7 @@ void main() {
         put3(uLight[i].att); put(uLight[i].cutoff);
         put3(uLight[i].pos); put(uLight[i].exponent);
         put3(uLight[i].dir); put(float(uLight[i].spotMode));
+        put(uLight[i].cosInner); put(uLight[i].cosOuter); put(uLight[i].cosCutoff);
     }
     put3(uGlobalAmbient); put(float(uNumLights));
     put3(uCoolColour); put(uAlpha);

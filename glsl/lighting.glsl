@@ -43,7 +43,7 @@ layout(constant_id = 10) const bool PRECISE_SPECULAR = true;
 #define KIND_EXPONENT       4   // a spotlight of the exponent approach
 #define KIND_UNATTENUATED   8   // a, b, c = 1, 0, 0: the attenuation is 1
 #define KIND_NO_SPECULAR   16   // Ks Ls = 0: no specular term
-#define KIND_PRECISE_SPOT  32   // a cone under 2 degrees or an exponent above 1000: see spot_falloff()
+#define KIND_PRECISE_SPOT  32   // a cone or ramp too narrow, or an exponent too high: see spot_falloff()
 #define KIND_FAR           64   // over 1e18 units of the lighting frame away: see to_light()
 
 #define MODEL_PHONG       0
@@ -64,6 +64,9 @@ struct Light {
     vec3  att; float cutoff;      // a, b, c of 1/(a + b d + c d^2); spot cutoff half-angle, radians
     vec3  pos; float exponent;    // position (point, spot); spot exponent
     vec3  dir; int   spotMode;    // unit direction the light travels (directional, spot)
+    float cosInner;               // cos of innerAngle, outerAngle and cutoff, in f64 on the CPU
+    float cosOuter;
+    float cosCutoff;
 };
 
 struct Material {
@@ -224,27 +227,34 @@ vec3 directional_light(int i, vec3 p, vec3 n, vec3 v) {
     return Id + Is + Ia;
 }
 
-// The spotlight's falloff for the unit vector l from p to the light. For a narrow cone the angle
-// to the axis is atan(|l x a|, l.a): acos(l.a) has no result below ~0.02 degrees in f32 (cos
-// rounds to 1); from 2 degrees up acos is exact to 1e-4 degrees. acos is undefined outside
-// [-1, 1], where rounding can put l.a.
+// The spotlight's falloff for the unit vector l from p to the light. Which side of a cone's edge
+// p lies on is decided on cosines made in f64 on the CPU (exact to 1e-7 here); only the ramp
+// between the inner and outer cones needs the angle, acos(l.a), which is within about 1e-4 of it
+// (acos is undefined outside [-1, 1], where rounding can put l.a). A narrow cone, ramp or high
+// exponent (KIND_PRECISE_SPOT) takes the angle as atan(|l x a|, l.a) instead: cos rounds to 1 in
+// f32 below ~0.02 degrees, where acos has no result at all.
 float spot_falloff(int i, vec3 l) {
     vec3 axis = -uLight[i].dir;  // unit, normalised in f64 on the CPU
-    bool narrow = (light_kind(i) & KIND_PRECISE_SPOT) != 0;
     float cosAngle = dot(l, axis);
-    // l = 0 (the light at p) has no angle, and atan(0, 0) is undefined: take it as on the axis.
-    float angle = !narrow ? acos(clamp(cosAngle, -1.0, 1.0)) : dot(l, l) > 0.0 ? atan(length(cross(l, axis)), cosAngle) : 0.0;
+    if ((light_kind(i) & KIND_PRECISE_SPOT) != 0) {
+        // l = 0 (the light at p) has no angle, and atan(0, 0) is undefined: take it as on the axis.
+        float angle = dot(l, l) > 0.0 ? atan(length(cross(l, axis)), cosAngle) : 0.0;
+        if ((light_kind(i) & KIND_EXPONENT) != 0) {
+            return angle <= uLight[i].cutoff ? pow_cos(l, axis, uLight[i].exponent) : 0.0;
+        }
+        float inner = uLight[i].innerAngle;
+        float outer = uLight[i].outerAngle;
+        // inner == outer divides zero by zero: the cone gets a hard edge.
+        if (outer <= inner) return angle <= outer ? 1.0 : 0.0;
+        return clamp((outer - angle) / (outer - inner), 0.0, 1.0);
+    }
     if ((light_kind(i) & KIND_EXPONENT) != 0) {
-        float falloff = narrow ? pow_cos(l, axis, uLight[i].exponent) : clamped_pow(cosAngle, uLight[i].exponent);
-        return angle <= uLight[i].cutoff ? falloff : 0.0;
+        return cosAngle >= uLight[i].cosCutoff ? clamped_pow(cosAngle, uLight[i].exponent) : 0.0;
     }
-    float inner = uLight[i].innerAngle;
-    float outer = uLight[i].outerAngle;
-    // inner == outer divides zero by zero: the cone gets a hard edge.
-    if (outer <= inner) {
-        return angle <= outer ? 1.0 : 0.0;
-    }
-    return clamp((outer - angle) / (outer - inner), 0.0, 1.0);
+    if (cosAngle >= uLight[i].cosInner) return 1.0;  // also the hard edge of inner == outer
+    if (cosAngle <= uLight[i].cosOuter) return 0.0;
+    float angle = acos(clamp(cosAngle, -1.0, 1.0));
+    return clamp((uLight[i].outerAngle - angle) / (uLight[i].outerAngle - uLight[i].innerAngle), 0.0, 1.0);
 }
 
 vec3 spotlight(int i, vec3 p, vec3 n, vec3 v) {

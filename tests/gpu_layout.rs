@@ -33,6 +33,10 @@ fn uniform_blocks_round_trip_through_the_gpu() {
             exponent: n(),
             dir: [n(), n(), n()],
             spot_mode: 10 + i as i32,
+            cos_inner: n(),
+            cos_outer: n(),
+            cos_cutoff: n(),
+            _pad: 0.0,
         };
     }
     lights.global_ambient = [n(), n(), n()];
@@ -80,6 +84,7 @@ fn uniform_blocks_round_trip_through_the_gpu() {
         want.push(l.exponent);
         want.extend(l.dir);
         want.push(l.spot_mode as f32);
+        want.extend([l.cos_inner, l.cos_outer, l.cos_cutoff]);
     }
     want.extend(lights.global_ambient);
     want.push(lights.num_lights as f32);

@@ -43,6 +43,11 @@ pub struct Light {
     /// The unit direction the light travels (normalised here, in f64).
     pub dir: DVec3,
     pub spotMode: SpotMode,
+    /// The cosines of `innerAngle`, `outerAngle` and `cutoff`, which the shader's faster path
+    /// compares with (the twin itself compares the angles).
+    pub cosInner: f64,
+    pub cosOuter: f64,
+    pub cosCutoff: f64,
 }
 
 /// The GLSL `Material`.
@@ -109,6 +114,9 @@ impl Light {
             exponent: 0.0,
             dir: DVec3::ZERO,
             spotMode: SpotMode::InnerOuter,
+            cosInner: 1.0,
+            cosOuter: 1.0,
+            cosCutoff: -1.0,
         };
         match light.kind {
             scene::LightKind::Point { position } => out.pos = position,
@@ -136,6 +144,7 @@ impl Light {
                 }
             }
         }
+        (out.cosInner, out.cosOuter, out.cosCutoff) = (out.innerAngle.cos(), out.outerAngle.cos(), out.cutoff.cos());
         out
     }
 }
@@ -362,6 +371,9 @@ mod tests {
             exponent: 0.0,
             dir: DVec3::NEG_Y,
             spotMode: SpotMode::InnerOuter,
+            cosInner: 0.2f64.cos(),
+            cosOuter: 0.3f64.cos(),
+            cosCutoff: -1.0,
         }
     }
 

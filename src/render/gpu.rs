@@ -16,7 +16,7 @@ fn v3(v: DVec3) -> [f32; 3] {
     v.as_vec3().to_array()
 }
 
-/// GLSL `Light` (96 bytes: six rows of vec3 + scalar).
+/// GLSL `Light` (112 bytes: six rows of vec3 + scalar, then the three cosines).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct LightStd140 {
@@ -32,6 +32,10 @@ pub struct LightStd140 {
     pub exponent: f32,
     pub dir: [f32; 3],
     pub spot_mode: i32,
+    pub cos_inner: f32,
+    pub cos_outer: f32,
+    pub cos_cutoff: f32,
+    pub _pad: f32,
 }
 
 /// GLSL `SceneBlock`, binding 0: the lights and the models' parameters.
@@ -82,15 +86,17 @@ pub struct ObjectBlock {
 }
 
 const _: () = {
-    assert!(size_of::<LightStd140>() == 96);
+    assert!(size_of::<LightStd140>() == 112);
     assert!(offset_of!(LightStd140, ld) == 16);
     assert!(offset_of!(LightStd140, dir) == 80);
     assert!(offset_of!(LightStd140, spot_mode) == 92);
-    assert!(offset_of!(SceneBlock, global_ambient) == 96 * MAX_LIGHTS);
-    assert!(offset_of!(SceneBlock, num_lights) == 96 * MAX_LIGHTS + 12);
-    assert!(offset_of!(SceneBlock, cool_colour) == 96 * MAX_LIGHTS + 16);
-    assert!(offset_of!(SceneBlock, edge_thickness) == 96 * MAX_LIGHTS + 48);
-    assert!(size_of::<SceneBlock>() == 96 * MAX_LIGHTS + 64);
+    assert!(offset_of!(LightStd140, cos_inner) == 96);
+    assert!(offset_of!(LightStd140, cos_cutoff) == 104);
+    assert!(offset_of!(SceneBlock, global_ambient) == 112 * MAX_LIGHTS);
+    assert!(offset_of!(SceneBlock, num_lights) == 112 * MAX_LIGHTS + 12);
+    assert!(offset_of!(SceneBlock, cool_colour) == 112 * MAX_LIGHTS + 16);
+    assert!(offset_of!(SceneBlock, edge_thickness) == 112 * MAX_LIGHTS + 48);
+    assert!(size_of::<SceneBlock>() == 112 * MAX_LIGHTS + 64);
     assert!(offset_of!(MaterialStd140, blinn_shininess) == 28);
     assert!(offset_of!(MaterialStd140, surface_colour) == 64);
     assert!(size_of::<MaterialStd140>() == 80);
@@ -117,6 +123,10 @@ impl From<&lighting::Light> for LightStd140 {
             exponent: l.exponent as f32,
             dir: v3(l.dir),
             spot_mode: l.spotMode as i32,
+            cos_inner: l.cosInner as f32,
+            cos_outer: l.cosOuter as f32,
+            cos_cutoff: l.cosCutoff as f32,
+            _pad: 0.0,
         }
     }
 }

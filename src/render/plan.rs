@@ -71,6 +71,9 @@ pub const KIND_FAR: u32 = 64;
 pub const PRECISE_EXPONENT: f64 = 1000.0;
 /// Below this cone angle (radians; 2 degrees), acos of a rounded cosine is not exact enough.
 pub const PRECISE_CONE: f64 = 2.0 * std::f64::consts::PI / 180.0;
+/// Below this ramp between the inner and outer cones (radians; 5 degrees), acos's error of about
+/// 1e-4 would show in the falloff.
+pub const PRECISE_RAMP: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
 impl Plan {
     pub fn new(scene: &Scene, meshes: &[Mesh], device_samples: vk::SampleCountFlags, uber: bool) -> Plan {
@@ -201,7 +204,10 @@ fn slot_kind(light: &lighting::Light, material: &lighting::Material, bounds: &cu
     }
     let narrow = match light.spotMode {
         lighting::SpotMode::Exponent => light.cutoff < PRECISE_CONE || light.exponent > PRECISE_EXPONENT,
-        lighting::SpotMode::InnerOuter => light.outerAngle < PRECISE_CONE,
+        lighting::SpotMode::InnerOuter => {
+            let ramp = light.outerAngle - light.innerAngle;
+            light.outerAngle < PRECISE_CONE || (ramp > 0.0 && ramp < PRECISE_RAMP)
+        }
     };
     if light.kind == LightType::Spot && narrow {
         kind |= KIND_PRECISE_SPOT;

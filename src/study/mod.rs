@@ -91,9 +91,10 @@ impl Grid {
     }
 
     /// A reduced grid (under a minute here): the Phong model, segments 8, 32, 128, no extra
-    /// image sizes.
+    /// image sizes, each scene's own light-cull threshold.
     pub fn quick(samples: Vec<u32>) -> Grid {
-        Grid { models: vec![Model::Phong], segments: vec![8, 32, 128], resolutions: Vec::new(), ..Grid::full(samples) }
+        let models = vec![Model::Phong];
+        Grid { models, segments: vec![8, 32, 128], resolutions: Vec::new(), cull_thresholds: Vec::new(), ..Grid::full(samples) }
     }
 }
 
