@@ -48,6 +48,8 @@ struct PassKey {
     format: vk::Format,
     samples: u32,
     depth: bool,
+    /// The image read back is linear and read by the host in place (see `Prepared`).
+    host_read: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -196,7 +198,8 @@ impl Renderer {
                 what: "flat shading needs geometry shaders (the geometryShader feature)".into(),
             });
         }
-        let pass_key = PassKey { format: plan.color_format(), samples: plan.samples, depth: plan.depth };
+        let host_read = self.device.linear_color_attachment(plan.color_format());
+        let pass_key = PassKey { format: plan.color_format(), samples: plan.samples, depth: plan.depth, host_read };
         let mut compile_time = Duration::ZERO;
         let mut pipelines = Vec::with_capacity(plan.objects.len());
         for (index, object) in plan.objects.iter().enumerate() {
@@ -215,6 +218,7 @@ impl Renderer {
         }
         let pass = self.pass(pass_key)?;
         let parts = prepared::Parts {
+            host_read,
             device: &self.device,
             set_layout: &self.set_layout,
             pipeline_layout: &self.pipeline_layout,
@@ -233,7 +237,7 @@ impl Renderer {
     fn pass(&mut self, key: PassKey) -> Result<Arc<RenderPass>> {
         if !self.passes.contains_key(&key) {
             let depth = key.depth.then_some(DEPTH_FORMAT);
-            let pass = RenderPass::offscreen(&self.device, key.format, depth, plan::sample_flag(key.samples))?;
+            let pass = RenderPass::offscreen(&self.device, key.format, depth, plan::sample_flag(key.samples), key.host_read)?;
             self.passes.insert(key, Arc::new(pass));
         }
         Ok(Arc::clone(&self.passes[&key]))

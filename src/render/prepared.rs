@@ -30,7 +30,8 @@ pub struct Prepared {
     /// A frame's commands: pool, buffer and fence, kept across frames.
     commands: Mutex<Commands>,
     timestamps: Option<Timestamps>,
-    staging: Buffer,
+    /// Where the frame is copied to for the host, unless the target is read in place.
+    staging: Option<Buffer>,
     geometry: Vec<Geometry>,
     uniforms: Uniforms,
     target: Target,
@@ -44,6 +45,8 @@ pub struct Prepared {
 
 /// What `Prepared::new` needs from the renderer's caches.
 pub(super) struct Parts<'a> {
+    /// Whether the readback image is linear and host-visible (read in place, no copy).
+    pub host_read: bool,
     pub device: &'a Arc<Device>,
     pub set_layout: &'a DescriptorSetLayout,
     pub pipeline_layout: &'a Arc<PipelineLayout>,
@@ -55,7 +58,7 @@ pub(super) struct Parts<'a> {
 impl Prepared {
     pub(super) fn new(parts: Parts<'_>, scene: &Scene, meshes: &[Mesh], plan: Plan) -> Result<Self> {
         let device = parts.device;
-        let target = Target::new(device, &parts.pass, &plan)?;
+        let target = Target::new(device, &parts.pass, &plan, parts.host_read)?;
         let uniforms = Uniforms::new(device, parts.set_layout, scene, &plan)?;
         // Meshes go to device-local memory once, through staging buffers, in one submission.
         let mut upload = Commands::new(device)?;
@@ -67,13 +70,12 @@ impl Prepared {
             .collect::<Result<Vec<_>>>()?;
         upload.submit_and_wait()?;
         drop(staging);
-        let staging = Buffer::new(
-            device,
-            "readback",
-            plan.bytes_per_pixel() * plan.width as u64 * plan.height as u64,
-            vk::BufferUsageFlags::TRANSFER_DST,
-            MemoryLocation::GpuToCpu,
-        )?;
+        let staging = if parts.host_read {
+            None
+        } else {
+            let size = plan.bytes_per_pixel() * plan.width as u64 * plan.height as u64;
+            Some(Buffer::new(device, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?)
+        };
         let bg = scene.output.background.as_vec3();
         let clear = [
             // Alpha 0: a pixel's alpha is then the share of it the objects cover.
@@ -158,12 +160,17 @@ impl Prepared {
         if let Some(t) = &self.timestamps {
             t.write(&commands, 1);
         }
-        commands.copy_image_to_buffer(self.target.readback_image(), &self.staging);
+        if let Some(staging) = &self.staging {
+            commands.copy_image_to_buffer(self.target.readback_image(), staging);
+        }
         commands.submit_and_wait()?;
-        let bytes = self.staging.mapped();
+        let bytes = match &self.staging {
+            Some(staging) => staging.mapped().to_vec(),
+            None => self.target.readback_image().read_rows(self.plan.bytes_per_pixel() as usize),
+        };
         let pixels = match self.plan.format {
-            PixelFormat::Rgba8 => Pixels::Rgba8(bytes.to_vec()),
-            PixelFormat::Rgba32F => Pixels::Rgba32F(bytemuck::pod_collect_to_vec(bytes)),
+            PixelFormat::Rgba8 => Pixels::Rgba8(bytes),
+            PixelFormat::Rgba32F => Pixels::Rgba32F(bytemuck::pod_collect_to_vec(&bytes)),
         };
         Ok(Frame {
             width: self.plan.width,
@@ -185,21 +192,29 @@ struct Target {
 }
 
 impl Target {
-    fn new(device: &Arc<Device>, pass: &RenderPass, plan: &Plan) -> Result<Self> {
+    /// `host_read`: the image read back (colour, or with MSAA the resolve target) is linear and
+    /// host-visible, read in place; otherwise a copy source.
+    fn new(device: &Arc<Device>, pass: &RenderPass, plan: &Plan, host_read: bool) -> Result<Self> {
         let extent = vk::Extent2D { width: plan.width, height: plan.height };
         let (format, samples, msaa) = (plan.color_format(), plan.sample_count(), plan.samples > 1);
-        // Multisampled images never leave the pass: transient. The one read back is a copy source.
-        let color_usage = vk::ImageUsageFlags::COLOR_ATTACHMENT
-            | if msaa { vk::ImageUsageFlags::TRANSIENT_ATTACHMENT } else { vk::ImageUsageFlags::TRANSFER_SRC };
-        let color = Image::new(device, "colour", extent, format, samples, color_usage)?;
+        let readback = |name: &str| {
+            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+            if host_read {
+                Image::host_readable(device, name, extent, format, usage)
+            } else {
+                Image::new(device, name, extent, format, vk::SampleCountFlags::TYPE_1, usage)
+            }
+        };
+        // Multisampled images never leave the pass: transient.
+        let color = if msaa {
+            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
+            Image::new(device, "colour", extent, format, samples, usage)?
+        } else {
+            readback("colour")?
+        };
         let depth_usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
         let depth = plan.depth.then(|| Image::new(device, "depth", extent, DEPTH_FORMAT, samples, depth_usage)).transpose()?;
-        let resolve = if msaa {
-            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
-            Some(Image::new(device, "resolve", extent, format, vk::SampleCountFlags::TYPE_1, usage)?)
-        } else {
-            None
-        };
+        let resolve = if msaa { Some(readback("resolve")?) } else { None };
         let mut attachments = vec![&color];
         attachments.extend(depth.as_ref());
         attachments.extend(resolve.as_ref());

@@ -57,6 +57,7 @@ pub struct Device {
     pub(crate) queue_family: u32,
     pub(crate) properties: vk::PhysicalDeviceProperties,
     pub(crate) timestamp_valid_bits: u32,
+    physical: vk::PhysicalDevice,
     geometry_shader: bool,
     name: String,
     kind: DeviceKind,
@@ -114,6 +115,7 @@ impl Device {
             queue_family,
             properties,
             timestamp_valid_bits: families[queue_family as usize].timestamp_valid_bits,
+            physical,
             geometry_shader: features.geometry_shader == vk::TRUE,
             kind: DeviceKind::of(properties.device_type),
             name,
@@ -181,6 +183,14 @@ impl Device {
     /// Whether geometry shaders are on (flat shading needs them).
     pub fn has_geometry_shader(&self) -> bool {
         self.geometry_shader
+    }
+
+    /// Whether `format` can be a colour attachment in linear tiling (rendered into, then read
+    /// by the host in place).
+    pub fn linear_color_attachment(&self, format: vk::Format) -> bool {
+        // SAFETY: a plain query about this device's physical device.
+        let properties = unsafe { self.instance.raw.get_physical_device_format_properties(self.physical, format) };
+        properties.linear_tiling_features.contains(vk::FormatFeatureFlags::COLOR_ATTACHMENT)
     }
 
     /// The driver's pipeline-cache UUID, in hex: what a saved pipeline cache must match.

@@ -27,6 +27,24 @@ impl Image {
         samples: vk::SampleCountFlags,
         usage: vk::ImageUsageFlags,
     ) -> Result<Self> {
+        Self::with_tiling(device, name, extent, format, samples, usage, vk::ImageTiling::OPTIMAL)
+    }
+
+    /// A single-sample image in linear tiling and host-visible memory: rendered into, then read
+    /// by the host where it lies (in `GENERAL` layout), with no copy.
+    pub fn host_readable(device: &Arc<Device>, name: &str, extent: vk::Extent2D, format: vk::Format, usage: vk::ImageUsageFlags) -> Result<Self> {
+        Self::with_tiling(device, name, extent, format, vk::SampleCountFlags::TYPE_1, usage, vk::ImageTiling::LINEAR)
+    }
+
+    fn with_tiling(
+        device: &Arc<Device>,
+        name: &str,
+        extent: vk::Extent2D,
+        format: vk::Format,
+        samples: vk::SampleCountFlags,
+        usage: vk::ImageUsageFlags,
+        tiling: vk::ImageTiling,
+    ) -> Result<Self> {
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)
@@ -34,7 +52,7 @@ impl Image {
             .mip_levels(1)
             .array_layers(1)
             .samples(samples)
-            .tiling(vk::ImageTiling::OPTIMAL)
+            .tiling(tiling)
             .usage(usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
@@ -44,7 +62,11 @@ impl Image {
             Image { view: vk::ImageView::null(), raw, allocation: None, format, extent, device: Arc::clone(device) };
         // SAFETY: `raw` is a live image of this device.
         let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
-        let allocation = device.allocate(name, requirements, MemoryLocation::GpuOnly, false)?;
+        let (location, linear) = match tiling {
+            vk::ImageTiling::LINEAR => (MemoryLocation::GpuToCpu, true),
+            _ => (MemoryLocation::GpuOnly, false),
+        };
+        let allocation = device.allocate(name, requirements, location, linear)?;
         // SAFETY: the allocation satisfies the image's requirements and is not bound elsewhere.
         let bound = unsafe { device.raw.bind_image_memory(raw, allocation.memory(), allocation.offset()) };
         image.allocation = Some(allocation);
@@ -58,6 +80,24 @@ impl Image {
         // SAFETY: the image is bound to memory and the view matches its format.
         image.view = unsafe { device.raw.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
         Ok(image)
+    }
+}
+
+impl Image {
+    /// The rows of a host-readable image, top first, each `width * bytes_per_pixel` bytes long,
+    /// packed into one vector (the image's own rows may be padded).
+    pub fn read_rows(&self, bytes_per_pixel: usize) -> Vec<u8> {
+        let subresource = vk::ImageSubresource { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, array_layer: 0 };
+        // SAFETY: a live linear image of this device.
+        let layout = unsafe { self.device.raw.get_image_subresource_layout(self.raw, subresource) };
+        let mapped = self.allocation.as_ref().and_then(|a| a.mapped_slice()).expect("a host-readable image is mapped");
+        let row = self.extent.width as usize * bytes_per_pixel;
+        let mut out = Vec::with_capacity(row * self.extent.height as usize);
+        for y in 0..self.extent.height as usize {
+            let start = layout.offset as usize + y * layout.row_pitch as usize;
+            out.extend_from_slice(&mapped[start..start + row]);
+        }
+        out
     }
 }
 

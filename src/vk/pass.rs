@@ -2,8 +2,9 @@
 //!
 //! Attachments: colour, then depth (where the scene needs a depth test), then with MSAA the
 //! single-sample resolve target. The image that is read back (colour, or the resolve target)
-//! ends in `TRANSFER_SRC_OPTIMAL`, ready for the copy; nothing else is stored (depth and
-//! multisampled colour are `DONT_CARE`).
+//! ends in `GENERAL` where it is a linear, host-visible image the host reads in place, else in
+//! `TRANSFER_SRC_OPTIMAL`, ready for a copy; nothing else is stored (depth and multisampled
+//! colour are `DONT_CARE`).
 
 use std::sync::Arc;
 
@@ -19,24 +20,24 @@ pub struct RenderPass {
 }
 
 impl RenderPass {
+    /// `host_read`: the image read back is a linear, host-visible one, left in `GENERAL` for the
+    /// host to read in place; otherwise it ends in `TRANSFER_SRC_OPTIMAL` for a copy.
     pub fn offscreen(
         device: &Arc<Device>,
         color_format: vk::Format,
         depth_format: Option<vk::Format>,
         samples: vk::SampleCountFlags,
+        host_read: bool,
     ) -> Result<Self> {
         let msaa = samples != vk::SampleCountFlags::TYPE_1;
+        let readback_layout = if host_read { vk::ImageLayout::GENERAL } else { vk::ImageLayout::TRANSFER_SRC_OPTIMAL };
         let color = vk::AttachmentDescription::default()
             .format(color_format)
             .samples(samples)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(if msaa { vk::AttachmentStoreOp::DONT_CARE } else { vk::AttachmentStoreOp::STORE })
             .initial_layout(vk::ImageLayout::UNDEFINED)
-            .final_layout(if msaa {
-                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL
-            } else {
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL
-            });
+            .final_layout(if msaa { vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL } else { readback_layout });
         let depth = vk::AttachmentDescription::default()
             .format(depth_format.unwrap_or(vk::Format::UNDEFINED))
             .samples(samples)
@@ -50,7 +51,7 @@ impl RenderPass {
             .load_op(vk::AttachmentLoadOp::DONT_CARE)
             .store_op(vk::AttachmentStoreOp::STORE)
             .initial_layout(vk::ImageLayout::UNDEFINED)
-            .final_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
+            .final_layout(readback_layout);
         let mut attachments = vec![color];
         if depth_format.is_some() {
             attachments.push(depth);
@@ -77,23 +78,25 @@ impl RenderPass {
         let attachment_stages =
             vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS;
         let dependencies = [
-            // Earlier work on these attachments (a previous frame's copy) before this pass writes.
+            // Earlier work on these attachments (a previous frame's copy or host read) before
+            // this pass writes.
             vk::SubpassDependency::default()
                 .src_subpass(vk::SUBPASS_EXTERNAL)
                 .dst_subpass(0)
-                .src_stage_mask(attachment_stages | vk::PipelineStageFlags::TRANSFER)
+                .src_stage_mask(attachment_stages | vk::PipelineStageFlags::TRANSFER | vk::PipelineStageFlags::HOST)
                 .dst_stage_mask(attachment_stages)
                 .dst_access_mask(
                     vk::AccessFlags::COLOR_ATTACHMENT_WRITE | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE,
                 ),
-            // Colour writes and the resolve before the copy to the staging buffer reads them.
+            // Colour writes and the resolve before the copy to the staging buffer (or the host)
+            // reads them.
             vk::SubpassDependency::default()
                 .src_subpass(0)
                 .dst_subpass(vk::SUBPASS_EXTERNAL)
                 .src_stage_mask(vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)
                 .src_access_mask(vk::AccessFlags::COLOR_ATTACHMENT_WRITE)
-                .dst_stage_mask(vk::PipelineStageFlags::TRANSFER)
-                .dst_access_mask(vk::AccessFlags::TRANSFER_READ),
+                .dst_stage_mask(if host_read { vk::PipelineStageFlags::HOST } else { vk::PipelineStageFlags::TRANSFER })
+                .dst_access_mask(if host_read { vk::AccessFlags::HOST_READ } else { vk::AccessFlags::TRANSFER_READ }),
         ];
         let subpasses = [subpass];
         let info = vk::RenderPassCreateInfo::default()
