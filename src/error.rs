@@ -11,6 +11,11 @@ pub enum Error {
     #[error("{path}:{line}:{col}: {message}")]
     Scene { path: String, line: usize, col: usize, message: String },
 
+    /// A glTF file (or what it points to) is invalid or unsafe to load; `pointer` is the JSON
+    /// pointer of the offending part (`/accessors/3`), empty for the file as a whole.
+    #[error("{path}: {}{message}", if pointer.is_empty() { String::new() } else { format!("{pointer}: ") })]
+    Model { path: String, pointer: String, message: String },
+
     /// A Vulkan call failed.
     #[error("{call} failed: {result}")]
     Vulkan { call: &'static str, result: vk::Result },

@@ -24,6 +24,7 @@ pub mod atomic;
 pub mod capture;
 pub mod error;
 pub mod lighting;
+pub mod model;
 pub mod reference;
 pub mod render;
 pub mod scene;

@@ -138,8 +138,8 @@ fn toon_and_gooch_parameters() {
 }
 
 #[test]
-fn not_yet_supported() {
-    rejects(&valid_with("mesh = \"sphere\"", "mesh = \"duck.gltf\""), "12:8", "glTF meshes are not yet supported");
+fn a_gltf_mesh_that_is_not_there() {
+    rejects(&valid_with("mesh = \"sphere\"\nsegments = 16", "mesh = \"duck.gltf\""), "12:8", "cannot read");
 }
 
 #[test]

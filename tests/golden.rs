@@ -110,6 +110,9 @@ golden!(
     gooch,
     unlit,
     culling,
+    duck_spot,
+    bunny_materials,
+    milk_truck_gooch,
 );
 
 macro_rules! sheets {

@@ -11,7 +11,7 @@ use super::{load, renderer, runtime, DeviceArgs, Failure, Overrides};
 
 #[derive(Args)]
 pub(crate) struct BenchArgs {
-    /// The scene file (TOML, format 1).
+    /// The scene file (TOML, format 1) or glTF file (.gltf, .glb).
     pub(crate) scene: PathBuf,
     /// Timed frames.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=100_000))]
@@ -70,7 +70,9 @@ fn peak_rss_mb() -> Option<f64> {
 }
 
 pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
+    let start = Instant::now();
     let scene = load(&args.scene, &args.overrides)?;
+    let load_time = start.elapsed();
     let mut renderer = renderer(&args.device)?;
     let start = Instant::now();
     let prepared = renderer.prepare(&scene).context("preparing the scene failed").map_err(runtime)?;
@@ -81,12 +83,13 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
     super::save_pipeline_cache(&renderer);
     let plan = &prepared.plan;
     let variant = if plan.uber { "uber" } else { "specialised" };
+    let triangles: usize = plan.objects.iter().map(|o| o.triangles).sum();
     let scene_name = args.scene.display().to_string();
     if args.json {
         println!(
             "{{\"scene\": {}, \"device\": {}, \"width\": {}, \"height\": {}, \"samples\": {}, \"frames\": {}, \"warmup\": {}, \
              \"gpu_ms\": {}, \"frame_ms\": {}, \"encode_ms\": {}, \"pipeline_ms\": {:.3}, \"prepare_ms\": {:.3}, \
-             \"gpu_timestamps\": {}, \"variant\": \"{variant}\", \"peak_rss_mb\": {}}}",
+             \"load_ms\": {:.3}, \"triangles\": {}, \"gpu_timestamps\": {}, \"variant\": \"{variant}\", \"peak_rss_mb\": {}}}",
             json_string(&scene_name),
             json_string(&renderer.device_description()),
             plan.width,
@@ -99,6 +102,8 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
             json_stats(timing.encode()),
             ms(timing.compile),
             ms(prepare),
+            ms(load_time),
+            triangles,
             timing.gpu_timestamps,
             peak_rss_mb().map_or("null".into(), |m| format!("{m:.1}")),
         );
@@ -112,6 +117,8 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
         ms(timing.compile),
         ms(prepare)
     );
+    let rate = triangles as f64 / load_time.as_secs_f64().max(1e-9);
+    println!("  scene loaded in {:.1} ms: {triangles} triangles, {:.2} M triangles/s", ms(load_time), rate / 1e6);
     let gpu = if timing.gpu_timestamps { "gpu" } else { "gpu (no timestamps: frame time)" };
     println!("  {gpu:<7} {}", text_stats(timing.gpu()));
     println!("  {:<7} {}", "frame", text_stats(timing.frame()));

@@ -54,6 +54,33 @@ pub(crate) struct Overrides {
     /// lights that add nothing).
     #[arg(long, value_parser = parse_threshold)]
     pub(crate) light_cull_threshold: Option<f64>,
+    /// For a glTF file: its camera to look through, by index or name [default: its first].
+    #[arg(long)]
+    pub(crate) camera: Option<String>,
+    /// Let glTF files read external URIs outside their own folder (absolute paths, `..`).
+    #[arg(long)]
+    pub(crate) allow_outside_uris: bool,
+    /// The most memory a glTF file and what it decodes to may take, in MiB [default: a quarter
+    /// of the machine's memory].
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub(crate) memory_budget: Option<u64>,
+}
+
+impl Overrides {
+    /// How to read the glTF files of a scene (or the one given directly).
+    fn model_options(&self) -> vkshade::model::LoadOptions {
+        let budget = self.memory_budget.map_or_else(default_memory_budget, |mib| mib << 20);
+        vkshade::model::LoadOptions { allow_outside_uris: self.allow_outside_uris, memory_budget: budget, ..Default::default() }
+    }
+}
+
+/// A quarter of the machine's memory (`MemTotal` in /proc/meminfo), else 4 GiB.
+fn default_memory_budget() -> u64 {
+    let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|info| {
+        let line = info.lines().find(|l| l.starts_with("MemTotal:"))?;
+        line.split_whitespace().nth(1)?.parse::<u64>().ok()
+    });
+    total.map_or(4 << 30, |kib| kib * 1024 / 4)
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -91,8 +118,28 @@ pub(crate) fn runtime(error: impl Into<anyhow::Error>) -> Failure {
     Failure { code: 1, error: error.into() }
 }
 
+/// Whether `path` names a glTF file (rendered as a scene made from it) rather than a scene file.
+pub(crate) fn is_model(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+}
+
+/// The scene text of a glTF file's scene (see `vkshade::scene::model_scene_text`).
+pub(crate) fn model_scene(path: &Path, overrides: &Overrides) -> Result<String, Failure> {
+    vkshade::scene::model_scene_text(path, overrides.camera.as_deref(), &overrides.model_options()).map_err(bad_input)
+}
+
 pub(crate) fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure> {
-    let mut scene = vkshade::scene::from_path(path).map_err(bad_input)?;
+    let mut scene = if is_model(path) {
+        // Parsed as written, so what is drawn is what --print-scene prints; its mesh path is
+        // relative to the model's folder, as the scene text's own would be.
+        vkshade::scene::from_str_with(&model_scene(path, overrides)?, &path.display().to_string(), &overrides.model_options())
+            .map_err(bad_input)?
+    } else {
+        if overrides.camera.is_some() {
+            return Err(bad_input(anyhow::anyhow!("--camera chooses a glTF file's camera; {} is a scene file", path.display())));
+        }
+        vkshade::scene::from_path_with(path, &overrides.model_options()).map_err(bad_input)?
+    };
     if let Some(w) = overrides.width {
         scene.output.width = w;
     }

@@ -13,7 +13,8 @@ use super::{bad_input, load, renderer, runtime, DeviceArgs, Failure, Overrides, 
 
 #[derive(Args)]
 pub(crate) struct RenderArgs {
-    /// The scene files (TOML, format 1); several are a batch, written into the folder -o names.
+    /// The scene files (TOML, format 1) or glTF files (.gltf, .glb); several are a batch,
+    /// written into the folder -o names.
     #[arg(required = true)]
     pub(crate) scenes: Vec<PathBuf>,
     /// Where to write the frame: .png (8-bit) or .exr (RGBA32F, linear), replaced only by a
@@ -42,13 +43,17 @@ pub(crate) struct RenderArgs {
     /// Also print the plan: what the scene needs and what is left out.
     #[arg(long)]
     pub(crate) plan: bool,
+    /// For a glTF file: print the scene made from it (a scene file to start editing from) and
+    /// render nothing.
+    #[arg(long)]
+    pub(crate) print_scene: bool,
     #[command(flatten)]
     pub(crate) device: DeviceArgs,
 }
 
 #[derive(Args)]
 pub(crate) struct PlanArgs {
-    /// The scene file (TOML, format 1).
+    /// The scene file (TOML, format 1) or glTF file (.gltf, .glb).
     pub(crate) scene: PathBuf,
     #[command(flatten)]
     pub(crate) overrides: Overrides,
@@ -63,6 +68,16 @@ pub(crate) fn render_default() -> Result<(), Failure> {
 }
 
 pub(crate) fn render(args: RenderArgs) -> Result<(), Failure> {
+    if args.print_scene {
+        let [path] = args.scenes.as_slice() else {
+            return Err(bad_input(anyhow::anyhow!("--print-scene takes one glTF file")));
+        };
+        if !super::is_model(path) {
+            return Err(bad_input(anyhow::anyhow!("--print-scene prints the scene made from a glTF file; {} is a scene file", path.display())));
+        }
+        print!("{}", super::model_scene(path, &args.overrides)?);
+        return Ok(());
+    }
     if super::capture::is_capture(&args) || vkshade::capture::Pattern::is_pattern(&args.output.to_string_lossy()) {
         return super::capture::capture(args);
     }

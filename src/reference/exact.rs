@@ -86,7 +86,7 @@ impl Exact {
                 world_to_object: object.model_matrix().inverse(),
                 normal_matrix: object.normal_matrix(),
                 // As the GPU: closed meshes are back-face culled unless lit two-sided.
-                cull_back_faces: object.mesh != MeshSource::Plane && !two_sided,
+                cull_back_faces: object.mesh().closed && !two_sided,
                 material: Material::from_scene(&object.material),
             })
             .collect();
@@ -117,7 +117,7 @@ impl Exact {
                     continue;
                 }
                 let normal = (shape.normal_matrix * hit.normal).normalize();
-                let front_facing = normal.dot(dir) < 0.0;
+                let front_facing = (shape.normal_matrix * hit.front.unwrap_or(hit.normal)).dot(dir) < 0.0;
                 if shape.cull_back_faces && !front_facing {
                     continue;
                 }

@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-use crate::scene::MeshSource;
+use crate::scene::{Mesh, MeshSource};
 
 /// The torus's ring and tube radii (as `Mesh::torus` builds it).
 const RING: f64 = 1.0;
@@ -18,6 +18,9 @@ pub(crate) struct ShapeHit {
     pub normal: DVec3,
     /// Which smooth piece of the surface: the cube's face (0..6); 0 for the others.
     pub patch: u8,
+    /// For a triangle, the side its winding makes the front (its geometric normal), which
+    /// decides facing as on the GPU; for the smooth shapes, the normal decides.
+    pub front: Option<DVec3>,
 }
 
 /// Every point where the ray `o + t d` (any t) meets the shape, in no particular order.
@@ -28,6 +31,32 @@ pub(crate) fn intersect(shape: &MeshSource, o: DVec3, d: DVec3, hits: &mut Vec<S
         MeshSource::Plane => plane(o, d, hits),
         MeshSource::Cube => cube(o, d, hits),
         MeshSource::Torus => torus(o, d, hits),
+        MeshSource::Model(data) => triangles(&data.mesh, o, d, hits),
+    }
+}
+
+/// A glTF mesh has no surface beyond its triangles: each hit with the normal interpolated
+/// from its vertices, as the GPU interpolates it (Moller-Trumbore in f64); one smooth patch.
+fn triangles(mesh: &Mesh, o: DVec3, d: DVec3, hits: &mut Vec<ShapeHit>) {
+    let p = |i: u32| DVec3::from_array(mesh.positions[i as usize].map(f64::from));
+    let n = |i: u32| DVec3::from_array(mesh.normals[i as usize].map(f64::from));
+    for t in mesh.indices.chunks_exact(3) {
+        let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
+        let (e1, e2) = (b - a, c - a);
+        let q = d.cross(e2);
+        let det = e1.dot(q);
+        if det == 0.0 {
+            continue;
+        }
+        let s = o - a;
+        let u = s.dot(q) / det;
+        let r = s.cross(e1);
+        let v = d.dot(r) / det;
+        if u < 0.0 || v < 0.0 || u + v > 1.0 {
+            continue;
+        }
+        let normal = n(t[0]) * (1.0 - u - v) + n(t[1]) * u + n(t[2]) * v;
+        hits.push(ShapeHit { t: e2.dot(r) / det, normal, patch: 0, front: Some(e1.cross(e2)) });
     }
 }
 
@@ -40,7 +69,7 @@ fn sphere(o: DVec3, d: DVec3, hits: &mut Vec<ShapeHit>) {
     }
     let q = -(b + discriminant.sqrt().copysign(b));
     for t in [q / a, if q != 0.0 { c / q } else { q / a }] {
-        hits.push(ShapeHit { t, normal: o + t * d, patch: 0 });
+        hits.push(ShapeHit { t, normal: o + t * d, patch: 0, front: None });
     }
 }
 
@@ -51,7 +80,7 @@ fn plane(o: DVec3, d: DVec3, hits: &mut Vec<ShapeHit>) {
     let t = -o.y / d.y;
     let p = o + t * d;
     if p.x.abs() <= 1.0 && p.z.abs() <= 1.0 {
-        hits.push(ShapeHit { t, normal: DVec3::Y, patch: 0 });
+        hits.push(ShapeHit { t, normal: DVec3::Y, patch: 0, front: None });
     }
 }
 
@@ -82,7 +111,7 @@ fn cube(o: DVec3, d: DVec3, hits: &mut Vec<ShapeHit>) {
         let mut normal = DVec3::ZERO;
         normal[axis] = sign * d[axis].signum();
         let patch = 2 * axis as u8 + (normal[axis] < 0.0) as u8;
-        hits.push(ShapeHit { t, normal, patch });
+        hits.push(ShapeHit { t, normal, patch, front: None });
     }
 }
 
@@ -118,7 +147,7 @@ fn torus(o: DVec3, d: DVec3, hits: &mut Vec<ShapeHit>) {
         let p = o0 + s * u;
         let around = DVec3::new(p.x, 0.0, p.z);
         let centre = around * (RING / around.length());
-        hits.push(ShapeHit { t: (t0 + s) / length, normal: p - centre, patch: 0 });
+        hits.push(ShapeHit { t: (t0 + s) / length, normal: p - centre, patch: 0, front: None });
     }
 }
 

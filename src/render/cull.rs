@@ -23,13 +23,22 @@ impl Bounds {
     pub fn of(object: &Object) -> Bounds {
         // The built-in meshes' radii about their origin: sphere 1, cube sqrt(3), plane sqrt(2),
         // torus 1 + 0.25. Rotation keeps lengths; the largest scale bounds the rest.
-        let radius = match object.mesh {
-            MeshSource::Sphere => 1.0,
-            MeshSource::Cube => 3f64.sqrt(),
-            MeshSource::Plane => 2f64.sqrt(),
-            MeshSource::Torus => 1.25,
-        } * object.scale.abs().max_element();
-        let centre = object.model_matrix().w_axis.truncate();
+        let model = object.model_matrix();
+        let (radius, centre) = match &object.mesh {
+            MeshSource::Sphere => (1.0, DVec3::ZERO),
+            MeshSource::Cube => (3f64.sqrt(), DVec3::ZERO),
+            MeshSource::Plane => (2f64.sqrt(), DVec3::ZERO),
+            MeshSource::Torus => (1.25, DVec3::ZERO),
+            MeshSource::Model(data) => (data.radius, data.centre),
+        };
+        // A matrix stretches no length by more than its Frobenius norm (for the built-in
+        // meshes, rotation and scale alone: the largest scale).
+        let stretch = match object.mesh {
+            MeshSource::Model(_) => glam::DMat3::from_mat4(model).to_cols_array().iter().map(|x| x * x).sum::<f64>().sqrt(),
+            _ => object.scale.abs().max_element(),
+        };
+        let radius = radius * stretch;
+        let centre = model.transform_point3(centre);
         let plane = (object.mesh == MeshSource::Plane).then(|| ((object.normal_matrix() * DVec3::Y).normalize(), centre));
         Bounds { centre, radius, plane }
     }

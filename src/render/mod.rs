@@ -175,8 +175,8 @@ impl Renderer {
     }
 
     /// The scene's meshes, and the plan made from them for this device.
-    fn meshes_and_plan(&self, scene: &Scene) -> (Vec<Mesh>, Plan) {
-        let meshes: Vec<Mesh> = scene.objects.iter().map(|o| o.mesh()).collect();
+    fn meshes_and_plan(&self, scene: &Scene) -> (Vec<Arc<Mesh>>, Plan) {
+        let meshes: Vec<Arc<Mesh>> = scene.objects.iter().map(|o| o.mesh()).collect();
         let plan = Plan::new(scene, &meshes, self.device.framebuffer_sample_counts(), self.uber);
         (meshes, plan)
     }

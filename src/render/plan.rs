@@ -1,5 +1,7 @@
 //! What one scene needs from the GPU, decided before anything is created, and what is left out.
 
+use std::sync::Arc;
+
 use ash::vk;
 
 use super::cull::{self, Culled};
@@ -32,12 +34,14 @@ pub struct Plan {
     /// The most, in 8-bit steps, that the lights culled from an object may change a pixel.
     pub light_cull_threshold: f64,
     pub objects: Vec<ObjectPlan>,
+    /// What loading the scene's models skipped or made up (`Scene::notes`).
+    pub notes: Vec<String>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjectPlan {
-    /// The mesh's name: `sphere`, `cube`, ...
-    pub mesh: &'static str,
+    /// The mesh's name: `sphere`, `cube`, ..., or the glTF file's primitive.
+    pub mesh: String,
     pub triangles: usize,
     /// Closed meshes seen from outside never show back faces: the rasteriser drops them.
     pub cull_back_faces: bool,
@@ -76,7 +80,7 @@ pub const PRECISE_CONE: f64 = 2.0 * std::f64::consts::PI / 180.0;
 pub const PRECISE_RAMP: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
 impl Plan {
-    pub fn new(scene: &Scene, meshes: &[Mesh], device_samples: vk::SampleCountFlags, uber: bool) -> Plan {
+    pub fn new(scene: &Scene, meshes: &[Arc<Mesh>], device_samples: vk::SampleCountFlags, uber: bool) -> Plan {
         let lights: Vec<lighting::Light> = scene.lights.iter().map(lighting::Light::from_scene).collect();
         let two_sided = scene.shading.two_sided;
         // Gooch and unlit shading have no loop over the lights: nothing to specialise or cull.
@@ -95,7 +99,10 @@ impl Plan {
                     .map(|i| Slot { light: i, kind: slot_kind(&lights[i], &material, &bounds, &LightingFrame::of(object)) })
                     .collect();
                 ObjectPlan {
-                    mesh: object.mesh.name(),
+                    mesh: match &object.mesh {
+                        MeshSource::Model(data) => data.label.clone(),
+                        other => other.name().to_string(),
+                    },
                     triangles: mesh.triangle_count(),
                     cull_back_faces: mesh.closed && !two_sided,
                     flip_winding: object.model_matrix().determinant() < 0.0,
@@ -109,7 +116,7 @@ impl Plan {
         let self_hiding = |o: &Object, p: &ObjectPlan| match o.mesh {
             MeshSource::Plane => false,
             MeshSource::Sphere | MeshSource::Cube => !p.cull_back_faces,
-            MeshSource::Torus => true,
+            MeshSource::Torus | MeshSource::Model(_) => true,
         };
         let depth = uber || objects.len() > 1 || scene.objects.iter().zip(&objects).any(|(o, p)| self_hiding(o, p));
         Plan {
@@ -127,6 +134,7 @@ impl Plan {
             depth,
             light_cull_threshold: scene.shading.light_cull_threshold,
             objects,
+            notes: scene.notes.clone(),
         }
     }
 

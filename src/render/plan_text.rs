@@ -170,6 +170,12 @@ impl fmt::Display for Plan {
         if self.objects.len() > SHOWN {
             writeln!(f, "    ... and {} more", self.objects.len() - SHOWN)?;
         }
+        if !self.notes.is_empty() {
+            writeln!(f, "  models:")?;
+            for note in &self.notes {
+                writeln!(f, "    - {note}")?;
+            }
+        }
         writeln!(f, "  left out:")?;
         for item in self.left_out() {
             writeln!(f, "    - {item}")?;

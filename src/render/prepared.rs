@@ -56,7 +56,7 @@ pub(super) struct Parts<'a> {
 }
 
 impl Prepared {
-    pub(super) fn new(parts: Parts<'_>, scene: &Scene, meshes: &[Mesh], plan: Plan) -> Result<Self> {
+    pub(super) fn new(parts: Parts<'_>, scene: &Scene, meshes: &[Arc<Mesh>], plan: Plan) -> Result<Self> {
         let device = parts.device;
         let target = Target::new(device, &parts.pass, &plan, parts.host_read)?;
         let uniforms = Uniforms::new(device, parts.set_layout, scene, &plan)?;

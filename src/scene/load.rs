@@ -11,16 +11,31 @@ use toml::Spanned;
 
 use super::*;
 use crate::error::{Error, Result};
+use crate::model::LoadOptions;
+
+mod objects;
 
 /// Loads and validates a scene file.
 pub fn from_path(path: &Path) -> Result<Scene> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
-    from_str(&text, &path.display().to_string())
+    from_path_with(path, &LoadOptions::default())
 }
 
-/// Parses and validates scene text; `path` names it in error messages.
+/// Parses and validates scene text; `path` names it in error messages (and its folder is where
+/// relative mesh paths start).
 pub fn from_str(text: &str, path: &str) -> Result<Scene> {
-    let cx = Context { path, text };
+    from_str_with(text, path, &LoadOptions::default())
+}
+
+/// [`from_path`], reading the glTF meshes it names with `models` (their URI rules and memory
+/// budget; `node` and `scene` come from each object).
+pub fn from_path_with(path: &Path, models: &LoadOptions) -> Result<Scene> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    from_str_with(&text, &path.display().to_string(), models)
+}
+
+/// [`from_str`] with `models` as in [`from_path_with`].
+pub fn from_str_with(text: &str, path: &str, models: &LoadOptions) -> Result<Scene> {
+    let cx = Context { path, text, models };
     let raw: RawScene = toml::from_str(text).map_err(|e| cx.error(e.span().unwrap_or(0..0), e.message()))?;
     cx.scene(raw)
 }
@@ -139,6 +154,9 @@ struct RawMaterial {
 #[serde(deny_unknown_fields)]
 struct RawObject {
     mesh: S<String>,
+    /// A glTF mesh: only the nodes of this name, or this scene of the file.
+    node: Option<S<String>>,
+    scene: Option<S<i64>>,
     segments: Option<S<i64>>,
     material: Option<S<String>>,
     translation: Option<S<Vec3>>,
@@ -149,6 +167,7 @@ struct RawObject {
 struct Context<'a> {
     path: &'a str,
     text: &'a str,
+    models: &'a LoadOptions,
 }
 
 impl Context<'_> {
@@ -256,9 +275,12 @@ impl Context<'_> {
         for (name, m) in &raw.materials {
             materials.insert(name.as_str(), self.material(m, name)?);
         }
-        let objects =
-            raw.objects.iter().map(|o| self.object(o, &materials)).collect::<Result<Vec<_>>>()?;
-        Ok(Scene { output, camera, shading, lights, objects })
+        let mut objects = Vec::new();
+        let mut notes = Vec::new();
+        for object in &raw.objects {
+            objects.extend(self.objects(object, &materials, &mut notes)?);
+        }
+        Ok(Scene { output, camera, shading, lights, objects, notes })
     }
 
     fn output(&self, raw: Option<RawOutput>) -> Result<Output> {
@@ -446,69 +468,6 @@ impl Context<'_> {
                 "a spot light needs `outer_angle` (with optional `inner_angle`) or `cutoff` (with optional `exponent`)",
             )),
         }
-    }
-
-    fn material(&self, raw: &RawMaterial, name: &str) -> Result<Material> {
-        let color = |v: &S<Vec3>, what: &str| self.color(&Some(v.clone()), DVec3::ZERO, COLOUR_MAX, &format!("material {name}: {what}"));
-        let shininess = self.non_negative(&raw.shininess, "shininess")?;
-        Ok(Material {
-            ambient: color(&raw.ambient, "ambient")?,
-            diffuse: color(&raw.diffuse, "diffuse")?,
-            specular: color(&raw.specular, "specular")?,
-            shininess,
-            blinn_shininess: raw.blinn_shininess.as_ref().map(|b| self.non_negative(b, "blinn_shininess")).transpose()?,
-            emission: self.color(&raw.emission, DVec3::ZERO, COLOUR_MAX, "emission")?,
-            surface: raw.surface.as_ref().map(|s| color(s, "surface")).transpose()?,
-        })
-    }
-
-    fn object(&self, spanned: &S<RawObject>, materials: &BTreeMap<&str, Material>) -> Result<Object> {
-        let raw = spanned.get_ref();
-        let name = raw.mesh.get_ref().as_str();
-        let mesh = match name {
-            "sphere" => MeshSource::Sphere,
-            "cube" => MeshSource::Cube,
-            "plane" => MeshSource::Plane,
-            "torus" => MeshSource::Torus,
-            path if path.ends_with(".gltf") || path.ends_with(".glb") => {
-                return Err(self.error(raw.mesh.span(), "glTF meshes are not yet supported; built-in meshes: sphere, cube, plane, torus"))
-            }
-            other => {
-                return Err(self.error(raw.mesh.span(), format!("unknown mesh \"{other}\"; expected sphere, cube, plane, torus or a .gltf/.glb path")))
-            }
-        };
-        let (min, max) = (mesh.min_segments() as i64, MAX_SEGMENTS as i64);
-        let segments = self.integer(&raw.segments, 64, min, max, &format!("segments of a {name}"))? as u32;
-        let Some(material_name) = &raw.material else {
-            return Err(self.error(raw.mesh.span(), "this object needs a `material` (a classic table name or a [materials] key)"));
-        };
-        let material = materials
-            .get(material_name.get_ref().as_str())
-            .cloned()
-            .or_else(|| materials::classic(material_name.get_ref()))
-            .ok_or_else(|| {
-                let mut known: Vec<&str> = materials.keys().copied().collect();
-                for name in materials::names() {
-                    known.push(name);
-                }
-                self.error(material_name.span(), format!("unknown material \"{}\"; known: {}", material_name.get_ref(), known.join(", ")))
-            })?;
-        let vector = |v: &Option<S<Vec3>>, default: DVec3, what: &str| v.as_ref().map_or(Ok(default), |v| self.vector(v, what));
-        let scale = vector(&raw.scale, DVec3::ONE, "scale")?;
-        if let Some(s) = &raw.scale {
-            self.check(s, scale.to_array().iter().all(|c| *c != 0.0), || {
-                "scale components must be non-zero (a zero scale has no normal matrix)".into()
-            })?;
-        }
-        Ok(Object {
-            mesh,
-            segments,
-            material_name: material_name.get_ref().clone(),
-            material,
-            translation: vector(&raw.translation, DVec3::ZERO, "translation")?,
-            rotation: vector(&raw.rotation, DVec3::ZERO, "rotation")?,
-            scale,
-        })
     }
 }
 

@@ -3,13 +3,19 @@
 //! Loaders (`load` for TOML scene files) produce a [`Scene`]; everything in it has been checked,
 //! so the renderer and the f64 reference can use it without further validation.
 
+use std::sync::Arc;
+
 use glam::{DMat3, DMat4, DVec3};
 
+pub use crate::model::MeshData;
+
+mod from_model;
 mod load;
 pub mod materials;
 pub mod mesh;
 
-pub use load::{from_path, from_str};
+pub use from_model::model_scene_text;
+pub use load::{from_path, from_path_with, from_str, from_str_with};
 pub use mesh::Mesh;
 
 /// The most lights one scene may have: the lecture's `MAX_LIGHTS`.
@@ -26,6 +32,8 @@ pub struct Scene {
     pub shading: Shading,
     pub lights: Vec<Light>,
     pub objects: Vec<Object>,
+    /// What loading the scene's models left out or made up, and why (the plan says it).
+    pub notes: Vec<String>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -260,6 +268,8 @@ pub enum MeshSource {
     Cube,
     Plane,
     Torus,
+    /// A primitive of a glTF file.
+    Model(Arc<MeshData>),
 }
 
 impl MeshSource {
@@ -270,6 +280,7 @@ impl MeshSource {
             MeshSource::Cube => "cube",
             MeshSource::Plane => "plane",
             MeshSource::Torus => "torus",
+            MeshSource::Model(_) => "glTF",
         }
     }
 
@@ -277,7 +288,7 @@ impl MeshSource {
     pub fn min_segments(&self) -> u32 {
         match self {
             MeshSource::Sphere => 4,
-            MeshSource::Cube | MeshSource::Plane => 1,
+            MeshSource::Cube | MeshSource::Plane | MeshSource::Model(_) => 1,
             MeshSource::Torus => 6,
         }
     }
@@ -297,10 +308,13 @@ pub struct Object {
     /// Degrees about X, then Y, then Z.
     pub rotation: DVec3,
     pub scale: DVec3,
+    /// Where the mesh's file puts it (a glTF node's world matrix; the identity for built-in
+    /// meshes), applied before the object's own transform.
+    pub placement: DMat4,
 }
 
 impl Object {
-    /// M = T Rz Ry Rx S: scale first, then rotate about X, Y, Z, then translate.
+    /// M = T Rz Ry Rx S P: the file's placement, then scale, rotate about X, Y, Z, translate.
     pub fn model_matrix(&self) -> DMat4 {
         let r = self.rotation;
         DMat4::from_translation(self.translation)
@@ -308,6 +322,7 @@ impl Object {
             * DMat4::from_rotation_y(r.y.to_radians())
             * DMat4::from_rotation_x(r.x.to_radians())
             * DMat4::from_scale(self.scale)
+            * self.placement
     }
 
     /// The lecture's normal matrix, `transpose(inverse(M))` of the upper 3x3.
@@ -315,13 +330,14 @@ impl Object {
         DMat3::from_mat4(self.model_matrix()).inverse().transpose()
     }
 
-    /// The built-in mesh in object space.
-    pub fn mesh(&self) -> Mesh {
-        match self.mesh {
-            MeshSource::Sphere => Mesh::sphere(self.segments),
-            MeshSource::Cube => Mesh::cube(),
-            MeshSource::Plane => Mesh::plane(self.segments),
-            MeshSource::Torus => Mesh::torus(self.segments),
+    /// The mesh in object space.
+    pub fn mesh(&self) -> Arc<Mesh> {
+        match &self.mesh {
+            MeshSource::Sphere => Arc::new(Mesh::sphere(self.segments)),
+            MeshSource::Cube => Arc::new(Mesh::cube()),
+            MeshSource::Plane => Arc::new(Mesh::plane(self.segments)),
+            MeshSource::Torus => Arc::new(Mesh::torus(self.segments)),
+            MeshSource::Model(data) => Arc::clone(&data.mesh),
         }
     }
 }

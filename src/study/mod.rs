@@ -168,6 +168,9 @@ pub struct Row {
     pub flip: f64,
     /// Non-finite pixels of the float frame.
     pub nonfinite: usize,
+    /// What the error is measured against: `exact` (the true shapes), or `triangles` where
+    /// the scene has a glTF mesh (its own triangles, in the same f64 ray-caster).
+    pub reference: &'static str,
 }
 
 /// The study's result.
@@ -282,6 +285,7 @@ fn measure(renderer: &mut Renderer, base: &Scene, config: &Config, grid: &Grid, 
         errors_f32: metrics::measure(&float, exact),
         flip: metrics::flip_mean(&frame, exact),
         nonfinite: float.non_finite(),
+        reference: if base.objects.iter().any(|o| matches!(o.mesh, crate::scene::MeshSource::Model(_))) { "triangles" } else { "exact" },
     })
 }
 

@@ -26,7 +26,7 @@ pub fn write_csv(study: &Study, path: &Path) -> Result<()> {
         let (c, e, f) = (&row.config, &row.errors, &row.errors_f32);
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{:.3},{:.1},{:.3},{:.4},{:.4},{:.4},{:.3},{:.5},{:.6},{:.6},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},exact,{}",
+            "{},{},{},{},{},{},{},{},{},{},{:.3},{:.1},{:.3},{:.4},{:.4},{:.4},{:.3},{:.5},{:.6},{:.6},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{}",
             c.scene,
             c.model.name(),
             c.interpolation.name(),
@@ -56,6 +56,7 @@ pub fn write_csv(study: &Study, path: &Path) -> Result<()> {
             f.interior.max,
             e.all.pixels,
             e.interior.pixels,
+            row.reference,
             c.command()
         )
         .expect("writing to a String");

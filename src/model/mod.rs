@@ -1,0 +1,303 @@
+//! glTF 2.0 models (the `gltf` crate parses and validates the JSON and GLB container; this
+//! module reads only what the chosen scene draws, checks every size first, and turns it into
+//! vkshade's meshes, materials, cameras and lights).
+//!
+//! Errors name the file and the JSON pointer of the part at fault (`model.gltf: /accessors/3:
+//! count 4000 runs past bufferView 1 (byteLength 2048)`).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{DMat4, DVec3};
+
+use crate::error::{Error, Result};
+use crate::scene::{Material, Mesh};
+
+mod geometry;
+pub mod material;
+mod nodes;
+mod source;
+
+pub use geometry::PrimitiveStats;
+pub use nodes::{LightKind, ModelCamera, ModelLight};
+use nodes::Walk;
+
+/// How to load a model.
+#[derive(Clone, Debug)]
+pub struct LoadOptions {
+    /// Read external URIs outside the model's folder (absolute paths, `..`).
+    pub allow_outside_uris: bool,
+    /// The most bytes the file, its buffers and its decoded meshes may take together.
+    pub memory_budget: u64,
+    /// Only the nodes of this name (and their children), else the whole scene.
+    pub node: Option<String>,
+    /// The file's scene to take, else its default scene (or scene 0).
+    pub scene: Option<usize>,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions { allow_outside_uris: false, memory_budget: 4 << 30, node: None, scene: None }
+    }
+}
+
+/// One primitive of the file as a mesh in its own coordinates, shared by the nodes that draw it.
+#[derive(Debug, PartialEq)]
+pub struct MeshData {
+    pub mesh: Arc<Mesh>,
+    /// "Duck.gltf mesh 0 (\"LOD3spShape\") primitive 0"
+    pub label: String,
+    /// A sphere around the mesh, in its coordinates.
+    pub centre: DVec3,
+    pub radius: f64,
+    pub stats: PrimitiveStats,
+}
+
+/// A primitive drawn by a node: the mesh, where the node puts it, and its material.
+#[derive(Clone, Debug)]
+pub struct Instance {
+    pub mesh: Arc<MeshData>,
+    /// The node's world matrix (the scene's root to the node).
+    pub transform: DMat4,
+    pub material: Material,
+    pub material_name: String,
+    pub double_sided: bool,
+    pub unlit: bool,
+}
+
+/// What a glTF file gives a scene.
+#[derive(Debug)]
+pub struct Model {
+    pub path: PathBuf,
+    pub instances: Vec<Instance>,
+    pub cameras: Vec<ModelCamera>,
+    pub lights: Vec<ModelLight>,
+    /// Said in the plan: what was skipped and why.
+    pub notes: Vec<String>,
+}
+
+impl Model {
+    /// The box around every drawn vertex, in world coordinates (min, max).
+    pub fn bounds(&self) -> (DVec3, DVec3) {
+        let mut low = DVec3::splat(f64::INFINITY);
+        let mut high = DVec3::splat(f64::NEG_INFINITY);
+        for instance in &self.instances {
+            for p in &instance.mesh.mesh.positions {
+                let w = instance.transform.transform_point3(DVec3::from_array(p.map(f64::from)));
+                (low, high) = (low.min(w), high.max(w));
+            }
+        }
+        (low, high)
+    }
+}
+
+/// Makes errors about one file.
+pub(crate) struct Failure {
+    path: String,
+}
+
+impl Failure {
+    pub(crate) fn at(&self, pointer: &str, message: impl Into<String>) -> Error {
+        Error::Model { path: self.path.clone(), pointer: pointer.to_string(), message: message.into() }
+    }
+}
+
+/// `accessors[3].count` (the gltf crate's path) as a JSON pointer, `/accessors/3/count`.
+fn json_pointer(path: &str) -> String {
+    let path = path.split(" = ").next().unwrap_or(path);
+    let mut out = String::new();
+    for part in path.split('.') {
+        for piece in part.split('[') {
+            let piece = piece.trim_end_matches(']').trim_matches('"');
+            if !piece.is_empty() {
+                out.push('/');
+                out.push_str(piece);
+            }
+        }
+    }
+    out
+}
+
+
+/// Loads the part of a glTF file that `options` chooses.
+pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
+    let fail = Failure { path: path.display().to_string() };
+    let mut budget = options.memory_budget;
+    let bytes = source::read_bounded(path, budget, &fail)?;
+    budget -= bytes.len() as u64;
+    let document = gltf::Gltf::from_slice(&bytes).map_err(|e| match e {
+        gltf::Error::Validation(errors) => {
+            let (at, error) = &errors[0];
+            let what = match (error, at.0.split_once(" = ")) {
+                (gltf::json::validation::Error::Unsupported, Some((_, name))) => format!(
+                    "unsupported required extension {name} (vkshade reads {})",
+                    gltf::json::extensions::ENABLED_EXTENSIONS.join(", ")
+                ),
+                (other, _) => format!("{other}"),
+            };
+            let more = if errors.len() > 1 { format!(" (and {} more)", errors.len() - 1) } else { String::new() };
+            fail.at(&json_pointer(&at.0), format!("{what}{more}"))
+        }
+        gltf::Error::Deserialize(e) => fail.at("", format!("not valid glTF JSON: {e}")),
+        gltf::Error::Binary(e) => fail.at("", format!("not a valid GLB container: {e:?}")),
+        other => fail.at("", other.to_string()),
+    })?;
+    drop(bytes);
+    let folder = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let file = path.file_name().map_or_else(|| fail.path.clone(), |f| f.to_string_lossy().into_owned());
+    let scene = match options.scene {
+        Some(n) => document.scenes().nth(n).ok_or_else(|| fail.at("/scenes", format!("no scene {n} (the file has {})", document.scenes().len())))?,
+        None => match document.default_scene().or_else(|| document.scenes().next()) {
+            Some(scene) => scene,
+            None => return Err(fail.at("/scenes", "the file has no scene to draw")),
+        },
+    };
+
+    let Walk { drawn, mut cameras, mut lights } = nodes::walk(&scene, options, &fail)?;
+
+    // Check and read only the buffers the drawn primitives use.
+    let primitives: Vec<(gltf::Node, DMat4, gltf::Primitive)> = drawn
+        .iter()
+        .filter_map(|(node, world)| node.mesh().map(|mesh| (node, world, mesh)))
+        .flat_map(|(node, world, mesh)| mesh.primitives().map(move |p| (node.clone(), *world, p)))
+        .collect();
+    let mut needed = vec![false; document.buffers().len()];
+    for (_, _, primitive) in &primitives {
+        let accessors = primitive.attributes().map(|(_, a)| a).chain(primitive.indices());
+        for accessor in accessors {
+            let views = accessor.view().into_iter().chain(accessor.sparse().into_iter().flat_map(|s| [s.indices().view(), s.values().view()]));
+            for view in views {
+                needed[view.buffer().index()] = true;
+            }
+        }
+    }
+    let mut buffers = Vec::with_capacity(needed.len());
+    for (buffer, needed) in document.buffers().zip(needed) {
+        let pointer = format!("/buffers/{}", buffer.index());
+        let data = match (needed, buffer.source()) {
+            (false, _) => Vec::new(),
+            (true, gltf::buffer::Source::Bin) => {
+                document.blob.clone().ok_or_else(|| fail.at(&pointer, "it is the GLB binary chunk, and the file has none"))?
+            }
+            (true, gltf::buffer::Source::Uri(uri)) => source::resolve(uri, &folder, options.allow_outside_uris, budget, &pointer, &fail)?,
+        };
+        if needed && (data.len() as u64) < buffer.length() as u64 {
+            return Err(fail.at(&pointer, format!("holds {} bytes, fewer than its byteLength {}", data.len(), buffer.length())));
+        }
+        budget = budget.saturating_sub(data.len() as u64);
+        buffers.push(data);
+    }
+
+    let mut notes = Vec::new();
+    let mut meshes: HashMap<(usize, usize), Option<Arc<MeshData>>> = HashMap::new();
+    let mut instances = Vec::new();
+    for (node, world, primitive) in primitives {
+        let mesh = node.mesh().expect("filtered on mesh");
+        let key = (mesh.index(), primitive.index());
+        let pointer = format!("/meshes/{}/primitives/{}", key.0, key.1);
+        let cached = meshes.get(&key).cloned();
+        let data = match cached {
+            Some(data) => data,
+            None => {
+                let mut bytes = 0;
+                for accessor in primitive.attributes().map(|(_, a)| a).chain(primitive.indices()) {
+                    bytes += geometry::check_accessor(&accessor, &buffers, &fail)?;
+                }
+                // Decoded, a vertex takes 24 bytes and an index 4, with room for the strips' growth.
+                let vertices = primitive.get(&gltf::Semantic::Positions).map_or(0, |a| a.count() as u64);
+                let decoded = vertices * 24 + primitive.indices().map_or(vertices, |a| a.count() as u64) * 12 + bytes;
+                if decoded > budget {
+                    return Err(fail.at(&pointer, format!("needs about {decoded} bytes decoded, over what is left of the memory budget ({budget} bytes)")));
+                }
+                budget -= decoded;
+                let data = match geometry::read_primitive(&primitive, &buffers, &pointer, &fail)? {
+                    Ok((mut mesh_data, stats)) => {
+                        // glTF draws the back faces of single-sided materials not at all.
+                        mesh_data.closed = !primitive.material().double_sided();
+                        let label = match mesh.name() {
+                            Some(name) => format!("{file} mesh {} (\"{name}\") primitive {}", key.0, key.1),
+                            None => format!("{file} mesh {} primitive {}", key.0, key.1),
+                        };
+                        if stats.degenerate > 0 {
+                            notes.push(format!("{label}: {} degenerate triangle(s) dropped", stats.degenerate));
+                        }
+                        if stats.normals_made {
+                            notes.push(format!("{label}: no normals in the file; made by averaging the faces' normals, area-weighted"));
+                        }
+                        if stats.normals_replaced > 0 {
+                            notes.push(format!("{label}: {} zero or non-finite normal(s) replaced by averaged ones", stats.normals_replaced));
+                        }
+                        Some(Arc::new(bounded(mesh_data, label, stats)))
+                    }
+                    Err(mode) => {
+                        notes.push(format!("{pointer}: a {mode} primitive, skipped (only triangles are lit)"));
+                        None
+                    }
+                };
+                meshes.insert(key, data.clone());
+                data
+            }
+        };
+        let Some(data) = data else { continue };
+        if data.mesh.indices.is_empty() {
+            continue;
+        }
+        let gltf_material = primitive.material();
+        let unused = [
+            (gltf_material.pbr_metallic_roughness().base_color_texture().is_some(), "its baseColorTexture"),
+            (primitive.get(&gltf::Semantic::Colors(0)).is_some(), "its COLOR_0"),
+        ];
+        for (_, what) in unused.iter().filter(|(present, _)| *present) {
+            let note = format!("{pointer}: {what} is not drawn yet (the colour is the material's factor alone)");
+            if !notes.contains(&note) {
+                notes.push(note);
+            }
+        }
+        let material_name = gltf_material.name().map_or_else(
+            || gltf_material.index().map_or("the glTF default material".to_string(), |i| format!("material {i}")),
+            str::to_string,
+        );
+        instances.push(Instance {
+            mesh: data,
+            transform: world,
+            material: material::classic(&gltf_material),
+            material_name,
+            double_sided: gltf_material.double_sided(),
+            unlit: gltf_material.unlit(),
+        });
+    }
+    if instances.is_empty() {
+        return Err(fail.at(&format!("/scenes/{}", scene.index()), "nothing to draw: no triangles in the chosen nodes"));
+    }
+    if document.skins().len() > 0 {
+        notes.push("skins: drawn in the static pose (no skinning)".into());
+    }
+    if document.animations().len() > 0 {
+        notes.push("animations: drawn in the static pose (not played)".into());
+    }
+    cameras.sort_by_key(|c| c.index);
+    lights.sort_by_key(|l| l.node);
+    Ok(Model { path: path.to_path_buf(), instances, cameras, lights, notes })
+}
+
+/// The mesh with a sphere around it (about its box's centre).
+fn bounded(mesh: Mesh, label: String, stats: PrimitiveStats) -> MeshData {
+    let points = || mesh.positions.iter().map(|p| DVec3::from_array(p.map(f64::from)));
+    let (low, high) = points().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(l, h), p| (l.min(p), h.max(p)));
+    let centre = (low + high) / 2.0;
+    let radius = points().map(|p| p.distance(centre)).fold(0.0, f64::max);
+    MeshData { mesh: Arc::new(mesh), label, centre, radius, stats }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_become_json_pointers() {
+        assert_eq!(json_pointer("accessors[3].count"), "/accessors/3/count");
+        assert_eq!(json_pointer("extensionsRequired[0] = \"KHR_draco_mesh_compression\""), "/extensionsRequired/0");
+        assert_eq!(json_pointer("meshes[0].primitives[1].attributes[\"POSITION\"]"), "/meshes/0/primitives/1/attributes/POSITION");
+    }
+}

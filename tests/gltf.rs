@@ -1,0 +1,248 @@
+//! glTF models (tests/gltf/, copies of ../shared/models with their licences): every good file
+//! renders, on the command line and in a scene file, with its silhouette and shading checked
+//! against the f64 twin's ray-cast of the same triangles; broken and hostile files are refused
+//! with the file and the JSON path, exit 2 and nothing written.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use vkshade::reference::Reference;
+use vkshade::Scene;
+
+fn models() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("gltf")
+}
+
+const GOOD: &[&str] = &[
+    "Triangle.gltf",
+    "SimpleMeshes.gltf",
+    "Box.gltf",
+    "Box-current-layout.gltf",
+    "BoxInterleaved.gltf",
+    "Duck.gltf",
+    "bunny.glb",
+    "real/OrientationTest.glb",
+    "real/VertexColorTest.glb",
+    "real/CesiumMilkTruck.glb",
+    "real/Node_NegativeScale_06/Node_NegativeScale_06.gltf",
+    "real/Buffer_Interleaved_03/Buffer_Interleaved_03.gltf",
+    "real/Mesh_PrimitiveMode_04/Mesh_PrimitiveMode_04.gltf",
+    "real/LightsSpot/LightsSpot.gltf",
+];
+
+fn vkshade(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vkshade")).args(args).current_dir(dir).output().expect("run vkshade")
+}
+
+fn model_scene(file: &Path) -> Scene {
+    let text = vkshade::scene::model_scene_text(file, None, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+    vkshade::scene::from_str(&text, &file.display().to_string()).unwrap_or_else(|e| panic!("{}: {e}\n{text}", file.display()))
+}
+
+/// Intersection over union of the pixels the GPU covered (alpha > 0) and those whose centre
+/// ray hits a triangle in the twin's ray-caster.
+fn silhouette_iou(scene: &Scene, frame: &vkshade::Frame) -> f64 {
+    let reference = Reference::new(scene);
+    let (mut both, mut either) = (0usize, 0usize);
+    for y in 0..frame.height {
+        for x in 0..frame.width {
+            let gpu = frame.coverage(x, y) > 0.0;
+            let twin = reference.hit(x as f64 + 0.5, y as f64 + 0.5).is_some();
+            both += (gpu && twin) as usize;
+            either += (gpu || twin) as usize;
+        }
+    }
+    both as f64 / either.max(1) as f64
+}
+
+#[test]
+fn every_good_model_matches_the_twin_in_silhouette_and_shading() {
+    for name in GOOD {
+        let mut scene = model_scene(&models().join(name));
+        (scene.output.width, scene.output.height) = (200, 150);
+        let Some(renderer) = common::renderer() else { return };
+        let frame = common::render_clean(renderer, &scene);
+        let iou = silhouette_iou(&scene, &frame);
+        let agreement = common::agreement(&scene, &frame, 2);
+        eprintln!("{name}: silhouette IoU {iou:.4}; against the twin {agreement:?}");
+        assert!(iou >= 0.98, "{name}: the silhouette differs from the twin's: IoU {iou:.4}");
+        assert!(agreement.max <= 2.0, "{name}: GPU differs from the twin by {:.2}/255 at {:?}", agreement.max, agreement.worst);
+    }
+}
+
+#[test]
+fn a_model_renders_on_the_command_line_and_its_printed_scene_renders_the_same() {
+    let dir = tempfile::tempdir().unwrap();
+    let duck = models().join("Duck.gltf");
+    let direct = dir.path().join("direct.png");
+    let out = vkshade(dir.path(), &["render", duck.to_str().unwrap(), "--width", "160", "--height", "120", "-o", "direct.png"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let printed = vkshade(dir.path(), &["render", duck.to_str().unwrap(), "--print-scene"]);
+    assert!(printed.status.success());
+    let text = String::from_utf8(printed.stdout).unwrap();
+    assert!(text.contains("# the file's camera 0"), "{text}");
+    // The printed scene, saved beside the model's copy, draws the same picture.
+    std::fs::copy(&duck, dir.path().join("Duck.gltf")).unwrap();
+    std::fs::write(dir.path().join("duck.toml"), &text).unwrap();
+    let out = vkshade(dir.path(), &["render", "duck.toml", "--width", "160", "--height", "120", "-o", "printed.png"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(std::fs::read(direct).unwrap(), std::fs::read(dir.path().join("printed.png")).unwrap());
+    // A camera the file does not have is named as missing.
+    let out = vkshade(dir.path(), &["plan", "Duck.gltf", "--camera", "9"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no camera \"9\" (the scene has cameras 0"), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn a_scene_file_places_parts_of_a_model_and_overrides_its_material() {
+    let dir = models();
+    let scene = |object: &str| {
+        let text = format!(
+            "format = 1\n[camera]\neye = [0.5, 0.5, 3.0]\ntarget = [0.5, 0.5, 0.0]\n[[lights]]\ntype = \"directional\"\ndirection = [0.0, 0.0, -1.0]\n[[objects]]\n{object}\n"
+        );
+        vkshade::scene::from_str(&text, &dir.join("scene.toml").display().to_string())
+    };
+    // One mesh drawn by two nodes: two objects, the second moved by its node's translation.
+    let two = scene("mesh = \"SimpleMeshes.gltf\"").unwrap();
+    assert_eq!(two.objects.len(), 2);
+    let moved = two.objects[1].model_matrix().w_axis.truncate() - two.objects[0].model_matrix().w_axis.truncate();
+    assert_eq!(moved, glam::DVec3::X);
+    // The object's transform applies on top of the node's; a named material replaces the file's.
+    let placed = scene("mesh = \"SimpleMeshes.gltf\"\ntranslation = [0.0, 2.0, 0.0]\nmaterial = \"jade\"").unwrap();
+    assert_eq!(placed.objects[1].model_matrix().w_axis.truncate(), glam::DVec3::new(1.0, 2.0, 0.0));
+    assert_eq!(placed.objects[0].material_name, "jade");
+    // Part of a file by node name, or by scene.
+    let whole = scene("mesh = \"real/OrientationTest.glb\"").unwrap();
+    let arrow = scene("mesh = \"real/OrientationTest.glb\"\nnode = \"ArrowX1\"").unwrap();
+    assert!(!arrow.objects.is_empty() && arrow.objects.len() < whole.objects.len(), "{} of {}", arrow.objects.len(), whole.objects.len());
+    let truck = scene("mesh = \"real/CesiumMilkTruck.glb\"").unwrap();
+    let e = scene("mesh = \"real/CesiumMilkTruck.glb\"\nnode = \"Nope\"").unwrap_err().to_string();
+    assert!(e.contains("scene.toml:9:8:") && e.contains("no node named \"Nope\""), "{e}");
+    let e = scene("mesh = \"Duck.gltf\"\nscene = 3").unwrap_err().to_string();
+    assert!(e.contains("no scene 3 (the file has 1)"), "{e}");
+    let e = scene("mesh = \"Duck.gltf\"\nsegments = 8").unwrap_err().to_string();
+    assert!(e.contains("`segments` applies to the built-in meshes"), "{e}");
+    // A strip without indices (and without normals) becomes triangles with made normals.
+    let strip = scene("mesh = \"real/Mesh_PrimitiveMode_04/Mesh_PrimitiveMode_04.gltf\"").unwrap();
+    assert!(strip.objects[0].mesh().triangle_count() > 0);
+    assert!(strip.notes.iter().any(|n| n.contains("made by averaging the faces' normals")), "{:?}", strip.notes);
+    // The milk truck's animations are noted, drawn in the static pose.
+    assert!(truck.notes.iter().any(|n| n.contains("static pose")), "{:?}", truck.notes);
+}
+
+/// Writes a glTF file of one triangle into `dir`, with `edit` applied to its JSON text.
+fn crafted(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    use base64::Engine as _;
+    let mut buffer = Vec::new();
+    for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+        buffer.extend(v.to_le_bytes());
+    }
+    for i in [0u16, 1, 2, 0] {
+        buffer.extend(i.to_le_bytes());
+    }
+    let data = base64::engine::general_purpose::STANDARD.encode(&buffer);
+    let json = format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scene": 0, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+"meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}, "indices": 1}}]}}],
+"buffers": [{{"byteLength": 44, "uri": "data:application/octet-stream;base64,{data}"}}],
+"bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": 36}}, {{"buffer": 0, "byteOffset": 36, "byteLength": 8}}],
+"accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}},
+{{"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}}]}}"#
+    );
+    let path = dir.join(name);
+    std::fs::write(&path, edit(json)).unwrap();
+    path
+}
+
+/// Runs `render FILE` directly and through a scene file; both must exit 2 with `message`
+/// (and the file's name) and write no image.
+fn refused(dir: &Path, file: &Path, message: &str) {
+    let scene = dir.join("uses.toml");
+    let mesh = file.display().to_string().replace('\\', "/");
+    std::fs::write(&scene, format!("format = 1\n[camera]\neye = [0.0, 0.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\n[[objects]]\nmesh = \"{mesh}\"\n")).unwrap();
+    for input in [file, scene.as_path()] {
+        let out = vkshade(dir, &["render", input.to_str().unwrap(), "-o", "out.png"]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{}: {stderr}", input.display());
+        let name = file.file_name().unwrap().to_string_lossy();
+        assert!(stderr.contains(&*name) && stderr.contains(message), "{}: wanted {message:?} in {stderr}", input.display());
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(!dir.join("out.png").exists(), "an image was written for {}", input.display());
+    }
+}
+
+#[test]
+fn broken_files_are_refused_with_where_they_are_wrong() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let broken = models().join("broken");
+    refused(d, &broken.join("truncated.glb"), "not a valid GLB container");
+    refused(d, &broken.join("glb_json_chunk_overflow.glb"), "not a valid GLB container");
+    refused(d, &crafted(d, "json.gltf", |j| j[..j.len() / 2].to_string()), "not valid glTF JSON");
+    let past = crafted(d, "past.gltf", |j| j.replace(r#""count": 3, "type": "VEC3""#, r#""count": 4000, "type": "VEC3""#));
+    refused(d, &past, "/accessors/0: count 4000 runs past bufferView 0 (byteLength 36)");
+    let index = crafted(d, "index.gltf", |j| j.replace(r#""byteOffset": 36, "byteLength": 8"#, r#""byteOffset": 30, "byteLength": 8"#));
+    refused(d, &index, "/meshes/0/primitives/0/indices: index 16256 at position 0 is beyond the 3 vertices");
+    let stride = crafted(d, "stride.gltf", |j| j.replace(r#""byteOffset": 0, "byteLength": 36"#, r#""byteOffset": 0, "byteLength": 36, "byteStride": 4"#));
+    refused(d, &stride, "/bufferViews/0: byteStride 4 is smaller than an element of /accessors/0 (12 bytes)");
+    let short = crafted(d, "short.gltf", |j| j.replace(r#""byteLength": 44"#, r#""byteLength": 4400"#));
+    refused(d, &short, "/buffers/0: holds 44 bytes, fewer than its byteLength 4400");
+    let draco = crafted(d, "draco.gltf", |j| j.replacen('{', r#"{"extensionsRequired": ["KHR_draco_mesh_compression"], "extensionsUsed": ["KHR_draco_mesh_compression"], "#, 1));
+    refused(d, &draco, "/extensionsRequired/0: unsupported required extension \"KHR_draco_mesh_compression\"");
+    let nan = {
+        use base64::Engine as _;
+        crafted(d, "nan.gltf", |j| {
+            let start = j.find("base64,").unwrap() + 7;
+            let end = start + j[start..].find('"').unwrap();
+            let mut bytes = base64::engine::general_purpose::STANDARD.decode(&j[start..end]).unwrap();
+            bytes[0..4].copy_from_slice(&f32::NAN.to_le_bytes());
+            format!("{}{}{}", &j[..start], base64::engine::general_purpose::STANDARD.encode(bytes), &j[end..])
+        })
+    };
+    refused(d, &nan, "/accessors/0: position 0 is not finite");
+}
+
+#[test]
+fn uris_outside_the_model_folder_are_not_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("secret.bin"), [0u8; 44]).unwrap();
+    let inner = d.join("model");
+    std::fs::create_dir(&inner).unwrap();
+    for (name, uri) in [("up.gltf", "../secret.bin"), ("abs.gltf", "/etc/passwd"), ("scheme.gltf", "file:///etc/passwd"), ("web.gltf", "http://example.com/x.bin"), ("encoded.gltf", "%2e%2e/secret.bin")] {
+        let file = crafted(&inner, name, |j| {
+            let start = j.find("data:").unwrap();
+            let end = start + j[start..].find('"').unwrap();
+            format!("{}{uri}{}", &j[..start], &j[end..])
+        });
+        refused(d, &file, &format!("/buffers/0: uri \"{uri}\""));
+    }
+    // Allowed, the file outside is read (here the triangle's own buffer).
+    use base64::Engine as _;
+    let inside = crafted(d, "inside.gltf", |j| j);
+    let text = std::fs::read_to_string(&inside).unwrap();
+    let start = text.find("base64,").unwrap() + 7;
+    let end = start + text[start..].find('"').unwrap();
+    std::fs::write(d.join("secret.bin"), base64::engine::general_purpose::STANDARD.decode(&text[start..end]).unwrap()).unwrap();
+    let up = inner.join("up.gltf");
+    let out = vkshade(d, &["render", up.to_str().unwrap(), "--allow-outside-uris", "-o", "out.png"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn the_memory_budget_is_checked_before_decoding() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // A 3 MB buffer in a 4 MB file, against a budget of 5 MiB: the file fits, the buffer no more.
+    let big = crafted(d, "big.gltf", |j| {
+        let start = j.find("base64,").unwrap() + 7;
+        format!("{}{}{}", &j[..start], "A".repeat(4_000_000), &j[start..])
+    });
+    let out = vkshade(d, &["render", big.to_str().unwrap(), "--memory-budget", "5", "-o", "out.png"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("/buffers/0: its data: URI holds about 3000045 bytes, over what is left of the memory budget (1242259 bytes)"), "{stderr}");
+    assert!(!d.join("out.png").exists());
+}
