@@ -130,6 +130,59 @@ def scaling(args, bench_scene, tmp):
           [(str(n), scene_text(bench_scene, objects=n, segments=32), []) for n in counts])
 
 
+def grid_glb(path, n):
+    """A binary glTF of an n x n grid of quads (2 n^2 triangles): positions, normals, u32 indices."""
+    import array, struct
+    verts = n + 1
+    pos, nor = array.array("f"), array.array("f")
+    for j in range(verts):
+        z = j / n * 2.0 - 1.0
+        for i in range(verts):
+            pos.extend((i / n * 2.0 - 1.0, 0.0, z))
+    nor.extend((0.0, 1.0, 0.0) * (verts * verts))
+    idx = array.array("I")
+    for j in range(n):
+        row, nxt = j * verts, (j + 1) * verts
+        for i in range(n):
+            a, b, c, d = row + i, row + i + 1, nxt + i, nxt + i + 1
+            idx.extend((a, c, b, b, c, d))
+    blobs = [pos.tobytes(), nor.tobytes(), idx.tobytes()]
+    offsets = [0, len(blobs[0]), len(blobs[0]) + len(blobs[1])]
+    total = sum(map(len, blobs))
+    doc = {
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
+        "buffers": [{"byteLength": total}],
+        "bufferViews": [{"buffer": 0, "byteOffset": o, "byteLength": len(b)} for o, b in zip(offsets, blobs)],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": verts * verts, "type": "VEC3", "min": [-1, 0, -1], "max": [1, 0, 1]},
+            {"bufferView": 1, "componentType": 5126, "count": verts * verts, "type": "VEC3"},
+            {"bufferView": 2, "componentType": 5125, "count": len(idx), "type": "SCALAR"},
+        ],
+    }
+    js = json.dumps(doc).encode()
+    js += b" " * (-len(js) % 4)
+    with open(path, "wb") as f:
+        f.write(struct.pack("<III", 0x46546C67, 2, 12 + 8 + len(js) + 8 + total))
+        f.write(struct.pack("<II", len(js), 0x4E4F534A) + js)
+        f.write(struct.pack("<II", total, 0x004E4942))
+        for b in blobs:
+            f.write(b)
+
+
+def gltf_loading(args, tmp):
+    print("glTF loading (a generated grid, binary glTF; the scene's load, from reading the file to its meshes):\n")
+    print("| triangles | file MB | load ms | M triangles/s | frame ms |")
+    print("| --- | --- | --- | --- | --- |")
+    for n in ([64, 1414] if args.quick else [64, 256, 1024, 1414]):
+        path = os.path.join(tmp, f"grid_{n}.glb")
+        grid_glb(path, n)
+        j = vkshade_bench(path, 3)
+        tri = j["triangles"]
+        print(f"| {tri:,} | {os.path.getsize(path) / 1e6:.1f} | {j['load_ms']:.0f} | {tri / j['load_ms'] / 1e3:.2f} | {j['frame_ms']['median']:.1f} |")
+    print()
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--peers", default=os.path.join(ROOT, "..", "shared", "peers"))
@@ -150,6 +203,7 @@ def main():
         if not args.no_peers:
             peers_table(args, args.python, bench_scene, tmp)
         scaling(args, bench_scene, tmp)
+        gltf_loading(args, tmp)
 
 
 if __name__ == "__main__":

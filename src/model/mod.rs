@@ -126,7 +126,7 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
     let mut budget = options.memory_budget;
     let bytes = source::read_bounded(path, budget, &fail)?;
     budget -= bytes.len() as u64;
-    let document = gltf::Gltf::from_slice(&bytes).map_err(|e| match e {
+    let mut document = gltf::Gltf::from_slice(&bytes).map_err(|e| match e {
         gltf::Error::Validation(errors) => {
             let (at, error) = &errors[0];
             let what = match (error, at.0.split_once(" = ")) {
@@ -144,6 +144,7 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
         other => fail.at("", other.to_string()),
     })?;
     drop(bytes);
+    let mut blob = document.blob.take();
     let folder = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let file = path.file_name().map_or_else(|| fail.path.clone(), |f| f.to_string_lossy().into_owned());
     let scene = match options.scene {
@@ -178,7 +179,8 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
         let data = match (needed, buffer.source()) {
             (false, _) => Vec::new(),
             (true, gltf::buffer::Source::Bin) => {
-                document.blob.clone().ok_or_else(|| fail.at(&pointer, "it is the GLB binary chunk, and the file has none"))?
+                // Only buffer 0 may be the binary chunk: it is taken, not copied.
+                blob.take().ok_or_else(|| fail.at(&pointer, "it is the GLB binary chunk, and the file has none"))?
             }
             (true, gltf::buffer::Source::Uri(uri)) => source::resolve(uri, &folder, options.allow_outside_uris, budget, &pointer, &fail)?,
         };

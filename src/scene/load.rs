@@ -35,7 +35,7 @@ pub fn from_path_with(path: &Path, models: &LoadOptions) -> Result<Scene> {
 
 /// [`from_str`] with `models` as in [`from_path_with`].
 pub fn from_str_with(text: &str, path: &str, models: &LoadOptions) -> Result<Scene> {
-    let cx = Context { path, text, models };
+    let cx = Context { path, text, models, loaded: Default::default() };
     let raw: RawScene = toml::from_str(text).map_err(|e| cx.error(e.span().unwrap_or(0..0), e.message()))?;
     cx.scene(raw)
 }
@@ -168,6 +168,9 @@ struct Context<'a> {
     path: &'a str,
     text: &'a str,
     models: &'a LoadOptions,
+    /// The glTF files read so far, by path, node and scene: a file named by many objects is
+    /// read once and its meshes shared.
+    loaded: std::cell::RefCell<std::collections::HashMap<(std::path::PathBuf, Option<String>, Option<usize>), std::rc::Rc<crate::model::Model>>>,
 }
 
 impl Context<'_> {

@@ -4,6 +4,7 @@
 
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::rc::Rc;
 use std::sync::Arc;
 
 use glam::{DMat4, DVec3};
@@ -78,19 +79,29 @@ impl Context<'_> {
         };
         let options = LoadOptions { node: raw.node.as_ref().map(|n| n.get_ref().clone()), scene, ..self.models.clone() };
         let file = Path::new(self.path).parent().unwrap_or(Path::new("")).join(raw.mesh.get_ref());
-        // The model's own errors, said at the scene's line.
-        let model = model::load(&file, &options).map_err(|e| match e {
-            Error::Io { source, .. } => self.error(raw.mesh.span(), format!("cannot read {}: {source}", file.display())),
-            other => self.error(raw.mesh.span(), other.to_string()),
-        })?;
+        let key = (file.clone(), options.node.clone(), scene);
+        let cached = self.loaded.borrow().get(&key).cloned();
+        let model = match cached {
+            Some(model) => model,
+            None => {
+                // The model's own errors, said at the scene's line.
+                let model = Rc::new(model::load(&file, &options).map_err(|e| match e {
+                    Error::Io { source, .. } => self.error(raw.mesh.span(), format!("cannot read {}: {source}", file.display())),
+                    other => self.error(raw.mesh.span(), other.to_string()),
+                })?);
+                self.loaded.borrow_mut().insert(key, Rc::clone(&model));
+                model
+            }
+        };
         let chosen = raw.material.as_ref().map(|m| Ok::<_, Error>((m.get_ref().clone(), self.named_material(m, materials)?))).transpose()?;
         let (translation, rotation, scale) = self.transform(raw)?;
         notes.extend(model.notes.iter().map(|n| format!("{}: {n}", raw.mesh.get_ref())).filter(|n| !notes.contains(n)).collect::<Vec<_>>());
         Ok(model
             .instances
-            .into_iter()
+            .iter()
             .map(|instance| {
-                let (material_name, material) = chosen.clone().unwrap_or((instance.material_name, instance.material));
+                let (material_name, material) =
+                    chosen.clone().unwrap_or_else(|| (instance.material_name.clone(), instance.material.clone()));
                 Object {
                     mesh: MeshSource::Model(Arc::clone(&instance.mesh)),
                     segments: 1,
