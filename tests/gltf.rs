@@ -246,3 +246,62 @@ fn the_memory_budget_is_checked_before_decoding() {
     assert!(stderr.contains("/buffers/0: its data: URI holds about 3000045 bytes, over what is left of the memory budget (1242259 bytes)"), "{stderr}");
     assert!(!d.join("out.png").exists());
 }
+
+#[test]
+fn unlit_and_double_sided_materials_are_the_objects_own() {
+    let dir = tempfile::tempdir().unwrap();
+    let material = r#""materials": [{"doubleSided": true, "extensions": {"KHR_materials_unlit": {}}, "pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.4, 0.6, 1.0]}}], "extensionsUsed": ["KHR_materials_unlit"], "#;
+    let file = crafted(dir.path(), "unlit.gltf", |j| {
+        j.replacen('{', &format!("{{{material}"), 1).replace(r#""indices": 1}"#, r#""indices": 1, "material": 0}"#)
+    });
+    // Seen from behind: a single-sided triangle would be culled; this one is drawn, unlit, in
+    // its base colour, while the scene itself is Phong-lit and one-sided.
+    let text = format!(
+        "format = 1\n[output]\nwidth = 64\nheight = 64\n[camera]\neye = [0.3, 0.3, -2.0]\ntarget = [0.3, 0.3, 0.0]\n[[lights]]\ntype = \"directional\"\ndirection = [0.0, 0.0, 1.0]\n[[objects]]\nmesh = \"{}\"\n",
+        file.display()
+    );
+    let scene = vkshade::scene::from_str(&text, "unlit.toml").unwrap();
+    assert!(scene.objects[0].unlit && scene.objects[0].two_sided);
+    let Some(renderer) = common::renderer() else { return };
+    let frame = common::render_clean(renderer, &scene);
+    assert_eq!(&frame.pixel(32, 32)[..3], &[51, 102, 153]);
+    common::assert_agrees(&scene, &frame, 2, 1.0, 50);
+    let plan = vkshade::Renderer::new(Default::default()).unwrap().plan(&scene).to_string();
+    assert!(plan.contains("lights: none, Unlit (its material), two-sided (its material)"), "{plan}");
+}
+
+#[test]
+fn sparse_accessors_replace_the_elements_they_name() {
+    use base64::Engine as _;
+    let mut buffer = Vec::new();
+    for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+        buffer.extend(v.to_le_bytes());
+    }
+    for i in [0u16, 1, 2, 0] {
+        buffer.extend(i.to_le_bytes());
+    }
+    // Sparse: element 1 becomes (2, 0, 0).
+    buffer.extend([1u16, 0].iter().flat_map(|i| i.to_le_bytes()));
+    for v in [2.0f32, 0.0, 0.0] {
+        buffer.extend(v.to_le_bytes());
+    }
+    let data = base64::engine::general_purpose::STANDARD.encode(&buffer);
+    let json = format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+"meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}, "indices": 1}}]}}],
+"buffers": [{{"byteLength": {}, "uri": "data:application/octet-stream;base64,{data}"}}],
+"bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": 36}}, {{"buffer": 0, "byteOffset": 36, "byteLength": 8}},
+{{"buffer": 0, "byteOffset": 44, "byteLength": 4}}, {{"buffer": 0, "byteOffset": 48, "byteLength": 12}}],
+"accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [2, 1, 0],
+"sparse": {{"count": 1, "indices": {{"bufferView": 2, "componentType": 5123}}, "values": {{"bufferView": 3}}}}}},
+{{"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}}]}}"#,
+        buffer.len()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sparse.gltf");
+    std::fs::write(&path, json).unwrap();
+    let model = vkshade::model::load(&path, &Default::default()).unwrap();
+    assert_eq!(model.instances[0].mesh.mesh.positions, vec![[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
+    // With no scene property, scene 0 is drawn; no normals in the file: made, facing +Z.
+    assert_eq!(model.instances[0].mesh.mesh.normals[0], [0.0, 0.0, 1.0]);
+}

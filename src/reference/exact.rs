@@ -48,6 +48,9 @@ struct Shape {
     normal_matrix: DMat3,
     cull_back_faces: bool,
     material: Material,
+    /// The scene's uniforms with this object's model, and its two-sidedness.
+    uniforms: SceneUniforms,
+    two_sided: bool,
 }
 
 /// Where a ray meets the nearest visible surface.
@@ -66,8 +69,6 @@ pub struct ExactHit {
 
 pub struct Exact {
     shapes: Vec<Shape>,
-    uniforms: SceneUniforms,
-    two_sided: bool,
     background: DVec3,
     color: ColorEncoding,
     rays: Rays,
@@ -77,7 +78,7 @@ pub struct Exact {
 
 impl Exact {
     pub fn new(scene: &Scene) -> Exact {
-        let two_sided = scene.shading.two_sided;
+        let uniforms = SceneUniforms::from_scene(scene);
         let shapes = scene
             .objects
             .iter()
@@ -86,14 +87,14 @@ impl Exact {
                 world_to_object: object.model_matrix().inverse(),
                 normal_matrix: object.normal_matrix(),
                 // As the GPU: closed meshes are back-face culled unless lit two-sided.
-                cull_back_faces: object.mesh().closed && !two_sided,
+                cull_back_faces: object.mesh().closed && !object.lit_two_sided(&scene.shading),
                 material: Material::from_scene(&object.material),
+                uniforms: SceneUniforms { MODEL: object.model(&scene.shading), ..uniforms.clone() },
+                two_sided: object.lit_two_sided(&scene.shading),
             })
             .collect();
         Exact {
             shapes,
-            uniforms: SceneUniforms::from_scene(scene),
-            two_sided,
             background: scene.output.background,
             color: scene.output.color,
             rays: Rays::new(scene),
@@ -131,8 +132,9 @@ impl Exact {
     /// The scene's model at the hit, linear and clamped to [0, 1] (back faces of a two-sided
     /// scene with the normal turned, as the GPU does).
     pub fn shade(&self, hit: &ExactHit) -> DVec3 {
-        let shader = Shader { u: &self.uniforms, uMaterial: &self.shapes[hit.object].material };
-        let n = if self.two_sided && !hit.front_facing { -hit.normal } else { hit.normal };
+        let shape = &self.shapes[hit.object];
+        let shader = Shader { u: &shape.uniforms, uMaterial: &shape.material };
+        let n = if shape.two_sided && !hit.front_facing { -hit.normal } else { hit.normal };
         shader.illuminate(hit.position, n, lighting::safe_normalize(self.rays.eye - hit.position))
     }
 

@@ -32,6 +32,10 @@ struct WorldMesh {
     mirrored: bool,
     normal_matrix: DMat3,
     material: Material,
+    /// The scene's uniforms with this object's model (an unlit glTF material's own), and
+    /// whether its back faces are lit with the turned normal.
+    uniforms: SceneUniforms,
+    two_sided: bool,
     centre: DVec3,
     radius: f64,
 }
@@ -53,9 +57,7 @@ pub struct Hit {
 
 pub struct Reference {
     objects: Vec<WorldMesh>,
-    uniforms: SceneUniforms,
     interpolation: Interpolation,
-    two_sided: bool,
     background: DVec3,
     color: ColorEncoding,
     rays: Rays,
@@ -63,6 +65,7 @@ pub struct Reference {
 
 impl Reference {
     pub fn new(scene: &Scene) -> Reference {
+        let uniforms = SceneUniforms::from_scene(scene);
         let objects = scene
             .objects
             .iter()
@@ -85,10 +88,12 @@ impl Reference {
                     positions,
                     normals,
                     indices,
-                    cull_back_faces: mesh.closed && !scene.shading.two_sided,
+                    cull_back_faces: mesh.closed && !object.lit_two_sided(&scene.shading),
                     mirrored,
                     normal_matrix,
                     material: Material::from_scene(&object.material),
+                    uniforms: SceneUniforms { MODEL: object.model(&scene.shading), ..uniforms.clone() },
+                    two_sided: object.lit_two_sided(&scene.shading),
                     centre,
                     radius,
                 }
@@ -96,9 +101,7 @@ impl Reference {
             .collect();
         Reference {
             objects,
-            uniforms: SceneUniforms::from_scene(scene),
             interpolation: scene.shading.interpolation,
-            two_sided: scene.shading.two_sided,
             background: scene.output.background,
             color: scene.output.color,
             rays: Rays::new(scene),
@@ -162,8 +165,8 @@ impl Reference {
     /// The f64 colour of a hit, as the scene's shading stages compute it.
     pub fn shade(&self, hit: &Hit) -> DVec3 {
         let object = &self.objects[hit.object];
-        let shader = Shader { u: &self.uniforms, uMaterial: &object.material };
-        let back = self.two_sided && !hit.front_facing;
+        let shader = Shader { u: &object.uniforms, uMaterial: &object.material };
+        let back = object.two_sided && !hit.front_facing;
         let corners = &object.indices[3 * hit.triangle..3 * hit.triangle + 3];
         // What the stages compute at a point: the model with the normal turned for back faces.
         let lit = |p: DVec3, n: DVec3, back: bool| {

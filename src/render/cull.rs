@@ -125,7 +125,7 @@ pub fn culled_lights(scene: &Scene) -> Vec<Vec<Culled>> {
             let found: Vec<(f64, Reason)> = lights
                 .iter()
                 .map(|l| {
-                    let (most, reason) = largest_contribution(l, &material, &bounds, scene.shading.two_sided);
+                    let (most, reason) = largest_contribution(l, &material, &bounds, object.lit_two_sided(&scene.shading));
                     (255.0 * most.max_element(), reason)
                 })
                 .collect();

@@ -49,6 +49,10 @@ pub struct ObjectPlan {
     pub flip_winding: bool,
     /// The lights this object's pipeline evaluates, in slot order.
     pub slots: Vec<Slot>,
+    /// Its model and two-sidedness: the scene's, or its material's own (glTF unlit,
+    /// doubleSided).
+    pub model: Model,
+    pub two_sided: bool,
     /// The lights left out of this object's pipeline, with their largest contribution to it.
     pub culled: Vec<Culled>,
     /// A specular exponent above [`PRECISE_EXPONENT`]: cos^e from sin^2.
@@ -84,18 +88,21 @@ impl Plan {
         let lights: Vec<lighting::Light> = scene.lights.iter().map(lighting::Light::from_scene).collect();
         let two_sided = scene.shading.two_sided;
         // Gooch and unlit shading have no loop over the lights: nothing to specialise or cull.
-        let loops_over_lights = !matches!(scene.shading.model, Model::Gooch | Model::Unlit);
-        let culled = if uber || !loops_over_lights { vec![Vec::new(); scene.objects.len()] } else { cull::culled_lights(scene) };
+        let loops_over_lights = |model: Model| !matches!(model, Model::Gooch | Model::Unlit);
+        let culled = if uber { vec![Vec::new(); scene.objects.len()] } else { cull::culled_lights(scene) };
         let objects: Vec<ObjectPlan> = scene
             .objects
             .iter()
             .zip(meshes)
             .zip(culled)
             .map(|((object, mesh), culled)| {
+                let (model, two_sided) = (object.model(&scene.shading), object.lit_two_sided(&scene.shading));
+                let culled = if loops_over_lights(model) { culled } else { Vec::new() };
                 let material = lighting::Material::from_scene(&object.material);
                 let bounds = cull::Bounds::of(object);
+                let lit = model != Model::Unlit;
                 let slots = (0..lights.len())
-                    .filter(|&i| !culled.iter().any(|c| c.light == i))
+                    .filter(|&i| lit && !culled.iter().any(|c| c.light == i))
                     .map(|i| Slot { light: i, kind: slot_kind(&lights[i], &material, &bounds, &LightingFrame::of(object)) })
                     .collect();
                 ObjectPlan {
@@ -108,7 +115,9 @@ impl Plan {
                     flip_winding: object.model_matrix().determinant() < 0.0,
                     slots,
                     culled,
-                    precise_specular: precise_specular(scene.shading.model, &material),
+                    model,
+                    two_sided,
+                    precise_specular: precise_specular(model, &material),
                 }
             })
             .collect();
@@ -163,7 +172,7 @@ impl Plan {
     /// (glsl/lighting.glsl): two-sided, the model, the light count (-1: the uber pipeline's
     /// uniforms), each slot's kind, and whether the specular exponent needs pow_cos.
     pub fn specialization(&self, object: usize) -> [u32; 11] {
-        let model = match self.model {
+        let model = match self.objects[object].model {
             Model::Phong => 0,
             Model::BlinnPhong => 1,
             Model::Toon => 2,
@@ -171,7 +180,7 @@ impl Plan {
             Model::Unlit => 4,
         };
         let mut constants = [0u32; 11];
-        constants[0] = self.two_sided as u32;
+        constants[0] = self.objects[object].two_sided as u32;
         constants[1] = model;
         let slots = &self.objects[object].slots;
         constants[2] = if self.uber { -1i32 as u32 } else { slots.len() as u32 };

@@ -76,7 +76,7 @@ impl Plan {
         if self.specialised() {
             self.left_out_lights(&mut out);
         }
-        if !self.two_sided {
+        if !self.objects.iter().any(|o| o.two_sided) {
             out.push("back-face normal flip (two_sided = false)".into());
         }
         if self.samples == 1 {
@@ -165,7 +165,15 @@ impl fmt::Display for Plan {
         for (index, object) in self.objects.iter().enumerate().take(SHOWN) {
             let lights: Vec<String> = object.slots.iter().map(|s| format!("{} {}", s.light + 1, type_name(s.kind))).collect();
             let lights = if lights.is_empty() { "none".to_string() } else { lights.join(", ") };
-            writeln!(f, "    {} {:<7} lights: {lights}", index + 1, object.mesh)?;
+            let mut own = Vec::new();
+            if object.model != self.model {
+                own.push(format!("{:?} (its material)", object.model));
+            }
+            if object.two_sided && !self.two_sided {
+                own.push("two-sided (its material)".to_string());
+            }
+            let own = if own.is_empty() { String::new() } else { format!(", {}", own.join(", ")) };
+            writeln!(f, "    {} {:<7} lights: {lights}{own}", index + 1, object.mesh)?;
         }
         if self.objects.len() > SHOWN {
             writeln!(f, "    ... and {} more", self.objects.len() - SHOWN)?;

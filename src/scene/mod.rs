@@ -311,6 +311,10 @@ pub struct Object {
     /// Where the mesh's file puts it (a glTF node's world matrix; the identity for built-in
     /// meshes), applied before the object's own transform.
     pub placement: DMat4,
+    /// Lit on both sides whatever `[shading] two_sided` says (a glTF `doubleSided` material).
+    pub two_sided: bool,
+    /// Drawn unlit whatever the scene's model (a glTF material with `KHR_materials_unlit`).
+    pub unlit: bool,
 }
 
 impl Object {
@@ -323,6 +327,20 @@ impl Object {
             * DMat4::from_rotation_x(r.x.to_radians())
             * DMat4::from_scale(self.scale)
             * self.placement
+    }
+
+    /// Whether its back faces are lit with the turned normal: the scene's choice, or its own.
+    pub fn lit_two_sided(&self, shading: &Shading) -> bool {
+        shading.two_sided || self.two_sided
+    }
+
+    /// The model it is shaded with: the scene's, or unlit where its material says so.
+    pub fn model(&self, shading: &Shading) -> Model {
+        if self.unlit {
+            Model::Unlit
+        } else {
+            shading.model
+        }
     }
 
     /// The lecture's normal matrix, `transpose(inverse(M))` of the upper 3x3.

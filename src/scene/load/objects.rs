@@ -64,6 +64,8 @@ impl Context<'_> {
             rotation,
             scale,
             placement: DMat4::IDENTITY,
+            two_sided: false,
+            unlit: false,
         }])
     }
 
@@ -111,6 +113,8 @@ impl Context<'_> {
                     rotation,
                     scale,
                     placement: instance.transform,
+                    two_sided: instance.double_sided,
+                    unlit: instance.unlit && chosen.is_none(),
                 }
             })
             .collect())
