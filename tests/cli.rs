@@ -138,6 +138,17 @@ fn toon_and_gooch_parameters() {
 }
 
 #[test]
+fn orthographic_camera_fields() {
+    let ortho = |extra: &str| valid_with("target = [0.0, 0.0, 0.0]", &format!("target = [0.0, 0.0, 0.0]\nprojection = \"orthographic\"\n{extra}"));
+    rejects(&ortho("far = 10.0"), "8:14", "an orthographic camera needs `ymag`, half the height it sees");
+    rejects(&ortho("ymag = 2.0"), "8:14", "an orthographic camera needs `far`");
+    rejects(&ortho("ymag = -2.0\nfar = 10.0"), "9:8", "ymag must be > 0");
+    rejects(&ortho("ymag = 2.0\nfar = 10.0\nfov_y = 30.0"), "11:9", "`fov_y` does not apply to an orthographic camera");
+    rejects(&valid_with("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 0.0]\nymag = 2.0"), "8:8", "`ymag` applies to an orthographic camera");
+    rejects(&valid_with("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 0.0]\nprojection = \"fisheye\""), "8:14", "unknown projection \"fisheye\"");
+}
+
+#[test]
 fn a_gltf_mesh_that_is_not_there() {
     rejects(&valid_with("mesh = \"sphere\"\nsegments = 16", "mesh = \"duck.gltf\""), "12:8", "cannot read");
 }

@@ -305,3 +305,23 @@ fn sparse_accessors_replace_the_elements_they_name() {
     // With no scene property, scene 0 is drawn; no normals in the file: made, facing +Z.
     assert_eq!(model.instances[0].mesh.mesh.normals[0], [0.0, 0.0, 1.0]);
 }
+
+#[test]
+fn a_files_orthographic_camera_is_its_scenes() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = crafted(dir.path(), "ortho.gltf", |j| {
+        j.replace(r#""nodes": [{"mesh": 0}]"#, r#""nodes": [{"mesh": 0}, {"camera": 0, "translation": [0.3137, 0.2911, 5.0]}]"#)
+            .replace(r#""scenes": [{"nodes": [0]}]"#, r#""scenes": [{"nodes": [0, 1]}], "cameras": [{"type": "orthographic", "orthographic": {"xmag": 1.0, "ymag": 0.75, "znear": 0.5, "zfar": 10.0}}]"#)
+    });
+    let text = vkshade::scene::model_scene_text(&file, None, &Default::default()).unwrap();
+    assert!(text.contains("projection = \"orthographic\"\nymag = 0.75\nnear = 0.5\nfar = 10.0"), "{text}");
+    let mut scene = vkshade::scene::from_str(&text, &file.display().to_string()).unwrap();
+    (scene.output.width, scene.output.height) = (160, 120);
+    let Some(renderer) = common::renderer() else { return };
+    let frame = common::render_clean(renderer, &scene);
+    // The triangle's right angle at the origin, 0.3137 left of and 0.2911 below the camera: 80
+    // pixels a unit (60 rows are 0.75), so at pixel (54.9, 83.3); its legs run right and up.
+    assert!(frame.coverage(57, 81) > 0.0 && frame.coverage(53, 81) == 0.0 && frame.coverage(57, 85) == 0.0);
+    let iou = silhouette_iou(&scene, &frame);
+    assert!(iou >= 0.98, "IoU {iou}");
+}

@@ -220,3 +220,38 @@ scale = [3.0, 1.0, 3.0]
         }
     }
 }
+
+#[test]
+fn an_orthographic_camera_draws_a_sphere_as_its_true_disc() {
+    // ymag 2 over 200 rows: 50 pixels a unit, so the unit sphere is a disc of radius 50 px
+    // (a closed form, not the twin), and its shading agrees with the twin's parallel rays.
+    let scene = scene(
+        r#"
+format = 1
+[output]
+width = 300
+height = 200
+[camera]
+eye = [0.0, 0.0, 10.0]
+target = [0.0, 0.0, 0.0]
+projection = "orthographic"
+ymag = 2.0
+near = 1.0
+far = 20.0
+[[lights]]
+type = "point"
+position = [3.0, 3.0, 5.0]
+[[objects]]
+mesh = "sphere"
+segments = 256
+material = "chrome"
+"#,
+    );
+    let Some(renderer) = renderer() else { return };
+    let frame = render_clean(renderer, &scene);
+    let covered: f64 = (0..frame.height).flat_map(|y| (0..frame.width).map(move |x| (x, y))).map(|(x, y)| frame.coverage(x, y) as f64).sum();
+    let disc = std::f64::consts::PI * 50.0 * 50.0;
+    assert!((covered - disc).abs() < 0.01 * disc, "covered {covered} pixels, the disc is {disc}");
+    assert!(frame.coverage(150 + 48, 100) > 0.0 && frame.coverage(150 + 52, 100) == 0.0);
+    assert_agrees(&scene, &frame, 3, TOLERANCE, 500);
+}

@@ -14,8 +14,9 @@ pub struct ModelCamera {
     /// The node's world matrix: the camera looks down its -Z with +Y up.
     pub transform: DMat4,
     /// Perspective: the vertical field of view (radians), near and far (None: infinite).
-    /// Orthographic: None.
+    /// Orthographic: None, and `ymag` its half-height.
     pub yfov: Option<f64>,
+    pub ymag: Option<f64>,
     pub znear: f64,
     pub zfar: Option<f64>,
 }
@@ -68,12 +69,12 @@ pub(super) fn walk<'a>(scene: &gltf::Scene<'a>, options: &LoadOptions, fail: &Fa
         }
         let world = parent * local;
         if let Some(camera) = node.camera() {
-            let (yfov, znear, zfar) = match camera.projection() {
-                gltf::camera::Projection::Perspective(p) => (Some(p.yfov() as f64), p.znear() as f64, p.zfar().map(f64::from)),
-                gltf::camera::Projection::Orthographic(o) => (None, o.znear() as f64, Some(o.zfar() as f64)),
+            let (yfov, ymag, znear, zfar) = match camera.projection() {
+                gltf::camera::Projection::Perspective(p) => (Some(p.yfov() as f64), None, p.znear() as f64, p.zfar().map(f64::from)),
+                gltf::camera::Projection::Orthographic(o) => (None, Some(o.ymag() as f64), o.znear() as f64, Some(o.zfar() as f64)),
             };
             let name = camera.name().or(node.name()).map(str::to_string);
-            cameras.push(ModelCamera { index: camera.index(), name, transform: world, yfov, znear, zfar });
+            cameras.push(ModelCamera { index: camera.index(), name, transform: world, yfov, ymag, znear, zfar });
         }
         if let Some(light) = node.light() {
             lights.push(ModelLight {

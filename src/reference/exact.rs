@@ -105,11 +105,11 @@ impl Exact {
 
     /// The nearest visible surface through the image point (x, y), in pixels.
     pub fn hit(&self, x: f64, y: f64) -> Option<ExactHit> {
-        let dir = self.rays.dir(x, y);
+        let (origin, dir) = (self.rays.origin(x, y), self.rays.dir(x, y));
         let mut best: Option<ExactHit> = None;
         let mut hits: Vec<ShapeHit> = Vec::with_capacity(4);
         for (object, shape) in self.shapes.iter().enumerate() {
-            let o = shape.world_to_object.transform_point3(self.rays.eye);
+            let o = shape.world_to_object.transform_point3(origin);
             let d = shape.world_to_object.transform_vector3(dir);
             shapes::intersect(&shape.source, o, d, &mut hits);
             for hit in &hits {
@@ -122,7 +122,7 @@ impl Exact {
                 if shape.cull_back_faces && !front_facing {
                     continue;
                 }
-                let position = self.rays.eye + dir * depth;
+                let position = origin + dir * depth;
                 best = Some(ExactHit { object, patch: hit.patch, depth, position, normal, front_facing });
             }
         }

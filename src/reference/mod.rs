@@ -111,12 +111,12 @@ impl Reference {
     /// The nearest surface through the image point (x, y), in pixels.
     pub fn hit(&self, x: f64, y: f64) -> Option<Hit> {
         let dir = self.rays.dir(x, y);
-        let eye = self.rays.eye;
+        let origin = self.rays.origin(x, y);
         let unit = dir.normalize();
         let mut best: Option<Hit> = None;
         for (index, object) in self.objects.iter().enumerate() {
             // Skip objects whose bounding sphere the ray misses.
-            let to_centre = object.centre - eye;
+            let to_centre = object.centre - origin;
             let along = to_centre.dot(unit);
             if to_centre.length_squared() - along * along > object.radius * object.radius * 1.0001 + 1e-12 {
                 continue;
@@ -136,7 +136,7 @@ impl Reference {
                 if det.abs() < 1e-300 {
                     continue;
                 }
-                let tvec = eye - p0;
+                let tvec = origin - p0;
                 let u = tvec.dot(pvec) / det;
                 let qvec = tvec.cross(e1);
                 let v = dir.dot(qvec) / det;
@@ -152,7 +152,7 @@ impl Reference {
                     object: index,
                     triangle,
                     depth,
-                    position: eye + dir * depth,
+                    position: origin + dir * depth,
                     normal: object.normals[a] * w + object.normals[b] * u + object.normals[c] * v,
                     barycentric: [w, u, v],
                     front_facing,

@@ -1,10 +1,10 @@
 //! A scene made from a glTF file alone (`vkshade render model.glb`), written as scene-file text
 //! so that what is rendered is exactly what `--print-scene` prints (docs/models.md):
 //!
-//! - the camera: the file's first camera, or the one `camera` names (its index or name); with
-//!   none (or an orthographic one), the framing rule: looking at the centre of the model's
-//!   bounding box along -(0.6, 0.5, 1), from where its bounding sphere fills 90 % of a 40-degree
-//!   vertical field of view;
+//! - the camera: the file's first camera, or the one `camera` names (its index or name),
+//!   perspective or orthographic; with none, the framing rule: looking at the centre of the
+//!   model's bounding box along -(0.6, 0.5, 1), from where its bounding sphere fills 90 % of a
+//!   40-degree vertical field of view;
 //! - the lights: the file's `KHR_lights_punctual` lights (at most 7), point and spot with
 //!   `Ld = Ls = colour * intensity / 4 pi` (candela to the lecture's intensity, so 4 pi cd lights
 //!   a surface facing it 1 unit away with its colour) and inverse-square attenuation (0, 0, 1),
@@ -40,12 +40,16 @@ pub fn model_scene_text(path: &Path, camera: Option<&str>, options: &LoadOptions
     }
     let file = path.file_name().map_or_else(|| path.display().to_string(), |f| f.to_string_lossy().into_owned());
     let mut text = format!("# A scene made from {file} (vkshade render {file} --print-scene).\nformat = 1\n\n");
-    let (eye, target, up, fov, near, far, said) = match chosen.filter(|c| c.yfov.is_some()) {
+    let (eye, target, up, fov, near, far, said) = match chosen {
         Some(c) => from_camera(c, &model),
-        None => framing(&model, chosen.is_some()),
+        None => framing(&model),
     };
     writeln!(text, "[camera]  # {said}").unwrap();
-    writeln!(text, "eye = {}\ntarget = {}\nup = {}\nfov_y = {}\nnear = {}", v(eye), v(target), v(up), n(fov), n(near)).unwrap();
+    writeln!(text, "eye = {}\ntarget = {}\nup = {}", v(eye), v(target), v(up)).unwrap();
+    match chosen.and_then(|c| c.ymag) {
+        Some(ymag) => writeln!(text, "projection = \"orthographic\"\nymag = {}\nnear = {}", n(ymag), n(near)).unwrap(),
+        None => writeln!(text, "fov_y = {}\nnear = {}", n(fov), n(near)).unwrap(),
+    }
     if let Some(far) = far {
         writeln!(text, "far = {}", n(far)).unwrap();
     }
@@ -87,7 +91,7 @@ pub fn model_scene_text(path: &Path, camera: Option<&str>, options: &LoadOptions
 
 type View = (DVec3, DVec3, DVec3, f64, f64, Option<f64>, String);
 
-/// Where the file's perspective camera is and looks.
+/// Where the file's camera is and looks.
 fn from_camera(camera: &ModelCamera, model: &Model) -> View {
     let m: DMat4 = camera.transform;
     let eye = m.transform_point3(DVec3::ZERO);
@@ -96,20 +100,19 @@ fn from_camera(camera: &ModelCamera, model: &Model) -> View {
     let (low, high) = model.bounds();
     let distance = ((low + high) / 2.0 - eye).dot(forward).max(camera.znear);
     let name = camera.name.as_deref().map_or(String::new(), |n| format!(" \"{n}\""));
-    let fov = camera.yfov.expect("a perspective camera").to_degrees();
+    let fov = camera.yfov.unwrap_or_default().to_degrees();
     (eye, eye + forward * distance, up, fov, camera.znear, camera.zfar, format!("the file's camera {}{name}", camera.index))
 }
 
 /// The framing rule (see the module's documentation).
-fn framing(model: &Model, orthographic: bool) -> View {
+fn framing(model: &Model) -> View {
     let (low, high) = model.bounds();
     let (centre, radius) = ((low + high) / 2.0, ((high - low).length() / 2.0).max(1e-6));
     let fov: f64 = 40.0;
     let distance = radius / (0.9 * (fov.to_radians() / 2.0)).sin();
     let eye = centre + DVec3::new(0.6, 0.5, 1.0).normalize() * distance;
-    let why = if orthographic { "orthographic cameras are not drawn yet: " } else { "" };
     let near = (distance - 1.5 * radius).max(distance * 1e-3);
-    (eye, centre, DVec3::Y, fov, near, Some(distance + 1.5 * radius), format!("{why}framing the model's bounding box"))
+    (eye, centre, DVec3::Y, fov, near, Some(distance + 1.5 * radius), "framing the model's bounding box".to_string())
 }
 
 fn cameras_list(model: &Model) -> String {

@@ -13,6 +13,7 @@ use super::*;
 use crate::error::{Error, Result};
 use crate::model::LoadOptions;
 
+mod camera;
 mod objects;
 
 /// Loads and validates a scene file.
@@ -86,7 +87,9 @@ struct RawCamera {
     eye: S<Vec3>,
     target: S<Vec3>,
     up: Option<S<Vec3>>,
+    projection: Option<S<String>>,
     fov_y: Option<S<f64>>,
+    ymag: Option<S<f64>>,
     near: Option<S<f64>>,
     far: Option<S<f64>>,
 }
@@ -170,8 +173,11 @@ struct Context<'a> {
     models: &'a LoadOptions,
     /// The glTF files read so far, by path, node and scene: a file named by many objects is
     /// read once and its meshes shared.
-    loaded: std::cell::RefCell<std::collections::HashMap<(std::path::PathBuf, Option<String>, Option<usize>), std::rc::Rc<crate::model::Model>>>,
+    loaded: std::cell::RefCell<std::collections::HashMap<ModelKey, std::rc::Rc<crate::model::Model>>>,
 }
+
+/// A glTF file, and the node and scene taken from it.
+type ModelKey = (std::path::PathBuf, Option<String>, Option<usize>);
 
 impl Context<'_> {
     fn error(&self, span: Range<usize>, message: impl Into<String>) -> Error {
@@ -302,52 +308,6 @@ impl Context<'_> {
             color: self.choice(&raw.color, defaults.color, &[("linear", ColorEncoding::Linear), ("srgb", ColorEncoding::Srgb)], "color encoding")?,
             format: self.choice(&raw.format, defaults.format, &[("rgba8", PixelFormat::Rgba8), ("rgba32f", PixelFormat::Rgba32F)], "pixel format")?,
         })
-    }
-
-    fn camera(&self, raw: RawCamera) -> Result<Camera> {
-        let eye = self.vector(&raw.eye, "eye")?;
-        let target = self.vector(&raw.target, "target")?;
-        self.check(&raw.target, eye != target, || "target must differ from eye".into())?;
-        let up = match &raw.up {
-            Some(up) => {
-                let v = self.nonzero_vector(up, "up")?;
-                let parallel = v.normalize().cross((target - eye).normalize()).length() < 1e-9;
-                self.check(up, !parallel, || "up must not be parallel to the view direction (target - eye)".into())?;
-                v
-            }
-            None => {
-                let parallel = DVec3::Y.cross((target - eye).normalize()).length() < 1e-9;
-                self.check(&raw.target, !parallel, || {
-                    "the view direction is parallel to the default up (+Y); give [camera] up".into()
-                })?;
-                DVec3::Y
-            }
-        };
-        let fov_y = match &raw.fov_y {
-            Some(f) => {
-                let x = self.finite(f, "fov_y")?;
-                self.check(f, x > 0.0 && x < 180.0, || format!("fov_y must be in (0, 180) degrees, got {x}"))?;
-                x
-            }
-            None => 45.0,
-        };
-        let near = match &raw.near {
-            Some(n) => {
-                let x = self.finite(n, "near")?;
-                self.check(n, x > 0.0, || format!("near must be > 0, got {x}"))?;
-                x
-            }
-            None => 0.1,
-        };
-        let far = match &raw.far {
-            Some(f) => {
-                let x = self.finite(f, "far")?;
-                self.check(f, x > near, || format!("far must be greater than near ({near}), got {x}"))?;
-                Some(x)
-            }
-            None => None,
-        };
-        Ok(Camera { eye, target, up, fov_y, near, far })
     }
 
     fn shading(&self, raw: Option<RawShading>) -> Result<Shading> {

@@ -71,12 +71,21 @@ impl Default for Output {
     }
 }
 
+/// How a camera projects: through a point (perspective) or along parallel rays.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Projection {
+    Perspective,
+    /// Rays parallel to the view axis, `ymag` above and below it (half the height seen).
+    Orthographic { ymag: f64 },
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Camera {
     pub eye: DVec3,
     pub target: DVec3,
     pub up: DVec3,
-    /// Vertical field of view, degrees.
+    pub projection: Projection,
+    /// Vertical field of view, degrees (perspective).
     pub fov_y: f64,
     pub near: f64,
     /// None: an infinite far plane.
@@ -92,8 +101,20 @@ impl Camera {
     /// View to Vulkan clip space with **reversed Z** (depth 1 at `near`, 0 at `far` or at
     /// infinity) and Y pointing down, as Vulkan's framebuffer does.
     pub fn projection(&self, aspect: f64) -> DMat4 {
-        let f = 1.0 / (self.fov_y.to_radians() * 0.5).tan();
         let n = self.near;
+        if let Projection::Orthographic { ymag } = self.projection {
+            // depth = (z + far) / (far - near): 1 at z = -near, 0 at z = -far (the loader
+            // makes sure an orthographic camera has a far plane).
+            let far = self.far.unwrap_or(1e30);
+            let range = far - n;
+            return DMat4::from_cols_array(&[
+                1.0 / (ymag * aspect), 0.0, 0.0, 0.0, //
+                0.0, -1.0 / ymag, 0.0, 0.0, //
+                0.0, 0.0, 1.0 / range, 0.0, //
+                0.0, 0.0, far / range, 1.0,
+            ]);
+        }
+        let f = 1.0 / (self.fov_y.to_radians() * 0.5).tan();
         // depth = (A z + B) / -z: A = n / (far - n), B = far n / (far - n); far -> inf: A = 0, B = n.
         let (a, b) = match self.far {
             Some(far) => (n / (far - n), far * n / (far - n)),
