@@ -8,6 +8,7 @@ layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
 
 layout(location = 0) in vec3 vObjectPosition[];
+layout(location = 1) in vec3 vColour[];
 
 layout(location = 0) flat out vec3 gColor;
 layout(location = 1) flat out vec3 gBackColor;
@@ -21,6 +22,7 @@ void main() {
     vec3 n = safe_normalize(uNormalMatrix * faceNormal);
     vec3 p = (uModelMatrix * vec4(a, 1.0)).xyz;
     vec3 v = safe_normalize(uViewpoint - p);
+    if (VERTEX_COLOUR) gSurface = vColour[0];
     vec3 front = illuminate(p, n, v);
     vec3 back = TWO_SIDED ? illuminate(p, -n, v) : front;
     for (int i = 0; i < 3; i++) {

@@ -35,4 +35,5 @@ void main() {
     put3(uMaterial.Ke);
     put3(uMaterial.surfaceColour);
     put3(uAmbient);
+    put3(uAmbientKa);
 }

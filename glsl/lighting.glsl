@@ -37,6 +37,8 @@ layout(constant_id = 9) const int  LIGHT_6 = 0;
 // A specular exponent above 1000, where f32's rounding of cos near 1 would show: cos^e by
 // pow_cos() (below). Otherwise the slide's pow() is exact to 6e-5 of the highlight.
 layout(constant_id = 10) const bool PRECISE_SPECULAR = true;
+// The mesh has vertex colours (glTF COLOR_0): they multiply Ka, Kd and the surface colour.
+layout(constant_id = 11) const bool VERTEX_COLOUR = false;
 
 // A slot's kind: the light's type, and what the whole object can leave out for it.
 #define KIND_TYPE           3   // the bits of POINT_LIGHT, DIRECTIONAL_LIGHT or SPOTLIGHT
@@ -100,7 +102,17 @@ layout(std140, set = 0, binding = 1) uniform ObjectBlock {
     vec3     uViewpoint;          // the eye in the lighting frame
     Material uMaterial;
     vec3     uAmbient;            // Ke + Ka I_a' + the sum of Ka La over every light, in f64
+    vec3     uAmbientKa;          // the same without Ke: what a vertex colour multiplies
 };
+
+// The vertex colour at the point being lit (VERTEX_COLOUR), set by the stage before it lights.
+vec3 gSurface = vec3(1.0);
+
+// The material's coefficients at the point: with a vertex colour, Ka, Kd and the surface
+// colour times it.
+vec3 material_Ka() { return VERTEX_COLOUR ? uMaterial.Ka * gSurface : uMaterial.Ka; }
+vec3 material_Kd() { return VERTEX_COLOUR ? uMaterial.Kd * gSurface : uMaterial.Kd; }
+vec3 surface_colour() { return VERTEX_COLOUR ? uMaterial.surfaceColour * gSurface : uMaterial.surfaceColour; }
 
 const float FLT_MIN = 1.17549435e-38;  // the smallest normal f32
 
@@ -199,8 +211,8 @@ void phong_terms(int i, vec3 l, vec3 n, vec3 v, out vec3 Ia, out vec3 Id, out ve
         // The slide's thresholdFactor: the diffuse term in uNumOfThresholds bands.
         diffuseFactor = floor(diffuseFactor * uNumOfThresholds) / uNumOfThresholds;
     }
-    Ia = FOLDED_AMBIENT ? vec3(0.0) : uLight[i].La * uMaterial.Ka;
-    Id = uLight[i].Ld * uMaterial.Kd * diffuseFactor;
+    Ia = FOLDED_AMBIENT ? vec3(0.0) : uLight[i].La * material_Ka();
+    Id = uLight[i].Ld * material_Kd() * diffuseFactor;
     Is = vec3(0.0);
     // The slide lets specular leak onto the side facing away from the light: gate it on l.n > 0.
     if (dotLN > 0.0 && (light_kind(i) & KIND_NO_SPECULAR) == 0) {
@@ -278,14 +290,14 @@ vec3 light_contribution(int i, vec3 p, vec3 n, vec3 v) {
 // Phong, Blinn-Phong and toon share this loop; they differ in phong_terms().
 vec3 phong_illumination(vec3 p, vec3 n, vec3 v) {
     if (NUM_LIGHTS < 0) {
-        vec3 color = uMaterial.Ke + uMaterial.Ka * uGlobalAmbient;
+        vec3 color = uMaterial.Ke + material_Ka() * uGlobalAmbient;
         for (int i = 0; i < uNumLights; i++)
             color += light_contribution(i, p, n, v);
         return clamp(color, 0.0, 1.0);
     }
     // Unrolled by hand (the driver does not unroll the loop): each slot's index and kind are
     // constants, and a slot past NUM_LIGHTS is no code at all.
-    vec3 color = uAmbient;
+    vec3 color = VERTEX_COLOUR ? uMaterial.Ke + gSurface * uAmbientKa : uAmbient;
     if (NUM_LIGHTS > 0) color += light_contribution(0, p, n, v);
     if (NUM_LIGHTS > 1) color += light_contribution(1, p, n, v);
     if (NUM_LIGHTS > 2) color += light_contribution(2, p, n, v);
@@ -304,15 +316,15 @@ vec3 gooch(vec3 p, vec3 n, vec3 v) {
     }
     float dotLN = dot(l, n);
     float t = uGoochMix == GOOCH_MIX_LECTURE ? max(dotLN, 0.0) : 0.5 * (1.0 + dotLN);
-    vec3 kCool = uCoolColour + uAlpha * uMaterial.surfaceColour;
-    vec3 kWarm = uWarmColour + uBeta * uMaterial.surfaceColour;
+    vec3 kCool = uCoolColour + uAlpha * surface_colour();
+    vec3 kWarm = uWarmColour + uBeta * surface_colour();
     return clamp(mix(kCool, kWarm, t), 0.0, 1.0);
 }
 
 // The scene's model at point p with unit normal n and unit vector v to the eye.
 vec3 illuminate(vec3 p, vec3 n, vec3 v) {
     if (MODEL == MODEL_UNLIT) {
-        return clamp(uMaterial.surfaceColour, 0.0, 1.0);  // "without lighting"
+        return clamp(surface_colour(), 0.0, 1.0);  // "without lighting"
     }
     if (MODEL == MODEL_GOOCH) {
         return gooch(p, n, v);

@@ -5,6 +5,7 @@
 
 layout(location = 0) in vec3 vPosition;
 layout(location = 1) in vec3 vNormal;
+layout(location = 2) in vec3 vColour;
 
 layout(location = 0) out vec4 fColor;
 
@@ -13,5 +14,6 @@ void main() {
     vec3 n = safe_normalize(vNormal);
     if (TWO_SIDED && !gl_FrontFacing) n = -n;
     vec3 v = safe_normalize(uViewpoint - vPosition);
+    if (VERTEX_COLOUR) gSurface = vColour;
     fColor = vec4(illuminate(vPosition, n, v), 1.0);
 }

@@ -325,3 +325,47 @@ fn a_files_orthographic_camera_is_its_scenes() {
     let iou = silhouette_iou(&scene, &frame);
     assert!(iou >= 0.98, "IoU {iou}");
 }
+
+#[test]
+fn vertex_colours_multiply_the_material() {
+    use base64::Engine as _;
+    let mut buffer = Vec::new();
+    for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+        buffer.extend(v.to_le_bytes());
+    }
+    for i in [0u16, 1, 2, 0] {
+        buffer.extend(i.to_le_bytes());
+    }
+    // COLOR_0 as normalized u8 RGBA: half red, full green, a quarter blue, at every vertex.
+    for _ in 0..3 {
+        buffer.extend([128u8, 255, 64, 255]);
+    }
+    let data = base64::engine::general_purpose::STANDARD.encode(&buffer);
+    let json = format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+"extensionsUsed": ["KHR_materials_unlit"],
+"materials": [{{"extensions": {{"KHR_materials_unlit": {{}}}}, "pbrMetallicRoughness": {{"baseColorFactor": [0.8, 0.6, 1.0, 1.0]}}}}],
+"meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0, "COLOR_0": 2}}, "indices": 1, "material": 0}}]}}],
+"buffers": [{{"byteLength": {}, "uri": "data:application/octet-stream;base64,{data}"}}],
+"bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": 36}}, {{"buffer": 0, "byteOffset": 36, "byteLength": 8}},
+{{"buffer": 0, "byteOffset": 44, "byteLength": 12}}],
+"accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}},
+{{"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}},
+{{"bufferView": 2, "componentType": 5121, "normalized": true, "count": 3, "type": "VEC4"}}]}}"#,
+        buffer.len()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("colours.gltf");
+    std::fs::write(&path, json).unwrap();
+    let text = format!(
+        "format = 1\n[output]\nwidth = 64\nheight = 64\n[camera]\neye = [0.3, 0.3, 2.0]\ntarget = [0.3, 0.3, 0.0]\n[[objects]]\nmesh = \"{}\"\n",
+        path.display()
+    );
+    let scene = vkshade::scene::from_str(&text, "colours.toml").unwrap();
+    let Some(renderer) = common::renderer() else { return };
+    let frame = common::render_clean(renderer, &scene);
+    // Unlit: the base colour times the vertex colour, (0.8 * 128/255, 0.6, 0.25) in 8 bits.
+    let want = [(0.8f64 * 128.0 / 255.0 * 255.0).round() as u8, 153, 64];
+    assert_eq!(&frame.pixel(32, 32)[..3], &want);
+    common::assert_agrees(&scene, &frame, 2, 1.0, 50);
+}

@@ -68,6 +68,7 @@ fn uniform_blocks_round_trip_through_the_gpu() {
         ..Default::default()
     };
     object.ambient = [n(), n(), n()];
+    object.ambient_ka = [n(), n(), n()];
 
     // What the probe must see, in its write order.
     let mut want = Vec::new();
@@ -109,6 +110,7 @@ fn uniform_blocks_round_trip_through_the_gpu() {
     want.extend(m.ke);
     want.extend(m.surface_colour);
     want.extend(object.ambient);
+    want.extend(object.ambient_ka);
     assert_eq!(want.len(), probe::PROBE_LEN);
 
     let got = probe::read_back(renderer.device(), &lights, &object).expect("probe");

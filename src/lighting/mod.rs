@@ -150,6 +150,12 @@ impl Light {
 }
 
 impl Material {
+    /// The material at a point with vertex colour `c`: GLSL's `material_Ka()`, `material_Kd()`
+    /// and `surface_colour()`, Ka, Kd and the surface colour times it.
+    pub fn with_vertex_colour(&self, c: DVec3) -> Material {
+        Material { Ka: self.Ka * c, Kd: self.Kd * c, surfaceColour: self.surfaceColour * c, ..self.clone() }
+    }
+
     pub fn from_scene(m: &scene::Material) -> Material {
         Material {
             Ka: m.ambient,
@@ -207,6 +213,11 @@ pub fn pow_cos(a: DVec3, b: DVec3, e: f64) -> f64 {
 /// specialised pipelines add once (`uAmbient`) instead of per light.
 pub fn folded_ambient(u: &SceneUniforms, m: &Material) -> DVec3 {
     u.uLight.iter().fold(m.Ke + m.Ka * u.uGlobalAmbient, |sum, light| sum + light.La * m.Ka)
+}
+
+/// [`folded_ambient`] without the emission: `uAmbientKa`, what a vertex colour multiplies.
+pub fn folded_ambient_ka(u: &SceneUniforms, m: &Material) -> DVec3 {
+    u.uLight.iter().fold(m.Ka * u.uGlobalAmbient, |sum, light| sum + light.La * m.Ka)
 }
 
 /// GLSL's `reflect(i, n) = i - 2 (n.i) n`.

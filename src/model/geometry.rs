@@ -168,7 +168,15 @@ pub(super) fn read_primitive(
             (0..vertices).map(averaged).collect()
         }
     };
-    Ok(Ok((Mesh { positions, normals, indices: kept, closed: false }, stats)))
+    let colours = match reader.read_colors(0) {
+        Some(colours) => colours.into_rgb_f32().collect(),
+        None if primitive.get(&Semantic::Colors(0)).is_some() => return Err(unreadable("COLOR_0")),
+        None => Vec::new(),
+    };
+    if colours.len() != vertices && !colours.is_empty() {
+        return Err(fail.at(pointer, format!("COLOR_0 has {} elements for {vertices} vertices", colours.len())));
+    }
+    Ok(Ok((Mesh { positions, normals, colours, indices: kept, closed: false }, stats)))
 }
 
 #[cfg(test)]

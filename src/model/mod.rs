@@ -248,7 +248,6 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
         let gltf_material = primitive.material();
         let unused = [
             (gltf_material.pbr_metallic_roughness().base_color_texture().is_some(), "its baseColorTexture"),
-            (primitive.get(&gltf::Semantic::Colors(0)).is_some(), "its COLOR_0"),
         ];
         for (_, what) in unused.iter().filter(|(present, _)| *present) {
             let note = format!("{pointer}: {what} is not drawn yet (the colour is the material's factor alone)");

@@ -65,6 +65,8 @@ pub struct ExactHit {
     /// Unit outward normal.
     pub normal: DVec3,
     pub front_facing: bool,
+    /// A glTF mesh's vertex colour at the hit.
+    pub colour: Option<DVec3>,
 }
 
 pub struct Exact {
@@ -123,7 +125,7 @@ impl Exact {
                     continue;
                 }
                 let position = origin + dir * depth;
-                best = Some(ExactHit { object, patch: hit.patch, depth, position, normal, front_facing });
+                best = Some(ExactHit { object, patch: hit.patch, depth, position, normal, front_facing, colour: hit.colour });
             }
         }
         best
@@ -133,7 +135,8 @@ impl Exact {
     /// scene with the normal turned, as the GPU does).
     pub fn shade(&self, hit: &ExactHit) -> DVec3 {
         let shape = &self.shapes[hit.object];
-        let shader = Shader { u: &shape.uniforms, uMaterial: &shape.material };
+        let coloured = hit.colour.map(|c| shape.material.with_vertex_colour(c));
+        let shader = Shader { u: &shape.uniforms, uMaterial: coloured.as_ref().unwrap_or(&shape.material) };
         let n = if shape.two_sided && !hit.front_facing { -hit.normal } else { hit.normal };
         shader.illuminate(hit.position, n, lighting::safe_normalize(self.rays.eye - hit.position))
     }

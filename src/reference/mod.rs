@@ -26,6 +26,8 @@ struct WorldMesh {
     positions: Vec<DVec3>,
     /// The vertex stage's `uNormalMatrix * aNormal`: world space, not yet normalised.
     normals: Vec<DVec3>,
+    /// Vertex colours (they multiply Ka, Kd and the surface colour); empty for none.
+    colours: Vec<DVec3>,
     indices: Vec<u32>,
     cull_back_faces: bool,
     /// det M < 0: the indices were rewound, which turns the face normals' cross product around.
@@ -87,6 +89,7 @@ impl Reference {
                     object_positions,
                     positions,
                     normals,
+                    colours: mesh.colours.iter().map(|c| DVec3::from_array(c.map(f64::from))).collect(),
                     indices,
                     cull_back_faces: mesh.closed && !object.lit_two_sided(&scene.shading),
                     mirrored,
@@ -165,22 +168,29 @@ impl Reference {
     /// The f64 colour of a hit, as the scene's shading stages compute it.
     pub fn shade(&self, hit: &Hit) -> DVec3 {
         let object = &self.objects[hit.object];
-        let shader = Shader { u: &object.uniforms, uMaterial: &object.material };
         let back = object.two_sided && !hit.front_facing;
         let corners = &object.indices[3 * hit.triangle..3 * hit.triangle + 3];
-        // What the stages compute at a point: the model with the normal turned for back faces.
-        let lit = |p: DVec3, n: DVec3, back: bool| {
+        // What the stages compute at a point: the model, with the vertex colour there, with the
+        // normal turned for back faces.
+        let lit = |p: DVec3, n: DVec3, colour: Option<DVec3>| {
+            let material = colour.map(|c| object.material.with_vertex_colour(c));
+            let shader = Shader { u: &object.uniforms, uMaterial: material.as_ref().unwrap_or(&object.material) };
             let n = if back { -n } else { n };
             shader.illuminate(p, n, lighting::safe_normalize(self.rays.eye - p))
         };
+        let colour = |i: usize| object.colours.get(i).copied();
         match self.interpolation {
-            Interpolation::Phong => lit(hit.position, lighting::safe_normalize(hit.normal), back),
+            Interpolation::Phong => {
+                let interpolated = (!object.colours.is_empty())
+                    .then(|| corners.iter().zip(hit.barycentric).map(|(&i, w)| w * object.colours[i as usize]).sum());
+                lit(hit.position, lighting::safe_normalize(hit.normal), interpolated)
+            }
             Interpolation::Gouraud => corners
                 .iter()
                 .zip(hit.barycentric)
                 .map(|(&i, weight)| {
                     let i = i as usize;
-                    weight * lit(object.positions[i], lighting::safe_normalize(object.normals[i]), back)
+                    weight * lit(object.positions[i], lighting::safe_normalize(object.normals[i]), colour(i))
                 })
                 .sum(),
             Interpolation::Flat => {
@@ -190,7 +200,7 @@ impl Reference {
                     face = -face;
                 }
                 let n = lighting::safe_normalize(object.normal_matrix * face);
-                lit(object.positions[corners[0] as usize], n, back)
+                lit(object.positions[corners[0] as usize], n, colour(corners[0] as usize))
             }
         }
     }

@@ -21,6 +21,8 @@ pub(crate) struct ShapeHit {
     /// For a triangle, the side its winding makes the front (its geometric normal), which
     /// decides facing as on the GPU; for the smooth shapes, the normal decides.
     pub front: Option<DVec3>,
+    /// A glTF mesh's vertex colour there, interpolated.
+    pub colour: Option<DVec3>,
 }
 
 /// Every point where the ray `o + t d` (any t) meets the shape, in no particular order.
@@ -56,7 +58,9 @@ fn triangles(mesh: &Mesh, o: DVec3, d: DVec3, hits: &mut Vec<ShapeHit>) {
             continue;
         }
         let normal = n(t[0]) * (1.0 - u - v) + n(t[1]) * u + n(t[2]) * v;
-        hits.push(ShapeHit { t: e2.dot(r) / det, normal, patch: 0, front: Some(e1.cross(e2)) });
+        let c = |i: u32| DVec3::from_array(mesh.colours[i as usize].map(f64::from));
+        let colour = (!mesh.colours.is_empty()).then(|| c(t[0]) * (1.0 - u - v) + c(t[1]) * u + c(t[2]) * v);
+        hits.push(ShapeHit { t: e2.dot(r) / det, normal, patch: 0, front: Some(e1.cross(e2)), colour });
     }
 }
 
@@ -69,7 +73,7 @@ fn sphere(o: DVec3, d: DVec3, hits: &mut Vec<ShapeHit>) {
     }
     let q = -(b + discriminant.sqrt().copysign(b));
     for t in [q / a, if q != 0.0 { c / q } else { q / a }] {
-        hits.push(ShapeHit { t, normal: o + t * d, patch: 0, front: None });
+        hits.push(ShapeHit { t, normal: o + t * d, patch: 0, front: None, colour: None });
     }
 }
 
@@ -80,7 +84,7 @@ fn plane(o: DVec3, d: DVec3, hits: &mut Vec<ShapeHit>) {
     let t = -o.y / d.y;
     let p = o + t * d;
     if p.x.abs() <= 1.0 && p.z.abs() <= 1.0 {
-        hits.push(ShapeHit { t, normal: DVec3::Y, patch: 0, front: None });
+        hits.push(ShapeHit { t, normal: DVec3::Y, patch: 0, front: None, colour: None });
     }
 }
 
@@ -111,7 +115,7 @@ fn cube(o: DVec3, d: DVec3, hits: &mut Vec<ShapeHit>) {
         let mut normal = DVec3::ZERO;
         normal[axis] = sign * d[axis].signum();
         let patch = 2 * axis as u8 + (normal[axis] < 0.0) as u8;
-        hits.push(ShapeHit { t, normal, patch, front: None });
+        hits.push(ShapeHit { t, normal, patch, front: None, colour: None });
     }
 }
 
@@ -147,7 +151,7 @@ fn torus(o: DVec3, d: DVec3, hits: &mut Vec<ShapeHit>) {
         let p = o0 + s * u;
         let around = DVec3::new(p.x, 0.0, p.z);
         let centre = around * (RING / around.length());
-        hits.push(ShapeHit { t: (t0 + s) / length, normal: p - centre, patch: 0, front: None });
+        hits.push(ShapeHit { t: (t0 + s) / length, normal: p - centre, patch: 0, front: None, colour: None });
     }
 }
 

@@ -83,6 +83,8 @@ pub struct ObjectBlock {
     pub material: MaterialStd140,
     pub ambient: [f32; 3],
     pub _pad1: f32,
+    pub ambient_ka: [f32; 3],
+    pub _pad2: f32,
 }
 
 const _: () = {
@@ -105,7 +107,8 @@ const _: () = {
     assert!(offset_of!(ObjectBlock, viewpoint) == 176);
     assert!(offset_of!(ObjectBlock, material) == 192);
     assert!(offset_of!(ObjectBlock, ambient) == 272);
-    assert!(size_of::<ObjectBlock>() == 288);
+    assert!(offset_of!(ObjectBlock, ambient_ka) == 288);
+    assert!(size_of::<ObjectBlock>() == 304);
 };
 
 impl From<&lighting::Light> for LightStd140 {
@@ -214,7 +217,15 @@ impl ObjectBlock {
     /// The block of one object, in its lighting frame: the model matrix and the eye are moved
     /// there in f64, and the normal matrix is scaled to a largest entry of 1 (only its
     /// directions matter, and extreme scales would otherwise push normals towards f32's limits).
-    pub fn new(object: &Object, view_projection: DMat4, eye: DVec3, material: &lighting::Material, ambient: DVec3) -> Self {
+    /// `ambient`: all ambient light folded, with the emission; `ambient_ka`: without it (what
+    /// a vertex colour multiplies).
+    pub fn new(
+        object: &Object,
+        view_projection: DMat4,
+        eye: DVec3,
+        material: &lighting::Material,
+        (ambient, ambient_ka): (DVec3, DVec3),
+    ) -> Self {
         let (model, normal) = (object.model_matrix(), object.normal_matrix());
         let largest = normal.to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let n = (normal * (1.0 / largest)).as_mat3();
@@ -227,6 +238,7 @@ impl ObjectBlock {
             viewpoint: v3(frame.point(eye)),
             material: material.into(),
             ambient: v3(ambient),
+            ambient_ka: v3(ambient_ka),
             ..Default::default()
         }
     }

@@ -56,7 +56,7 @@ struct PassKey {
 struct PipelineKey {
     pass: PassKey,
     interpolation: Interpolation,
-    specialization: [u32; 11],
+    specialization: [u32; 12],
     cull_back_faces: bool,
 }
 
@@ -264,6 +264,8 @@ impl Renderer {
             fragment,
             specialization: &key.specialization,
             vertex_stride,
+            // With vertex colours, one per vertex; without, one white for all (stride 0).
+            colour_stride: if key.specialization[11] != 0 { 12 } else { 0 },
             attributes,
             cull_back_faces: key.cull_back_faces,
             depth_compare: key.pass.depth.then_some(vk::CompareOp::GREATER),

@@ -57,6 +57,8 @@ pub struct ObjectPlan {
     pub culled: Vec<Culled>,
     /// A specular exponent above [`PRECISE_EXPONENT`]: cos^e from sin^2.
     pub precise_specular: bool,
+    /// The mesh has vertex colours (they multiply Ka, Kd and the surface colour).
+    pub vertex_colours: bool,
 }
 
 /// A light slot of an object's pipeline: which of the scene's lights, and its kind (a
@@ -118,6 +120,7 @@ impl Plan {
                     model,
                     two_sided,
                     precise_specular: precise_specular(model, &material),
+                    vertex_colours: !mesh.colours.is_empty(),
                 }
             })
             .collect();
@@ -171,7 +174,7 @@ impl Plan {
     /// The specialization constants of an object's shaders, in `constant_id` order
     /// (glsl/lighting.glsl): two-sided, the model, the light count (-1: the uber pipeline's
     /// uniforms), each slot's kind, and whether the specular exponent needs pow_cos.
-    pub fn specialization(&self, object: usize) -> [u32; 11] {
+    pub fn specialization(&self, object: usize) -> [u32; 12] {
         let model = match self.objects[object].model {
             Model::Phong => 0,
             Model::BlinnPhong => 1,
@@ -179,7 +182,7 @@ impl Plan {
             Model::Gooch => 3,
             Model::Unlit => 4,
         };
-        let mut constants = [0u32; 11];
+        let mut constants = [0u32; 12];
         constants[0] = self.objects[object].two_sided as u32;
         constants[1] = model;
         let slots = &self.objects[object].slots;
@@ -188,6 +191,7 @@ impl Plan {
             *constant = if self.uber { 0 } else { slot.kind };
         }
         constants[10] = (self.uber || self.objects[object].precise_specular) as u32;
+        constants[11] = self.objects[object].vertex_colours as u32;
         constants
     }
 

@@ -33,6 +33,7 @@ pub struct Prepared {
     /// Where the frame is copied to for the host, unless the target is read in place.
     staging: Option<Buffer>,
     geometry: Vec<Geometry>,
+    white: Buffer,
     uniforms: Uniforms,
     target: Target,
     /// Per object, the pipeline it is drawn with.
@@ -68,6 +69,8 @@ impl Prepared {
             .zip(&plan.objects)
             .map(|(mesh, object)| Geometry::new(device, &upload, &mut staging, mesh, object, plan.vertex_normals()))
             .collect::<Result<Vec<_>>>()?;
+        // Binding 1 for meshes without vertex colours: one white, read by every vertex.
+        let white = Buffer::device_local(device, "white", vk::BufferUsageFlags::VERTEX_BUFFER, &[[1.0f32; 3]], &upload, &mut staging)?;
         upload.submit_and_wait()?;
         drop(staging);
         let staging = if parts.host_read {
@@ -90,6 +93,7 @@ impl Prepared {
             timestamps: Timestamps::new(device)?,
             staging,
             geometry,
+            white,
             uniforms,
             target,
             pipelines: parts.pipelines,
@@ -140,7 +144,8 @@ impl Prepared {
                     &[self.uniforms.pool.sets[i]],
                     &[],
                 );
-                raw.cmd_bind_vertex_buffers(cmd, 0, &[geometry.vertices.raw], &[0]);
+                let colours = geometry.colours.as_ref().unwrap_or(&self.white);
+                raw.cmd_bind_vertex_buffers(cmd, 0, &[geometry.vertices.raw, colours.raw], &[0, 0]);
                 raw.cmd_bind_index_buffer(cmd, geometry.indices.raw, 0, vk::IndexType::UINT32);
                 raw.cmd_draw_indexed(cmd, geometry.count, 1, 0, 0, 0);
             }
@@ -267,7 +272,7 @@ impl Uniforms {
         let view_projection = scene.camera.projection(aspect) * scene.camera.view();
         for (i, object) in scene.objects.iter().enumerate() {
             let material = lighting::Material::from_scene(&object.material);
-            let ambient = lighting::folded_ambient(&lights, &material);
+            let ambient = (lighting::folded_ambient(&lights, &material), lighting::folded_ambient_ka(&lights, &material));
             let block = gpu::ObjectBlock::new(object, view_projection, scene.camera.eye, &material, ambient);
             self.objects.write((i as u64 * self.object_stride) as usize, bytemuck::bytes_of(&block));
         }
@@ -277,6 +282,8 @@ impl Uniforms {
 /// One object's vertex and index buffers.
 struct Geometry {
     vertices: Buffer,
+    /// The vertex colours (binding 1), where the mesh has them.
+    colours: Option<Buffer>,
     indices: Buffer,
     count: u32,
 }
@@ -303,8 +310,13 @@ impl Geometry {
         } else {
             Buffer::device_local(device, "positions", usage, &mesh.positions, upload, staging)?
         };
+        let colours = if mesh.colours.is_empty() {
+            None
+        } else {
+            Some(Buffer::device_local(device, "vertex colours", usage, &mesh.colours, upload, staging)?)
+        };
         let count = indices.len() as u32;
         let indices = Buffer::device_local(device, "indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices, upload, staging)?;
-        Ok(Geometry { vertices, indices, count })
+        Ok(Geometry { vertices, colours, indices, count })
     }
 }

@@ -11,6 +11,9 @@ use glam::DVec3;
 pub struct Mesh {
     pub positions: Vec<[f32; 3]>,
     pub normals: Vec<[f32; 3]>,
+    /// Per vertex, a colour that multiplies Ka, Kd and the surface colour (glTF COLOR_0);
+    /// empty for none.
+    pub colours: Vec<[f32; 3]>,
     pub indices: Vec<u32>,
     /// Closed (watertight): back faces are never visible from outside, so they can be culled.
     pub closed: bool,

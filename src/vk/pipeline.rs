@@ -81,6 +81,8 @@ pub struct GraphicsPipelineDesc<'a> {
     /// Values of constant_id 0, 1, ... shared by all stages.
     pub specialization: &'a [u32],
     pub vertex_stride: u32,
+    /// The stride of binding 1, the vertex colours at location 2 (0: one colour for all).
+    pub colour_stride: u32,
     /// (location, format, offset) of each vertex attribute in binding 0.
     pub attributes: &'a [(u32, vk::Format, u32)],
     pub cull_back_faces: bool,
@@ -119,15 +121,16 @@ impl GraphicsPipeline {
                     .specialization_info(&spec_info)
             })
             .collect();
-        let bindings = [vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: desc.vertex_stride,
-            input_rate: vk::VertexInputRate::VERTEX,
-        }];
+        let bindings = [
+            vk::VertexInputBindingDescription { binding: 0, stride: desc.vertex_stride, input_rate: vk::VertexInputRate::VERTEX },
+            vk::VertexInputBindingDescription { binding: 1, stride: desc.colour_stride, input_rate: vk::VertexInputRate::VERTEX },
+        ];
+        let colour = vk::VertexInputAttributeDescription { location: 2, binding: 1, format: vk::Format::R32G32B32_SFLOAT, offset: 0 };
         let attributes: Vec<_> = desc
             .attributes
             .iter()
             .map(|&(location, format, offset)| vk::VertexInputAttributeDescription { location, binding: 0, format, offset })
+            .chain([colour])
             .collect();
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&bindings)
