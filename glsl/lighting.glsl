@@ -37,7 +37,8 @@ layout(constant_id = 9) const int  LIGHT_6 = 0;
 // A specular exponent above 1000, where f32's rounding of cos near 1 would show: cos^e by
 // pow_cos() (below). Otherwise the slide's pow() is exact to 6e-5 of the highlight.
 layout(constant_id = 10) const bool PRECISE_SPECULAR = true;
-// The mesh has vertex colours (glTF COLOR_0): they multiply Ka, Kd and the surface colour.
+// Ka, Kd and the surface colour are multiplied at each point by gSurface: the mesh's vertex
+// colours (glTF COLOR_0) and, where there is one, its base colour texture.
 layout(constant_id = 11) const bool VERTEX_COLOUR = false;
 
 // A slot's kind: the light's type, and what the whole object can leave out for it.

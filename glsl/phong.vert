@@ -1,18 +1,3 @@
-// Phong shading, vertex stage: world-space position and normal for the fragment stage.
+// Phong shading, vertex stage (phong_vertex.glsl).
 #version 450
-#include "lighting.glsl"
-
-layout(location = 0) in vec3 aPosition;
-layout(location = 1) in vec3 aNormal;
-layout(location = 2) in vec3 aColour;     // the vertex colour (VERTEX_COLOUR), else unread
-
-layout(location = 0) out vec3 vPosition;
-layout(location = 1) out vec3 vNormal;
-layout(location = 2) out vec3 vColour;
-
-void main() {
-    gl_Position = uModelViewProjectionMatrix * vec4(aPosition, 1.0);
-    vPosition = (uModelMatrix * vec4(aPosition, 1.0)).xyz;
-    vNormal = uNormalMatrix * aNormal;
-    vColour = VERTEX_COLOUR ? aColour : vec3(1.0);
-}
+#include "phong_vertex.glsl"

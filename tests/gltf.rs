@@ -68,7 +68,13 @@ fn every_good_model_matches_the_twin_in_silhouette_and_shading() {
         let agreement = common::agreement(&scene, &frame, 2);
         eprintln!("{name}: silhouette IoU {iou:.4}; against the twin {agreement:?}");
         assert!(iou >= 0.98, "{name}: the silhouette differs from the twin's: IoU {iou:.4}");
-        assert!(agreement.max <= 2.0, "{name}: GPU differs from the twin by {:.2}/255 at {:?}", agreement.max, agreement.worst);
+        // A texture's level of detail is the GPU's own approximation (per 2x2 pixels): where a
+        // texture has sharp detail, its blend of two mip levels can differ from the twin's by
+        // a few steps; the mean stays within rounding.
+        let textured = scene.objects.iter().any(|o| o.texture.is_some());
+        let (max, mean) = if textured { (6.0, 0.5) } else { (2.0, 0.5) };
+        assert!(agreement.max <= max, "{name}: GPU differs from the twin by {:.2}/255 at {:?}", agreement.max, agreement.worst);
+        assert!(agreement.mean <= mean, "{name}: GPU differs from the twin by {:.3}/255 on average", agreement.mean);
     }
 }
 
@@ -368,4 +374,83 @@ fn vertex_colours_multiply_the_material() {
     let want = [(0.8f64 * 128.0 / 255.0 * 255.0).round() as u8, 153, 64];
     assert_eq!(&frame.pixel(32, 32)[..3], &want);
     common::assert_agrees(&scene, &frame, 2, 1.0, 50);
+}
+
+/// A unit quad in the XY plane (z = 0), facing +Z, with texture coordinates (0, 0) at its
+/// top-left corner (x = 0, y = 1) to `uv_max` at its bottom-right, an unlit white material and a
+/// base colour texture of `png` bytes sampled with `sampler` (glTF JSON).
+fn textured_quad(dir: &Path, png: &[u8], uv_max: f32, sampler: &str) -> PathBuf {
+    use base64::Engine as _;
+    let mut buffer = Vec::new();
+    for v in [0.0f32, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0] {
+        buffer.extend(v.to_le_bytes());
+    }
+    for v in [0.0f32, 0.0, uv_max, 0.0, 0.0, uv_max, uv_max, uv_max] {
+        buffer.extend(v.to_le_bytes());
+    }
+    for i in [0u16, 2, 1, 1, 2, 3] {
+        buffer.extend(i.to_le_bytes());
+    }
+    let b64 = |bytes: &[u8]| base64::engine::general_purpose::STANDARD.encode(bytes);
+    let json = format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+"extensionsUsed": ["KHR_materials_unlit"],
+"materials": [{{"extensions": {{"KHR_materials_unlit": {{}}}}, "pbrMetallicRoughness": {{"baseColorTexture": {{"index": 0}}}}}}],
+"textures": [{{"source": 0, "sampler": 0}}], "samplers": [{sampler}],
+"images": [{{"uri": "data:image/png;base64,{}"}}],
+"meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0, "TEXCOORD_0": 1}}, "indices": 2, "material": 0}}]}}],
+"buffers": [{{"byteLength": {}, "uri": "data:application/octet-stream;base64,{}"}}],
+"bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": 48}}, {{"buffer": 0, "byteOffset": 48, "byteLength": 32}},
+{{"buffer": 0, "byteOffset": 80, "byteLength": 12}}],
+"accessors": [{{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}},
+{{"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"}},
+{{"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}}]}}"#,
+        b64(png),
+        buffer.len(),
+        b64(&buffer)
+    );
+    let path = dir.join("quad.gltf");
+    std::fs::write(&path, json).unwrap();
+    path
+}
+
+#[test]
+fn a_texture_is_the_right_way_up_sampled_and_wrapped_as_its_sampler_says() {
+    // 2x2 sRGB texels: red, green on the top row; blue, grey (128) below.
+    let mut png = Vec::new();
+    let image = image::RgbaImage::from_raw(2, 2, vec![255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 128, 128, 128, 255]).unwrap();
+    image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let scene_of = |file: &Path| {
+        let text = format!(
+            "format = 1\n[output]\nwidth = 100\nheight = 100\n[camera]\neye = [0.5, 0.5, 2.0]\ntarget = [0.5, 0.5, 0.0]\nprojection = \"orthographic\"\nymag = 0.5\nfar = 10.0\n[[objects]]\nmesh = \"{}\"\n",
+            file.display()
+        );
+        vkshade::scene::from_str(&text, "quad.toml").unwrap()
+    };
+    // Nearest, magnified: each quarter of the quad is one texel, decoded to linear light (128
+    // in sRGB is 0.2158, 55 in 8 bits).
+    let nearest = r#"{"magFilter": 9728, "minFilter": 9728}"#;
+    let scene = scene_of(&textured_quad(dir.path(), &png, 1.0, nearest));
+    let Some(renderer) = common::renderer() else { return };
+    let frame = common::render_clean(renderer, &scene);
+    assert_eq!(&frame.pixel(25, 25)[..3], &[255, 0, 0], "top left");
+    assert_eq!(&frame.pixel(75, 25)[..3], &[0, 255, 0], "top right");
+    assert_eq!(&frame.pixel(25, 75)[..3], &[0, 0, 255], "bottom left");
+    assert_eq!(&frame.pixel(75, 75)[..3], &[55, 55, 55], "bottom right");
+    common::assert_agrees(&scene, &frame, 3, 1.0, 500);
+    // Repeat twice across the quad: red again in the second column's top; mirrored: green.
+    for (wrap, want) in [(10497, [255, 0, 0]), (33648, [0, 255, 0])] {
+        let sampler = format!(r#"{{"magFilter": 9728, "minFilter": 9728, "wrapS": {wrap}, "wrapT": {wrap}}}"#);
+        let scene = scene_of(&textured_quad(dir.path(), &png, 2.0, &sampler));
+        let Some(renderer) = common::renderer() else { return };
+        let frame = common::render_clean(renderer, &scene);
+        assert_eq!(&frame.pixel(62, 12)[..3], &want, "wrap {wrap}");
+        common::assert_agrees(&scene, &frame, 3, 1.0, 500);
+    }
+    // Linear, the default sampler: the twin's bilinear blend, in linear light.
+    let scene = scene_of(&textured_quad(dir.path(), &png, 1.0, "{}"));
+    let Some(renderer) = common::renderer() else { return };
+    let frame = common::render_clean(renderer, &scene);
+    common::assert_agrees(&scene, &frame, 3, 1.0, 500);
 }

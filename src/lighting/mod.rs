@@ -153,7 +153,7 @@ impl Material {
     /// The material at a point with vertex colour `c`: GLSL's `material_Ka()`, `material_Kd()`
     /// and `surface_colour()`, Ka, Kd and the surface colour times it.
     pub fn with_vertex_colour(&self, c: DVec3) -> Material {
-        Material { Ka: self.Ka * c, Kd: self.Kd * c, surfaceColour: self.surfaceColour * c, ..self.clone() }
+        Material { Ka: self.Ka * c, Kd: self.Kd * c, surfaceColour: self.surfaceColour * c, ..*self }
     }
 
     pub fn from_scene(m: &scene::Material) -> Material {

@@ -86,9 +86,11 @@ fn triangle_list(mode: Mode, indices: Vec<u32>) -> Option<Vec<u32>> {
 
 /// Reads `primitive` into a mesh; None (with the mode's name) for points and lines. `pointer` is
 /// the primitive's JSON pointer.
+/// `uv_set`: the TEXCOORD_n its material's texture reads, if any.
 pub(super) fn read_primitive(
     primitive: &gltf::Primitive,
     buffers: &[Vec<u8>],
+    uv_set: Option<u32>,
     pointer: &str,
     fail: &Failure,
 ) -> Result<Result<(Mesh, PrimitiveStats), &'static str>, crate::Error> {
@@ -176,7 +178,17 @@ pub(super) fn read_primitive(
     if colours.len() != vertices && !colours.is_empty() {
         return Err(fail.at(pointer, format!("COLOR_0 has {} elements for {vertices} vertices", colours.len())));
     }
-    Ok(Ok((Mesh { positions, normals, colours, indices: kept, closed: false }, stats)))
+    let uvs: Vec<[f32; 2]> = match uv_set {
+        Some(set) => match reader.read_tex_coords(set) {
+            Some(uvs) => uvs.into_f32().collect(),
+            None => return Err(fail.at(pointer, format!("its material's baseColorTexture reads TEXCOORD_{set}, which it does not have"))),
+        },
+        None => Vec::new(),
+    };
+    if uvs.len() != vertices && !uvs.is_empty() {
+        return Err(fail.at(pointer, format!("TEXCOORD has {} elements for {vertices} vertices", uvs.len())));
+    }
+    Ok(Ok((Mesh { positions, normals, colours, uvs, indices: kept, closed: false }, stats)))
 }
 
 #[cfg(test)]

@@ -18,6 +18,7 @@ mod geometry;
 pub mod material;
 mod nodes;
 mod source;
+pub mod texture;
 
 pub use geometry::PrimitiveStats;
 pub use nodes::{LightKind, ModelCamera, ModelLight};
@@ -34,11 +35,14 @@ pub struct LoadOptions {
     pub node: Option<String>,
     /// The file's scene to take, else its default scene (or scene 0).
     pub scene: Option<usize>,
+    /// Read the materials' base colour textures (and the coordinates they need); false where
+    /// the scene replaces the file's materials.
+    pub textures: bool,
 }
 
 impl Default for LoadOptions {
     fn default() -> Self {
-        LoadOptions { allow_outside_uris: false, memory_budget: 4 << 30, node: None, scene: None }
+        LoadOptions { allow_outside_uris: false, memory_budget: 4 << 30, node: None, scene: None, textures: true }
     }
 }
 
@@ -64,6 +68,8 @@ pub struct Instance {
     pub material_name: String,
     pub double_sided: bool,
     pub unlit: bool,
+    /// The material's base colour texture (it multiplies Ka, Kd and the surface colour).
+    pub texture: Option<Arc<texture::Texture>>,
 }
 
 /// What a glTF file gives a scene.
@@ -172,6 +178,10 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
                 needed[view.buffer().index()] = true;
             }
         }
+        let image = primitive.material().pbr_metallic_roughness().base_color_texture().map(|info| info.texture().source().source());
+        if let (true, Some(gltf::image::Source::View { view, .. })) = (options.textures, image) {
+            needed[view.buffer().index()] = true;
+        }
     }
     let mut buffers = Vec::with_capacity(needed.len());
     for (buffer, needed) in document.buffers().zip(needed) {
@@ -194,6 +204,7 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
     let mut notes = Vec::new();
     let mut meshes: HashMap<(usize, usize), Option<Arc<MeshData>>> = HashMap::new();
     let mut instances = Vec::new();
+    let mut textures: HashMap<usize, Arc<texture::Texture>> = HashMap::new();
     for (node, world, primitive) in primitives {
         let mesh = node.mesh().expect("filtered on mesh");
         let key = (mesh.index(), primitive.index());
@@ -213,7 +224,8 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
                     return Err(fail.at(&pointer, format!("needs about {decoded} bytes decoded, over what is left of the memory budget ({budget} bytes)")));
                 }
                 budget -= decoded;
-                let data = match geometry::read_primitive(&primitive, &buffers, &pointer, &fail)? {
+                let uv_set = options.textures.then(|| primitive.material().pbr_metallic_roughness().base_color_texture()).flatten().map(|t| t.tex_coord());
+                let data = match geometry::read_primitive(&primitive, &buffers, uv_set, &pointer, &fail)? {
                     Ok((mut mesh_data, stats)) => {
                         // glTF draws the back faces of single-sided materials not at all.
                         mesh_data.closed = !primitive.material().double_sided();
@@ -246,15 +258,21 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
             continue;
         }
         let gltf_material = primitive.material();
-        let unused = [
-            (gltf_material.pbr_metallic_roughness().base_color_texture().is_some(), "its baseColorTexture"),
-        ];
-        for (_, what) in unused.iter().filter(|(present, _)| *present) {
-            let note = format!("{pointer}: {what} is not drawn yet (the colour is the material's factor alone)");
-            if !notes.contains(&note) {
-                notes.push(note);
+        let texture = match (options.textures, gltf_material.pbr_metallic_roughness().base_color_texture()) {
+            (true, Some(info)) => {
+                let index = info.texture().index();
+                let cached = textures.get(&index).cloned();
+                match cached {
+                    Some(texture) => Some(texture),
+                    None => {
+                        let texture = Arc::new(read_texture(&info, &buffers, &folder, options, &mut budget, &fail)?);
+                        textures.insert(index, Arc::clone(&texture));
+                        Some(texture)
+                    }
+                }
             }
-        }
+            _ => None,
+        };
         let material_name = gltf_material.name().map_or_else(
             || gltf_material.index().map_or("the glTF default material".to_string(), |i| format!("material {i}")),
             str::to_string,
@@ -266,6 +284,7 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
             material_name,
             double_sided: gltf_material.double_sided(),
             unlit: gltf_material.unlit(),
+            texture,
         });
     }
     if instances.is_empty() {
@@ -280,6 +299,40 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
     cameras.sort_by_key(|c| c.index);
     lights.sort_by_key(|l| l.node);
     Ok(Model { path: path.to_path_buf(), instances, cameras, lights, notes })
+}
+
+/// A material's base colour texture: its image's bytes (from a buffer view or a URI), decoded
+/// within the budget, with the texture's sampler.
+fn read_texture(
+    info: &gltf::texture::Info,
+    buffers: &[Vec<u8>],
+    folder: &Path,
+    options: &LoadOptions,
+    budget: &mut u64,
+    fail: &Failure,
+) -> Result<texture::Texture> {
+    let gltf_texture = info.texture();
+    let image = gltf_texture.source();
+    let pointer = format!("/images/{}", image.index());
+    let owned;
+    let bytes: &[u8] = match image.source() {
+        gltf::image::Source::View { view, .. } => {
+            let data = &buffers[view.buffer().index()];
+            let end = view.offset() + view.length();
+            data.get(view.offset()..end).ok_or_else(|| {
+                fail.at(&format!("/bufferViews/{}", view.index()), format!("bytes {}..{end} run past buffer {} ({} bytes)", view.offset(), view.buffer().index(), data.len()))
+            })?
+        }
+        gltf::image::Source::Uri { uri, .. } => {
+            owned = source::resolve(uri, folder, options.allow_outside_uris, *budget, &pointer, fail)?;
+            &owned
+        }
+    };
+    let levels = texture::decode(bytes, *budget, &pointer, fail)?;
+    let size: u64 = levels.iter().map(|l| l.rgba.len() as u64).sum();
+    *budget = budget.saturating_sub(size);
+    let label = format!("/textures/{} (image {}, {}x{})", gltf_texture.index(), image.index(), levels[0].width, levels[0].height);
+    Ok(texture::Texture { levels, sampler: texture::Sampler::of(&gltf_texture.sampler()), tex_coord: info.tex_coord(), label })
 }
 
 /// The mesh with a sphere around it (about its box's centre).

@@ -8,7 +8,9 @@
 //! see tessellation error. [`exact::Exact`] intersects the built-in shapes themselves and
 //! lights the exact surface: the image every shading choice approximates.
 
-use glam::{DMat3, DVec3};
+use std::sync::Arc;
+
+use glam::{DMat3, DVec2, DVec3};
 
 use crate::lighting::{self, Material, SceneUniforms, Shader};
 use crate::scene::{ColorEncoding, Interpolation, Scene};
@@ -16,6 +18,7 @@ use crate::scene::{ColorEncoding, Interpolation, Scene};
 pub mod exact;
 mod rays;
 mod shapes;
+mod texture;
 
 pub use exact::{standard_sample_positions, Exact, ExactImage};
 use rays::Rays;
@@ -28,6 +31,9 @@ struct WorldMesh {
     normals: Vec<DVec3>,
     /// Vertex colours (they multiply Ka, Kd and the surface colour); empty for none.
     colours: Vec<DVec3>,
+    /// A base colour texture and its coordinates, where the GPU draws one (Phong
+    /// interpolation).
+    texture: Option<(Arc<crate::model::texture::Texture>, Vec<DVec2>)>,
     indices: Vec<u32>,
     cull_back_faces: bool,
     /// det M < 0: the indices were rewound, which turns the face normals' cross product around.
@@ -55,6 +61,8 @@ pub struct Hit {
     /// Weights of the triangle's three vertices at the hit.
     pub barycentric: [f64; 3],
     pub front_facing: bool,
+    /// The image point whose ray made the hit (a texture's level of detail needs it).
+    pub image_point: (f64, f64),
 }
 
 pub struct Reference {
@@ -90,6 +98,11 @@ impl Reference {
                     positions,
                     normals,
                     colours: mesh.colours.iter().map(|c| DVec3::from_array(c.map(f64::from))).collect(),
+                    texture: object
+                        .texture
+                        .clone()
+                        .filter(|_| !mesh.uvs.is_empty() && scene.shading.interpolation == Interpolation::Phong)
+                        .map(|t| (t, mesh.uvs.iter().map(|uv| DVec2::new(uv[0] as f64, uv[1] as f64)).collect())),
                     indices,
                     cull_back_faces: mesh.closed && !object.lit_two_sided(&scene.shading),
                     mirrored,
@@ -159,6 +172,7 @@ impl Reference {
                     normal: object.normals[a] * w + object.normals[b] * u + object.normals[c] * v,
                     barycentric: [w, u, v],
                     front_facing,
+                    image_point: (x, y),
                 });
             }
         }
@@ -181,9 +195,19 @@ impl Reference {
         let colour = |i: usize| object.colours.get(i).copied();
         match self.interpolation {
             Interpolation::Phong => {
-                let interpolated = (!object.colours.is_empty())
+                let mut surface: Option<DVec3> = (!object.colours.is_empty())
                     .then(|| corners.iter().zip(hit.barycentric).map(|(&i, w)| w * object.colours[i as usize]).sum());
-                lit(hit.position, lighting::safe_normalize(hit.normal), interpolated)
+                if let Some((texture, uvs)) = &object.texture {
+                    let uv = corners.iter().zip(hit.barycentric).map(|(&i, w)| w * uvs[i as usize]).sum();
+                    let triangle = texture::Triangle {
+                        corners: [0, 1, 2].map(|k| object.positions[corners[k] as usize]),
+                        uvs: [0, 1, 2].map(|k| uvs[corners[k] as usize]),
+                    };
+                    let (x, y) = hit.image_point;
+                    let sampled = texture::sample(texture, &triangle, uv, &self.rays, x, y);
+                    surface = Some(surface.unwrap_or(DVec3::ONE) * sampled);
+                }
+                lit(hit.position, lighting::safe_normalize(hit.normal), surface)
             }
             Interpolation::Gouraud => corners
                 .iter()
@@ -263,4 +287,10 @@ pub fn encode(linear: DVec3, color: ColorEncoding) -> DVec3 {
 pub fn srgb_encode(linear: f64) -> f64 {
     let c = linear.clamp(0.0, 1.0);
     if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+}
+
+/// Its inverse, as sampling an `_SRGB` texture applies it to each texel.
+pub fn srgb_decode(encoded: f64) -> f64 {
+    let c = encoded.clamp(0.0, 1.0);
+    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
 }

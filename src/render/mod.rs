@@ -17,6 +17,7 @@ use crate::vk::{
 
 mod cull;
 mod frame;
+mod geometry;
 pub mod gpu;
 mod plan;
 mod plan_text;
@@ -58,6 +59,10 @@ struct PipelineKey {
     interpolation: Interpolation,
     specialization: [u32; 12],
     cull_back_faces: bool,
+    /// Vertex colours in binding 1 (else one white for all), and a base colour texture (its
+    /// coordinates in binding 2, its sampler in set 1).
+    vertex_colours: bool,
+    textured: bool,
 }
 
 /// Renders scenes offscreen on one Vulkan device. Render passes and pipelines are kept for the
@@ -71,6 +76,9 @@ pub struct Renderer {
     cache: PipelineCache,
     passes: HashMap<PassKey, Arc<RenderPass>>,
     pipeline_layout: Arc<PipelineLayout>,
+    /// Textured pipelines': the uniforms (set 0) and the base colour texture (set 1).
+    textured_layout: Arc<PipelineLayout>,
+    texture_layout: DescriptorSetLayout,
     set_layout: DescriptorSetLayout,
     device: Arc<Device>,
 }
@@ -87,6 +95,8 @@ impl Renderer {
             &[(vk::DescriptorType::UNIFORM_BUFFER, stages), (vk::DescriptorType::UNIFORM_BUFFER, stages)],
         )?;
         let pipeline_layout = Arc::new(PipelineLayout::new(&device, &[&set_layout])?);
+        let texture_layout = DescriptorSetLayout::new(&device, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)])?;
+        let textured_layout = Arc::new(PipelineLayout::new(&device, &[&set_layout, &texture_layout])?);
         let mut notes = Vec::new();
         let cache_file = options.pipeline_cache_dir.map(|dir| dir.join(format!("pipelines-{}.bin", device.pipeline_cache_uuid())));
         let saved = match &cache_file {
@@ -111,6 +121,8 @@ impl Renderer {
             cache,
             passes: HashMap::new(),
             pipeline_layout,
+            textured_layout,
+            texture_layout,
             set_layout,
             device,
         })
@@ -208,6 +220,8 @@ impl Renderer {
                 interpolation: plan.interpolation,
                 specialization: plan.specialization(index),
                 cull_back_faces: object.cull_back_faces,
+                vertex_colours: object.vertex_colours,
+                textured: object.textured,
             };
             let started = Instant::now();
             let (pipeline, compiled) = self.pipeline(key)?;
@@ -221,7 +235,9 @@ impl Renderer {
             host_read,
             device: &self.device,
             set_layout: &self.set_layout,
+            texture_layout: &self.texture_layout,
             pipeline_layout: &self.pipeline_layout,
+            textured_layout: &self.textured_layout,
             pass,
             pipelines,
             compile_time,
@@ -252,6 +268,7 @@ impl Renderer {
         let (vertex, geometry, fragment) = match key.interpolation {
             Interpolation::Flat => (shaders::FLAT_VERT, Some(shaders::FLAT_GEOM), shaders::FLAT_FRAG),
             Interpolation::Gouraud => (shaders::GOURAUD_VERT, None, shaders::GOURAUD_FRAG),
+            Interpolation::Phong if key.textured => (shaders::PHONG_TEXTURED_VERT, None, shaders::PHONG_TEXTURED_FRAG),
             Interpolation::Phong => (shaders::PHONG_VERT, None, shaders::PHONG_FRAG),
         };
         let position = (0, vk::Format::R32G32B32_SFLOAT, 0);
@@ -265,12 +282,14 @@ impl Renderer {
             specialization: &key.specialization,
             vertex_stride,
             // With vertex colours, one per vertex; without, one white for all (stride 0).
-            colour_stride: if key.specialization[11] != 0 { 12 } else { 0 },
+            colour_stride: if key.vertex_colours { 12 } else { 0 },
+            tex_coords: key.textured,
             attributes,
             cull_back_faces: key.cull_back_faces,
             depth_compare: key.pass.depth.then_some(vk::CompareOp::GREATER),
         };
-        let pipeline = Arc::new(GraphicsPipeline::new(&self.device, &self.pipeline_layout, &pass, Some(&self.cache), &desc)?);
+        let layout = if key.textured { &self.textured_layout } else { &self.pipeline_layout };
+        let pipeline = Arc::new(GraphicsPipeline::new(&self.device, layout, &pass, Some(&self.cache), &desc)?);
         self.pipelines.insert(key, Arc::clone(&pipeline));
         Ok((pipeline, true))
     }

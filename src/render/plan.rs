@@ -59,6 +59,11 @@ pub struct ObjectPlan {
     pub precise_specular: bool,
     /// The mesh has vertex colours (they multiply Ka, Kd and the surface colour).
     pub vertex_colours: bool,
+    /// It is drawn with its base colour texture (Phong interpolation: the texture multiplies
+    /// per fragment).
+    pub textured: bool,
+    /// Its texture's name (`/textures/0 (image 0, 512x512)`), where it has one.
+    pub texture: Option<String>,
 }
 
 /// A light slot of an object's pipeline: which of the scene's lights, and its kind (a
@@ -121,6 +126,8 @@ impl Plan {
                     two_sided,
                     precise_specular: precise_specular(model, &material),
                     vertex_colours: !mesh.colours.is_empty(),
+                    textured: object.texture.is_some() && !mesh.uvs.is_empty() && scene.shading.interpolation == Interpolation::Phong,
+                    texture: object.texture.as_ref().map(|t| t.label.clone()),
                 }
             })
             .collect();
@@ -191,7 +198,7 @@ impl Plan {
             *constant = if self.uber { 0 } else { slot.kind };
         }
         constants[10] = (self.uber || self.objects[object].precise_specular) as u32;
-        constants[11] = self.objects[object].vertex_colours as u32;
+        constants[11] = (self.objects[object].vertex_colours || self.objects[object].textured) as u32;
         constants
     }
 

@@ -91,7 +91,17 @@ impl Plan {
         } else {
             out.push("the depth attachment (one convex object, only its front faces drawn: nothing can hide anything)".into());
         }
-        out.push("texture coordinates and vertex colours (no shader reads them)".into());
+        for (index, object) in self.objects.iter().enumerate() {
+            if let (false, Some(texture)) = (object.textured, &object.texture) {
+                out.push(format!("the texture {texture} of object {} (textures are drawn with Phong interpolation)", index + 1));
+            }
+        }
+        if !self.objects.iter().any(|o| o.textured) {
+            out.push("texture coordinates and samplers (no object is drawn with a texture)".into());
+        }
+        if !self.objects.iter().any(|o| o.vertex_colours) {
+            out.push("vertex colours (no mesh has them: one white for all vertices)".into());
+        }
         out
     }
 
@@ -149,7 +159,10 @@ impl fmt::Display for Plan {
             writeln!(f, "  samples    {} (asked for {}; the most this device offers up to that)", self.samples, self.requested_samples)?;
         }
         let (vertex, geometry, fragment) = self.stages();
-        let stages = [Some(vertex), geometry, Some(fragment)].into_iter().flatten().collect::<Vec<_>>().join(" + ");
+        let mut stages = [Some(vertex), geometry, Some(fragment)].into_iter().flatten().collect::<Vec<_>>().join(" + ");
+        if self.objects.iter().any(|o| o.textured) {
+            stages += " (phong_textured.vert + phong_textured.frag for the textured objects)";
+        }
         writeln!(f, "  shading    {:?} model, {:?} interpolation", self.model, self.interpolation)?;
         let how = if self.uber {
             "uber: the light count and kinds from uniforms (--uber)"
@@ -171,6 +184,9 @@ impl fmt::Display for Plan {
             }
             if object.two_sided && !self.two_sided {
                 own.push("two-sided (its material)".to_string());
+            }
+            if let (true, Some(texture)) = (object.textured, &object.texture) {
+                own.push(format!("texture {texture}"));
             }
             let own = if own.is_empty() { String::new() } else { format!(", {}", own.join(", ")) };
             writeln!(f, "    {} {:<7} lights: {lights}{own}", index + 1, object.mesh)?;

@@ -11,7 +11,8 @@ use std::time::Duration;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use super::{gpu, Frame, ObjectPlan, Pixels, Plan, DEPTH_FORMAT};
+use super::geometry::{Geometry, Textured};
+use super::{gpu, Frame, Pixels, Plan, DEPTH_FORMAT};
 use crate::error::Result;
 use crate::lighting;
 use crate::scene::{Mesh, PixelFormat, Scene};
@@ -32,6 +33,8 @@ pub struct Prepared {
     timestamps: Option<Timestamps>,
     /// Where the frame is copied to for the host, unless the target is read in place.
     staging: Option<Buffer>,
+    /// Per object, its base colour texture where the plan draws one.
+    textures: Vec<Option<Textured>>,
     geometry: Vec<Geometry>,
     white: Buffer,
     uniforms: Uniforms,
@@ -39,6 +42,7 @@ pub struct Prepared {
     /// Per object, the pipeline it is drawn with.
     pipelines: Vec<Arc<GraphicsPipeline>>,
     pipeline_layout: Arc<PipelineLayout>,
+    textured_layout: Arc<PipelineLayout>,
     pass: Arc<RenderPass>,
     clear: [vk::ClearValue; 2],
     device: Arc<Device>,
@@ -50,7 +54,9 @@ pub(super) struct Parts<'a> {
     pub host_read: bool,
     pub device: &'a Arc<Device>,
     pub set_layout: &'a DescriptorSetLayout,
+    pub texture_layout: &'a DescriptorSetLayout,
     pub pipeline_layout: &'a Arc<PipelineLayout>,
+    pub textured_layout: &'a Arc<PipelineLayout>,
     pub pass: Arc<RenderPass>,
     pub pipelines: Vec<Arc<GraphicsPipeline>>,
     pub compile_time: Duration,
@@ -68,6 +74,16 @@ impl Prepared {
             .iter()
             .zip(&plan.objects)
             .map(|(mesh, object)| Geometry::new(device, &upload, &mut staging, mesh, object, plan.vertex_normals()))
+            .collect::<Result<Vec<_>>>()?;
+        let textures = scene
+            .objects
+            .iter()
+            .zip(meshes)
+            .zip(&plan.objects)
+            .map(|((object, mesh), object_plan)| match (&object.texture, object_plan.textured) {
+                (Some(texture), true) => Textured::new(device, parts.texture_layout, texture, mesh, &upload, &mut staging).map(Some),
+                _ => Ok(None),
+            })
             .collect::<Result<Vec<_>>>()?;
         // Binding 1 for meshes without vertex colours: one white, read by every vertex.
         let white = Buffer::device_local(device, "white", vk::BufferUsageFlags::VERTEX_BUFFER, &[[1.0f32; 3]], &upload, &mut staging)?;
@@ -92,12 +108,14 @@ impl Prepared {
             commands: Mutex::new(upload),
             timestamps: Timestamps::new(device)?,
             staging,
+            textures,
             geometry,
             white,
             uniforms,
             target,
             pipelines: parts.pipelines,
             pipeline_layout: Arc::clone(parts.pipeline_layout),
+            textured_layout: Arc::clone(parts.textured_layout),
             pass: parts.pass,
             clear,
             device: Arc::clone(device),
@@ -136,16 +154,21 @@ impl Prepared {
             raw.cmd_set_scissor(cmd, 0, &[vk::Rect2D { offset: vk::Offset2D::default(), extent }]);
             for (i, (geometry, pipeline)) in self.geometry.iter().zip(&self.pipelines).enumerate() {
                 raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
-                raw.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    self.pipeline_layout.raw,
-                    0,
-                    &[self.uniforms.pool.sets[i]],
-                    &[],
-                );
+                let uniforms = self.uniforms.pool.sets[i];
                 let colours = geometry.colours.as_ref().unwrap_or(&self.white);
-                raw.cmd_bind_vertex_buffers(cmd, 0, &[geometry.vertices.raw, colours.raw], &[0, 0]);
+                match &self.textures[i] {
+                    Some(textured) => {
+                        let (layout, sets) = (self.textured_layout.raw, [uniforms, textured.pool.sets[0]]);
+                        raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &sets, &[]);
+                        let buffers = [geometry.vertices.raw, colours.raw, textured.tex_coords.raw];
+                        raw.cmd_bind_vertex_buffers(cmd, 0, &buffers, &[0, 0, 0]);
+                    }
+                    None => {
+                        let layout = self.pipeline_layout.raw;
+                        raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[uniforms], &[]);
+                        raw.cmd_bind_vertex_buffers(cmd, 0, &[geometry.vertices.raw, colours.raw], &[0, 0]);
+                    }
+                }
                 raw.cmd_bind_index_buffer(cmd, geometry.indices.raw, 0, vk::IndexType::UINT32);
                 raw.cmd_draw_indexed(cmd, geometry.count, 1, 0, 0, 0);
             }
@@ -276,47 +299,5 @@ impl Uniforms {
             let block = gpu::ObjectBlock::new(object, view_projection, scene.camera.eye, &material, ambient);
             self.objects.write((i as u64 * self.object_stride) as usize, bytemuck::bytes_of(&block));
         }
-    }
-}
-
-/// One object's vertex and index buffers.
-struct Geometry {
-    vertices: Buffer,
-    /// The vertex colours (binding 1), where the mesh has them.
-    colours: Option<Buffer>,
-    indices: Buffer,
-    count: u32,
-}
-
-impl Geometry {
-    /// Positions with normals, or (flat shading) positions only; indices rewound for mirrors.
-    /// The buffers are device-local, their copies recorded into `upload` from staging buffers
-    /// pushed to `staging` (which must live until `upload` has run).
-    fn new(
-        device: &Arc<Device>,
-        upload: &Commands,
-        staging: &mut Vec<Buffer>,
-        mesh: &Mesh,
-        object: &ObjectPlan,
-        normals: bool,
-    ) -> Result<Self> {
-        let mut indices = mesh.indices.clone();
-        if object.flip_winding {
-            indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
-        }
-        let usage = vk::BufferUsageFlags::VERTEX_BUFFER;
-        let vertices = if normals {
-            Buffer::device_local(device, "vertices", usage, &mesh.interleaved(), upload, staging)?
-        } else {
-            Buffer::device_local(device, "positions", usage, &mesh.positions, upload, staging)?
-        };
-        let colours = if mesh.colours.is_empty() {
-            None
-        } else {
-            Some(Buffer::device_local(device, "vertex colours", usage, &mesh.colours, upload, staging)?)
-        };
-        let count = indices.len() as u32;
-        let indices = Buffer::device_local(device, "indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices, upload, staging)?;
-        Ok(Geometry { vertices, colours, indices, count })
     }
 }

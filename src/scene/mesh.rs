@@ -14,6 +14,8 @@ pub struct Mesh {
     /// Per vertex, a colour that multiplies Ka, Kd and the surface colour (glTF COLOR_0);
     /// empty for none.
     pub colours: Vec<[f32; 3]>,
+    /// Per vertex, the texture coordinates a base colour texture reads; empty for none.
+    pub uvs: Vec<[f32; 2]>,
     pub indices: Vec<u32>,
     /// Closed (watertight): back faces are never visible from outside, so they can be culled.
     pub closed: bool,

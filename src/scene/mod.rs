@@ -336,6 +336,8 @@ pub struct Object {
     pub two_sided: bool,
     /// Drawn unlit whatever the scene's model (a glTF material with `KHR_materials_unlit`).
     pub unlit: bool,
+    /// A base colour texture (a glTF material's): it multiplies Ka, Kd and the surface colour.
+    pub texture: Option<Arc<crate::model::texture::Texture>>,
 }
 
 impl Object {

@@ -48,6 +48,14 @@ impl StudyScene {
             .into_iter()
             .map(|path| {
                 let scene = crate::scene::from_path(&path)?;
+                // The exact reference hits a glTF mesh's triangles but does not sample textures.
+                if scene.objects.iter().any(|o| o.texture.is_some()) {
+                    return Err(Error::Model {
+                        path: path.display().to_string(),
+                        pointer: String::new(),
+                        message: "a textured glTF material: the study's exact reference does not sample textures (give the object a `material` to study it untextured)".into(),
+                    });
+                }
                 let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
                 Ok(StudyScene { name, path, scene })
             })

@@ -1,10 +1,10 @@
-//! Descriptor set layouts and pools for uniform (and storage) buffers.
+//! Descriptor set layouts and pools for uniform (and storage) buffers and sampled textures.
 
 use std::sync::Arc;
 
 use ash::vk;
 
-use super::{Buffer, Device};
+use super::{Buffer, Device, Texture};
 use crate::error::{Result, VkResultExt};
 
 pub struct DescriptorSetLayout {
@@ -14,7 +14,7 @@ pub struct DescriptorSetLayout {
 }
 
 impl DescriptorSetLayout {
-    /// One binding per entry, numbered from 0, each a single buffer descriptor.
+    /// One binding per entry, numbered from 0, each a single descriptor.
     pub fn new(device: &Arc<Device>, bindings: &[(vk::DescriptorType, vk::ShaderStageFlags)]) -> Result<Self> {
         let raw_bindings: Vec<_> = bindings
             .iter()
@@ -84,6 +84,24 @@ impl DescriptorPool {
             .collect();
         // SAFETY: the set is not in use by the GPU while it is written (recorded later).
         unsafe { self.device.raw.update_descriptor_sets(&writes, &[]) };
+    }
+}
+
+impl DescriptorPool {
+    /// Points binding 0 of set `set` at `texture` (a combined image sampler).
+    pub fn write_texture(&self, layout: &DescriptorSetLayout, set: usize, texture: &Texture) {
+        let info = [vk::DescriptorImageInfo {
+            sampler: texture.sampler,
+            image_view: texture.view,
+            image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        }];
+        let write = vk::WriteDescriptorSet::default()
+            .dst_set(self.sets[set])
+            .dst_binding(0)
+            .descriptor_type(layout.types[0])
+            .image_info(&info);
+        // SAFETY: the set is not in use by the GPU while it is written (recorded later).
+        unsafe { self.device.raw.update_descriptor_sets(&[write], &[]) };
     }
 }
 

@@ -16,6 +16,7 @@ pub mod instance;
 pub mod pass;
 pub mod pipeline;
 pub mod shaders;
+pub mod texture;
 
 pub use buffer::Buffer;
 pub use cache::PipelineCache;
@@ -25,4 +26,5 @@ pub use device::{Device, DeviceKind};
 pub use image::Image;
 pub use instance::{Instance, Validation, ValidationLog};
 pub use pass::{Framebuffer, RenderPass};
+pub use texture::{SamplerDesc, Texture};
 pub use pipeline::{ComputePipeline, GraphicsPipeline, GraphicsPipelineDesc, PipelineLayout};

@@ -83,6 +83,8 @@ pub struct GraphicsPipelineDesc<'a> {
     pub vertex_stride: u32,
     /// The stride of binding 1, the vertex colours at location 2 (0: one colour for all).
     pub colour_stride: u32,
+    /// Texture coordinates at location 3, binding 2 (textured pipelines).
+    pub tex_coords: bool,
     /// (location, format, offset) of each vertex attribute in binding 0.
     pub attributes: &'a [(u32, vk::Format, u32)],
     pub cull_back_faces: bool,
@@ -121,17 +123,21 @@ impl GraphicsPipeline {
                     .specialization_info(&spec_info)
             })
             .collect();
-        let bindings = [
+        let mut bindings = vec![
             vk::VertexInputBindingDescription { binding: 0, stride: desc.vertex_stride, input_rate: vk::VertexInputRate::VERTEX },
             vk::VertexInputBindingDescription { binding: 1, stride: desc.colour_stride, input_rate: vk::VertexInputRate::VERTEX },
         ];
         let colour = vk::VertexInputAttributeDescription { location: 2, binding: 1, format: vk::Format::R32G32B32_SFLOAT, offset: 0 };
-        let attributes: Vec<_> = desc
+        let mut attributes: Vec<_> = desc
             .attributes
             .iter()
             .map(|&(location, format, offset)| vk::VertexInputAttributeDescription { location, binding: 0, format, offset })
             .chain([colour])
             .collect();
+        if desc.tex_coords {
+            bindings.push(vk::VertexInputBindingDescription { binding: 2, stride: 8, input_rate: vk::VertexInputRate::VERTEX });
+            attributes.push(vk::VertexInputAttributeDescription { location: 3, binding: 2, format: vk::Format::R32G32_SFLOAT, offset: 0 });
+        }
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&bindings)
             .vertex_attribute_descriptions(&attributes);

@@ -135,11 +135,15 @@ pub fn check_agreement(a: Agreement, tolerance: f64, min_pixels: usize) -> Agree
 }
 
 /// Checks a render against the f64 twin at interior pixels within 2/255 (away from the edges of
-/// flat and toon shading, which are discontinuous by design; see tests/models.rs).
+/// flat and toon shading, which are discontinuous by design; see tests/models.rs), or 6/255
+/// where a texture is drawn.
 pub fn check_against_twin(scene: &Scene, frame: &Frame, step: u32) -> Agreement {
     use vkshade::scene::{Interpolation, Model};
     let discontinuous = scene.shading.interpolation == Interpolation::Flat || scene.shading.model == Model::Toon;
-    if discontinuous {
+    if scene.objects.iter().any(|o| o.texture.is_some()) {
+        // A texture's level of detail is the GPU's own approximation (tests/gltf.rs).
+        check_agreement(agreement(scene, frame, step), 6.0, 100)
+    } else if discontinuous {
         check_agreement(agreement_away_from_edges(scene, frame, step), 2.0, 100)
     } else {
         assert_agrees(scene, frame, step, 2.0, 100)

@@ -66,6 +66,7 @@ impl Context<'_> {
             placement: DMat4::IDENTITY,
             two_sided: false,
             unlit: false,
+            texture: None,
         }])
     }
 
@@ -79,7 +80,9 @@ impl Context<'_> {
             Some(n) => Some(self.integer(&Some(n.clone()), 0, 0, i64::from(u32::MAX), "scene")? as usize),
             None => None,
         };
-        let options = LoadOptions { node: raw.node.as_ref().map(|n| n.get_ref().clone()), scene, ..self.models.clone() };
+        // A material named in the scene replaces the file's: their textures are not read.
+        let textures = raw.material.is_none();
+        let options = LoadOptions { node: raw.node.as_ref().map(|n| n.get_ref().clone()), scene, textures, ..self.models.clone() };
         let file = Path::new(self.path).parent().unwrap_or(Path::new("")).join(raw.mesh.get_ref());
         let key = (file.clone(), options.node.clone(), scene);
         let cached = self.loaded.borrow().get(&key).cloned();
@@ -115,6 +118,7 @@ impl Context<'_> {
                     placement: instance.transform,
                     two_sided: instance.double_sided,
                     unlit: instance.unlit && chosen.is_none(),
+                    texture: instance.texture.clone(),
                 }
             })
             .collect())

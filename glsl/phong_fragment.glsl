@@ -1,0 +1,27 @@
+// Phong shading (per fragment): the illumination model at every fragment, from the
+// interpolated normal; with TEXTURED defined, the base colour texture (sRGB, decoded to linear
+// by the sampler) times the vertex colour multiplies Ka, Kd and the surface colour.
+// phong.frag and phong_textured.frag are this.
+#include "lighting.glsl"
+
+layout(location = 0) in vec3 vPosition;
+layout(location = 1) in vec3 vNormal;
+layout(location = 2) in vec3 vColour;
+#ifdef TEXTURED
+layout(location = 3) in vec2 vTexCoord;
+layout(set = 1, binding = 0) uniform sampler2D uBaseColour;
+#endif
+
+layout(location = 0) out vec4 fColor;
+
+void main() {
+    // Interpolation shortens the normal: it must be normalised again.
+    vec3 n = safe_normalize(vNormal);
+    if (TWO_SIDED && !gl_FrontFacing) n = -n;
+    vec3 v = safe_normalize(uViewpoint - vPosition);
+    if (VERTEX_COLOUR) gSurface = vColour;
+#ifdef TEXTURED
+    gSurface *= texture(uBaseColour, vTexCoord).rgb;
+#endif
+    fColor = vec4(illuminate(vPosition, n, v), 1.0);
+}
