@@ -123,6 +123,7 @@ fn a_scene_file_places_parts_of_a_model_and_overrides_its_material() {
     let whole = scene("mesh = \"real/OrientationTest.glb\"").unwrap();
     let arrow = scene("mesh = \"real/OrientationTest.glb\"\nnode = \"ArrowX1\"").unwrap();
     assert!(!arrow.objects.is_empty() && arrow.objects.len() < whole.objects.len(), "{} of {}", arrow.objects.len(), whole.objects.len());
+    assert!(arrow.notes.iter().any(|n| n.contains("primitives and 0 of its 0 images are not drawn here: not read")), "{:?}", arrow.notes);
     let truck = scene("mesh = \"real/CesiumMilkTruck.glb\"").unwrap();
     let e = scene("mesh = \"real/CesiumMilkTruck.glb\"\nnode = \"Nope\"").unwrap_err().to_string();
     assert!(e.contains("scene.toml:9:8:") && e.contains("no node named \"Nope\""), "{e}");
@@ -208,6 +209,12 @@ fn broken_files_are_refused_with_where_they_are_wrong() {
         })
     };
     refused(d, &nan, "/accessors/0: position 0 is not finite");
+    // Each node the child of the one before, twice over: 2^20 instances of the last.
+    let nodes: Vec<String> = (0..20).map(|i| format!(r#"{{"children": [{0}, {0}]}}"#, i + 1)).chain([r#"{"mesh": 0}"#.to_string()]).collect();
+    let shared = crafted(d, "shared.gltf", |j| j.replace(r#""nodes": [{"mesh": 0}]"#, &format!(r#""nodes": [{}]"#, nodes.join(", "))));
+    refused(d, &shared, "the hierarchy draws more than 100000 nodes");
+    let cycle = crafted(d, "cycle.gltf", |j| j.replace(r#""nodes": [{"mesh": 0}]"#, r#""nodes": [{"mesh": 0, "children": [1]}, {"children": [0]}]"#));
+    refused(d, &cycle, "/nodes/");
 }
 
 #[test]

@@ -290,6 +290,15 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
     if instances.is_empty() {
         return Err(fail.at(&format!("/scenes/{}", scene.index()), "nothing to draw: no triangles in the chosen nodes"));
     }
+    let drawn_meshes = meshes.len();
+    let (all_meshes, all_images) = (document.meshes().map(|m| m.primitives().len()).sum::<usize>(), document.images().len());
+    if drawn_meshes < all_meshes || textures.len() < all_images {
+        notes.push(format!(
+            "{} of the file's {all_meshes} primitives and {} of its {all_images} images are not drawn here: not read",
+            all_meshes - drawn_meshes,
+            all_images.saturating_sub(textures.len())
+        ));
+    }
     if document.skins().len() > 0 {
         notes.push("skins: drawn in the static pose (no skinning)".into());
     }

@@ -53,15 +53,25 @@ pub(super) struct Walk<'a> {
 /// The deepest node hierarchy followed (a deeper one is taken for a cycle or an attack).
 const MAX_DEPTH: usize = 256;
 
+/// The most node instances a scene may have, counting a node once under each parent.
+const MAX_VISITS: usize = 100_000;
+
 /// Walks `scene` from its roots, depth first, up to [`MAX_DEPTH`].
 pub(super) fn walk<'a>(scene: &gltf::Scene<'a>, options: &LoadOptions, fail: &Failure) -> Result<Walk<'a>, crate::Error> {
     let mut drawn: Vec<(gltf::Node, DMat4)> = Vec::new();
     let mut stack: Vec<(gltf::Node, DMat4, usize, bool)> = scene.nodes().map(|n| (n, DMat4::IDENTITY, 0, options.node.is_none())).collect();
     let mut found = options.node.is_none();
     let (mut cameras, mut lights) = (Vec::new(), Vec::new());
+    let mut visits = 0usize;
     while let Some((node, parent, depth, chosen)) = stack.pop() {
         if depth > MAX_DEPTH {
             return Err(fail.at(&format!("/nodes/{}", node.index()), format!("node hierarchy deeper than {MAX_DEPTH} (a cycle?)")));
+        }
+        // A node that is the child of many nodes is drawn under each: a few levels of that
+        // multiply into more draws than any scene needs.
+        visits += 1;
+        if visits > MAX_VISITS {
+            return Err(fail.at(&format!("/nodes/{}", node.index()), format!("the hierarchy draws more than {MAX_VISITS} nodes (nodes shared by many parents?)")));
         }
         let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
         if !local.is_finite() {
