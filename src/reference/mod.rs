@@ -139,27 +139,14 @@ impl Reference {
             }
             for (triangle, t) in object.indices.chunks_exact(3).enumerate() {
                 let [a, b, c] = [t[0], t[1], t[2]].map(|i| i as usize);
-                let (p0, p1, p2) = (object.positions[a], object.positions[b], object.positions[c]);
-                let (e1, e2) = (p1 - p0, p2 - p0);
-                let geometric = e1.cross(e2);
-                let front_facing = geometric.dot(dir) < 0.0;
+                let corners = [object.positions[a], object.positions[b], object.positions[c]];
+                let front_facing = (corners[1] - corners[0]).cross(corners[2] - corners[0]).dot(dir) < 0.0;
                 if object.cull_back_faces && !front_facing {
                     continue;
                 }
-                // Möller-Trumbore.
-                let pvec = dir.cross(e2);
-                let det = e1.dot(pvec);
-                if det.abs() < 1e-300 {
+                let Some((depth, u, v)) = rays::triangle_plane(origin, dir, corners).filter(|&(_, u, v)| rays::inside(u, v)) else {
                     continue;
-                }
-                let tvec = origin - p0;
-                let u = tvec.dot(pvec) / det;
-                let qvec = tvec.cross(e1);
-                let v = dir.dot(qvec) / det;
-                if u < 0.0 || v < 0.0 || u + v > 1.0 {
-                    continue;
-                }
-                let depth = e2.dot(qvec) / det;
+                };
                 if depth < self.rays.near || depth > self.rays.far || best.is_some_and(|h| h.depth <= depth) {
                     continue;
                 }

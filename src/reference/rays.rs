@@ -63,3 +63,23 @@ impl Rays {
         (2.0 * x / self.width - 1.0, 2.0 * y / self.height - 1.0)
     }
 }
+
+/// Where the ray `origin + t dir` meets the plane of the triangle (a, b, c) (Moller-Trumbore, in
+/// f64): `(t, u, v)`, the point being `a (1 - u - v) + b u + c v` (inside the triangle where u,
+/// v >= 0 and u + v <= 1); None where the ray runs along the plane.
+pub(crate) fn triangle_plane(origin: DVec3, dir: DVec3, [a, b, c]: [DVec3; 3]) -> Option<(f64, f64, f64)> {
+    let (e1, e2) = (b - a, c - a);
+    let p = dir.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-300 {
+        return None;
+    }
+    let s = origin - a;
+    let q = s.cross(e1);
+    Some((e2.dot(q) / det, s.dot(p) / det, dir.dot(q) / det))
+}
+
+/// Whether the barycentric (u, v) of [`triangle_plane`] lies in the triangle.
+pub(crate) fn inside(u: f64, v: f64) -> bool {
+    u >= 0.0 && v >= 0.0 && u + v <= 1.0
+}

@@ -43,24 +43,15 @@ fn triangles(mesh: &Mesh, o: DVec3, d: DVec3, hits: &mut Vec<ShapeHit>) {
     let p = |i: u32| DVec3::from_array(mesh.positions[i as usize].map(f64::from));
     let n = |i: u32| DVec3::from_array(mesh.normals[i as usize].map(f64::from));
     for t in mesh.indices.chunks_exact(3) {
-        let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
-        let (e1, e2) = (b - a, c - a);
-        let q = d.cross(e2);
-        let det = e1.dot(q);
-        if det == 0.0 {
+        let corners = [p(t[0]), p(t[1]), p(t[2])];
+        let Some((depth, u, v)) = super::rays::triangle_plane(o, d, corners).filter(|&(_, u, v)| super::rays::inside(u, v)) else {
             continue;
-        }
-        let s = o - a;
-        let u = s.dot(q) / det;
-        let r = s.cross(e1);
-        let v = d.dot(r) / det;
-        if u < 0.0 || v < 0.0 || u + v > 1.0 {
-            continue;
-        }
+        };
         let normal = n(t[0]) * (1.0 - u - v) + n(t[1]) * u + n(t[2]) * v;
         let c = |i: u32| DVec3::from_array(mesh.colours[i as usize].map(f64::from));
         let colour = (!mesh.colours.is_empty()).then(|| c(t[0]) * (1.0 - u - v) + c(t[1]) * u + c(t[2]) * v);
-        hits.push(ShapeHit { t: e2.dot(r) / det, normal, patch: 0, front: Some(e1.cross(e2)), colour });
+        let front = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
+        hits.push(ShapeHit { t: depth, normal, patch: 0, front: Some(front), colour });
     }
 }
 

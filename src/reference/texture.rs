@@ -19,17 +19,7 @@ impl Triangle {
     /// The texture coordinates where the ray through image point (x, y) meets the triangle's
     /// plane (outside the triangle too), if it does.
     fn uv_at(&self, rays: &Rays, x: f64, y: f64) -> Option<DVec2> {
-        let (origin, dir) = (rays.origin(x, y), rays.dir(x, y));
-        let [a, b, c] = self.corners;
-        let (e1, e2) = (b - a, c - a);
-        let q = dir.cross(e2);
-        let det = e1.dot(q);
-        if det.abs() < 1e-300 {
-            return None;
-        }
-        let s = origin - a;
-        let u = s.dot(q) / det;
-        let v = dir.dot(s.cross(e1)) / det;
+        let (_, u, v) = super::rays::triangle_plane(rays.origin(x, y), rays.dir(x, y), self.corners)?;
         Some(self.uvs[0] * (1.0 - u - v) + self.uvs[1] * u + self.uvs[2] * v)
     }
 }
