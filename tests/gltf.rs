@@ -75,6 +75,9 @@ fn every_good_model_matches_the_twin_in_silhouette_and_shading() {
         let (max, mean) = if textured { (6.0, 0.5) } else { (2.0, 0.5) };
         assert!(agreement.max <= max, "{name}: GPU differs from the twin by {:.2}/255 at {:?}", agreement.max, agreement.worst);
         assert!(agreement.mean <= mean, "{name}: GPU differs from the twin by {:.3}/255 on average", agreement.mean);
+        // And the picture the twin agreed with is kept: tests/golden/gltf_NAME.png.
+        let stem = Path::new(name).file_stem().unwrap().to_string_lossy().replace('-', "_");
+        common::golden::compare(&format!("gltf_{stem}"), &frame);
     }
 }
 
@@ -460,4 +463,41 @@ fn a_texture_is_the_right_way_up_sampled_and_wrapped_as_its_sampler_says() {
     let Some(renderer) = common::renderer() else { return };
     let frame = common::render_clean(renderer, &scene);
     common::assert_agrees(&scene, &frame, 3, 1.0, 500);
+}
+
+#[test]
+fn punctual_lights_map_to_the_lectures_lights() {
+    // LightsSpot: SpotRed at (2, 5, 0), turned -90 degrees about X (so its -Z points down),
+    // colour (0.8, 0, 0), 450 cd, cones 0.314 and 0.524 rad (18 and 30 degrees).
+    let file = models().join("real/LightsSpot/LightsSpot.gltf");
+    let text = vkshade::scene::model_scene_text(&file, None, &Default::default()).unwrap();
+    let scene = vkshade::scene::from_str(&text, &file.display().to_string()).unwrap();
+    assert_eq!(scene.lights.len(), 3);
+    let red = &scene.lights[0];
+    let vkshade::scene::LightKind::Spot { position, direction, cone } = red.kind else { panic!("{:?}", red.kind) };
+    assert!(position.distance(glam::DVec3::new(2.0, 5.0, 0.0)) < 1e-6, "{position}");
+    assert!(direction.normalize().distance(glam::DVec3::NEG_Y) < 1e-6, "{direction}");
+    let vkshade::scene::Cone::InnerOuter { inner, outer } = cone else { panic!("{cone:?}") };
+    assert!((inner - 18.0).abs() < 1e-4 && (outer - 30.0).abs() < 1e-4, "{inner} {outer}");
+    let intensity = 0.8 * 450.0 / (4.0 * std::f64::consts::PI);
+    assert!((red.diffuse.x - intensity).abs() < 1e-4 && red.diffuse.y == 0.0, "{}", red.diffuse);
+    assert_eq!(red.specular, red.diffuse);
+    assert_eq!(red.attenuation, glam::DVec3::new(0.0, 0.0, 1.0));
+    assert!(text.contains("\"SpotBlue\"; its range 40.0 is not a window here"), "{text}");
+
+    // More lights than a scene holds: an error naming the count.
+    let dir = tempfile::tempdir().unwrap();
+    let lights: Vec<String> = (0..8).map(|_| r#"{"type": "point", "intensity": 1.0}"#.to_string()).collect();
+    let holders: Vec<String> = (0..8).map(|i| format!(r#"{{"extensions": {{"KHR_lights_punctual": {{"light": {i}}}}}}}"#)).collect();
+    let many = crafted(dir.path(), "many.gltf", |j| {
+        j.replace(r#""nodes": [{"mesh": 0}]"#, &format!(r#""nodes": [{{"mesh": 0}}, {}]"#, holders.join(", ")))
+            .replace(r#""scenes": [{"nodes": [0]}]"#, r#""scenes": [{"nodes": [0, 1, 2, 3, 4, 5, 6, 7, 8]}]"#)
+            .replacen('{', &format!(r#"{{"extensionsUsed": ["KHR_lights_punctual"], "extensions": {{"KHR_lights_punctual": {{"lights": [{}]}}}}, "#, lights.join(", ")), 1)
+    });
+    // (Only a scene made from the file takes its lights; a scene file that uses its meshes has
+    // its own.)
+    let out = vkshade(dir.path(), &["render", many.to_str().unwrap(), "-o", "out.png"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("many.gltf: 8 lights; vkshade lights at most 7"), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!dir.path().join("out.png").exists());
 }

@@ -2,6 +2,8 @@
 //! against the f64 reference, and golden images.
 #![allow(dead_code)]
 
+pub mod golden;
+
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Once};
