@@ -89,7 +89,7 @@ impl Exact {
                 world_to_object: object.model_matrix().inverse(),
                 normal_matrix: object.normal_matrix(),
                 // As the GPU: closed meshes are back-face culled unless lit two-sided.
-                cull_back_faces: object.mesh().closed && !object.lit_two_sided(&scene.shading),
+                cull_back_faces: object.mesh.closed() && !object.lit_two_sided(&scene.shading),
                 material: Material::from_scene(&object.material),
                 uniforms: SceneUniforms { MODEL: object.model(&scene.shading), ..uniforms.clone() },
                 two_sided: object.lit_two_sided(&scene.shading),

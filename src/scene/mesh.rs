@@ -149,6 +149,19 @@ mod tests {
     }
 
     #[test]
+    fn a_mesh_source_knows_whether_its_mesh_is_closed() {
+        use crate::scene::MeshSource;
+        for (source, mesh) in [
+            (MeshSource::Sphere, Mesh::sphere(8)),
+            (MeshSource::Cube, Mesh::cube()),
+            (MeshSource::Plane, Mesh::plane(2)),
+            (MeshSource::Torus, Mesh::torus(8)),
+        ] {
+            assert_eq!(source.closed(), mesh.closed, "{}", source.name());
+        }
+    }
+
+    #[test]
     fn sphere_counts_and_winding() {
         let m = Mesh::sphere(16);
         assert_eq!(m.positions.len(), 17 * 9);

@@ -305,6 +305,15 @@ impl MeshSource {
         }
     }
 
+    /// Whether its back faces are never to be drawn (`Mesh::closed`), known without building it.
+    pub fn closed(&self) -> bool {
+        match self {
+            MeshSource::Sphere | MeshSource::Cube | MeshSource::Torus => true,
+            MeshSource::Plane => false,
+            MeshSource::Model(data) => data.mesh.closed,
+        }
+    }
+
     /// The fewest `segments` the mesh can be built with (the cube ignores them).
     pub fn min_segments(&self) -> u32 {
         match self {
