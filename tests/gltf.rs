@@ -142,16 +142,18 @@ fn a_scene_file_places_parts_of_a_model_and_overrides_its_material() {
     assert!(truck.notes.iter().any(|n| n.contains("static pose")), "{:?}", truck.notes);
 }
 
+/// The one triangle's buffer: positions (0, 0, 0), (1, 0, 0), (0, 1, 0) in bytes 0..36, then
+/// u16 indices 0, 1, 2 and a pad in 36..44.
+fn triangle_bytes() -> Vec<u8> {
+    let positions = [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0].map(f32::to_le_bytes);
+    let indices = [0u16, 1, 2, 0].map(u16::to_le_bytes);
+    positions.iter().flatten().chain(indices.iter().flatten()).copied().collect()
+}
+
 /// Writes a glTF file of one triangle into `dir`, with `edit` applied to its JSON text.
 fn crafted(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
     use base64::Engine as _;
-    let mut buffer = Vec::new();
-    for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
-        buffer.extend(v.to_le_bytes());
-    }
-    for i in [0u16, 1, 2, 0] {
-        buffer.extend(i.to_le_bytes());
-    }
+    let buffer = triangle_bytes();
     let data = base64::engine::general_purpose::STANDARD.encode(&buffer);
     let json = format!(
         r#"{{"asset": {{"version": "2.0"}}, "scene": 0, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
@@ -289,13 +291,7 @@ fn unlit_and_double_sided_materials_are_the_objects_own() {
 #[test]
 fn sparse_accessors_replace_the_elements_they_name() {
     use base64::Engine as _;
-    let mut buffer = Vec::new();
-    for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
-        buffer.extend(v.to_le_bytes());
-    }
-    for i in [0u16, 1, 2, 0] {
-        buffer.extend(i.to_le_bytes());
-    }
+    let mut buffer = triangle_bytes();
     // Sparse: element 1 becomes (2, 0, 0).
     buffer.extend([1u16, 0].iter().flat_map(|i| i.to_le_bytes()));
     for v in [2.0f32, 0.0, 0.0] {
@@ -345,13 +341,7 @@ fn a_files_orthographic_camera_is_its_scenes() {
 #[test]
 fn vertex_colours_multiply_the_material() {
     use base64::Engine as _;
-    let mut buffer = Vec::new();
-    for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
-        buffer.extend(v.to_le_bytes());
-    }
-    for i in [0u16, 1, 2, 0] {
-        buffer.extend(i.to_le_bytes());
-    }
+    let mut buffer = triangle_bytes();
     // COLOR_0 as normalized u8 RGBA: half red, full green, a quarter blue, at every vertex.
     for _ in 0..3 {
         buffer.extend([128u8, 255, 64, 255]);
