@@ -36,4 +36,6 @@ void main() {
     put3(uMaterial.surfaceColour);
     put3(uAmbient);
     put3(uAmbientKa);
+    for (int i = 0; i < MAX_LIGHTS; i++) put3(uKdLd[i]);
+    for (int i = 0; i < MAX_LIGHTS; i++) put3(uKsLs[i]);
 }

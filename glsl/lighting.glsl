@@ -104,6 +104,9 @@ layout(std140, set = 0, binding = 1) uniform ObjectBlock {
     Material uMaterial;
     vec3     uAmbient;            // Ke + Ka I_a' + the sum of Ka La over every light, in f64
     vec3     uAmbientKa;          // the same without Ke: what a vertex colour multiplies
+    // Kd Ld and Ks Ls for each light slot, multiplied once on the CPU rather than per point.
+    vec3     uKdLd[MAX_LIGHTS];
+    vec3     uKsLs[MAX_LIGHTS];
 };
 
 // The vertex colour at the point being lit (VERTEX_COLOUR), set by the stage before it lights.
@@ -204,7 +207,8 @@ float specular_factor(vec3 l, vec3 n, vec3 v) {
     return PRECISE_SPECULAR ? pow_cos(r, v, uMaterial.shininess) : clamped_pow(dot(r, v), uMaterial.shininess);
 }
 
-// Ia = Ka La, Id = Kd Ld max(l.n, 0), Is = Ks Ls (specular factor), for the unit vector l to light i.
+// Ia = Ka La, Id = Kd Ld max(l.n, 0), Is = Ks Ls (specular factor), for the unit vector l to light i
+// (Kd Ld and Ks Ls from the object block: see uKdLd).
 void phong_terms(int i, vec3 l, vec3 n, vec3 v, out vec3 Ia, out vec3 Id, out vec3 Is) {
     float dotLN = dot(l, n);
     float diffuseFactor = max(dotLN, 0.0);
@@ -213,13 +217,13 @@ void phong_terms(int i, vec3 l, vec3 n, vec3 v, out vec3 Ia, out vec3 Id, out ve
         diffuseFactor = floor(diffuseFactor * uNumOfThresholds) / uNumOfThresholds;
     }
     Ia = FOLDED_AMBIENT ? vec3(0.0) : uLight[i].La * material_Ka();
-    Id = uLight[i].Ld * material_Kd() * diffuseFactor;
+    Id = (VERTEX_COLOUR ? uKdLd[i] * gSurface : uKdLd[i]) * diffuseFactor;
     Is = vec3(0.0);
     // The slide lets specular leak onto the side facing away from the light: gate it on l.n > 0.
     if (dotLN > 0.0 && (light_kind(i) & KIND_NO_SPECULAR) == 0) {
         float specularFactor = specular_factor(l, n, v);
         if (MODEL != MODEL_TOON || specularFactor > uSpecularCutoff) {
-            Is = uLight[i].Ls * uMaterial.Ks * specularFactor;
+            Is = uKsLs[i] * specularFactor;
         }
     }
 }

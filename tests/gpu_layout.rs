@@ -69,6 +69,9 @@ fn uniform_blocks_round_trip_through_the_gpu() {
     };
     object.ambient = [n(), n(), n()];
     object.ambient_ka = [n(), n(), n()];
+    for slot in object.kd_ld.iter_mut().chain(&mut object.ks_ls) {
+        *slot = [n(), n(), n(), 0.0];
+    }
 
     // What the probe must see, in its write order.
     let mut want = Vec::new();
@@ -111,6 +114,9 @@ fn uniform_blocks_round_trip_through_the_gpu() {
     want.extend(m.surface_colour);
     want.extend(object.ambient);
     want.extend(object.ambient_ka);
+    for slot in object.kd_ld.iter().chain(&object.ks_ls) {
+        want.extend(&slot[..3]);
+    }
     assert_eq!(want.len(), probe::PROBE_LEN);
 
     let got = probe::read_back(renderer.device(), &lights, &object).expect("probe");

@@ -85,6 +85,9 @@ pub struct ObjectBlock {
     pub _pad1: f32,
     pub ambient_ka: [f32; 3],
     pub _pad2: f32,
+    /// Per light slot, Kd Ld and Ks Ls (a std140 vec3 array: 16 bytes an element).
+    pub kd_ld: [[f32; 4]; MAX_LIGHTS],
+    pub ks_ls: [[f32; 4]; MAX_LIGHTS],
 }
 
 const _: () = {
@@ -108,7 +111,9 @@ const _: () = {
     assert!(offset_of!(ObjectBlock, material) == 192);
     assert!(offset_of!(ObjectBlock, ambient) == 272);
     assert!(offset_of!(ObjectBlock, ambient_ka) == 288);
-    assert!(size_of::<ObjectBlock>() == 304);
+    assert!(offset_of!(ObjectBlock, kd_ld) == 304);
+    assert!(offset_of!(ObjectBlock, ks_ls) == 304 + 16 * MAX_LIGHTS);
+    assert!(size_of::<ObjectBlock>() == 304 + 32 * MAX_LIGHTS);
 };
 
 impl From<&lighting::Light> for LightStd140 {
@@ -218,14 +223,20 @@ impl ObjectBlock {
     /// there in f64, and the normal matrix is scaled to a largest entry of 1 (only its
     /// directions matter, and extreme scales would otherwise push normals towards f32's limits).
     /// `ambient`: all ambient light folded, with the emission; `ambient_ka`: without it (what
-    /// a vertex colour multiplies).
+    /// a vertex colour multiplies); `lights`: the object's light slots, for Kd Ld and Ks Ls.
     pub fn new(
         object: &Object,
         view_projection: DMat4,
         eye: DVec3,
         material: &lighting::Material,
         (ambient, ambient_ka): (DVec3, DVec3),
+        lights: &[&lighting::Light],
     ) -> Self {
+        let (mut kd_ld, mut ks_ls) = ([[0.0; 4]; MAX_LIGHTS], [[0.0; 4]; MAX_LIGHTS]);
+        for ((kd, ks), light) in kd_ld.iter_mut().zip(&mut ks_ls).zip(lights) {
+            *kd = (material.Kd * light.Ld).as_vec3().extend(0.0).to_array();
+            *ks = (material.Ks * light.Ls).as_vec3().extend(0.0).to_array();
+        }
         let (model, normal) = (object.model_matrix(), object.normal_matrix());
         let largest = normal.to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let n = (normal * (1.0 / largest)).as_mat3();
@@ -239,6 +250,8 @@ impl ObjectBlock {
             material: material.into(),
             ambient: v3(ambient),
             ambient_ka: v3(ambient_ka),
+            kd_ld,
+            ks_ls,
             ..Default::default()
         }
     }

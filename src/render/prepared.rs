@@ -262,6 +262,8 @@ struct Uniforms {
     pool: DescriptorPool,
     objects: Buffer,
     object_stride: u64,
+    /// Per object, the scene's lights in its slot order.
+    slots: Vec<Vec<usize>>,
     _scenes: Buffer,
 }
 
@@ -276,14 +278,14 @@ impl Uniforms {
         let mut scenes = Buffer::new(device, "scene blocks", stride(scene_size) * count, usage, MemoryLocation::CpuToGpu)?;
         let objects = Buffer::new(device, "object blocks", stride(object_size) * count, usage, MemoryLocation::CpuToGpu)?;
         let pool = DescriptorPool::new(device, layout, scene.objects.len() as u32)?;
-        for (i, (object, object_plan)) in scene.objects.iter().zip(&plan.objects).enumerate() {
-            let slots: Vec<usize> = object_plan.slots.iter().map(|s| s.light).collect();
-            let scene_block = gpu::SceneBlock::new(&lights, &slots, &gpu::LightingFrame::of(object));
+        let slots: Vec<Vec<usize>> = plan.objects.iter().map(|o| o.slots.iter().map(|s| s.light).collect()).collect();
+        for (i, (object, slots)) in scene.objects.iter().zip(&slots).enumerate() {
+            let scene_block = gpu::SceneBlock::new(&lights, slots, &gpu::LightingFrame::of(object));
             let (scene_offset, object_offset) = (i as u64 * stride(scene_size), i as u64 * stride(object_size));
             scenes.write(scene_offset as usize, bytemuck::bytes_of(&scene_block));
             pool.write(layout, i, &[(&scenes, scene_offset, scene_size as u64), (&objects, object_offset, object_size as u64)]);
         }
-        let mut uniforms = Uniforms { pool, objects, object_stride: stride(object_size), _scenes: scenes };
+        let mut uniforms = Uniforms { pool, objects, object_stride: stride(object_size), slots, _scenes: scenes };
         uniforms.write_objects(scene);
         Ok(uniforms)
     }
@@ -293,10 +295,11 @@ impl Uniforms {
         let lights = lighting::SceneUniforms::from_scene(scene);
         let aspect = scene.output.width as f64 / scene.output.height as f64;
         let view_projection = scene.camera.projection(aspect) * scene.camera.view();
-        for (i, object) in scene.objects.iter().enumerate() {
+        for (i, (object, slots)) in scene.objects.iter().zip(&self.slots).enumerate() {
             let material = lighting::Material::from_scene(&object.material);
             let ambient = (lighting::folded_ambient(&lights, &material), lighting::folded_ambient_ka(&lights, &material));
-            let block = gpu::ObjectBlock::new(object, view_projection, scene.camera.eye, &material, ambient);
+            let slot_lights: Vec<&lighting::Light> = slots.iter().map(|&l| &lights.uLight[l]).collect();
+            let block = gpu::ObjectBlock::new(object, view_projection, scene.camera.eye, &material, ambient, &slot_lights);
             self.objects.write((i as u64 * self.object_stride) as usize, bytemuck::bytes_of(&block));
         }
     }

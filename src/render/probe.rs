@@ -12,8 +12,8 @@ use crate::vk::{shaders, Buffer, Commands, ComputePipeline, DescriptorPool, Desc
 
 /// Floats the probe writes: 7 lights x 27 and the scene block's 16 more, then the object block:
 /// two mat4, a mat3, the viewpoint, the material's 4 + 4 + 3 + 3 + 3 and the folded ambient,
-/// with and without the emission.
-pub const PROBE_LEN: usize = 7 * 27 + 16 + 16 + 16 + 9 + 3 + 4 + 4 + 3 + 3 + 3 + 3 + 3;
+/// with and without the emission, and each slot's Kd Ld and Ks Ls.
+pub const PROBE_LEN: usize = 7 * 27 + 16 + 16 + 16 + 9 + 3 + 4 + 4 + 3 + 3 + 3 + 3 + 3 + 7 * 3 * 2;
 
 pub fn read_back(device: &Arc<Device>, lights: &SceneBlock, object: &ObjectBlock) -> Result<Vec<f32>> {
     let stage = vk::ShaderStageFlags::COMPUTE;
