@@ -11,7 +11,7 @@ use image::{ExtendedColorType, ImageEncoder};
 
 use crate::atomic;
 use crate::error::{Error, Result};
-use crate::scene::ColorEncoding;
+use crate::scene::{ColorEncoding, PixelFormat};
 
 /// A frame's pixels, row 0 at the top, in the format of the target they were read back from.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,6 +20,28 @@ pub enum Pixels {
     Rgba8(Vec<u8>),
     /// RGBA32F, linear: errors below 1/255 and non-finite values stay visible.
     Rgba32F(Vec<f32>),
+}
+
+impl Pixels {
+    /// Room for `len` bytes of `format`, as bytes: this allocation where it holds that format
+    /// already (a frame drawn again), else a new one.
+    pub(crate) fn reuse_as(&mut self, format: PixelFormat, len: usize) -> &mut [u8] {
+        match (format, &*self) {
+            (PixelFormat::Rgba8, Pixels::Rgba32F(_)) => *self = Pixels::Rgba8(Vec::new()),
+            (PixelFormat::Rgba32F, Pixels::Rgba8(_)) => *self = Pixels::Rgba32F(Vec::new()),
+            _ => {}
+        }
+        match self {
+            Pixels::Rgba8(bytes) => {
+                bytes.resize(len, 0);
+                bytes
+            }
+            Pixels::Rgba32F(floats) => {
+                floats.resize(len / 4, 0.0);
+                bytemuck::cast_slice_mut(floats)
+            }
+        }
+    }
 }
 
 /// The file formats a frame can be written as, chosen by the file's extension.

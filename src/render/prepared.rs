@@ -12,10 +12,10 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use super::geometry::{Geometry, Textured};
-use super::{gpu, Frame, Pixels, Plan, DEPTH_FORMAT};
+use super::{gpu, Frame, Plan, DEPTH_FORMAT};
 use crate::error::Result;
 use crate::lighting;
-use crate::scene::{Mesh, PixelFormat, Scene};
+use crate::scene::{Mesh, Scene};
 use crate::vk::{
     Buffer, Commands, DescriptorPool, DescriptorSetLayout, Device, Framebuffer, GraphicsPipeline, Image, PipelineLayout,
     RenderPass, Timestamps,
@@ -178,6 +178,14 @@ impl Prepared {
 
     /// Renders one frame, waits for it and reads it back, with the GPU time of the render pass.
     pub fn draw(&self) -> Result<Frame> {
+        let mut frame = Frame::from_rgba8(0, 0, Vec::new());
+        self.draw_into(&mut frame)?;
+        Ok(frame)
+    }
+
+    /// [`Prepared::draw`] into `frame`, reusing its pixels' allocation where it is the plan's
+    /// format: a sequence of frames then allocates (and faults in) host memory once.
+    pub fn draw_into(&self, frame: &mut Frame) -> Result<()> {
         let mut commands = self.commands.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         commands.restart()?;
         if let Some(t) = &self.timestamps {
@@ -192,21 +200,17 @@ impl Prepared {
             commands.copy_image_to_buffer(self.target.readback_image(), staging);
         }
         commands.submit_and_wait()?;
-        let bytes = match &self.staging {
-            Some(staging) => staging.mapped().to_vec(),
-            None => self.target.readback_image().read_rows(self.plan.bytes_per_pixel() as usize),
-        };
-        let pixels = match self.plan.format {
-            PixelFormat::Rgba8 => Pixels::Rgba8(bytes),
-            PixelFormat::Rgba32F => Pixels::Rgba32F(bytemuck::pod_collect_to_vec(&bytes)),
-        };
-        Ok(Frame {
-            width: self.plan.width,
-            height: self.plan.height,
-            pixels,
-            color: self.plan.color,
-            gpu_time: self.timestamps.as_ref().map(|t| t.elapsed()).transpose()?,
-        })
+        let len = (self.plan.bytes_per_pixel() * self.plan.width as u64 * self.plan.height as u64) as usize;
+        let out = frame.pixels.reuse_as(self.plan.format, len);
+        match &self.staging {
+            Some(staging) => out.copy_from_slice(staging.mapped()),
+            None => self.target.readback_image().read_rows(self.plan.bytes_per_pixel() as usize, out),
+        }
+        frame.width = self.plan.width;
+        frame.height = self.plan.height;
+        frame.color = self.plan.color;
+        frame.gpu_time = self.timestamps.as_ref().map(|t| t.elapsed()).transpose()?;
+        Ok(())
     }
 }
 

@@ -79,10 +79,11 @@ impl Timing {
 pub fn time_frames(prepared: &Prepared, warmup: usize, frames: usize, encode: bool) -> Result<(Frame, Timing)> {
     let mut timing =
         Timing { compile: prepared.compile_time, warmup: Vec::new(), frames: Vec::new(), gpu_timestamps: true };
-    let mut last = None;
+    // One frame drawn into again and again, as a caller reading frames in a loop would.
+    let mut frame = Frame::from_rgba8(0, 0, Vec::new());
     for i in 0..warmup + frames.max(1) {
         let start = Instant::now();
-        let frame = prepared.draw()?;
+        prepared.draw_into(&mut frame)?;
         let frame_time = start.elapsed();
         let encode = if encode {
             let start = Instant::now();
@@ -97,7 +98,6 @@ pub fn time_frames(prepared: &Prepared, warmup: usize, frames: usize, encode: bo
         });
         let time = FrameTime { gpu, frame: frame_time, encode };
         if i < warmup { timing.warmup.push(time) } else { timing.frames.push(time) }
-        last = Some(frame);
     }
-    Ok((last.expect("at least one frame"), timing))
+    Ok((frame, timing))
 }

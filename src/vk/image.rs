@@ -86,18 +86,16 @@ impl Image {
 impl Image {
     /// The rows of a host-readable image, top first, each `width * bytes_per_pixel` bytes long,
     /// packed into one vector (the image's own rows may be padded).
-    pub fn read_rows(&self, bytes_per_pixel: usize) -> Vec<u8> {
+    pub fn read_rows(&self, bytes_per_pixel: usize, out: &mut [u8]) {
         let subresource = vk::ImageSubresource { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, array_layer: 0 };
         // SAFETY: a live linear image of this device.
         let layout = unsafe { self.device.raw.get_image_subresource_layout(self.raw, subresource) };
         let mapped = self.allocation.as_ref().and_then(|a| a.mapped_slice()).expect("a host-readable image is mapped");
         let row = self.extent.width as usize * bytes_per_pixel;
-        let mut out = Vec::with_capacity(row * self.extent.height as usize);
-        for y in 0..self.extent.height as usize {
+        for (y, dst) in out.chunks_exact_mut(row).take(self.extent.height as usize).enumerate() {
             let start = layout.offset as usize + y * layout.row_pitch as usize;
-            out.extend_from_slice(&mapped[start..start + row]);
+            dst.copy_from_slice(&mapped[start..start + row]);
         }
-        out
     }
 }
 
