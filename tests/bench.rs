@@ -2,7 +2,6 @@
 
 mod common;
 
-use std::process::Command;
 
 #[test]
 fn bench_prints_gpu_frame_and_encode_times_and_one_json_object() {
@@ -11,7 +10,7 @@ fn bench_prints_gpu_frame_and_encode_times_and_one_json_object() {
     }
     let scene = common::scene_path("multiple_lights.toml");
     let run = |extra: &[&str]| {
-        let out = Command::new(env!("CARGO_BIN_EXE_vkshade"))
+        let out = common::command()
             .args(["bench", scene.to_str().unwrap(), "--frames", "3", "--warmup", "1", "--width", "64", "--height", "48"])
             .args(extra)
             .output()

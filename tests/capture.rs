@@ -6,11 +6,8 @@ mod common;
 
 use std::collections::BTreeSet;
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn vkshade(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vkshade")).args(args).current_dir(dir).output().unwrap()
-}
+use common::vkshade;
 
 fn scene(name: &str) -> String {
     common::scene_path(name).to_str().unwrap().to_string()
@@ -81,7 +78,7 @@ fn shards_in_separate_processes_write_every_frame_exactly_once() {
     let shards = 3;
     let children: Vec<_> = (0..shards)
         .map(|i| {
-            Command::new(env!("CARGO_BIN_EXE_vkshade"))
+            common::command()
                 .args([&["render", &path, "--frames", "10", "--orbit", "360", "--shard", &format!("{i}/{shards}"), "-o", "out/%02d.png", "--json", "--workers", "1"][..], &SMALL].concat())
                 .current_dir(dir.path())
                 .stdout(std::process::Stdio::piped())

@@ -5,7 +5,7 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 const VALID: &str = r#"format = 1
 [output]
@@ -23,9 +23,7 @@ segments = 16
 material = "brass"
 "#;
 
-fn vkshade(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vkshade")).args(args).current_dir(dir).output().expect("run vkshade")
-}
+use common::vkshade;
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
@@ -261,7 +259,7 @@ fn bad_input_leaves_an_existing_output_untouched() {
 fn no_vulkan_driver_is_a_runtime_failure_that_says_what_to_install() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("scene.toml"), VALID).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_vkshade"))
+    let out = common::command()
         .args(["render", "scene.toml", "-o", "out.png", "--validation", "off"])
         .current_dir(dir.path())
         .env("VK_DRIVER_FILES", dir.path().join("no-such-icd.json"))

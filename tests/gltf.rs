@@ -6,7 +6,6 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use vkshade::reference::Reference;
 use vkshade::Scene;
@@ -32,9 +31,7 @@ const GOOD: &[&str] = &[
     "real/LightsSpot/LightsSpot.gltf",
 ];
 
-fn vkshade(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vkshade")).args(args).current_dir(dir).output().expect("run vkshade")
-}
+use common::vkshade;
 
 fn model_scene(file: &Path) -> Scene {
     let text = vkshade::scene::model_scene_text(file, None, &Default::default()).unwrap_or_else(|e| panic!("{e}"));

@@ -94,9 +94,7 @@ fn one_renderer_renders_many_frames_and_variants() {
 }
 
 /// Runs the vkshade binary in `dir`.
-fn vkshade(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_vkshade")).args(args).current_dir(dir).output().unwrap()
-}
+use common::vkshade;
 
 #[test]
 fn float_output_is_an_openexr_that_the_8_bit_frame_rounds() {

@@ -4,12 +4,12 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn render(cache_home: &Path, extra: &[&str]) -> Output {
     let scene = common::scene_path("diffuse.toml");
     let out = cache_home.join("out.png");
-    Command::new(env!("CARGO_BIN_EXE_vkshade"))
+    common::command()
         .args(["render", scene.to_str().unwrap(), "--width", "32", "--height", "24", "-o", out.to_str().unwrap()])
         .args(extra)
         .env("XDG_CACHE_HOME", cache_home)

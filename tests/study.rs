@@ -7,7 +7,6 @@ mod common;
 
 use std::collections::HashMap;
 use std::path::Path;
-use std::process::Command;
 
 use glam::DVec3;
 use vkshade::reference::{standard_sample_positions, Exact};
@@ -125,7 +124,7 @@ fn quick_study_writes_a_report_whose_rows_are_reproduced_by_their_commands() {
         return;
     }
     let out = tempfile::tempdir().unwrap();
-    let run = Command::new(env!("CARGO_BIN_EXE_vkshade"))
+    let run = common::command()
         .args(["study", "--quick", "-o"])
         .arg(out.path())
         .current_dir(root())
@@ -204,7 +203,7 @@ fn quick_study_writes_a_report_whose_rows_are_reproduced_by_their_commands() {
         let png = out.path().join("x.png");
         let command = row["command"].replace("-o x.png", &format!("-o {}", png.display()));
         let args: Vec<&str> = command.split(' ').skip(1).collect();
-        let status = Command::new(env!("CARGO_BIN_EXE_vkshade")).args(&args).current_dir(root()).output().unwrap();
+        let status = common::command().args(&args).current_dir(root()).output().unwrap();
         assert!(status.status.success(), "{command}: {}", String::from_utf8_lossy(&status.stderr));
         let rendered = image::open(&png).unwrap().to_rgb8();
         let s = scenes.iter().find(|s| s.name == scene).unwrap();

@@ -17,9 +17,10 @@ pub mod study;
 
 #[derive(Args)]
 pub(crate) struct DeviceArgs {
-    /// Khronos validation layer: on when installed (auto), required (on), or off.
-    #[arg(long, value_enum, default_value_t = ValidationArg::Auto)]
-    pub(crate) validation: ValidationArg,
+    /// Khronos validation layer: off, required (on), or on when installed (auto) [default: off,
+    /// or on where the environment has VKSHADE_VALIDATION=1]. It about doubles a small render's time.
+    #[arg(long, value_enum)]
+    pub(crate) validation: Option<ValidationArg>,
     /// Draw with the uniform-driven pipeline (the lecture's loop over uNumLights with its type
     /// switch) and leave nothing out: to measure what the specialised plan is worth.
     #[arg(long)]
@@ -170,8 +171,22 @@ pub(crate) fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure>
     Ok(scene)
 }
 
+/// --validation, else VKSHADE_VALIDATION (1, on, auto, 0, off), else off.
+fn validation_choice(device: &DeviceArgs) -> Result<ValidationArg, Failure> {
+    if let Some(choice) = device.validation {
+        return Ok(choice);
+    }
+    let Some(value) = std::env::var_os("VKSHADE_VALIDATION") else { return Ok(ValidationArg::Off) };
+    match value.to_str().unwrap_or("").to_ascii_lowercase().as_str() {
+        "1" | "on" | "true" | "yes" => Ok(ValidationArg::On),
+        "auto" => Ok(ValidationArg::Auto),
+        "0" | "off" | "false" | "no" | "" => Ok(ValidationArg::Off),
+        _ => Err(bad_input(anyhow::anyhow!("VKSHADE_VALIDATION={}: must be 1 (on), auto or 0 (off)", value.to_string_lossy()))),
+    }
+}
+
 pub(crate) fn renderer(device: &DeviceArgs) -> Result<Renderer, Failure> {
-    let validation = match device.validation {
+    let validation = match validation_choice(device)? {
         ValidationArg::Auto => Validation::IfInstalled,
         ValidationArg::On => Validation::Required,
         ValidationArg::Off => Validation::Off,

@@ -9,7 +9,7 @@ use vkshade::render::FileFormat;
 use vkshade::scene::PixelFormat;
 use vkshade::{Renderer, Scene};
 
-use super::{bad_input, load, renderer, runtime, DeviceArgs, Failure, Overrides, ValidationArg};
+use super::{bad_input, load, renderer, runtime, DeviceArgs, Failure, Overrides};
 
 #[derive(Args)]
 pub(crate) struct RenderArgs {
@@ -63,7 +63,7 @@ pub(crate) struct PlanArgs {
 
 pub(crate) fn render_default() -> Result<(), Failure> {
     let scene = Scene::default_scene();
-    let renderer = renderer(&DeviceArgs { validation: ValidationArg::Auto, uber: false, no_pipeline_cache: false })?;
+    let renderer = renderer(&DeviceArgs { validation: None, uber: false, no_pipeline_cache: false })?;
     draw(renderer, &scene, "the default scene", Path::new("frame.png"), false)
 }
 

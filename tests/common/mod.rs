@@ -45,6 +45,27 @@ fn renderer_with(options: Options) -> Option<Renderer> {
     }
 }
 
+/// The vkshade command, with the validation layer required (the CLI's default is off).
+pub fn command() -> std::process::Command {
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_vkshade"));
+    command.env("VKSHADE_VALIDATION", "1");
+    command
+}
+
+/// Runs vkshade with `args` in `dir`, validation required, and fails if the validation layer
+/// reported anything.
+pub fn vkshade(dir: &Path, args: &[&str]) -> std::process::Output {
+    let out = command().args(args).current_dir(dir).output().expect("run vkshade");
+    assert_cli_validation_clean(&out);
+    out
+}
+
+/// Fails where a vkshade run's stderr says the validation layer reported something.
+pub fn assert_cli_validation_clean(out: &std::process::Output) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("validation layer reported") && !stderr.contains("vulkan validation:"), "{stderr}");
+}
+
 /// Fails on any warning or error the validation layer reported.
 pub fn assert_validation_clean(log: &Arc<ValidationLog>) {
     let messages = log.messages();
