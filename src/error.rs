@@ -40,21 +40,36 @@ pub enum Error {
     #[error("GPU memory allocation failed: {0}")]
     Allocation(#[from] gpu_allocator::AllocationError),
 
-    /// Reading or writing a file failed.
-    #[error("{}: {source}", path.display())]
-    Io { path: PathBuf, source: std::io::Error },
+    /// Reading or writing a file failed; `path` is the one the user named.
+    #[error("{}: {error}", path.display())]
+    Io { path: PathBuf, error: std::io::Error },
+
+    /// An output path vkshade will not write (an input, a folder, an unknown format, a missing
+    /// folder), found before anything is rendered.
+    #[error("{}: {message}", path.display())]
+    Output { path: PathBuf, message: String },
 
     /// A float frame holds NaN or infinite pixels: every accepted scene has finite, bounded
     /// colours, so this is the renderer's fault, never the scene's.
     #[error("{count} pixels are not finite (NaN or infinity); that is a bug in vkshade, not in the scene: please report it with the scene")]
     NonFinite { count: usize },
 
-    /// Encoding an image failed.
-    #[error("{}: cannot encode the image: {source}", path.display())]
-    Image { path: PathBuf, source: image::ImageError },
+    /// Encoding an image failed (other than in writing it: that is `Io`).
+    #[error("{}: cannot encode the image: {error}", path.display())]
+    Image { path: PathBuf, error: image::ImageError },
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// An encoder's failure at `path`: a write that failed is an I/O error, said as one.
+    pub(crate) fn image(path: &std::path::Path, error: image::ImageError) -> Error {
+        match error {
+            image::ImageError::IoError(error) => Error::Io { path: path.to_path_buf(), error },
+            error => Error::Image { path: path.to_path_buf(), error },
+        }
+    }
+}
 
 /// Names the Vulkan call that produced an error result.
 pub(crate) trait VkResultExt<T> {

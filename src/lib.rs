@@ -20,7 +20,7 @@
 //! `reference` renders with it on the CPU, through the same triangles or through the exact
 //! shapes; `study` measures every shading choice's GPU time and error against the exact image.
 
-pub mod atomic;
+pub mod output;
 pub mod capture;
 pub mod error;
 pub mod lighting;

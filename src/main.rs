@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+#[macro_use]
 mod cli;
 
 use cli::bench::BenchArgs;
@@ -43,8 +44,38 @@ enum Command {
     Bench(BenchArgs),
 }
 
+/// On SIGINT, SIGTERM or SIGHUP: remove the temporary files being written, then end as the
+/// signal would have. SIGXFSZ (a file size limit) is only caught: the write that passed the
+/// limit then fails with EFBIG, and is reported and cleaned up as any failed write.
+fn handle_signals() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM, SIGXFSZ};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP, SIGXFSZ]) else { return };
+    std::thread::spawn(move || {
+        for signal in signals.forever() {
+            if signal != SIGXFSZ {
+                vkshade::output::remove_partial_files();
+                let _ = signal_hook::low_level::emulate_default_handler(signal);
+            }
+        }
+    });
+}
+
+/// The error and its causes, each said once: an error that names its cause in its own message
+/// is not followed by the cause again.
+fn message(error: &anyhow::Error) -> String {
+    let mut message = error.to_string();
+    for cause in error.chain().skip(1) {
+        let cause = cause.to_string();
+        if !message.contains(&cause) {
+            message = format!("{message}: {cause}");
+        }
+    }
+    message
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    handle_signals();
     let result = match cli.command {
         None => cli::render::render_default(),
         Some(Command::Render(args)) => cli::render::render(args),
@@ -55,8 +86,10 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(failure) if failure.code == 0 => ExitCode::SUCCESS,
         Err(failure) => {
-            eprintln!("vkshade: error: {:#}", failure.error);
+            use std::io::Write as _;
+            let _ = writeln!(std::io::stderr(), "vkshade: error: {}", message(&failure.error));
             ExitCode::from(failure.code)
         }
     }

@@ -110,13 +110,21 @@ fn a_frame_that_cannot_be_written_stops_the_run_with_its_name() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    // A folder where frame 2's file should go: it cannot be replaced by a file.
+    // A folder where frame 2's file should go is found before anything renders.
     std::fs::create_dir_all(dir.path().join("out/f2.png")).unwrap();
     let args = ["render", &scene("diffuse.toml"), "--frames", "40", "-o", "out/f%d.png", "--workers", "1"];
     let out = vkshade(dir.path(), &[&args[..], &SMALL].concat());
     let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("out/f2.png: is a folder"), "{err}");
+    assert!(!dir.path().join("out/f0.png").exists(), "nothing rendered");
+    // A full device there fails only when frame 2 is written.
+    std::fs::remove_dir(dir.path().join("out/f2.png")).unwrap();
+    std::os::unix::fs::symlink("/dev/full", dir.path().join("out/f2.png")).unwrap();
+    let out = vkshade(dir.path(), &[&args[..], &SMALL].concat());
+    let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("frame 2 (out/f2.png)"), "{err}");
-    assert!(dir.path().join("out/f1.png").is_file() && dir.path().join("out/f2.png").is_dir());
+    assert!(dir.path().join("out/f1.png").is_file());
     assert!(!dir.path().join("out/f39.png").exists(), "the run stopped");
 }

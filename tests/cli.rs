@@ -305,18 +305,6 @@ fn render_overrides_and_replaces_the_output_whole() {
 }
 
 #[test]
-fn an_unwritable_output_is_a_runtime_failure_and_leaves_nothing() {
-    if common::renderer().is_none() {
-        return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("scene.toml"), VALID).unwrap();
-    let out = vkshade(dir.path(), &["render", "scene.toml", "-o", "missing/dir/out.png"]);
-    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
-    assert!(stderr(&out).contains("missing/dir/out.png"), "{}", stderr(&out));
-}
-
-#[test]
 fn plan_says_what_is_left_out() {
     if common::renderer().is_none() {
         return;

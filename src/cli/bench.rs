@@ -86,7 +86,7 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
     let triangles: usize = plan.objects.iter().map(|o| o.triangles).sum();
     let scene_name = args.scene.display().to_string();
     if args.json {
-        println!(
+        outln!(
             "{{\"scene\": {}, \"device\": {}, \"width\": {}, \"height\": {}, \"samples\": {}, \"frames\": {}, \"warmup\": {}, \
              \"gpu_ms\": {}, \"frame_ms\": {}, \"encode_ms\": {}, \"pipeline_ms\": {:.3}, \"prepare_ms\": {:.3}, \
              \"load_ms\": {:.3}, \"triangles\": {}, \"gpu_timestamps\": {}, \"variant\": \"{variant}\", \"peak_rss_mb\": {}}}",
@@ -109,8 +109,8 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
         );
         return Ok(());
     }
-    println!("{scene_name}: {}x{}, {} sample(s), {variant}, on {}", plan.width, plan.height, plan.samples, renderer.device_description());
-    println!(
+    outln!("{scene_name}: {}x{}, {} sample(s), {variant}, on {}", plan.width, plan.height, plan.samples, renderer.device_description());
+    outln!(
         "  {} frames after {} warm-up; pipelines {:.1} ms, prepare {:.1} ms (ms below)",
         timing.frames.len(),
         timing.warmup.len(),
@@ -118,13 +118,13 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
         ms(prepare)
     );
     let rate = triangles as f64 / load_time.as_secs_f64().max(1e-9);
-    println!("  scene loaded in {:.1} ms: {triangles} triangles, {:.2} M triangles/s", ms(load_time), rate / 1e6);
+    outln!("  scene loaded in {:.1} ms: {triangles} triangles, {:.2} M triangles/s", ms(load_time), rate / 1e6);
     let gpu = if timing.gpu_timestamps { "gpu" } else { "gpu (no timestamps: frame time)" };
-    println!("  {gpu:<7} {}", text_stats(timing.gpu()));
-    println!("  {:<7} {}", "frame", text_stats(timing.frame()));
-    println!("  {:<7} {}", "encode", text_stats(timing.encode()));
+    outln!("  {gpu:<7} {}", text_stats(timing.gpu()));
+    outln!("  {:<7} {}", "frame", text_stats(timing.frame()));
+    outln!("  {:<7} {}", "encode", text_stats(timing.encode()));
     if let Some(mb) = peak_rss_mb() {
-        println!("  peak resident memory {mb:.0} MB");
+        outln!("  peak resident memory {mb:.0} MB");
     }
     Ok(())
 }

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use vkshade::capture::{self, Pattern, Request, Shard, Written};
-use vkshade::render::FileFormat;
+use vkshade::output::FileFormat;
 use vkshade::scene::PixelFormat;
 
 use super::render::RenderArgs;
@@ -61,16 +61,13 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
     let mut checked: Vec<PathBuf> = Vec::new();
     let mut requests = requests;
     for request in &mut requests {
-        let Some(format) = FileFormat::of(&request.path) else {
-            return fail(format!("{}: unknown image format; the extension decides: .png (8-bit) or .exr (RGBA32F)", request.path.display()));
-        };
-        if format == FileFormat::Exr {
-            request.scene.output.format = PixelFormat::Rgba32F;
-        }
         let folder = request.path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")).to_path_buf();
         if !checked.contains(&folder) {
             std::fs::create_dir_all(&folder).map_err(|e| runtime(anyhow::anyhow!("cannot create {}: {e}", folder.display())))?;
             checked.push(folder);
+        }
+        if super::destination(&request.path, &request.scene, &args.scenes)?.format == FileFormat::Exr {
+            request.scene.output.format = PixelFormat::Rgba32F;
         }
     }
     Ok(requests)
@@ -105,9 +102,11 @@ pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
         )
     });
     let start = Instant::now();
+    // The frames are the output: a standard output that fails stops the lines, not the frames.
+    let mut stdout_failure = None;
     let result = capture::run(&mut renderer, &requests, workers, &mut |w| {
-        if args.json {
-            println!("{}", json_line(w));
+        if args.json && stdout_failure.is_none() {
+            stdout_failure = super::write_stdout(format_args!("{}\n", json_line(w))).err();
         }
         if let Some(bar) = &bar {
             bar.set_position(w.done as u64);
@@ -119,10 +118,13 @@ pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
     }
     super::save_pipeline_cache(&renderer);
     result.map_err(runtime)?;
+    if let Some(failure) = stdout_failure {
+        return Err(failure);
+    }
     if !args.json {
         let seconds = start.elapsed().as_secs_f64();
         let first = requests.first().map(|r| r.path.display().to_string()).unwrap_or_default();
-        println!(
+        outln!(
             "{} frames ({first} ...) on {} in {seconds:.2} s: {:.1} frames/s",
             requests.len(),
             renderer.device_description(),

@@ -9,6 +9,26 @@ use clap::{Args, ValueEnum};
 use vkshade::scene::{INTERPOLATIONS, MAX_SEGMENTS, MODELS};
 use vkshade::{Options, Renderer, Scene, Validation};
 
+/// print!, for standard output: a failure to write returns from the calling function (see
+/// [`write_stdout`]).
+macro_rules! out {
+    ($($arg:tt)*) => { $crate::cli::write_stdout(format_args!($($arg)*))? };
+}
+
+/// println!, as [`out!`].
+macro_rules! outln {
+    ($($arg:tt)*) => { $crate::cli::write_stdout(format_args!("{}\n", format_args!($($arg)*)))? };
+}
+
+/// eprintln!, but a standard error that cannot be written (closed, full) is not a panic: there
+/// is nowhere left to say anything.
+macro_rules! note {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 pub mod bench;
 pub mod capture;
 pub mod render;
@@ -105,10 +125,22 @@ pub(crate) fn parse_samples(s: &str) -> Result<u32, String> {
     }
 }
 
-/// A failure and the exit code it maps to.
+/// A failure and the exit code it maps to; code 0 ends the run early and quietly.
 pub(crate) struct Failure {
     pub(crate) code: u8,
     pub(crate) error: anyhow::Error,
+}
+
+/// Writes to standard output. A closed one (a pipe whose reader has gone: `plan | head -1`)
+/// ends the run quietly with exit 0, what was asked for having been made; any other failure to
+/// write it (a full disk) is exit 1.
+pub(crate) fn write_stdout(args: std::fmt::Arguments) -> Result<(), Failure> {
+    use std::io::Write as _;
+    let mut stdout = std::io::stdout().lock();
+    stdout.write_fmt(args).and_then(|()| stdout.flush()).map_err(|e| {
+        let code = if e.kind() == std::io::ErrorKind::BrokenPipe { 0 } else { 1 };
+        Failure { code, error: anyhow::anyhow!("cannot write to standard output: {e}") }
+    })
 }
 
 pub(crate) fn bad_input(error: impl Into<anyhow::Error>) -> Failure {
@@ -117,6 +149,12 @@ pub(crate) fn bad_input(error: impl Into<anyhow::Error>) -> Failure {
 
 pub(crate) fn runtime(error: impl Into<anyhow::Error>) -> Failure {
     Failure { code: 1, error: error.into() }
+}
+
+/// `path` checked as the output of `scene` (read from `given`): never one of its inputs.
+pub(crate) fn destination(path: &Path, scene: &Scene, given: &[std::path::PathBuf]) -> Result<vkshade::output::Destination, Failure> {
+    let inputs: Vec<_> = scene.inputs.iter().chain(given).cloned().collect();
+    vkshade::output::Destination::resolve(path, &inputs).map_err(bad_input)
 }
 
 /// Whether `path` names a glTF file (rendered as a scene made from it) rather than a scene file.
@@ -196,7 +234,7 @@ pub(crate) fn renderer(device: &DeviceArgs) -> Result<Renderer, Failure> {
         .context("cannot start Vulkan")
         .map_err(runtime)?;
     for note in renderer.notes() {
-        eprintln!("vkshade: note: {note}");
+        note!("vkshade: note: {note}");
     }
     Ok(renderer)
 }
@@ -214,7 +252,7 @@ fn cache_dir() -> Option<std::path::PathBuf> {
 /// Saves the pipeline cache for the next run; failing to is a note, not a failure.
 pub(crate) fn save_pipeline_cache(renderer: &Renderer) {
     if let Err(e) = renderer.save_pipeline_cache() {
-        eprintln!("vkshade: note: the pipeline cache was not saved: {e}");
+        note!("vkshade: note: the pipeline cache was not saved: {e}");
     }
 }
 

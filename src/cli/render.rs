@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use anyhow::Context as _;
 use clap::Args;
-use vkshade::render::FileFormat;
+use vkshade::output::{Destination, FileFormat};
 use vkshade::scene::PixelFormat;
 use vkshade::{Renderer, Scene};
 
@@ -63,8 +63,9 @@ pub(crate) struct PlanArgs {
 
 pub(crate) fn render_default() -> Result<(), Failure> {
     let scene = Scene::default_scene();
+    let destination = super::destination(Path::new("frame.png"), &scene, &[])?;
     let renderer = renderer(&DeviceArgs { validation: None, uber: false, no_pipeline_cache: false })?;
-    draw(renderer, &scene, "the default scene", Path::new("frame.png"), false)
+    draw(renderer, &scene, "the default scene", &destination, false)
 }
 
 pub(crate) fn render(args: RenderArgs) -> Result<(), Failure> {
@@ -75,42 +76,48 @@ pub(crate) fn render(args: RenderArgs) -> Result<(), Failure> {
         if !super::is_model(path) {
             return Err(bad_input(anyhow::anyhow!("--print-scene prints the scene made from a glTF file; {} is a scene file", path.display())));
         }
-        print!("{}", super::model_scene(path, &args.overrides)?);
+        out!("{}", super::model_scene(path, &args.overrides)?);
         return Ok(());
     }
     if super::capture::is_capture(&args) || vkshade::capture::Pattern::is_pattern(&args.output.to_string_lossy()) {
         return super::capture::capture(args);
     }
-    let Some(format) = FileFormat::of(&args.output) else {
-        return Err(bad_input(anyhow::anyhow!(
-            "{}: unknown image format; the extension decides: .png (8-bit) or .exr (RGBA32F)",
-            args.output.display()
-        )));
-    };
     let mut scene = load(&args.scenes[0], &args.overrides)?;
-    if format == FileFormat::Exr {
+    let destination = super::destination(&args.output, &scene, &args.scenes)?;
+    if destination.format == FileFormat::Exr {
         scene.output.format = PixelFormat::Rgba32F;
     }
     let renderer = renderer(&args.device)?;
-    draw(renderer, &scene, &args.scenes[0].display().to_string(), &args.output, args.plan)
+    draw(renderer, &scene, &args.scenes[0].display().to_string(), &destination, args.plan)
 }
 
 pub(crate) fn plan(args: PlanArgs) -> Result<(), Failure> {
     let scene = load(&args.scene, &args.overrides)?;
     let renderer = renderer(&args.device)?;
-    println!("device: {}", renderer.device_description());
-    print!("{}", renderer.plan(&scene));
+    outln!("device: {}", renderer.device_description());
+    out!("{}", renderer.plan(&scene));
     Ok(())
 }
 
-pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, output: &Path, show_plan: bool) -> Result<(), Failure> {
+/// Renders `scene` into `destination`. With the frame on standard output, what would be printed
+/// there goes to standard error.
+pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, destination: &Destination, show_plan: bool) -> Result<(), Failure> {
     let start = Instant::now();
     let plan = renderer.plan(scene);
+    let say = |text: std::fmt::Arguments| -> Result<(), Failure> {
+        if destination.is_stdout() {
+            use std::io::Write as _;
+            let _ = std::io::stderr().write_fmt(text);
+            Ok(())
+        } else {
+            super::write_stdout(text)
+        }
+    };
     if show_plan {
-        print!("{plan}");
+        say(format_args!("{plan}"))?;
     }
     if plan.samples != plan.requested_samples {
-        eprintln!(
+        note!(
             "vkshade: note: {} offers no {}x MSAA; using {}x",
             renderer.device_description(),
             plan.requested_samples,
@@ -119,31 +126,31 @@ pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, output: &P
     }
     let frame = renderer.render(scene).context("rendering failed").map_err(runtime)?;
     super::save_pipeline_cache(&renderer);
-    frame.save(output).map_err(runtime)?;
+    frame.save_to(destination).map_err(runtime)?;
     let gpu = frame.gpu_time.map(|t| format!(", GPU {:.1} ms", t.as_secs_f64() * 1e3)).unwrap_or_default();
     let non_finite = frame.non_finite();
     let float = if frame.is_float() { format!(", rgba32f, {non_finite} non-finite pixels") } else { String::new() };
-    println!(
-        "{name} -> {}: {}x{}, {} sample{}{float}, on {}, {:.2} s{gpu}",
-        output.display(),
+    say(format_args!(
+        "{name} -> {}: {}x{}, {} sample{}{float}, on {}, {:.2} s{gpu}\n",
+        destination.path.display(),
         frame.width,
         frame.height,
         plan.samples,
         if plan.samples == 1 { "" } else { "s" },
         renderer.device_description(),
         start.elapsed().as_secs_f64(),
-    );
+    ))?;
     if non_finite > 0 {
         // Every accepted scene has finite, bounded colours: a NaN or infinity is the renderer's fault.
         return Err(runtime(anyhow::anyhow!(
             "{non_finite} pixels are not finite (NaN or infinity); that is a bug in vkshade, not in the scene: \
              please report it with the scene ({} holds the frame)",
-            output.display()
+            destination.path.display()
         )));
     }
     let messages = renderer.validation_log().messages();
     if !messages.is_empty() {
-        eprintln!("vkshade: warning: the validation layer reported {} message(s)", messages.len());
+        note!("vkshade: warning: the validation layer reported {} message(s)", messages.len());
     }
     Ok(())
 }

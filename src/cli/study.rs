@@ -66,7 +66,7 @@ pub(crate) fn study(args: StudyArgs) -> Result<(), Failure> {
     }
     study::write_csv(&result, &args.output.join("report.csv")).map_err(runtime)?;
     study::write_markdown(&result, &args.output.join("report.md"), &plots).map_err(runtime)?;
-    println!(
+    outln!(
         "{} configurations of {} scenes in {:.0} s -> {}/report.md, report.csv, {} plots",
         result.rows.len(),
         scenes.len(),
@@ -93,9 +93,9 @@ pub(crate) fn stiff(args: &StudyArgs) -> Result<(), Failure> {
         outcomes.push((outcome, case.ill_posed));
     }
     super::save_pipeline_cache(&renderer);
-    print!("{}", stiff::table(&outcomes));
+    out!("{}", stiff::table(&outcomes));
     let failed = outcomes.iter().filter(|(o, ill_posed)| !ill_posed && !o.passed()).count();
-    println!(
+    outln!(
         "{} cases, {failed} failed (bounds: mean <= {} steps, at most {} pixels over 8 steps, no non-finite pixel, speckle or hole)",
         outcomes.len(),
         stiff::MEAN_LIMIT,

@@ -76,6 +76,8 @@ pub struct Instance {
 #[derive(Debug)]
 pub struct Model {
     pub path: PathBuf,
+    /// The files read: the glTF file and those beside it that its buffers and images name.
+    pub files: Vec<PathBuf>,
     pub instances: Vec<Instance>,
     pub cameras: Vec<ModelCamera>,
     pub lights: Vec<ModelLight>,
@@ -307,7 +309,9 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
     }
     cameras.sort_by_key(|c| c.index);
     lights.sort_by_key(|l| l.node);
-    Ok(Model { path: path.to_path_buf(), instances, cameras, lights, notes })
+    let mut files = vec![path.to_path_buf()];
+    files.extend(source::local_files(&document, &folder, options.allow_outside_uris));
+    Ok(Model { path: path.to_path_buf(), files, instances, cameras, lights, notes })
 }
 
 /// A material's base colour texture: its image's bytes (from a buffer view or a URI), decoded

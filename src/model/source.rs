@@ -11,14 +11,14 @@ use super::Failure;
 
 /// Reads a file whole, refusing one larger than `budget` bytes before reading it.
 pub(super) fn read_bounded(path: &Path, budget: u64, fail: &Failure) -> Result<Vec<u8>, crate::Error> {
-    let metadata = std::fs::metadata(path).map_err(|source| crate::Error::Io { path: path.to_path_buf(), source })?;
+    let metadata = std::fs::metadata(path).map_err(|error| crate::Error::Io { path: path.to_path_buf(), error })?;
     if !metadata.is_file() {
         return Err(fail.at("", format!("{} is not a regular file", path.display())));
     }
     if metadata.len() > budget {
         return Err(fail.at("", format!("{} is {} bytes, over what is left of the memory budget ({budget} bytes)", path.display(), metadata.len())));
     }
-    std::fs::read(path).map_err(|source| crate::Error::Io { path: path.to_path_buf(), source })
+    std::fs::read(path).map_err(|error| crate::Error::Io { path: path.to_path_buf(), error })
 }
 
 /// The bytes a buffer's or image's `uri` names, at most `budget` of them; `pointer` names the
@@ -39,9 +39,22 @@ pub(super) fn resolve(uri: &str, folder: &Path, allow_outside: bool, budget: u64
     }
     let path = local_path(uri, folder, allow_outside).map_err(|why| fail.at(pointer, format!("uri \"{uri}\" {why}")))?;
     read_bounded(&path, budget, fail).map_err(|e| match e {
-        crate::Error::Io { path, source } => fail.at(pointer, format!("cannot read {} (uri \"{uri}\"): {source}", path.display())),
+        crate::Error::Io { path, error: source } => fail.at(pointer, format!("cannot read {} (uri \"{uri}\"): {source}", path.display())),
         other => other,
     })
+}
+
+/// The files beside the model that its buffers and images name (what a run must not overwrite).
+pub(super) fn local_files(document: &gltf::Document, folder: &Path, allow_outside: bool) -> Vec<PathBuf> {
+    let buffers = document.buffers().filter_map(|b| match b.source() {
+        gltf::buffer::Source::Uri(uri) => Some(uri),
+        gltf::buffer::Source::Bin => None,
+    });
+    let images = document.images().filter_map(|i| match i.source() {
+        gltf::image::Source::Uri { uri, .. } => Some(uri),
+        gltf::image::Source::View { .. } => None,
+    });
+    buffers.chain(images).filter(|uri| !uri.starts_with("data:")).filter_map(|uri| local_path(uri, folder, allow_outside).ok()).collect()
 }
 
 /// The file a relative URI names in `folder`: percent-decoded, with no scheme, no absolute path

@@ -1,7 +1,6 @@
 //! A rendered frame in host memory, 8-bit or float, and writing it as PNG or OpenEXR, whole or
 //! not at all.
 
-use std::io::Write;
 use std::path::Path;
 use std::time::Duration;
 
@@ -9,7 +8,7 @@ use image::codecs::openexr::OpenExrEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
 
-use crate::atomic;
+use crate::output::{Destination, FileFormat};
 use crate::error::{Error, Result};
 use crate::scene::{ColorEncoding, PixelFormat};
 
@@ -40,27 +39,6 @@ impl Pixels {
                 floats.resize(len / 4, 0.0);
                 bytemuck::cast_slice_mut(floats)
             }
-        }
-    }
-}
-
-/// The file formats a frame can be written as, chosen by the file's extension.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FileFormat {
-    /// 8-bit RGB PNG.
-    Png,
-    /// RGBA32F OpenEXR (linear).
-    Exr,
-}
-
-impl FileFormat {
-    /// `.png` or `.exr` (any case); None for anything else.
-    pub fn of(path: &Path) -> Option<FileFormat> {
-        let extension = path.extension()?.to_str()?.to_ascii_lowercase();
-        match extension.as_str() {
-            "png" => Some(FileFormat::Png),
-            "exr" => Some(FileFormat::Exr),
-            _ => None,
         }
     }
 }
@@ -155,15 +133,32 @@ impl Frame {
         }
     }
 
-    /// Writes the frame in the format its extension names (`.png`, `.exr`).
+    /// Writes the frame in the format its extension names (`.png`, `.exr`), as
+    /// [`Destination::resolve`] allows (`-` is standard output).
     pub fn save(&self, path: &Path) -> Result<()> {
-        match FileFormat::of(path) {
-            Some(FileFormat::Png) => self.save_png(path),
-            Some(FileFormat::Exr) => self.save_exr(path),
-            None => Err(Error::Io {
-                path: path.to_path_buf(),
-                source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "unknown image format; use .png or .exr"),
-            }),
+        self.save_to(&Destination::resolve(path, &[])?)
+    }
+
+    /// Writes the frame to a checked destination, in its format: a file whole or not at all.
+    pub fn save_to(&self, destination: &Destination) -> Result<()> {
+        let path = &destination.path;
+        match destination.format {
+            FileFormat::Png => {
+                let rgb = self.rgb();
+                destination.write(false, |w| {
+                    PngEncoder::new_with_quality(w, CompressionType::Fast, FilterType::Adaptive)
+                        .write_image(&rgb, self.width, self.height, ExtendedColorType::Rgb8)
+                        .map_err(|e| Error::image(path, e))
+                })
+            }
+            FileFormat::Exr => {
+                let data = self.rgba32f();
+                destination.write(true, |w| {
+                    OpenExrEncoder::new(w)
+                        .write_image(bytemuck::cast_slice(&data), self.width, self.height, ExtendedColorType::Rgba32F)
+                        .map_err(|e| Error::image(path, e))
+                })
+            }
         }
     }
 
@@ -172,24 +167,15 @@ impl Frame {
         let mut png = Vec::new();
         PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::Adaptive)
             .write_image(&self.rgb(), self.width, self.height, ExtendedColorType::Rgb8)
-            .map_err(|source| Error::Image { path: "<memory>".into(), source })?;
+            .map_err(|e| Error::image(Path::new("<memory>"), e))?;
         Ok(png)
     }
 
-    /// An RGB PNG (fast compression), written whole or not at all (`crate::atomic`).
+    /// An RGB PNG (fast compression), written whole or not at all.
     pub fn save_png(&self, path: &Path) -> Result<()> {
-        let png = self.encode_png()?;
-        atomic::write(path, |writer| writer.write_all(&png).map_err(|source| Error::Io { path: path.to_path_buf(), source }))
-    }
-
-    /// An RGBA32F OpenEXR (linear values, opaque alpha), written whole or not at all.
-    pub fn save_exr(&self, path: &Path) -> Result<()> {
-        let data = self.rgba32f();
-        atomic::write(path, |writer| {
-            OpenExrEncoder::new(writer)
-                .write_image(bytemuck::cast_slice(&data), self.width, self.height, ExtendedColorType::Rgba32F)
-                .map_err(|source| Error::Image { path: path.to_path_buf(), source })
-        })
+        let mut destination = Destination::resolve(path, &[])?;
+        destination.format = FileFormat::Png;
+        self.save_to(&destination)
     }
 }
 

@@ -25,7 +25,8 @@ mod prepared;
 pub mod probe;
 pub mod timing;
 
-pub use frame::{srgb_encode, unorm8, FileFormat, Frame, Pixels};
+pub use frame::{srgb_encode, unorm8, Frame, Pixels};
+pub use crate::output::FileFormat;
 pub use cull::{culled_lights, Bounds, Culled, Reason};
 pub use plan::{ObjectPlan, Plan, Slot};
 pub use prepared::Prepared;
@@ -155,8 +156,8 @@ impl Renderer {
         let Some(file) = &self.cache_file else { return Ok(None) };
         let data = self.cache.data()?;
         let dir = file.parent().expect("a file in a folder");
-        std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.to_path_buf(), source })?;
-        crate::atomic::write(file, |w| std::io::Write::write_all(w, &data).map_err(|source| Error::Io { path: file.clone(), source }))?;
+        std::fs::create_dir_all(dir).map_err(|error| Error::Io { path: dir.to_path_buf(), error })?;
+        crate::output::write(file, |w| std::io::Write::write_all(w, &data).map_err(|error| Error::Io { path: file.clone(), error }))?;
         Ok(Some(file.clone()))
     }
 

@@ -30,8 +30,10 @@ pub fn from_str(text: &str, path: &str) -> Result<Scene> {
 /// [`from_path`], reading the glTF meshes it names with `models` (their URI rules and memory
 /// budget; `node` and `scene` come from each object).
 pub fn from_path_with(path: &Path, models: &LoadOptions) -> Result<Scene> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
-    from_str_with(&text, &path.display().to_string(), models)
+    let text = std::fs::read_to_string(path).map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
+    let mut scene = from_str_with(&text, &path.display().to_string(), models)?;
+    scene.inputs.insert(0, path.to_path_buf());
+    Ok(scene)
 }
 
 /// [`from_str`] with `models` as in [`from_path_with`].
@@ -289,7 +291,8 @@ impl Context<'_> {
         for object in &raw.objects {
             objects.extend(self.objects(object, &materials, &mut notes)?);
         }
-        Ok(Scene { output, camera, shading, lights, objects, notes })
+        let inputs = self.loaded.borrow().values().flat_map(|m| m.files.clone()).collect();
+        Ok(Scene { output, camera, shading, lights, objects, notes, inputs })
     }
 
     fn output(&self, raw: Option<RawOutput>) -> Result<Output> {

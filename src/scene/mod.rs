@@ -34,6 +34,9 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// What loading the scene's models left out or made up, and why (the plan says it).
     pub notes: Vec<String>,
+    /// The files the scene was read from: its scene file, glTF files and theirs (an output must
+    /// not replace one).
+    pub inputs: Vec<std::path::PathBuf>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

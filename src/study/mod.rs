@@ -37,7 +37,7 @@ pub struct StudyScene {
 impl StudyScene {
     /// Every `*.toml` in `dir`, by name.
     pub fn load_dir(dir: &Path) -> Result<Vec<StudyScene>> {
-        let io = |source| Error::Io { path: dir.to_path_buf(), source };
+        let io = |error| Error::Io { path: dir.to_path_buf(), error };
         let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
             .map_err(io)?
             .map(|entry| entry.map(|e| e.path()).map_err(io))

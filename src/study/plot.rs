@@ -42,7 +42,7 @@ pub fn plot(rows: &[&Row], title: &str, png: &Path, svg: &Path) -> Result<()> {
     let registered = *REGISTERED.get_or_init(|| plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok());
     let failed = |what: &str, path: &Path, e: String| Error::Io {
         path: path.to_path_buf(),
-        source: std::io::Error::other(format!("cannot draw the {what} plot: {e}")),
+        error: std::io::Error::other(format!("cannot draw the {what} plot: {e}")),
     };
     if !registered {
         return Err(failed("PNG", png, "the embedded font does not load".into()));
@@ -67,7 +67,7 @@ pub fn plot(rows: &[&Row], title: &str, png: &Path, svg: &Path) -> Result<()> {
         draw(&root, rows, title).map_err(|e| failed("SVG", svg, e))?;
         root.present().map_err(|e| failed("SVG", svg, e.to_string()))?;
     }
-    crate::atomic::write_text(svg, &text)
+    crate::output::write_text(svg, &text)
 }
 
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[&Row], title: &str) -> Result<(), String> {

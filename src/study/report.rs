@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::{pareto, Row, Study};
-use crate::atomic;
+use crate::output as atomic;
 use crate::error::Result;
 use crate::scene::{Interpolation, Model};
 

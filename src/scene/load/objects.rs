@@ -91,7 +91,7 @@ impl Context<'_> {
             None => {
                 // The model's own errors, said at the scene's line.
                 let model = Rc::new(model::load(&file, &options).map_err(|e| match e {
-                    Error::Io { source, .. } => self.error(raw.mesh.span(), format!("cannot read {}: {source}", file.display())),
+                    Error::Io { error: source, .. } => self.error(raw.mesh.span(), format!("cannot read {}: {source}", file.display())),
                     other => self.error(raw.mesh.span(), other.to_string()),
                 })?);
                 self.loaded.borrow_mut().insert(key, Rc::clone(&model));
