@@ -32,9 +32,13 @@ pub enum Error {
     #[error("unsupported by {device}: {what}")]
     Unsupported { device: String, what: String },
 
-    /// The GPU did not finish in time.
-    #[error("the GPU did not finish within {seconds} s (a hang or a lost device)")]
-    Timeout { seconds: u64 },
+    /// The GPU had not finished a submission when its time was up.
+    #[error("the GPU has not finished the frame after {seconds:.0} s; a larger frame may need a longer timeout")]
+    Timeout { seconds: f64 },
+
+    /// The scene would take more memory than the budget allows; nothing was allocated.
+    #[error("the scene needs {estimate}, over the memory budget of {}", crate::render::budget_text(*budget))]
+    OverBudget { estimate: crate::render::MemoryEstimate, budget: u64 },
 
     /// GPU memory could not be allocated.
     #[error("GPU memory allocation failed: {0}")]

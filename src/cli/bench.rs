@@ -73,7 +73,7 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
     let start = Instant::now();
     let scene = load(&args.scene, &args.overrides)?;
     let load_time = start.elapsed();
-    let mut renderer = renderer(&args.device)?;
+    let mut renderer = renderer(&args.device, args.overrides.budget())?;
     let start = Instant::now();
     let prepared = renderer.prepare(&scene).context("preparing the scene failed").map_err(runtime)?;
     let prepare = start.elapsed();

@@ -92,7 +92,7 @@ fn json_line(w: &Written) -> String {
 
 pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
     let requests = requests(&args)?;
-    let mut renderer = renderer(&args.device)?;
+    let mut renderer = renderer(&args.device, args.overrides.budget())?;
     let workers = args.workers.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |w| w as usize);
     let bar = (!args.json && std::io::stderr().is_terminal()).then(|| {
         indicatif::ProgressBar::new(requests.len() as u64).with_style(

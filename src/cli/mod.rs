@@ -48,6 +48,17 @@ pub(crate) struct DeviceArgs {
     /// Neither read nor write the pipeline cache ($XDG_CACHE_HOME/vkshade, else ~/.cache/vkshade).
     #[arg(long)]
     pub(crate) no_pipeline_cache: bool,
+    /// Give up on a frame the GPU has not finished after this many seconds [default: a minute
+    /// and more, scaled to the frame's triangles, pixels and lights].
+    #[arg(long, value_parser = parse_timeout)]
+    pub(crate) timeout: Option<f64>,
+}
+
+fn parse_timeout(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x > 0.0 && x <= 1e6 => Ok(x),
+        _ => Err(format!("must be a number of seconds in (0, 1000000], got {s}")),
+    }
 }
 
 #[derive(Args)]
@@ -90,13 +101,17 @@ pub(crate) struct Overrides {
 impl Overrides {
     /// How to read the glTF files of a scene (or the one given directly).
     fn model_options(&self) -> vkshade::model::LoadOptions {
-        let budget = self.memory_budget.map_or_else(default_memory_budget, |mib| mib << 20);
-        vkshade::model::LoadOptions { allow_outside_uris: self.allow_outside_uris, memory_budget: budget, ..Default::default() }
+        vkshade::model::LoadOptions { allow_outside_uris: self.allow_outside_uris, memory_budget: self.budget(), ..Default::default() }
+    }
+
+    /// --memory-budget in bytes, else the default.
+    pub(crate) fn budget(&self) -> u64 {
+        self.memory_budget.map_or_else(default_memory_budget, |mib| mib << 20)
     }
 }
 
 /// A quarter of the machine's memory (`MemTotal` in /proc/meminfo), else 4 GiB.
-fn default_memory_budget() -> u64 {
+pub(crate) fn default_memory_budget() -> u64 {
     let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|info| {
         let line = info.lines().find(|l| l.starts_with("MemTotal:"))?;
         line.split_whitespace().nth(1)?.parse::<u64>().ok()
@@ -157,6 +172,51 @@ pub(crate) fn destination(path: &Path, scene: &Scene, given: &[std::path::PathBu
     vkshade::output::Destination::resolve(path, &inputs).map_err(bad_input)
 }
 
+/// On a terminal, a frame that takes more than two seconds shows a spinner with the time it has
+/// taken, until the spinner is dropped.
+pub(crate) struct Spinner {
+    done: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Spinner {
+    pub(crate) fn start(what: &'static str) -> Spinner {
+        use std::io::IsTerminal as _;
+        use std::sync::atomic::Ordering;
+        let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let thread = std::io::stderr().is_terminal().then(|| {
+            let done = std::sync::Arc::clone(&done);
+            std::thread::spawn(move || {
+                let tick = std::time::Duration::from_millis(100);
+                let start = std::time::Instant::now();
+                while start.elapsed() < std::time::Duration::from_secs(2) {
+                    if done.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    std::thread::sleep(tick);
+                }
+                let style = indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})").expect("a valid template");
+                let bar = indicatif::ProgressBar::new_spinner().with_style(style).with_message(what);
+                bar.enable_steady_tick(tick);
+                while !done.load(Ordering::Relaxed) {
+                    std::thread::sleep(tick);
+                }
+                bar.finish_and_clear();
+            })
+        });
+        Spinner { done, thread }
+    }
+}
+
+impl Drop for Spinner {
+    fn drop(&mut self) {
+        self.done.store(true, std::sync::atomic::Ordering::Relaxed);
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
+}
+
 /// Whether `path` names a glTF file (rendered as a scene made from it) rather than a scene file.
 pub(crate) fn is_model(path: &Path) -> bool {
     path.extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
@@ -206,6 +266,12 @@ pub(crate) fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure>
             object.segments = segments;
         }
     }
+    // Before anything is built: the plan alone would tessellate every mesh.
+    let (estimate, budget) = (vkshade::render::MemoryEstimate::of(&scene), overrides.budget());
+    if estimate.total() > budget {
+        let error = vkshade::Error::OverBudget { estimate, budget };
+        return Err(bad_input(anyhow::anyhow!("{}: {error}; --memory-budget MIB raises it", path.display())));
+    }
     Ok(scene)
 }
 
@@ -223,14 +289,16 @@ fn validation_choice(device: &DeviceArgs) -> Result<ValidationArg, Failure> {
     }
 }
 
-pub(crate) fn renderer(device: &DeviceArgs) -> Result<Renderer, Failure> {
+/// The renderer, refusing scenes over `memory_budget` bytes.
+pub(crate) fn renderer(device: &DeviceArgs, memory_budget: u64) -> Result<Renderer, Failure> {
     let validation = match validation_choice(device)? {
         ValidationArg::Auto => Validation::IfInstalled,
         ValidationArg::On => Validation::Required,
         ValidationArg::Off => Validation::Off,
     };
     let pipeline_cache_dir = if device.no_pipeline_cache { None } else { cache_dir() };
-    let renderer = Renderer::new(Options { validation, uber: device.uber, pipeline_cache_dir })
+    let frame_timeout = device.timeout.map(std::time::Duration::from_secs_f64);
+    let renderer = Renderer::new(Options { validation, uber: device.uber, pipeline_cache_dir, memory_budget: Some(memory_budget), frame_timeout })
         .context("cannot start Vulkan")
         .map_err(runtime)?;
     for note in renderer.notes() {

@@ -3,7 +3,6 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::Context as _;
 use clap::Args;
 use vkshade::output::{Destination, FileFormat};
 use vkshade::scene::PixelFormat;
@@ -64,7 +63,7 @@ pub(crate) struct PlanArgs {
 pub(crate) fn render_default() -> Result<(), Failure> {
     let scene = Scene::default_scene();
     let destination = super::destination(Path::new("frame.png"), &scene, &[])?;
-    let renderer = renderer(&DeviceArgs { validation: None, uber: false, no_pipeline_cache: false })?;
+    let renderer = renderer(&DeviceArgs { validation: None, uber: false, no_pipeline_cache: false, timeout: None }, super::default_memory_budget())?;
     draw(renderer, &scene, "the default scene", &destination, false)
 }
 
@@ -87,13 +86,13 @@ pub(crate) fn render(args: RenderArgs) -> Result<(), Failure> {
     if destination.format == FileFormat::Exr {
         scene.output.format = PixelFormat::Rgba32F;
     }
-    let renderer = renderer(&args.device)?;
+    let renderer = renderer(&args.device, args.overrides.budget())?;
     draw(renderer, &scene, &args.scenes[0].display().to_string(), &destination, args.plan)
 }
 
 pub(crate) fn plan(args: PlanArgs) -> Result<(), Failure> {
     let scene = load(&args.scene, &args.overrides)?;
-    let renderer = renderer(&args.device)?;
+    let renderer = renderer(&args.device, args.overrides.budget())?;
     outln!("device: {}", renderer.device_description());
     out!("{}", renderer.plan(&scene));
     Ok(())
@@ -124,7 +123,14 @@ pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, destinatio
             plan.samples
         );
     }
-    let frame = renderer.render(scene).context("rendering failed").map_err(runtime)?;
+    let spinner = super::Spinner::start("rendering");
+    let frame = renderer.render(scene).map_err(|e| match e {
+        vkshade::Error::Timeout { .. } => anyhow::anyhow!("rendering failed: {e} (--timeout SECONDS)"),
+        e => anyhow::Error::new(e).context("rendering failed"),
+    });
+    let frame = frame.map_err(runtime);
+    drop(spinner);
+    let frame = frame?;
     super::save_pipeline_cache(&renderer);
     frame.save_to(destination).map_err(runtime)?;
     let gpu = frame.gpu_time.map(|t| format!(", GPU {:.1} ms", t.as_secs_f64() * 1e3)).unwrap_or_default();

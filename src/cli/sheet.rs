@@ -23,7 +23,7 @@ pub(crate) struct SheetArgs {
 pub(crate) fn sheet(args: SheetArgs) -> Result<(), Failure> {
     let names: Vec<&str> =
         if args.names.is_empty() { vkshade::sheet::NAMES.to_vec() } else { args.names.iter().map(String::as_str).collect() };
-    let mut renderer = renderer(&args.device)?;
+    let mut renderer = renderer(&args.device, super::default_memory_budget())?;
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("cannot create {}", args.output.display()))
         .map_err(runtime)?;

@@ -38,7 +38,7 @@ pub(crate) fn study(args: StudyArgs) -> Result<(), Failure> {
     if scenes.is_empty() {
         return Err(bad_input(anyhow::anyhow!("{}: no *.toml scene files to study", dir.display())));
     }
-    let mut renderer = renderer(&args.device)?;
+    let mut renderer = renderer(&args.device, super::default_memory_budget())?;
     let plots_dir = args.output.join("plots");
     std::fs::create_dir_all(&plots_dir).with_context(|| format!("cannot create {}", plots_dir.display())).map_err(runtime)?;
     let samples = renderer.sample_counts();
@@ -86,7 +86,7 @@ pub(crate) fn stiff(args: &StudyArgs) -> Result<(), Failure> {
     if cases.is_empty() {
         return Err(bad_input(anyhow::anyhow!("{}: no *.toml stiff scenes", dir.display())));
     }
-    let mut renderer = renderer(&args.device)?;
+    let mut renderer = renderer(&args.device, super::default_memory_budget())?;
     let mut outcomes = Vec::new();
     for case in &cases {
         let outcome = stiff::check(&mut renderer, &case.name, &case.scene).with_context(|| format!("case {}", case.name)).map_err(runtime)?;

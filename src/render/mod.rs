@@ -9,12 +9,14 @@ use std::time::{Duration, Instant};
 use ash::vk;
 
 use crate::error::{Error, Result};
-use crate::scene::{Interpolation, Mesh, Scene};
+use crate::scene::{Interpolation, Mesh, MeshSource, Scene};
+use budget::MeshKey;
 use crate::vk::{
     shaders, DescriptorSetLayout, Device, GraphicsPipeline, GraphicsPipelineDesc, PipelineCache, PipelineLayout,
     RenderPass, Validation, ValidationLog,
 };
 
+mod budget;
 mod cull;
 mod frame;
 mod geometry;
@@ -25,6 +27,7 @@ mod prepared;
 pub mod probe;
 pub mod timing;
 
+pub use budget::{budget_text, MemoryEstimate};
 pub use frame::{srgb_encode, unorm8, Frame, Pixels};
 pub use crate::output::FileFormat;
 pub use cull::{culled_lights, Bounds, Culled, Reason};
@@ -43,6 +46,12 @@ pub struct Options {
     /// A folder for the pipeline cache (`pipelines-<driver's cache UUID>.bin`): read when the
     /// renderer starts, written by [`Renderer::save_pipeline_cache`].
     pub pipeline_cache_dir: Option<PathBuf>,
+    /// The most bytes (host and device together) a scene may take: a larger one is refused by
+    /// [`Renderer::check_memory`] and [`Renderer::prepare`] before anything is allocated.
+    pub memory_budget: Option<u64>,
+    /// How long to wait for a frame before giving up with `Error::Timeout`; None: scaled to the
+    /// frame's work ([`Plan::frame_timeout`]).
+    pub frame_timeout: Option<Duration>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -70,6 +79,8 @@ struct PipelineKey {
 /// next scene that needs the same variant.
 pub struct Renderer {
     uber: bool,
+    memory_budget: Option<u64>,
+    frame_timeout: Option<Duration>,
     notes: Vec<String>,
     /// Where the pipeline cache is saved, and the cache.
     cache_file: Option<PathBuf>,
@@ -116,6 +127,8 @@ impl Renderer {
         }
         Ok(Renderer {
             uber: options.uber,
+            memory_budget: options.memory_budget,
+            frame_timeout: options.frame_timeout,
             notes,
             cache_file,
             pipelines: HashMap::new(),
@@ -182,14 +195,37 @@ impl Renderer {
         })
     }
 
+    /// What `scene` will take in memory, refused (`Error::OverBudget`) where that is more than
+    /// the options' memory budget. Building the plan builds the meshes: check this first.
+    pub fn check_memory(&self, scene: &Scene) -> Result<MemoryEstimate> {
+        let estimate = MemoryEstimate::of(scene);
+        match self.memory_budget {
+            Some(budget) if estimate.total() > budget => Err(Error::OverBudget { estimate, budget }),
+            _ => Ok(estimate),
+        }
+    }
+
     /// What rendering `scene` would use and leave out.
     pub fn plan(&self, scene: &Scene) -> Plan {
         self.meshes_and_plan(scene).1
     }
 
     /// The scene's meshes, and the plan made from them for this device.
+    /// Objects with the same built-in mesh at the same segments (or the same model mesh) share
+    /// one.
     fn meshes_and_plan(&self, scene: &Scene) -> (Vec<Arc<Mesh>>, Plan) {
-        let meshes: Vec<Arc<Mesh>> = scene.objects.iter().map(|o| o.mesh()).collect();
+        let mut built: HashMap<MeshKey, Arc<Mesh>> = HashMap::new();
+        let meshes: Vec<Arc<Mesh>> = scene
+            .objects
+            .iter()
+            .map(|o| {
+                let key = match &o.mesh {
+                    MeshSource::Model(data) => MeshKey::Model(Arc::as_ptr(data) as usize),
+                    builtin => MeshKey::Builtin(builtin.name(), o.segments),
+                };
+                Arc::clone(built.entry(key).or_insert_with(|| o.mesh()))
+            })
+            .collect();
         let plan = Plan::new(scene, &meshes, self.device.framebuffer_sample_counts(), self.uber);
         (meshes, plan)
     }
@@ -197,12 +233,29 @@ impl Renderer {
     /// Makes everything a frame of `scene` needs on the device, compiling the pipelines that are
     /// not cached yet (the time that takes is [`Prepared::compile_time`]).
     pub fn prepare(&mut self, scene: &Scene) -> Result<Prepared> {
+        self.check_memory(scene)?;
         let (meshes, plan) = self.meshes_and_plan(scene);
         let max = self.device.max_image_dimension();
         if plan.width > max || plan.height > max {
             return Err(Error::Unsupported {
                 device: self.device_description(),
                 what: format!("{}x{} exceeds the largest image, {max}x{max}", plan.width, plan.height),
+            });
+        }
+        let image_bytes = plan.width as u64 * plan.height as u64 * plan.bytes_per_pixel() * plan.samples as u64;
+        if let Some(max) = self.device.max_image_bytes(plan.color_format()).filter(|&max| image_bytes > max) {
+            let mib = |b: u64| b.div_ceil(1 << 20);
+            let fewer = if plan.samples > 1 { "use fewer samples (--samples 1) or a smaller image" } else { "use a smaller image" };
+            return Err(Error::Unsupported {
+                device: self.device_description(),
+                what: format!(
+                    "a {}x{} image at {} sample(s) takes {} MiB, more than its largest image ({} MiB): {fewer}",
+                    plan.width,
+                    plan.height,
+                    plan.samples,
+                    mib(image_bytes),
+                    max >> 20
+                ),
             });
         }
         if plan.interpolation == Interpolation::Flat && !self.device.has_geometry_shader() {
@@ -242,6 +295,7 @@ impl Renderer {
             pass,
             pipelines,
             compile_time,
+            frame_timeout: self.frame_timeout.unwrap_or_else(|| plan.frame_timeout()),
         };
         Prepared::new(parts, scene, &meshes, plan)
     }

@@ -171,6 +171,16 @@ impl Plan {
     }
 
     /// Bytes per pixel of the colour target, as read back.
+    /// How long a frame of this plan may take before the wait for it gives up: a minute, and
+    /// far more than a CPU device needs for its triangles (1 µs each) and its lit samples (100 ns
+    /// a light), so only a hang or a lost device reaches it.
+    pub fn frame_timeout(&self) -> std::time::Duration {
+        let triangles: u64 = self.objects.iter().map(|o| o.triangles as u64).sum();
+        let lights = self.objects.iter().map(|o| o.slots.len()).max().unwrap_or(0) as u64 + 1;
+        let samples = self.width as u64 * self.height as u64 * self.samples as u64 * lights;
+        std::time::Duration::from_secs(60) + std::time::Duration::from_nanos(triangles * 1000 + samples * 100)
+    }
+
     pub fn bytes_per_pixel(&self) -> u64 {
         match self.format {
             PixelFormat::Rgba8 => 4,

@@ -5,6 +5,7 @@
 //! only the frame itself, which is what timing needs (the study, the stability suite, benches);
 //! [`Prepared::record`] puts the render pass into any command buffer.
 
+use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
@@ -35,7 +36,7 @@ pub struct Prepared {
     staging: Option<Buffer>,
     /// Per object, its base colour texture where the plan draws one.
     textures: Vec<Option<Textured>>,
-    geometry: Vec<Geometry>,
+    geometry: Vec<Arc<Geometry>>,
     white: Buffer,
     uniforms: Uniforms,
     target: Target,
@@ -60,6 +61,7 @@ pub(super) struct Parts<'a> {
     pub pass: Arc<RenderPass>,
     pub pipelines: Vec<Arc<GraphicsPipeline>>,
     pub compile_time: Duration,
+    pub frame_timeout: Duration,
 }
 
 impl Prepared {
@@ -67,14 +69,20 @@ impl Prepared {
         let device = parts.device;
         let target = Target::new(device, &parts.pass, &plan, parts.host_read)?;
         let uniforms = Uniforms::new(device, parts.set_layout, scene, &plan)?;
-        // Meshes go to device-local memory once, through staging buffers, in one submission.
+        // Meshes go to device-local memory once, through staging buffers, in one submission;
+        // objects drawing the same mesh the same way share its buffers.
         let mut upload = Commands::new(device)?;
         let mut staging = Vec::new();
-        let geometry = meshes
-            .iter()
-            .zip(&plan.objects)
-            .map(|(mesh, object)| Geometry::new(device, &upload, &mut staging, mesh, object, plan.vertex_normals()))
-            .collect::<Result<Vec<_>>>()?;
+        let mut uploaded: HashMap<(*const Mesh, bool), Arc<Geometry>> = HashMap::new();
+        let mut geometry = Vec::with_capacity(meshes.len());
+        for (mesh, object) in meshes.iter().zip(&plan.objects) {
+            let key = (Arc::as_ptr(mesh), object.flip_winding);
+            if !uploaded.contains_key(&key) {
+                let made = Geometry::new(device, &upload, &mut staging, mesh, object, plan.vertex_normals())?;
+                uploaded.insert(key, Arc::new(made));
+            }
+            geometry.push(Arc::clone(&uploaded[&key]));
+        }
         let textures = scene
             .objects
             .iter()
@@ -87,6 +95,7 @@ impl Prepared {
             .collect::<Result<Vec<_>>>()?;
         // Binding 1 for meshes without vertex colours: one white, read by every vertex.
         let white = Buffer::device_local(device, "white", vk::BufferUsageFlags::VERTEX_BUFFER, &[[1.0f32; 3]], &upload, &mut staging)?;
+        upload.set_timeout(parts.frame_timeout);
         upload.submit_and_wait()?;
         drop(staging);
         let staging = if parts.host_read {

@@ -30,7 +30,21 @@ pub fn from_str(text: &str, path: &str) -> Result<Scene> {
 /// [`from_path`], reading the glTF meshes it names with `models` (their URI rules and memory
 /// budget; `node` and `scene` come from each object).
 pub fn from_path_with(path: &Path, models: &LoadOptions) -> Result<Scene> {
-    let text = std::fs::read_to_string(path).map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
+    let io = |error| Error::Io { path: path.to_path_buf(), error };
+    let size = std::fs::metadata(path).map_err(io)?.len();
+    if size > MAX_SCENE_BYTES {
+        return Err(Error::Scene { path: path.display().to_string(), line: 1, col: 1, message: format!(
+            "the file is {size} bytes; a scene file is at most {MAX_SCENE_BYTES} (16 MiB; put large geometry in a glTF file)"
+        ) });
+    }
+    let bytes = std::fs::read(path).map_err(io)?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let text = std::str::from_utf8(valid).expect("the valid prefix");
+        let line = text.matches('\n').count() + 1;
+        let col = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        Error::Scene { path: path.display().to_string(), line, col, message: "the file is not UTF-8 text here".into() }
+    })?;
     let mut scene = from_str_with(&text, &path.display().to_string(), models)?;
     scene.inputs.insert(0, path.to_path_buf());
     Ok(scene)
@@ -42,6 +56,9 @@ pub fn from_str_with(text: &str, path: &str, models: &LoadOptions) -> Result<Sce
     let raw: RawScene = toml::from_str(text).map_err(|e| cx.error(e.span().unwrap_or(0..0), e.message()))?;
     cx.scene(raw)
 }
+
+/// Parsing takes about 50 bytes of memory per byte of file: scene files are kept small.
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
 type S<T> = Spanned<T>;
 type Vec3 = [f64; 3];

@@ -318,6 +318,22 @@ impl MeshSource {
     }
 
     /// The fewest `segments` the mesh can be built with (the cube ignores them).
+    /// Vertices and triangles of this mesh at `segments` (at most: a sphere's poles lose some),
+    /// known without building it.
+    pub fn size(&self, segments: u32) -> (u64, u64) {
+        let grid = |columns: u32, rows: u32| {
+            let (c, r) = (columns.max(1) as u64, rows.max(1) as u64);
+            ((c + 1) * (r + 1), 2 * c * r)
+        };
+        match self {
+            MeshSource::Sphere => grid(segments, (segments / 2).max(2)),
+            MeshSource::Torus => grid(segments, (segments / 2).max(3)),
+            MeshSource::Plane => grid(segments, segments),
+            MeshSource::Cube => (24, 12),
+            MeshSource::Model(data) => (data.mesh.positions.len() as u64, data.mesh.triangle_count() as u64),
+        }
+    }
+
     pub fn min_segments(&self) -> u32 {
         match self {
             MeshSource::Sphere => 4,

@@ -9,7 +9,7 @@ use ash::vk;
 use super::{Buffer, Device, Image};
 use crate::error::{Error, Result, VkResultExt};
 
-/// How long a submission may run before it is treated as a hang.
+/// How long a submission may run, unless its owner says otherwise ([`Commands::set_timeout`]).
 pub const FENCE_TIMEOUT: Duration = Duration::from_secs(120);
 
 /// A command pool with one primary buffer and a fence, used again and again: [`Commands::new`]
@@ -18,6 +18,7 @@ pub const FENCE_TIMEOUT: Duration = Duration::from_secs(120);
 pub struct Commands {
     pub(crate) buffer: vk::CommandBuffer,
     fence: vk::Fence,
+    timeout: Duration,
     pool: vk::CommandPool,
     device: Arc<Device>,
 }
@@ -30,7 +31,7 @@ impl Commands {
         // SAFETY: a valid create info on a live device.
         let pool = unsafe { device.raw.create_command_pool(&info, None) }.vk("vkCreateCommandPool")?;
         let mut commands =
-            Commands { buffer: vk::CommandBuffer::null(), fence: vk::Fence::null(), pool, device: Arc::clone(device) };
+            Commands { buffer: vk::CommandBuffer::null(), fence: vk::Fence::null(), timeout: FENCE_TIMEOUT, pool, device: Arc::clone(device) };
         let alloc = vk::CommandBufferAllocateInfo::default()
             .command_pool(pool)
             .level(vk::CommandBufferLevel::PRIMARY)
@@ -49,6 +50,11 @@ impl Commands {
         unsafe { self.device.raw.begin_command_buffer(self.buffer, &begin) }.vk("vkBeginCommandBuffer")
     }
 
+    /// How long [`Commands::submit_and_wait`] waits before it gives up with `Error::Timeout`.
+    pub fn set_timeout(&mut self, timeout: Duration) {
+        self.timeout = timeout;
+    }
+
     /// Starts recording again, after a [`Commands::submit_and_wait`] has returned.
     pub fn restart(&mut self) -> Result<()> {
         // SAFETY: the last submission was waited for, so the pool's buffer is not in use.
@@ -65,17 +71,15 @@ impl Commands {
             device.end_command_buffer(self.buffer).vk("vkEndCommandBuffer")?;
             let buffers = [self.buffer];
             let submit = vk::SubmitInfo::default().command_buffers(&buffers);
-            let result = device
-                .queue_submit(self.device.queue, &[submit], self.fence)
-                .vk("vkQueueSubmit")
-                .and_then(|()| match device.wait_for_fences(&[self.fence], true, FENCE_TIMEOUT.as_nanos() as u64) {
-                    Ok(()) => Ok(()),
-                    Err(vk::Result::TIMEOUT) => Err(Error::Timeout { seconds: FENCE_TIMEOUT.as_secs() }),
-                    Err(result) => Err(Error::Vulkan { call: "vkWaitForFences", result }),
-                });
+            let timeout = self.timeout.as_nanos().min(u64::MAX as u128) as u64;
+            let result = self.device.submit(&[submit], self.fence).and_then(|()| match device.wait_for_fences(&[self.fence], true, timeout) {
+                Ok(()) => Ok(()),
+                Err(vk::Result::TIMEOUT) => Err(Error::Timeout { seconds: self.timeout.as_secs_f64() }),
+                Err(result) => Err(Error::Vulkan { call: "vkWaitForFences", result }),
+            });
             if result.is_err() {
                 // Nothing may be destroyed while the GPU might still use it.
-                let _ = device.device_wait_idle();
+                self.device.wait_idle();
             }
             result?;
             device.reset_fences(&[self.fence]).vk("vkResetFences")

@@ -53,7 +53,9 @@ impl fmt::Display for DeviceKind {
 pub struct Device {
     allocator: ManuallyDrop<Mutex<Allocator>>,
     pub(crate) raw: ash::Device,
-    pub(crate) queue: vk::Queue,
+    /// The queue, behind a lock: Vulkan requires submissions to one queue (and waiting for the
+    /// device to be idle) to be externally synchronised, and a `Device` is shared across threads.
+    queue: Mutex<vk::Queue>,
     pub(crate) queue_family: u32,
     pub(crate) properties: vk::PhysicalDeviceProperties,
     pub(crate) timestamp_valid_bits: u32,
@@ -111,7 +113,7 @@ impl Device {
         Ok(Device {
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             raw,
-            queue,
+            queue: Mutex::new(queue),
             queue_family,
             properties,
             timestamp_valid_bits: families[queue_family as usize].timestamp_valid_bits,
@@ -174,6 +176,22 @@ impl Device {
         self.properties.limits.min_uniform_buffer_offset_alignment.max(1)
     }
 
+    /// Submits `submits` to the queue, signalling `fence`, holding the queue's lock.
+    pub(crate) fn submit(&self, submits: &[vk::SubmitInfo<'_>], fence: vk::Fence) -> Result<()> {
+        let queue = self.queue.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        // SAFETY: the queue is this device's and externally synchronised by the lock; the caller
+        // passes valid submit infos.
+        unsafe { self.raw.queue_submit(*queue, submits, fence) }.vk("vkQueueSubmit")
+    }
+
+    /// Waits until the device is idle, holding the queue's lock (vkDeviceWaitIdle needs every
+    /// queue externally synchronised).
+    pub(crate) fn wait_idle(&self) {
+        let _queue = self.queue.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        // SAFETY: a live device; the lock keeps submissions out while it waits.
+        let _ = unsafe { self.raw.device_wait_idle() };
+    }
+
     /// Nanoseconds per timestamp tick, or None where the queue cannot time.
     pub fn timestamp_period_ns(&self) -> Option<f64> {
         (self.timestamp_valid_bits > 0 && self.properties.limits.timestamp_period > 0.0)
@@ -203,6 +221,24 @@ impl Device {
         self.properties.limits.standard_sample_locations == vk::TRUE
     }
 
+    /// The most bytes one optimal-tiling colour attachment of `format` may take (the driver's
+    /// maxResourceSize), or None where the driver does not say.
+    pub fn max_image_bytes(&self, format: vk::Format) -> Option<u64> {
+        let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+        // SAFETY: a plain query about this device's physical device.
+        let properties = unsafe {
+            self.instance.raw.get_physical_device_image_format_properties(
+                self.physical,
+                format,
+                vk::ImageType::TYPE_2D,
+                vk::ImageTiling::OPTIMAL,
+                usage,
+                vk::ImageCreateFlags::empty(),
+            )
+        };
+        properties.ok().map(|p| p.max_resource_size).filter(|&size| size > 0)
+    }
+
     pub fn max_image_dimension(&self) -> u32 {
         self.properties.limits.max_image_dimension2_d
     }
@@ -213,7 +249,7 @@ impl Drop for Device {
         // SAFETY: every resource holds an Arc<Device>, so none is left when this runs; waiting for
         // idle makes sure the GPU no longer uses any of them.
         unsafe {
-            let _ = self.raw.device_wait_idle();
+            let _ = self.raw.device_wait_idle(); // no other owner is left: no lock needed
             ManuallyDrop::drop(&mut self.allocator);
             self.raw.destroy_device(None);
         }

@@ -25,6 +25,11 @@ pub fn uber_renderer() -> Option<Renderer> {
     renderer_with(Options { validation: Validation::Required, uber: true, ..Default::default() })
 }
 
+/// A renderer with the validation layer required and a memory budget of `bytes`.
+pub fn renderer_with_budget(bytes: u64) -> Option<Renderer> {
+    renderer_with(Options { validation: Validation::Required, memory_budget: Some(bytes), ..Default::default() })
+}
+
 fn renderer_with(options: Options) -> Option<Renderer> {
     static ICD: Once = Once::new();
     ICD.call_once(|| {

@@ -1,0 +1,81 @@
+//! What a scene will take in memory, estimated from the scene alone (mesh sizes follow from their
+//! segments; nothing is tessellated), so a scene too large for its budget is refused before
+//! anything is allocated.
+
+use std::collections::HashSet;
+use std::fmt;
+
+use crate::scene::{MeshSource, PixelFormat, Scene};
+
+/// Bytes a frame needs, host and device together (on a CPU device they are the same memory).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MemoryEstimate {
+    /// Each distinct mesh: tessellated on the host, staged, and in device memory.
+    pub meshes: u64,
+    /// The attachments, the readback, the frame in host memory and its encoding.
+    pub targets: u64,
+    /// Per object: uniform blocks, descriptor sets, the draw's driver state, the scene's own.
+    pub objects: u64,
+}
+
+/// Host bytes of a mesh per vertex (position and normal), interleaved again for the upload, in
+/// a staging buffer and in device memory: 4 copies of 24 bytes.
+const BYTES_PER_VERTEX: u64 = 4 * 24;
+/// An index triangle (3 u32) in the mesh, the staging buffer and device memory.
+const BYTES_PER_TRIANGLE: u64 = 3 * 12;
+/// Per object, measured on lavapipe (40 000 small cubes: about 11 KB each, all told).
+const BYTES_PER_OBJECT: u64 = 16 << 10;
+
+/// What makes two objects' meshes one: a built-in mesh's kind and segments, a model's data.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum MeshKey {
+    Builtin(&'static str, u32),
+    Model(usize),
+}
+
+impl MemoryEstimate {
+    pub fn of(scene: &Scene) -> MemoryEstimate {
+        let mut seen = HashSet::new();
+        let mut meshes = 0u64;
+        for object in &scene.objects {
+            let key = match &object.mesh {
+                MeshSource::Model(data) => MeshKey::Model(std::sync::Arc::as_ptr(data) as usize),
+                builtin => MeshKey::Builtin(builtin.name(), object.segments),
+            };
+            if seen.insert(key) {
+                let (vertices, triangles) = object.mesh.size(object.segments);
+                meshes = meshes.saturating_add(vertices.saturating_mul(BYTES_PER_VERTEX)).saturating_add(triangles.saturating_mul(BYTES_PER_TRIANGLE));
+            }
+        }
+        let output = &scene.output;
+        let pixels = output.width as u64 * output.height as u64;
+        let bytes = match output.format {
+            PixelFormat::Rgba8 => 4,
+            PixelFormat::Rgba32F => 16,
+        };
+        let samples = output.samples.max(1) as u64;
+        // Colour and depth at the sample count, the resolve (with MSAA), the image read back, the
+        // frame's pixels, its RGB copy for the encoder and the encoded file.
+        let targets = pixels * (samples * (bytes + 4) + if samples > 1 { bytes } else { 0 } + 2 * bytes + 3 + 3);
+        MemoryEstimate { meshes, targets, objects: scene.objects.len() as u64 * BYTES_PER_OBJECT }
+    }
+
+    pub fn total(&self) -> u64 {
+        self.meshes.saturating_add(self.targets).saturating_add(self.objects)
+    }
+}
+
+fn mib(bytes: u64) -> String {
+    format!("{:.0} MiB", (bytes as f64 / (1u64 << 20) as f64).ceil())
+}
+
+impl fmt::Display for MemoryEstimate {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "about {} (meshes {}, images {}, objects {})", mib(self.total()), mib(self.meshes), mib(self.targets), mib(self.objects))
+    }
+}
+
+/// The budget as said in messages.
+pub fn budget_text(budget: u64) -> String {
+    mib(budget)
+}
