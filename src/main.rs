@@ -73,9 +73,33 @@ fn message(error: &anyhow::Error) -> String {
     message
 }
 
+/// The library's log on standard error: warnings and errors, each line named by where it came
+/// from (`vkshade: vulkan validation: ...`); nothing when standard error cannot be written.
+struct StderrLog;
+
+impl log::Log for StderrLog {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        metadata.level() <= log::Level::Warn
+    }
+
+    fn log(&self, record: &log::Record) {
+        if self.enabled(record.metadata()) {
+            use std::io::Write as _;
+            let target = if record.target().starts_with("vkshade") { "note".to_string() } else { record.target().to_string() };
+            let _ = writeln!(std::io::stderr(), "vkshade: {target}: {}", record.args());
+        }
+    }
+
+    fn flush(&self) {}
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     handle_signals();
+    static LOG: StderrLog = StderrLog;
+    if log::set_logger(&LOG).is_ok() {
+        log::set_max_level(log::LevelFilter::Warn);
+    }
     let result = match cli.command {
         None => cli::render::render_default(),
         Some(Command::Render(args)) => cli::render::render(args),

@@ -57,12 +57,12 @@ fn toml_syntax_error() {
 
 #[test]
 fn unknown_key() {
-    rejects(&valid_with("width = 64", "widht = 64"), "3:1", "unknown field `widht`");
+    rejects(&valid_with("width = 64", "widht = 64"), "3:1", "unknown field \"widht\" (did you mean \"width\"?)");
 }
 
 #[test]
 fn wrong_type() {
-    rejects(&valid_with("width = 64", "width = \"wide\""), "3:9", "invalid type: string \"wide\"");
+    rejects(&valid_with("width = 64", "width = \"wide\""), "3:9", "expected an integer, got the string \"wide\"");
 }
 
 #[test]
@@ -103,7 +103,7 @@ fn unknown_pixel_format() {
 
 #[test]
 fn vector_of_wrong_length() {
-    rejects(&valid_with("eye = [0.0, 0.0, 3.0]", "eye = [0.0, 3.0]"), "6:7", "invalid length 2");
+    rejects(&valid_with("eye = [0.0, 0.0, 3.0]", "eye = [0.0, 3.0]"), "6:7", "expected three numbers [x, y, z], got 2");
 }
 
 #[test]
@@ -192,7 +192,7 @@ fn too_many_lights() {
 
 #[test]
 fn unknown_material() {
-    rejects(&valid_with("material = \"brass\"", "material = \"brasss\""), "14:12", "unknown material \"brasss\"; known: brass, bronze");
+    rejects(&valid_with("material = \"brass\"", "material = \"brasss\""), "14:12", "unknown material \"brasss\" (did you mean \"brass\"?); known: brass, bronze");
 }
 
 #[test]
@@ -259,17 +259,22 @@ fn bad_input_leaves_an_existing_output_untouched() {
 fn no_vulkan_driver_is_a_runtime_failure_that_says_what_to_install() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("scene.toml"), VALID).unwrap();
-    let out = common::command()
-        .args(["render", "scene.toml", "-o", "out.png", "--validation", "off"])
-        .current_dir(dir.path())
-        .env("VK_DRIVER_FILES", dir.path().join("no-such-icd.json"))
-        .env("VK_ICD_FILENAMES", dir.path().join("no-such-icd.json"))
-        .output()
-        .unwrap();
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("no Vulkan device") && err.contains("apt-get install"), "{err}");
-    assert!(!dir.path().join("out.png").exists());
+    for validation in ["off", "auto"] {
+        let out = common::command()
+            .args(["render", "scene.toml", "-o", "out.png", "--validation", validation])
+            .current_dir(dir.path())
+            .env("VK_DRIVER_FILES", dir.path().join("no-such-icd.json"))
+            .env("VK_ICD_FILENAMES", dir.path().join("no-such-icd.json"))
+            .output()
+            .unwrap();
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains("no Vulkan device") && err.contains("apt-get install"), "{err}");
+        // The variable is named as the likely cause; the loader's own lines are not called validation.
+        assert!(err.contains("VK_DRIVER_FILES=") && err.contains("no-such-icd.json limits the Vulkan loader"), "{err}");
+        assert!(!err.contains("validation"), "{err}");
+        assert!(!dir.path().join("out.png").exists());
+    }
 }
 
 #[test]
@@ -351,4 +356,59 @@ fn the_readme_shows_what_the_program_prints() {
     // All but the device's name, which depends on the driver's version.
     let body = |text: &str| text.lines().skip(1).map(String::from).collect::<Vec<_>>();
     assert_eq!(body(shown), body(&printed), "README.md's plan example is not what `vkshade plan` prints");
+}
+
+#[test]
+fn a_vector_has_exactly_three_components() {
+    rejects(&valid_with("position = [2.0, 2.0, 2.0]", "position = [2.0, 2.0, 2.0, 1.0]"), "10:12", "expected three numbers [x, y, z], got 4");
+    rejects(&valid_with("eye = [0.0, 0.0, 3.0]", "eye = [0.0, 3.0]"), "6:7", "expected three numbers [x, y, z], got 2");
+}
+
+#[test]
+fn messages_speak_of_the_format_not_of_its_parser() {
+    // A table where a number belongs, a date, a number where a table belongs.
+    rejects(&valid_with("[[lights]]", "[materials]\nx = 5\n[[lights]]"), "9:5", "expected a table, got the integer 5");
+    rejects(&valid_with("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 0.0]\nnear = 1979-05-27"), "8:8", "expected a number, got a table (or a date or time)");
+    rejects(&valid_with("segments = 16", "segments = 1.5"), "13:12", "expected an integer, got the number 1.5");
+    for text in [valid_with("[[lights]]", "[materials]\nx = 5\n[[lights]]"), valid_with("segments = 16", "segments = \"x\"")] {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("scene.toml"), text).unwrap();
+        let err = stderr(&vkshade(dir.path(), &["render", "scene.toml"]));
+        for internal in ["Raw", "struct", "f64", "i64", "invalid type"] {
+            assert!(!err.contains(internal), "{internal} in: {err}");
+        }
+    }
+}
+
+#[test]
+fn near_misses_are_named() {
+    rejects(&valid_with("material = \"brass\"", "material = \"bras\""), "14:12", "unknown material \"bras\" (did you mean \"brass\"?)");
+    rejects(&valid_with("mesh = \"sphere\"", "mesh = \"spere\""), "12:8", "unknown mesh \"spere\" (did you mean \"sphere\"?)");
+    rejects(&valid_with("type = \"point\"", "type = \"piont\""), "9:8", "unknown light type \"piont\" (did you mean \"point\"?)");
+    rejects(&valid_with("segments = 16", "segmnets = 16"), "13:1", "unknown field \"segmnets\" (did you mean \"segments\"?)");
+}
+
+#[test]
+fn echoed_strings_are_escaped_and_cut() {
+    rejects(&valid_with("mesh = \"sphere\"", "mesh = \"a\\u001b[31mb\""), "12:8", "unknown mesh \"a\\u{1b}[31mb\"");
+    let long = "m".repeat(500);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), valid_with("mesh = \"sphere\"", &format!("mesh = \"{long}\""))).unwrap();
+    let err = stderr(&vkshade(dir.path(), &["render", "scene.toml"]));
+    assert!(err.contains(&format!("\"{}...\"", "m".repeat(60))) && !err.contains(&"m".repeat(61)), "{err}");
+    assert!(!err.contains('\u{1b}'));
+}
+
+#[test]
+fn views_that_f32_cannot_draw_are_refused_with_the_reason() {
+    let with_camera = |lines: &str| valid_with("eye = [0.0, 0.0, 3.0]\ntarget = [0.0, 0.0, 0.0]", lines);
+    rejects(&with_camera("eye = [0.0, 0.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\nfov_y = 1e-30"), "8:9", "fov_y = 1e-30 degrees over 48 pixels is finer than f32 resolves");
+    rejects(&with_camera("eye = [1e10, 0.0, 3.0]\ntarget = [1e10, 0.0, 3.00001]"), "7:10", "too close for points 1e10 from the origin");
+    // The same narrowness reached by --height.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), with_camera("eye = [0.0, 0.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\nfov_y = 1e-4")).unwrap();
+    assert_eq!(vkshade(dir.path(), &["render", "scene.toml", "-o", "a.png"]).status.code(), Some(0));
+    let out = vkshade(dir.path(), &["render", "scene.toml", "-o", "b.png", "--height", "2048"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--height 2048: the camera's fov_y = 1e-4 degrees is finer than f32 resolves"), "{}", stderr(&out));
 }

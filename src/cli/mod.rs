@@ -266,6 +266,14 @@ pub(crate) fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure>
             object.segments = segments;
         }
     }
+    let narrowest = vkshade::scene::Camera::narrowest_fov_y(scene.output.height);
+    if scene.camera.projection == vkshade::scene::Projection::Perspective && scene.camera.fov_y < narrowest {
+        return Err(bad_input(anyhow::anyhow!(
+            "--height {}: the camera's fov_y = {:e} degrees is finer than f32 resolves over that many pixels (at least {narrowest:e})",
+            scene.output.height,
+            scene.camera.fov_y
+        )));
+    }
     // Before anything is built: the plan alone would tessellate every mesh.
     let (estimate, budget) = (vkshade::render::MemoryEstimate::of(&scene), overrides.budget());
     if estimate.total() > budget {
@@ -298,7 +306,17 @@ pub(crate) fn renderer(device: &DeviceArgs, memory_budget: u64) -> Result<Render
     };
     let pipeline_cache_dir = if device.no_pipeline_cache { None } else { cache_dir() };
     let frame_timeout = device.timeout.map(std::time::Duration::from_secs_f64);
-    let renderer = Renderer::new(Options { validation, uber: device.uber, pipeline_cache_dir, memory_budget: Some(memory_budget), frame_timeout })
+    let options = Options { validation, uber: device.uber, pipeline_cache_dir, memory_budget: Some(memory_budget), frame_timeout };
+    let renderer = Renderer::new(options)
+        .map_err(|e| match (&e, std::env::var_os("VK_DRIVER_FILES")) {
+            // The variable limits the loader to the drivers it names: say so, it is often the cause.
+            (vkshade::Error::NoDevice(_), Some(files)) => anyhow::anyhow!(
+                "{e} (VK_DRIVER_FILES={} limits the Vulkan loader to the drivers it names: unset it, or name an installed \
+                 driver's file, such as /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)",
+                files.to_string_lossy()
+            ),
+            _ => anyhow::Error::new(e),
+        })
         .context("cannot start Vulkan")
         .map_err(runtime)?;
     for note in renderer.notes() {

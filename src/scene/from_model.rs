@@ -69,7 +69,7 @@ pub fn model_scene_text(path: &Path, camera: Option<&str>, options: &LoadOptions
         let per_steradian = if matches!(light.kind, Kind::Directional) { 1.0 } else { 1.0 / (4.0 * PI) };
         let colour = light.color * light.intensity * per_steradian;
         let range = light.range.map_or(String::new(), |r| format!("; its range {} is not a window here", n(r)));
-        writeln!(text, "\n[[lights]]  # KHR_lights_punctual \"{name}\"{range}").unwrap();
+        writeln!(text, "\n[[lights]]  # KHR_lights_punctual {}{range}", super::load::words::echo(name)).unwrap();
         match light.kind {
             Kind::Directional => writeln!(text, "type = \"directional\"\ndirection = {}", v(direction)),
             Kind::Point => writeln!(text, "type = \"point\"\nposition = {}\nattenuation = [0.0, 0.0, 1.0]", v(position)),

@@ -15,6 +15,7 @@ use crate::model::LoadOptions;
 
 mod camera;
 mod objects;
+pub(crate) mod words;
 
 /// Loads and validates a scene file.
 pub fn from_path(path: &Path) -> Result<Scene> {
@@ -53,7 +54,7 @@ pub fn from_path_with(path: &Path, models: &LoadOptions) -> Result<Scene> {
 /// [`from_str`] with `models` as in [`from_path_with`].
 pub fn from_str_with(text: &str, path: &str, models: &LoadOptions) -> Result<Scene> {
     let cx = Context { path, text, models, loaded: Default::default() };
-    let raw: RawScene = toml::from_str(text).map_err(|e| cx.error(e.span().unwrap_or(0..0), e.message()))?;
+    let raw: RawScene = toml::from_str(text).map_err(|e| cx.error(e.span().unwrap_or(0..0), words::plain(e.message())))?;
     cx.scene(raw)
 }
 
@@ -61,7 +62,30 @@ pub fn from_str_with(text: &str, path: &str, models: &LoadOptions) -> Result<Sce
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
 type S<T> = Spanned<T>;
-type Vec3 = [f64; 3];
+type Vec3 = Three;
+
+/// Three numbers, `[x, y, z]`: fewer or more is an error at the value (serde's arrays would let
+/// a fourth pass unread).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Three([f64; 3]);
+
+impl<'de> Deserialize<'de> for Three {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> std::result::Result<Self, D::Error> {
+        let values = Vec::<f64>::deserialize(deserializer)?;
+        let count = values.len();
+        let three: [f64; 3] = values
+            .try_into()
+            .map_err(|_| serde::de::Error::custom(format!("expected three numbers [x, y, z], got {count}")))?;
+        Ok(Three(three))
+    }
+}
+
+impl std::ops::Deref for Three {
+    type Target = [f64; 3];
+    fn deref(&self) -> &[f64; 3] {
+        &self.0
+    }
+}
 
 /// The largest colour component: the product of two (a light's colour and a material's) stays
 /// below f32's largest value, so the shader never computes inf * 0.
@@ -239,7 +263,7 @@ impl Context<'_> {
     }
 
     fn vector(&self, value: &S<Vec3>, what: &str) -> Result<DVec3> {
-        let v = *value.get_ref();
+        let v = value.get_ref().0;
         self.check(value, v.iter().all(|c| c.is_finite()), || format!("{what} must be three finite numbers, got {v:?}"))?;
         self.check(value, v.iter().all(|&c| fits_f32(c)), || {
             format!("{what} components must be 0 or of magnitude {F32_RANGE} (the GPU computes in f32), got {v:?}")
@@ -274,7 +298,8 @@ impl Context<'_> {
         let Some(value) = value else { return Ok(default) };
         let names: Vec<&str> = options.iter().map(|o| o.0).collect();
         options.iter().find(|o| o.0 == value.get_ref()).map(|o| o.1).ok_or_else(|| {
-            self.error(value.span(), format!("unknown {what} \"{}\"; expected one of: {}", value.get_ref(), names.join(", ")))
+            let (given, hint) = (words::echo(value.get_ref()), words::did_you_mean(value.get_ref(), names.iter().copied()));
+            self.error(value.span(), format!("unknown {what} {given}{hint}; expected one of: {}", names.join(", ")))
         })
     }
 
@@ -290,7 +315,7 @@ impl Context<'_> {
             format!("unsupported format {}; this vkshade reads format = 1", raw.format.get_ref())
         })?;
         let output = self.output(raw.output)?;
-        let camera = self.camera(raw.camera)?;
+        let camera = self.camera(raw.camera, output.height)?;
         let shading = self.shading(raw.shading)?;
         let mut lights = Vec::with_capacity(raw.lights.len());
         for (i, light) in raw.lights.iter().enumerate() {
@@ -397,7 +422,8 @@ impl Context<'_> {
                 cone: self.cone(raw)?,
             },
             other => {
-                return Err(self.error(raw.kind.span(), format!("unknown light type \"{other}\"; expected one of: point, directional, spot")))
+                let (given, hint) = (words::echo(other), words::did_you_mean(other, ["point", "directional", "spot"]));
+                return Err(self.error(raw.kind.span(), format!("unknown light type {given}{hint}; expected one of: point, directional, spot")));
             }
         };
         let attenuation = match &raw.attenuation {
@@ -509,6 +535,6 @@ mod tests {
     #[test]
     fn errors_carry_line_and_column() {
         let err = from_str(&format!("{MINIMAL}fovy = 45"), "x.toml").unwrap_err().to_string();
-        assert!(err.starts_with("x.toml:5:1: unknown field `fovy`"), "{err}");
+        assert!(err.starts_with("x.toml:5:1: unknown field \"fovy\" (did you mean \"fov_y\"?)"), "{err}");
     }
 }

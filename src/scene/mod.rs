@@ -96,6 +96,13 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// The narrowest vertical field of view, in degrees, that f32 rasterises cleanly over
+    /// `height` pixels: 2e-7 degrees a pixel (at 5e-8, triangles crack along the clipped edges
+    /// of a 2048-pixel image).
+    pub fn narrowest_fov_y(height: u32) -> f64 {
+        2e-7 * height.max(1) as f64
+    }
+
     /// World to view (right-handed, looking down -Z).
     pub fn view(&self) -> DMat4 {
         DMat4::look_at_rh(self.eye, self.target, self.up)

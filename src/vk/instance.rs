@@ -159,8 +159,15 @@ unsafe extern "system" fn on_message(
         let message = (*data).message_as_c_str().map(|m| m.to_string_lossy().into_owned());
         (&*(user_data as *const ValidationLog), message.unwrap_or_default())
     };
-    let text = format!("{severity:?} {kind:?}: {message}");
-    eprintln!("vulkan validation: {text}");
-    log.push(text);
+    // GENERAL alone is the loader's (or a layer's own housekeeping), not a finding about vkshade's
+    // use of Vulkan: logged, but kept out of the validation log.
+    let from_validation = kind.intersects(vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE);
+    let level = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) { log::Level::Error } else { log::Level::Warn };
+    if from_validation {
+        log::log!(target: "vulkan validation", level, "{message}");
+        log.push(format!("{severity:?} {kind:?}: {message}"));
+    } else {
+        log::log!(target: "vulkan loader", level, "{message}");
+    }
     vk::FALSE
 }

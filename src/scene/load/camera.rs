@@ -8,10 +8,16 @@ use crate::error::Result;
 use crate::scene::{Camera, Projection};
 
 impl Context<'_> {
-    pub(super) fn camera(&self, raw: RawCamera) -> Result<Camera> {
+    /// `height`: the image's, in pixels (how narrow a field of view f32 can still resolve).
+    pub(super) fn camera(&self, raw: RawCamera, height: u32) -> Result<Camera> {
         let eye = self.vector(&raw.eye, "eye")?;
         let target = self.vector(&raw.target, "target")?;
         self.check(&raw.target, eye != target, || "target must differ from eye".into())?;
+        // The view direction is target - eye in f64: it needs enough of its bits to be a direction.
+        let (distance, far_out) = ((target - eye).length(), eye.abs().max_element().max(target.abs().max_element()));
+        self.check(&raw.target, distance >= 1e-9 * far_out, || {
+            format!("target is {distance:e} from eye, too close for points {far_out:e} from the origin: the view direction would be rounding noise (keep them at least 1e-9 of that apart)")
+        })?;
         let up = match &raw.up {
             Some(up) => {
                 let v = self.nonzero_vector(up, "up")?;
@@ -31,6 +37,10 @@ impl Context<'_> {
             Some(f) => {
                 let x = self.finite(f, "fov_y")?;
                 self.check(f, x > 0.0 && x < 180.0, || format!("fov_y must be in (0, 180) degrees, got {x}"))?;
+                let narrowest = Camera::narrowest_fov_y(height);
+                self.check(f, x >= narrowest, || {
+                    format!("fov_y = {x:e} degrees over {height} pixels is finer than f32 resolves (the triangles would crack or vanish): at least {narrowest:e}")
+                })?;
                 x
             }
             None => 45.0,
@@ -83,7 +93,10 @@ impl Context<'_> {
                 }
                 Ok(Projection::Orthographic { ymag: y })
             }
-            other => Err(self.error(kind.span(), format!("unknown projection \"{other}\"; expected perspective or orthographic"))),
+            other => {
+                let hint = super::words::did_you_mean(other, ["perspective", "orthographic"]);
+                Err(self.error(kind.span(), format!("unknown projection {}{hint}; expected perspective or orthographic", super::words::echo(other))))
+            }
         }
     }
 }

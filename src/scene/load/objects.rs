@@ -40,7 +40,8 @@ impl Context<'_> {
             "torus" => MeshSource::Torus,
             path if path.ends_with(".gltf") || path.ends_with(".glb") => return self.model_objects(raw, materials, notes),
             other => {
-                return Err(self.error(raw.mesh.span(), format!("unknown mesh \"{other}\"; expected sphere, cube, plane, torus or a .gltf/.glb path")))
+                let (given, hint) = (super::words::echo(other), super::words::did_you_mean(other, ["sphere", "cube", "plane", "torus"]));
+                return Err(self.error(raw.mesh.span(), format!("unknown mesh {given}{hint}; expected sphere, cube, plane, torus or a .gltf/.glb path")));
             }
         };
         for (given, key) in [(raw.node.as_ref().map(|n| n.span()), "node"), (raw.scene.as_ref().map(|n| n.span()), "scene")] {
@@ -128,7 +129,8 @@ impl Context<'_> {
         materials.get(name.get_ref().as_str()).cloned().or_else(|| materials::classic(name.get_ref())).ok_or_else(|| {
             let mut known: Vec<String> = materials.keys().map(|k| k.to_string()).collect();
             known.extend(materials::names().map(String::from));
-            self.error(name.span(), format!("unknown material \"{}\"; known: {}", name.get_ref(), known.join(", ")))
+            let (given, hint) = (super::words::echo(name.get_ref()), super::words::did_you_mean(name.get_ref(), known.iter().map(String::as_str)));
+            self.error(name.span(), format!("unknown material {given}{hint}; known: {}", known.join(", ")))
         })
     }
 
