@@ -19,6 +19,16 @@
 //! → `vk` (explicit Vulkan) → [`Frame`]. `lighting` is the f64 twin of `glsl/lighting.glsl`;
 //! `reference` renders with it on the CPU, through the same triangles or through the exact
 //! shapes; `study` measures every shading choice's GPU time and error against the exact image.
+//!
+//! # Threads
+//!
+//! Every public type is `Send` and `Sync` (checked at compile time below). A [`Renderer`] is
+//! changed only through `&mut self` (preparing caches pipelines), so one thread prepares at a
+//! time; a [`render::Prepared`] draws through `&self` from any number of threads: its command
+//! buffer is behind a lock, and every submission to the device's one queue (and every wait for
+//! the device to be idle) holds the device's queue lock, as Vulkan requires. Two renderers have
+//! two devices and share nothing. `output::remove_partial_files` may be called from any thread,
+//! a signal handler's included.
 
 pub mod output;
 pub mod capture;
@@ -36,3 +46,16 @@ pub use error::{Error, Result};
 pub use render::{Frame, Options, Plan, Renderer};
 pub use scene::Scene;
 pub use vk::Validation;
+
+// The promises of "Threads" above, kept by the compiler.
+const _: () = {
+    const fn shared<T: Send + Sync>() {}
+    shared::<Renderer>();
+    shared::<render::Prepared>();
+    shared::<Frame>();
+    shared::<Scene>();
+    shared::<Plan>();
+    shared::<Error>();
+    shared::<render::MemoryEstimate>();
+    shared::<output::Destination>();
+};
