@@ -81,13 +81,17 @@ impl Instance {
         let layer_names = [VALIDATION_LAYER.as_ptr()];
         let extension_names = [debug_utils::NAME.as_ptr()];
         let mut messenger_info = messenger_create_info(&log);
+        // Synchronization validation too: hazards between commands and with the host.
+        let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
         let mut create_info = vk::InstanceCreateInfo::default().application_info(&app_info);
         if validated {
             // Chaining the messenger also reports problems of vkCreateInstance itself.
             create_info = create_info
                 .enabled_layer_names(&layer_names)
                 .enabled_extension_names(&extension_names)
-                .push_next(&mut messenger_info);
+                .push_next(&mut messenger_info)
+                .push_next(&mut features);
         }
         // SAFETY: every pointer in create_info refers to locals that outlive the call.
         let raw = unsafe { entry.create_instance(&create_info, None) }.map_err(|result| match result {
