@@ -217,6 +217,9 @@ fn broken_files_are_refused_with_where_they_are_wrong() {
     refused(d, &shared, "the hierarchy draws more than 100000 nodes");
     let cycle = crafted(d, "cycle.gltf", |j| j.replace(r#""nodes": [{"mesh": 0}]"#, r#""nodes": [{"mesh": 0, "children": [1]}, {"children": [0]}]"#));
     refused(d, &cycle, "/nodes/");
+    // Found by tests/fuzz.rs: gltf-json's own validation indexed the accessors with this.
+    let position = crafted(d, "position.gltf", |j| j.replace(r#""POSITION": 0"#, r#""POSITION": 7"#));
+    refused(d, &position, "/meshes/0/primitives/0/attributes/POSITION: Index out of bounds");
 }
 
 #[test]

@@ -128,13 +128,35 @@ fn json_pointer(path: &str) -> String {
 }
 
 
+/// gltf-json's validation reads each primitive's POSITION accessor without checking its index
+/// (and panics on one out of range): that index is checked here first.
+fn positions_in_range(root: &gltf::json::Root) -> std::result::Result<(), gltf::Error> {
+    use gltf::json::validation::Checked;
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            if let Some(index) = primitive.attributes.get(&Checked::Valid(gltf::json::mesh::Semantic::Positions)) {
+                if index.value() >= root.accessors.len() {
+                    let path = gltf::json::Path(format!("meshes[{m}].primitives[{p}].attributes[\"POSITION\"]"));
+                    return Err(gltf::Error::Validation(vec![(path, gltf::json::validation::Error::IndexOutOfBounds)]));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Loads the part of a glTF file that `options` chooses.
 pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
     let fail = Failure { path: path.display().to_string() };
     let mut budget = options.memory_budget;
     let bytes = source::read_bounded(path, budget, &fail)?;
     budget -= bytes.len() as u64;
-    let mut document = gltf::Gltf::from_slice(&bytes).map_err(|e| match e {
+    let document = gltf::Gltf::from_slice_without_validation(&bytes).and_then(|gltf| {
+        positions_in_range(gltf.document.as_json())?;
+        let document = gltf::Document::from_json(gltf.document.into_json())?;
+        Ok(gltf::Gltf { document, blob: gltf.blob })
+    });
+    let mut document = document.map_err(|e| match e {
         gltf::Error::Validation(errors) => {
             let (at, error) = &errors[0];
             let what = match (error, at.0.split_once(" = ")) {
