@@ -97,7 +97,7 @@ fn scene_files_are_bounded_and_utf8() {
     std::fs::write(dir.path().join("big.toml"), text).unwrap();
     let out = vkshade(dir.path(), &["plan", "big.toml"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("big.toml:1:1: the file is 17826"), "{}", stderr(&out));
+    assert!(stderr(&out).contains("big.toml:1:1: a scene file is at most 16777216 bytes (16 MiB; put large geometry in a glTF file), this one is 17826"), "{}", stderr(&out));
     let mut bytes = HEAD.as_bytes().to_vec();
     bytes.extend(b"# caf\xe9\n");
     std::fs::write(dir.path().join("latin1.toml"), bytes).unwrap();

@@ -32,13 +32,17 @@ pub fn from_str(text: &str, path: &str) -> Result<Scene> {
 /// budget; `node` and `scene` come from each object).
 pub fn from_path_with(path: &Path, models: &LoadOptions) -> Result<Scene> {
     let io = |error| Error::Io { path: path.to_path_buf(), error };
-    let size = std::fs::metadata(path).map_err(io)?.len();
-    if size > MAX_SCENE_BYTES {
+    // Read through a limit, not by the size the file claims: a device (/dev/zero) or a pipe
+    // claims none.
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut std::io::Read::take(std::fs::File::open(path).map_err(io)?, MAX_SCENE_BYTES + 1), &mut bytes).map_err(io)?;
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        let size = std::fs::metadata(path).map(|m| m.len()).ok().filter(|&s| s > MAX_SCENE_BYTES);
+        let size = size.map_or("more than that".to_string(), |s| format!("{s} bytes"));
         return Err(Error::Scene { path: path.display().to_string(), line: 1, col: 1, message: format!(
-            "the file is {size} bytes; a scene file is at most {MAX_SCENE_BYTES} (16 MiB; put large geometry in a glTF file)"
+            "a scene file is at most {MAX_SCENE_BYTES} bytes (16 MiB; put large geometry in a glTF file), this one is {size}"
         ) });
     }
-    let bytes = std::fs::read(path).map_err(io)?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let text = std::str::from_utf8(valid).expect("the valid prefix");
