@@ -5,7 +5,6 @@
 mod common;
 
 use std::path::Path;
-use std::process::Output;
 
 const VALID: &str = r#"format = 1
 [output]
@@ -23,11 +22,8 @@ segments = 16
 material = "brass"
 "#;
 
-use common::vkshade;
+use common::{stderr, vkshade};
 
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 /// Renders `text` as a scene file; asserts exit code 2, that stderr names `scene.toml:LINE:COL`
 /// and contains `message`, and that no output file appeared.

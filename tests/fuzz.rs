@@ -119,9 +119,7 @@ fn survive(what: &str, seed: u64, iteration: usize, input: &[u8], check: impl Fn
 }
 
 fn resident_mib() -> u64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap();
-    let line = status.lines().find(|l| l.starts_with("VmRSS:")).unwrap();
-    line.split_whitespace().nth(1).unwrap().parse::<u64>().unwrap() >> 10
+    common::resident_kib() >> 10
 }
 
 #[test]

@@ -4,10 +4,9 @@
 
 mod common;
 
-use std::process::Output;
 use std::time::{Duration, Instant};
 
-use common::vkshade;
+use common::{stderr, vkshade};
 
 const HEAD: &str = r#"format = 1
 [output]
@@ -21,9 +20,6 @@ type = "point"
 position = [3.0, 3.0, 3.0]
 "#;
 
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 fn planes(count: u32, segments: impl Fn(u32) -> u32) -> String {
     let objects: String = (0..count).map(|i| format!("[[objects]]\nmesh = \"plane\"\nsegments = {}\nmaterial = \"brass\"\n", segments(i))).collect();

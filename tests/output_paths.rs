@@ -7,10 +7,10 @@ mod common;
 
 use std::os::unix::fs::{FileTypeExt, PermissionsExt};
 use std::path::Path;
-use std::process::{Output, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use common::vkshade;
+use common::{stderr, vkshade};
 
 const SCENE: &str = r#"format = 1
 [output]
@@ -33,9 +33,6 @@ fn setup() -> tempfile::TempDir {
     dir
 }
 
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 /// No file of `dir` is a temporary one.
 fn assert_no_partial_files(dir: &Path) {

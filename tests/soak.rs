@@ -26,12 +26,6 @@ fn frame_scene(k: usize) -> Scene {
     scene
 }
 
-/// Resident memory of this process, in KiB (`VmRSS`).
-fn resident_kib() -> u64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap();
-    let line = status.lines().find(|l| l.starts_with("VmRSS:")).unwrap();
-    line.split_whitespace().nth(1).unwrap().parse().unwrap()
-}
 
 fn soak(frames: usize) {
     // The frames as a fresh renderer makes each alone.
@@ -49,10 +43,10 @@ fn soak(frames: usize) {
         let frame = renderer.render(&frame_scene(k % distinct)).unwrap();
         assert!(frame.pixels == alone[k % distinct], "frame {k} differs from the same scene rendered alone");
         if k == frames / 5 {
-            after_warmup = Some(resident_kib());
+            after_warmup = Some(common::resident_kib());
         }
         if after_warmup.is_some() {
-            peak = peak.max(resident_kib());
+            peak = peak.max(common::resident_kib());
         }
         assert!(log.messages().is_empty(), "frame {k}: {:?}", log.messages());
     }

@@ -76,12 +76,14 @@ impl Prepared {
         let mut uploaded: HashMap<(*const Mesh, bool), Arc<Geometry>> = HashMap::new();
         let mut geometry = Vec::with_capacity(meshes.len());
         for (mesh, object) in meshes.iter().zip(&plan.objects) {
-            let key = (Arc::as_ptr(mesh), object.flip_winding);
-            if !uploaded.contains_key(&key) {
-                let made = Geometry::new(device, &upload, &mut staging, mesh, object, plan.vertex_normals())?;
-                uploaded.insert(key, Arc::new(made));
-            }
-            geometry.push(Arc::clone(&uploaded[&key]));
+            let shared = match uploaded.entry((Arc::as_ptr(mesh), object.flip_winding)) {
+                std::collections::hash_map::Entry::Occupied(made) => Arc::clone(made.get()),
+                std::collections::hash_map::Entry::Vacant(slot) => {
+                    let made = Geometry::new(device, &upload, &mut staging, mesh, object, plan.vertex_normals())?;
+                    Arc::clone(slot.insert(Arc::new(made)))
+                }
+            };
+            geometry.push(shared);
         }
         let textures = scene
             .objects

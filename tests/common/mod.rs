@@ -65,6 +65,18 @@ pub fn vkshade(dir: &Path, args: &[&str]) -> std::process::Output {
     out
 }
 
+/// A run's standard error, as text.
+pub fn stderr(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Resident memory of this process, in KiB (`VmRSS`).
+pub fn resident_kib() -> u64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap();
+    let line = status.lines().find(|l| l.starts_with("VmRSS:")).unwrap();
+    line.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
 /// Fails where a vkshade run's stderr says the validation layer reported something.
 pub fn assert_cli_validation_clean(out: &std::process::Output) {
     let stderr = String::from_utf8_lossy(&out.stderr);
