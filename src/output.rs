@@ -64,7 +64,8 @@ impl Destination {
     pub fn resolve(path: &Path, inputs: &[PathBuf]) -> Result<Destination> {
         let refuse = |message: String| Err(Error::Output { path: path.to_path_buf(), message });
         let stream_format = FileFormat::of(path).unwrap_or(FileFormat::Png);
-        if path.as_os_str() == "-" {
+        // Standard output by any of its names: written through the process's own handle.
+        if ["-", "/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"].iter().any(|name| path.as_os_str() == *name) {
             return Ok(Destination { path: path.to_path_buf(), format: stream_format, kind: Kind::Stdout });
         }
         let kind = match std::fs::metadata(path) {
@@ -97,6 +98,13 @@ impl Destination {
         let Some(format) = FileFormat::of(path) else {
             return refuse("unknown image format; the extension decides: .png (8-bit) or .exr (RGBA32F)".into());
         };
+        // Whether a file can be made there at all (a read-only or special file system), before
+        // anything is rendered: a temporary file, made and removed.
+        if let Kind::File { target } = &kind {
+            if let Err(e) = Temporary::create(target) {
+                return refuse(format!("cannot be written: {e}"));
+            }
+        }
         Ok(Destination { path: path.to_path_buf(), format, kind })
     }
 

@@ -118,6 +118,11 @@ fn dash_is_standard_output_and_the_summary_goes_to_standard_error() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(is_png(&out.stdout));
     assert!(stderr(&out).contains("scene.toml -> -: 64x48") && stderr(&out).contains("left out:"), "{}", stderr(&out));
+    // /dev/stdout is standard output too, even where that is a regular file.
+    let file = std::fs::File::create(dir.path().join("redirected.png")).unwrap();
+    let out = common::command().args(["render", "scene.toml", "-o", "/dev/stdout"]).current_dir(dir.path()).stdout(file).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(is_png(&std::fs::read(dir.path().join("redirected.png")).unwrap()));
 }
 
 #[test]
@@ -127,6 +132,7 @@ fn unknown_formats_and_missing_folders_are_refused_before_rendering() {
         ("x.jpg", "x.jpg: unknown image format; the extension decides: .png (8-bit) or .exr (RGBA32F)"),
         ("missing/x.png", "missing/x.png: the folder missing does not exist"),
         ("scene.toml/x.png", "scene.toml is not a folder"),
+        ("/proc/x.png", "/proc/x.png: cannot be written: No such file or directory"),
     ] {
         let out = vkshade(dir.path(), &["render", "scene.toml", "-o", output]);
         assert_eq!(out.status.code(), Some(2), "{output}: {}", stderr(&out));
@@ -135,6 +141,16 @@ fn unknown_formats_and_missing_folders_are_refused_before_rendering() {
         assert!(out.stdout.is_empty());
     }
     assert!(!dir.path().join("x.jpg").exists() && !dir.path().join("missing").exists());
+    // Several scenes go into a folder, never into a file-like name made a folder.
+    std::fs::copy(dir.path().join("scene.toml"), dir.path().join("other.toml")).unwrap();
+    let out = vkshade(dir.path(), &["render", "scene.toml", "other.toml", "-o", "both.png"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("several scenes are written into a folder"), "{}", stderr(&out));
+    assert!(!dir.path().join("both.png").exists());
+    // A sequence whose folder is a file.
+    let out = vkshade(dir.path(), &["render", "scene.toml", "--frames", "2", "-o", "scene.toml/%d.png"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("scene.toml: cannot be made a folder"), "{}", stderr(&out));
 }
 
 #[test]

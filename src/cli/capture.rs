@@ -46,6 +46,9 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
         let scene = load(&args.scenes[0], &args.overrides)?;
         capture::sequence(&stem(&args.scenes[0]), &scene, args.frames, args.orbit, &pattern, args.shard.unwrap_or(Shard::ALL))
     } else {
+        if !is_folder(&args.output) {
+            return fail(format!("{output}: several scenes are written into a folder; name one with a trailing slash, e.g. -o frames/"));
+        }
         let mut names: Vec<String> = Vec::new();
         let mut scenes = Vec::new();
         for path in &args.scenes {
@@ -63,7 +66,7 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
     for request in &mut requests {
         let folder = request.path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")).to_path_buf();
         if !checked.contains(&folder) {
-            std::fs::create_dir_all(&folder).map_err(|e| runtime(anyhow::anyhow!("cannot create {}: {e}", folder.display())))?;
+            std::fs::create_dir_all(&folder).map_err(|e| bad_input(anyhow::anyhow!("{}: cannot be made a folder: {e}", folder.display())))?;
             checked.push(folder);
         }
         if super::destination(&request.path, &request.scene, &args.scenes)?.format == FileFormat::Exr {
