@@ -408,3 +408,22 @@ fn views_that_f32_cannot_draw_are_refused_with_the_reason() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("--height 2048: the camera's fov_y = 1e-4 degrees is finer than f32 resolves"), "{}", stderr(&out));
 }
+
+#[test]
+fn the_format_version_is_checked_first_and_a_missing_camera_named() {
+    rejects("format = 2\n", "1:10", "unsupported format 2; this vkshade reads format = 1");
+    rejects("format = 1\n", "1:1", "missing table [camera]");
+}
+
+#[test]
+fn an_output_folder_that_cannot_be_made_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("afile"), "x").unwrap();
+    let study = common::scene_path("study");
+    let study = study.to_str().unwrap();
+    for args in [&["sheet", "-o", "afile"][..], &["sheet", "-o", "afile/sub"], &["study", "--quick", "--scenes", study, "-o", "afile"]] {
+        let out = common::command().args(args).current_dir(dir.path()).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains("cannot be made a folder"), "{args:?}: {}", stderr(&out));
+    }
+}

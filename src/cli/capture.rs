@@ -66,7 +66,7 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
     for request in &mut requests {
         let folder = request.path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")).to_path_buf();
         if !checked.contains(&folder) {
-            std::fs::create_dir_all(&folder).map_err(|e| bad_input(anyhow::anyhow!("{}: cannot be made a folder: {e}", folder.display())))?;
+            super::output_folder(&folder)?;
             checked.push(folder);
         }
         if super::destination(&request.path, &request.scene, &args.scenes)?.format == FileFormat::Exr {

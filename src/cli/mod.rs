@@ -217,6 +217,12 @@ impl Drop for Spinner {
     }
 }
 
+/// Makes `folder` (and its parents) for the files a command writes into it: one that cannot be
+/// made (a file is there, a read-only file system) is bad input, found before anything renders.
+pub(crate) fn output_folder(folder: &Path) -> Result<(), Failure> {
+    std::fs::create_dir_all(folder).map_err(|e| bad_input(anyhow::anyhow!("{}: cannot be made a folder: {e}", folder.display())))
+}
+
 /// Whether `path` names a glTF file (rendered as a scene made from it) rather than a scene file.
 pub(crate) fn is_model(path: &Path) -> bool {
     path.extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))

@@ -23,10 +23,8 @@ pub(crate) struct SheetArgs {
 pub(crate) fn sheet(args: SheetArgs) -> Result<(), Failure> {
     let names: Vec<&str> =
         if args.names.is_empty() { vkshade::sheet::NAMES.to_vec() } else { args.names.iter().map(String::as_str).collect() };
+    super::output_folder(&args.output)?;
     let mut renderer = renderer(&args.device, super::default_memory_budget())?;
-    std::fs::create_dir_all(&args.output)
-        .with_context(|| format!("cannot create {}", args.output.display()))
-        .map_err(runtime)?;
     for name in names {
         let start = Instant::now();
         let sheet = vkshade::sheet::by_name(name).expect("clap checked the name");

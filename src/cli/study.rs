@@ -38,9 +38,9 @@ pub(crate) fn study(args: StudyArgs) -> Result<(), Failure> {
     if scenes.is_empty() {
         return Err(bad_input(anyhow::anyhow!("{}: no *.toml scene files to study", dir.display())));
     }
-    let mut renderer = renderer(&args.device, super::default_memory_budget())?;
     let plots_dir = args.output.join("plots");
-    std::fs::create_dir_all(&plots_dir).with_context(|| format!("cannot create {}", plots_dir.display())).map_err(runtime)?;
+    super::output_folder(&plots_dir)?;
+    let mut renderer = renderer(&args.device, super::default_memory_budget())?;
     let samples = renderer.sample_counts();
     let grid = if args.quick { Grid::quick(samples) } else { Grid::full(samples) };
     let total = study::configurations(&scenes, &grid).len() as u64;

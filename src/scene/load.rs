@@ -107,7 +107,7 @@ fn fits_f32(x: f64) -> bool {
 struct RawScene {
     format: S<i64>,
     output: Option<RawOutput>,
-    camera: RawCamera,
+    camera: Option<RawCamera>,
     shading: Option<RawShading>,
     #[serde(default)]
     lights: Vec<S<RawLight>>,
@@ -319,7 +319,10 @@ impl Context<'_> {
             format!("unsupported format {}; this vkshade reads format = 1", raw.format.get_ref())
         })?;
         let output = self.output(raw.output)?;
-        let camera = self.camera(raw.camera, output.height)?;
+        let Some(camera) = raw.camera else {
+            return Err(self.error(0..0, "missing table [camera] (eye and target at least)"));
+        };
+        let camera = self.camera(camera, output.height)?;
         let shading = self.shading(raw.shading)?;
         let mut lights = Vec::with_capacity(raw.lights.len());
         for (i, light) in raw.lights.iter().enumerate() {
