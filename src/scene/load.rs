@@ -6,8 +6,6 @@ use std::ops::Range;
 use std::path::Path;
 
 use glam::DVec3;
-use serde::Deserialize;
-use toml::Spanned;
 
 use super::*;
 use crate::error::{Error, Result};
@@ -15,7 +13,10 @@ use crate::model::LoadOptions;
 
 mod camera;
 mod objects;
+mod raw;
 pub(crate) mod words;
+
+use raw::*;
 
 /// Loads and validates a scene file.
 pub fn from_path(path: &Path) -> Result<Scene> {
@@ -65,32 +66,6 @@ pub fn from_str_with(text: &str, path: &str, models: &LoadOptions) -> Result<Sce
 /// Parsing takes about 50 bytes of memory per byte of file: scene files are kept small.
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
-type S<T> = Spanned<T>;
-type Vec3 = Three;
-
-/// Three numbers, `[x, y, z]`: fewer or more is an error at the value (serde's arrays would let
-/// a fourth pass unread).
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Three([f64; 3]);
-
-impl<'de> Deserialize<'de> for Three {
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> std::result::Result<Self, D::Error> {
-        let values = Vec::<f64>::deserialize(deserializer)?;
-        let count = values.len();
-        let three: [f64; 3] = values
-            .try_into()
-            .map_err(|_| serde::de::Error::custom(format!("expected three numbers [x, y, z], got {count}")))?;
-        Ok(Three(three))
-    }
-}
-
-impl std::ops::Deref for Three {
-    type Target = [f64; 3];
-    fn deref(&self) -> &[f64; 3] {
-        &self.0
-    }
-}
-
 /// The largest colour component: the product of two (a light's colour and a material's) stays
 /// below f32's largest value, so the shader never computes inf * 0.
 const COLOUR_MAX: f64 = 1e18;
@@ -102,117 +77,6 @@ fn fits_f32(x: f64) -> bool {
     x == 0.0 || (f32::MIN_POSITIVE as f64..=f32::MAX as f64).contains(&x.abs())
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawScene {
-    format: S<i64>,
-    output: Option<RawOutput>,
-    camera: Option<RawCamera>,
-    shading: Option<RawShading>,
-    #[serde(default)]
-    lights: Vec<S<RawLight>>,
-    #[serde(default)]
-    materials: BTreeMap<String, RawMaterial>,
-    #[serde(default)]
-    objects: Vec<S<RawObject>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawOutput {
-    width: Option<S<i64>>,
-    height: Option<S<i64>>,
-    samples: Option<S<i64>>,
-    background: Option<S<Vec3>>,
-    color: Option<S<String>>,
-    format: Option<S<String>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawCamera {
-    eye: S<Vec3>,
-    target: S<Vec3>,
-    up: Option<S<Vec3>>,
-    projection: Option<S<String>>,
-    fov_y: Option<S<f64>>,
-    ymag: Option<S<f64>>,
-    near: Option<S<f64>>,
-    far: Option<S<f64>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawShading {
-    model: Option<S<String>>,
-    interpolation: Option<S<String>>,
-    global_ambient: Option<S<Vec3>>,
-    two_sided: Option<bool>,
-    light_cull_threshold: Option<S<f64>>,
-    toon: Option<RawToon>,
-    gooch: Option<RawGooch>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawToon {
-    bands: Option<S<i64>>,
-    edge_thickness: Option<S<f64>>,
-    specular_cutoff: Option<S<f64>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawGooch {
-    cool: Option<S<Vec3>>,
-    warm: Option<S<Vec3>>,
-    alpha: Option<S<f64>>,
-    beta: Option<S<f64>>,
-    mix: Option<S<String>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawLight {
-    #[serde(rename = "type")]
-    kind: S<String>,
-    position: Option<S<Vec3>>,
-    direction: Option<S<Vec3>>,
-    ambient: Option<S<Vec3>>,
-    diffuse: Option<S<Vec3>>,
-    specular: Option<S<Vec3>>,
-    attenuation: Option<S<Vec3>>,
-    inner_angle: Option<S<f64>>,
-    outer_angle: Option<S<f64>>,
-    cutoff: Option<S<f64>>,
-    exponent: Option<S<f64>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMaterial {
-    ambient: S<Vec3>,
-    diffuse: S<Vec3>,
-    specular: S<Vec3>,
-    shininess: S<f64>,
-    blinn_shininess: Option<S<f64>>,
-    emission: Option<S<Vec3>>,
-    surface: Option<S<Vec3>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawObject {
-    mesh: S<String>,
-    /// A glTF mesh: only the nodes of this name, or this scene of the file.
-    node: Option<S<String>>,
-    scene: Option<S<i64>>,
-    segments: Option<S<i64>>,
-    material: Option<S<String>>,
-    translation: Option<S<Vec3>>,
-    rotation: Option<S<Vec3>>,
-    scale: Option<S<Vec3>>,
-}
 
 struct Context<'a> {
     path: &'a str,
