@@ -427,3 +427,18 @@ fn an_output_folder_that_cannot_be_made_is_bad_input() {
         assert!(stderr(&out).contains("cannot be made a folder"), "{args:?}: {}", stderr(&out));
     }
 }
+
+#[test]
+fn vkshade_device_chooses_the_device_and_names_those_there_are() {
+    if common::renderer().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), VALID).unwrap();
+    let run = |wanted: &str| common::command().args(["render", "scene.toml", "-o", "out.png"]).env("VKSHADE_DEVICE", wanted).current_dir(dir.path()).output().unwrap();
+    let out = run("no such device");
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("VKSHADE_DEVICE: no Vulkan device: the device \"no such device\" matches none of: 0: "), "{}", stderr(&out));
+    let out = run("0");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+}

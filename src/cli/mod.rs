@@ -312,9 +312,13 @@ pub(crate) fn renderer(device: &DeviceArgs, memory_budget: u64) -> Result<Render
     };
     let pipeline_cache_dir = if device.no_pipeline_cache { None } else { cache_dir() };
     let frame_timeout = device.timeout.map(std::time::Duration::from_secs_f64);
-    let options = Options { validation, uber: device.uber, pipeline_cache_dir, memory_budget: Some(memory_budget), frame_timeout };
+    let chosen = std::env::var("VKSHADE_DEVICE").ok().filter(|d| !d.is_empty());
+    let options = Options { validation, uber: device.uber, pipeline_cache_dir, memory_budget: Some(memory_budget), frame_timeout, device: chosen.clone() };
     let renderer = Renderer::new(options)
         .map_err(|e| match (&e, std::env::var_os("VK_DRIVER_FILES")) {
+            (vkshade::Error::NoDevice(why), _) if chosen.is_some() && why.contains("matches none of") => {
+                anyhow::anyhow!("VKSHADE_DEVICE: {e}")
+            }
             // The variable limits the loader to the drivers it names: say so, it is often the cause.
             (vkshade::Error::NoDevice(_), Some(files)) => anyhow::anyhow!(
                 "{e} (VK_DRIVER_FILES={} limits the Vulkan loader to the drivers it names: unset it, or name an installed \

@@ -52,6 +52,9 @@ pub struct Options {
     /// How long to wait for a frame before giving up with `Error::Timeout`; None: scaled to the
     /// frame's work ([`Plan::frame_timeout`]).
     pub frame_timeout: Option<Duration>,
+    /// The device: its index in enumeration order or part of its name; None: discrete >
+    /// integrated > virtual > CPU.
+    pub device: Option<String>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -97,7 +100,7 @@ pub struct Renderer {
 
 impl Renderer {
     pub fn new(options: Options) -> Result<Self> {
-        let device = Arc::new(Device::new(options.validation)?);
+        let device = Arc::new(Device::new(options.validation, options.device.as_deref())?);
         let mut stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         if device.has_geometry_shader() {
             stages |= vk::ShaderStageFlags::GEOMETRY;

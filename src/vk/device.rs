@@ -1,7 +1,7 @@
 //! Physical-device choice, the logical device with one graphics queue, and its memory allocator.
 //!
-//! The choice prefers discrete > integrated > virtual > CPU; `VKSHADE_DEVICE` (an index in
-//! enumeration order or part of the device name) overrides it.
+//! The choice prefers discrete > integrated > virtual > CPU; the caller's choice (an index in
+//! enumeration order or part of the device name: the CLI's `VKSHADE_DEVICE`) overrides it.
 
 use std::fmt;
 use std::mem::ManuallyDrop;
@@ -67,9 +67,10 @@ pub struct Device {
 }
 
 impl Device {
-    pub fn new(validation: Validation) -> Result<Self> {
+    /// `wanted`: a device by its index in enumeration order or part of its name, else the best.
+    pub fn new(validation: Validation, wanted: Option<&str>) -> Result<Self> {
         let instance = Instance::new(validation)?;
-        let (physical, queue_family) = choose_physical_device(&instance)?;
+        let (physical, queue_family) = choose_physical_device(&instance, wanted)?;
         // SAFETY: `physical` was enumerated from this instance.
         let (properties, families) = unsafe {
             (
@@ -256,7 +257,7 @@ impl Drop for Device {
     }
 }
 
-fn choose_physical_device(instance: &Instance) -> Result<(vk::PhysicalDevice, u32)> {
+fn choose_physical_device(instance: &Instance, wanted: Option<&str>) -> Result<(vk::PhysicalDevice, u32)> {
     // SAFETY: plain queries on a live instance.
     let physicals = unsafe { instance.raw.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
     let mut candidates = Vec::new();
@@ -281,15 +282,15 @@ fn choose_physical_device(instance: &Instance) -> Result<(vk::PhysicalDevice, u3
                 .into(),
         ));
     }
-    let chosen = match std::env::var("VKSHADE_DEVICE") {
-        Ok(wanted) if !wanted.is_empty() => {
+    let chosen = match wanted {
+        Some(wanted) if !wanted.is_empty() => {
             let wanted_lower = wanted.to_lowercase();
             candidates
                 .iter()
                 .find(|c| wanted.parse::<usize>() == Ok(c.0) || c.1.to_lowercase().contains(&wanted_lower))
                 .ok_or_else(|| {
                     let list: Vec<String> = candidates.iter().map(|c| format!("{}: {} ({})", c.0, c.1, c.2)).collect();
-                    Error::NoDevice(format!("VKSHADE_DEVICE={wanted} matches none of: {}", list.join(", ")))
+                    Error::NoDevice(format!("the device \"{wanted}\" matches none of: {}", list.join(", ")))
                 })?
         }
         _ => candidates.iter().min_by_key(|c| (c.2, c.0)).expect("not empty"),
@@ -308,7 +309,7 @@ mod tests {
     #[test]
     #[ignore = "provokes a validation error on purpose"]
     fn the_validation_layer_reports_into_the_devices_log() {
-        let device = match Device::new(Validation::Required) {
+        let device = match Device::new(Validation::Required, None) {
             Ok(d) => d,
             Err(Error::NoDevice(why)) if std::env::var_os("CI").is_none() => {
                 eprintln!("SKIPPED: no Vulkan device ({why})");
@@ -332,7 +333,7 @@ mod tests {
     #[test]
     #[ignore = "provokes a validation error on purpose"]
     fn a_leaked_object_is_reported_when_the_device_goes() {
-        let device = match Device::new(Validation::Required) {
+        let device = match Device::new(Validation::Required, None) {
             Ok(d) => d,
             Err(Error::NoDevice(_)) if std::env::var_os("CI").is_none() => return,
             Err(e) => panic!("{e}"),

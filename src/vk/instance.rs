@@ -15,12 +15,12 @@ const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 /// Whether to run with the Khronos validation layer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Validation {
-    /// On when the layer is installed (the default).
-    #[default]
+    /// On when the layer is installed.
     IfInstalled,
     /// On, and an error if the layer is missing (tests).
     Required,
-    /// Off (benchmarks).
+    /// Off (the default: a library's user turns it on while developing).
+    #[default]
     Off,
 }
 
