@@ -99,10 +99,17 @@ impl Destination {
             return refuse("unknown image format; the extension decides: .png (8-bit) or .exr (RGBA32F)".into());
         };
         // Whether a file can be made there at all (a read-only or special file system), before
-        // anything is rendered: a temporary file, made and removed.
+        // anything is rendered: a temporary file, made and removed, once per folder (a sequence
+        // has thousands of frames in one).
         if let Kind::File { target } = &kind {
-            if let Err(e) = Temporary::create(target) {
-                return refuse(format!("cannot be written: {e}"));
+            static WRITABLE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+            let folder = folder_of(target).to_path_buf();
+            let mut writable = WRITABLE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+            if !writable.contains(&folder) {
+                if let Err(e) = Temporary::create(target) {
+                    return refuse(format!("cannot be written: {e}"));
+                }
+                writable.push(folder);
             }
         }
         Ok(Destination { path: path.to_path_buf(), format, kind })

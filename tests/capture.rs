@@ -128,3 +128,19 @@ fn a_frame_that_cannot_be_written_stops_the_run_with_its_name() {
     assert!(dir.path().join("out/f1.png").is_file());
     assert!(!dir.path().join("out/f39.png").exists(), "the run stopped");
 }
+
+#[test]
+fn a_sequence_too_long_to_hold_is_refused_before_rendering_and_a_shard_of_it_is_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene("diffuse.toml");
+    let start = std::time::Instant::now();
+    let out = vkshade(dir.path(), &["render", &path, "--frames", "10000000", "-o", "out/%08d.png"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("10000000 frames to render take about") && err.contains("split the sequence with --shard I/N"), "{err}");
+    assert!(start.elapsed() < std::time::Duration::from_secs(5));
+    assert!(!dir.path().join("out").exists() || std::fs::read_dir(dir.path().join("out")).unwrap().next().is_none());
+    let out = vkshade(dir.path(), &[&["render", &path, "--frames", "10000000", "--shard", "0/2000000", "-o", "out/%08d.png"][..], &SMALL].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(std::fs::read_dir(dir.path().join("out")).unwrap().count(), 5);
+}

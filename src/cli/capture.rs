@@ -44,6 +44,22 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
         }
         let pattern = Pattern::parse(&output).map_err(|e| bad_input(anyhow::anyhow!(e)))?;
         let scene = load(&args.scenes[0], &args.overrides)?;
+        // Each frame to render is a scene of its own until it is written: bounded like the rest.
+        let shard = args.shard.unwrap_or(Shard::ALL);
+        let selected = (0..args.frames).filter(|&k| shard.has(k)).count() as u64;
+        let per_frame = (std::mem::size_of::<vkshade::Scene>()
+            + scene.objects.len() * std::mem::size_of::<vkshade::scene::Object>()
+            + scene.lights.len() * std::mem::size_of::<vkshade::scene::Light>()
+            + 1024) as u64;
+        let (needed, budget) = (selected * per_frame, args.overrides.budget());
+        if needed > budget {
+            return fail(format!(
+                "{selected} frames to render take about {} MiB before the first is written, over the memory budget of {} MiB: \
+                 split the sequence with --shard I/N (or raise --memory-budget)",
+                needed >> 20,
+                budget >> 20
+            ));
+        }
         capture::sequence(&stem(&args.scenes[0]), &scene, args.frames, args.orbit, &pattern, args.shard.unwrap_or(Shard::ALL))
     } else {
         if !is_folder(&args.output) {
