@@ -281,9 +281,7 @@ pub(crate) fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure>
         )));
     }
     // Before anything is built: the plan alone would tessellate every mesh.
-    let (estimate, budget) = (vkshade::render::MemoryEstimate::of(&scene), overrides.budget());
-    if estimate.total() > budget {
-        let error = vkshade::Error::OverBudget { estimate, budget };
+    if let Err(error) = vkshade::render::MemoryEstimate::check(&scene, Some(overrides.budget())) {
         return Err(bad_input(anyhow::anyhow!("{}: {error}; --memory-budget MIB raises it", path.display())));
     }
     Ok(scene)

@@ -5,7 +5,8 @@
 use std::collections::HashSet;
 use std::fmt;
 
-use crate::scene::{MeshSource, PixelFormat, Scene};
+use crate::error::{Error, Result};
+use crate::scene::{MeshSource, Object, PixelFormat, Scene};
 
 /// Bytes a frame needs, host and device together (on a CPU device they are the same memory).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -33,16 +34,21 @@ pub(crate) enum MeshKey {
     Model(usize),
 }
 
+impl MeshKey {
+    pub(crate) fn of(object: &Object) -> MeshKey {
+        match &object.mesh {
+            MeshSource::Model(data) => MeshKey::Model(std::sync::Arc::as_ptr(data) as usize),
+            builtin => MeshKey::Builtin(builtin.name(), object.segments),
+        }
+    }
+}
+
 impl MemoryEstimate {
     pub fn of(scene: &Scene) -> MemoryEstimate {
         let mut seen = HashSet::new();
         let mut meshes = 0u64;
         for object in &scene.objects {
-            let key = match &object.mesh {
-                MeshSource::Model(data) => MeshKey::Model(std::sync::Arc::as_ptr(data) as usize),
-                builtin => MeshKey::Builtin(builtin.name(), object.segments),
-            };
-            if seen.insert(key) {
+            if seen.insert(MeshKey::of(object)) {
                 let (vertices, triangles) = object.mesh.size(object.segments);
                 meshes = meshes.saturating_add(vertices.saturating_mul(BYTES_PER_VERTEX)).saturating_add(triangles.saturating_mul(BYTES_PER_TRIANGLE));
             }
@@ -62,6 +68,15 @@ impl MemoryEstimate {
 
     pub fn total(&self) -> u64 {
         self.meshes.saturating_add(self.targets).saturating_add(self.objects)
+    }
+
+    /// `scene`'s estimate, or `Error::OverBudget` where it is more than `budget` bytes.
+    pub fn check(scene: &Scene, budget: Option<u64>) -> Result<MemoryEstimate> {
+        let estimate = MemoryEstimate::of(scene);
+        match budget {
+            Some(budget) if estimate.total() > budget => Err(Error::OverBudget { estimate, budget }),
+            _ => Ok(estimate),
+        }
     }
 }
 

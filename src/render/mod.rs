@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use ash::vk;
 
 use crate::error::{Error, Result};
-use crate::scene::{Interpolation, Mesh, MeshSource, Scene};
+use crate::scene::{Interpolation, Mesh, Scene};
 use budget::MeshKey;
 use crate::vk::{
     shaders, DescriptorSetLayout, Device, GraphicsPipeline, GraphicsPipelineDesc, PipelineCache, PipelineLayout,
@@ -201,11 +201,7 @@ impl Renderer {
     /// What `scene` will take in memory, refused (`Error::OverBudget`) where that is more than
     /// the options' memory budget. Building the plan builds the meshes: check this first.
     pub fn check_memory(&self, scene: &Scene) -> Result<MemoryEstimate> {
-        let estimate = MemoryEstimate::of(scene);
-        match self.memory_budget {
-            Some(budget) if estimate.total() > budget => Err(Error::OverBudget { estimate, budget }),
-            _ => Ok(estimate),
-        }
+        MemoryEstimate::check(scene, self.memory_budget)
     }
 
     /// What rendering `scene` would use and leave out.
@@ -221,13 +217,7 @@ impl Renderer {
         let meshes: Vec<Arc<Mesh>> = scene
             .objects
             .iter()
-            .map(|o| {
-                let key = match &o.mesh {
-                    MeshSource::Model(data) => MeshKey::Model(Arc::as_ptr(data) as usize),
-                    builtin => MeshKey::Builtin(builtin.name(), o.segments),
-                };
-                Arc::clone(built.entry(key).or_insert_with(|| o.mesh()))
-            })
+            .map(|o| Arc::clone(built.entry(MeshKey::of(o)).or_insert_with(|| o.mesh())))
             .collect();
         let plan = Plan::new(scene, &meshes, self.device.framebuffer_sample_counts(), self.uber);
         (meshes, plan)
