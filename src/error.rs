@@ -6,6 +6,7 @@ use ash::vk;
 
 /// Everything that can go wrong in vkshade, with enough context to act on it.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A scene file (or a value in it) is invalid; `line` and `col` are 1-based.
     #[error("{path}:{line}:{col}: {message}")]
@@ -35,6 +36,11 @@ pub enum Error {
     /// The GPU had not finished a submission when its time was up.
     #[error("the GPU has not finished the frame after {seconds:.0} s; a larger frame may need a longer timeout")]
     Timeout { seconds: f64 },
+
+    /// A prepared scene was updated with a scene its pipelines or meshes cannot draw; nothing
+    /// was written, and the scene needs preparing again.
+    #[error("the scene no longer fits what was prepared: {what}; prepare it again")]
+    Changed { what: String },
 
     /// The scene would take more memory than the budget allows; nothing was allocated.
     #[error("the scene needs {estimate}, over the memory budget of {}", crate::render::budget_text(*budget))]

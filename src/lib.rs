@@ -43,15 +43,18 @@ pub mod study;
 pub mod vk;
 
 pub use error::{Error, Result};
-pub use render::{Frame, Options, Plan, Renderer};
+/// The `ash` and `gpu-allocator` versions vkshade's raw handles and allocator belong to.
+pub use {ash, gpu_allocator};
+pub use render::{Drawable, Frame, Options, Plan, Renderer, Target};
 pub use scene::Scene;
-pub use vk::Validation;
+pub use vk::{RawVulkan, Validation};
 
 // The promises of "Threads" above, kept by the compiler.
 const _: () = {
     const fn shared<T: Send + Sync>() {}
     shared::<Renderer>();
     shared::<render::Prepared>();
+    shared::<render::Drawable>();
     shared::<Frame>();
     shared::<Scene>();
     shared::<Plan>();

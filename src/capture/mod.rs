@@ -185,12 +185,13 @@ pub fn run(
             }
             let fail = |source| Failed { frame: request.frame, path: request.path.clone(), source };
             let start = Instant::now();
-            match (&mut prepared, previous) {
-                (Some(p), Some(prev)) if same_but_camera(prev, &request.scene) => p.set_camera(&request.scene),
-                _ => {
-                    drop(prepared.take()); // its resources go before the next scene's are made
-                    prepared = Some(renderer.prepare(&request.scene).map_err(fail)?);
-                }
+            let moved = match (&mut prepared, previous) {
+                (Some(p), Some(prev)) => same_but_camera(prev, &request.scene) && p.update(&request.scene).is_ok(),
+                _ => false,
+            };
+            if !moved {
+                drop(prepared.take()); // its resources go before the next scene's are made
+                prepared = Some(renderer.prepare(&request.scene).map_err(fail)?);
             }
             let frame = prepared.as_ref().expect("prepared above").draw().map_err(fail)?;
             if frame.non_finite() > 0 {

@@ -13,11 +13,12 @@ use crate::scene::{Interpolation, Mesh, Scene};
 use budget::MeshKey;
 use crate::vk::{
     shaders, DescriptorSetLayout, Device, GraphicsPipeline, GraphicsPipelineDesc, PipelineCache, PipelineLayout,
-    RenderPass, Validation, ValidationLog,
+    RenderPass, Rendering, Validation, ValidationLog,
 };
 
 mod budget;
 mod cull;
+mod drawable;
 mod frame;
 mod geometry;
 pub mod gpu;
@@ -25,6 +26,7 @@ mod plan;
 mod plan_text;
 mod prepared;
 pub mod probe;
+mod target;
 pub mod timing;
 
 pub use budget::{budget_text, MemoryEstimate};
@@ -32,7 +34,9 @@ pub use frame::{srgb_encode, unorm8, Frame, Pixels};
 pub use crate::output::FileFormat;
 pub use cull::{culled_lights, Bounds, Culled, Reason};
 pub use plan::{ObjectPlan, Plan, Slot};
+pub use drawable::Drawable;
 pub use prepared::Prepared;
+pub use target::{Target, TargetPass};
 
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
@@ -68,7 +72,8 @@ struct PassKey {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct PipelineKey {
-    pass: PassKey,
+    /// The target, with one frame in flight (the pipelines do not depend on it).
+    target: Target,
     interpolation: Interpolation,
     specialization: [u32; 12],
     cull_back_faces: bool,
@@ -99,8 +104,31 @@ pub struct Renderer {
 }
 
 impl Renderer {
+    /// A renderer on a device of its own: its instance (with validation where the options ask),
+    /// the device chosen by `options.device`, one graphics queue and its allocator.
     pub fn new(options: Options) -> Result<Self> {
         let device = Arc::new(Device::new(options.validation, options.device.as_deref())?);
+        Renderer::on(device, vk::PipelineCache::null(), options)
+    }
+
+    /// A renderer on the caller's Vulkan: their instance, device, queue, and (where `raw` has
+    /// them) allocator and pipeline cache, checked for what vkshade needs
+    /// ([`crate::vk::external`]); vkshade destroys none of them. `options.validation` and
+    /// `options.device` do not apply: the instance and device are the caller's.
+    ///
+    /// # Safety
+    /// As [`Device::from_raw`]: the handles are valid and outlive the renderer and everything
+    /// prepared with it, and the caller's own submissions to the queue do not overlap
+    /// vkshade's.
+    pub unsafe fn from_raw(raw: crate::vk::RawVulkan, options: Options) -> Result<Self> {
+        let cache = raw.pipeline_cache;
+        // SAFETY: the caller's promise, passed on.
+        let device = Arc::new(unsafe { Device::from_raw(raw) }?);
+        Renderer::on(device, cache, options)
+    }
+
+    /// The renderer on `device`, with the caller's pipeline cache where it is not null.
+    fn on(device: Arc<Device>, external_cache: vk::PipelineCache, options: Options) -> Result<Self> {
         let mut stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         if device.has_geometry_shader() {
             stages |= vk::ShaderStageFlags::GEOMETRY;
@@ -113,7 +141,10 @@ impl Renderer {
         let texture_layout = DescriptorSetLayout::new(&device, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)])?;
         let textured_layout = Arc::new(PipelineLayout::new(&device, &[&set_layout, &texture_layout])?);
         let mut notes = Vec::new();
-        let cache_file = options.pipeline_cache_dir.map(|dir| dir.join(format!("pipelines-{}.bin", device.pipeline_cache_uuid())));
+        let cache_file = match external_cache == vk::PipelineCache::null() {
+            true => options.pipeline_cache_dir.map(|dir| dir.join(format!("pipelines-{}.bin", device.pipeline_cache_uuid()))),
+            false => None,
+        };
         let saved = match &cache_file {
             Some(file) if file.exists() => match std::fs::read(file) {
                 Ok(data) => Some(data),
@@ -124,7 +155,10 @@ impl Renderer {
             },
             _ => None,
         };
-        let (cache, refused) = PipelineCache::new(&device, saved.as_deref())?;
+        let (cache, refused) = match external_cache == vk::PipelineCache::null() {
+            true => PipelineCache::new(&device, saved.as_deref())?,
+            false => (PipelineCache::borrowed(&device, external_cache), None),
+        };
         if let (Some(why), Some(file)) = (refused, &cache_file) {
             notes.push(format!("pipeline cache {} is {why}: ignored, and replaced when saved", file.display()));
         }
@@ -258,12 +292,63 @@ impl Renderer {
             });
         }
         let host_read = self.device.linear_color_attachment(plan.color_format());
-        let pass_key = PassKey { format: plan.color_format(), samples: plan.samples, depth: plan.depth, host_read };
+        let pass = self.pass(PassKey { format: plan.color_format(), samples: plan.samples, depth: plan.depth, host_read })?;
+        let target = Target {
+            depth_format: plan.depth.then_some(DEPTH_FORMAT),
+            samples: plan.samples,
+            ..Target::render_pass(pass.raw, 0, plan.color_format())
+        };
+        let frame_timeout = self.frame_timeout.unwrap_or_else(|| plan.frame_timeout());
+        let drawable = self.drawable(scene, meshes, plan, target)?;
+        Prepared::new(drawable, pass, host_read, scene, frame_timeout)
+    }
+
+    /// Makes everything `scene`'s draws need on the device, for the caller's `target`: the
+    /// meshes in device-local memory (uploaded now, in one submission waited for), the uniform
+    /// buffers and descriptor sets of each frame in flight, and the pipelines for the target's
+    /// pass. What the returned [`Drawable`] records then draws into the caller's frame.
+    ///
+    /// Refused (`Error::Unsupported`) where the target cannot show the scene: flat shading
+    /// without geometry shaders, dynamic rendering where the device does not have it on, a
+    /// sample count the device does not offer, no depth attachment for objects that can hide
+    /// each other.
+    pub fn prepare_for(&mut self, scene: &Scene, target: &Target) -> Result<Drawable> {
+        self.check_memory(scene)?;
+        let (meshes, mut plan) = self.meshes_and_plan(scene);
+        let refuse = |what: String| Err(Error::Unsupported { device: self.device_description(), what });
+        if plan.interpolation == Interpolation::Flat && !self.device.has_geometry_shader() {
+            return refuse("flat shading needs geometry shaders (the geometryShader feature)".into());
+        }
+        if target.pass == TargetPass::Dynamic && !self.device.has_dynamic_rendering() {
+            return refuse("a dynamic-rendering target needs the dynamicRendering feature on".into());
+        }
+        if !self.sample_counts().contains(&target.samples) {
+            return refuse(format!("{} samples per pixel (it offers {:?})", target.samples, self.sample_counts()));
+        }
+        if target.frames_in_flight == 0 {
+            return refuse("0 frames in flight: a target has at least 1".into());
+        }
+        if plan.depth && target.depth_format.is_none() {
+            return refuse("this scene's objects can hide each other: the target needs a depth attachment".into());
+        }
+        plan.samples = target.samples;
+        plan.depth = target.depth_format.is_some();
+        self.drawable(scene, meshes, plan, *target)
+    }
+
+    /// Lets go of the pipelines cached for `target`'s render pass (before the caller destroys
+    /// it): the next [`Renderer::prepare_for`] with that pass creates them again.
+    pub fn forget_target(&mut self, target: &Target) {
+        self.pipelines.retain(|key, _| key.target.pass != target.pass);
+    }
+
+    /// The pipelines of `plan` for `target` (compiling those not cached), and the drawable.
+    fn drawable(&mut self, scene: &Scene, meshes: Vec<Arc<Mesh>>, plan: Plan, target: Target) -> Result<Drawable> {
         let mut compile_time = Duration::ZERO;
         let mut pipelines = Vec::with_capacity(plan.objects.len());
         for (index, object) in plan.objects.iter().enumerate() {
             let key = PipelineKey {
-                pass: pass_key,
+                target: target.pipeline_key(),
                 interpolation: plan.interpolation,
                 specialization: plan.specialization(index),
                 cull_back_faces: object.cull_back_faces,
@@ -277,20 +362,17 @@ impl Renderer {
             }
             pipelines.push(pipeline);
         }
-        let pass = self.pass(pass_key)?;
-        let parts = prepared::Parts {
-            host_read,
+        let parts = drawable::Parts {
             device: &self.device,
             set_layout: &self.set_layout,
             texture_layout: &self.texture_layout,
             pipeline_layout: &self.pipeline_layout,
             textured_layout: &self.textured_layout,
-            pass,
             pipelines,
             compile_time,
-            frame_timeout: self.frame_timeout.unwrap_or_else(|| plan.frame_timeout()),
+            upload_timeout: self.frame_timeout.unwrap_or_else(|| plan.frame_timeout()),
         };
-        Prepared::new(parts, scene, &meshes, plan)
+        Drawable::new(parts, scene, meshes, plan, target)
     }
 
     /// Renders one frame of `scene`: [`Renderer::prepare`], then [`Prepared::draw`].
@@ -312,7 +394,7 @@ impl Renderer {
         if let Some(pipeline) = self.pipelines.get(&key) {
             return Ok((Arc::clone(pipeline), false));
         }
-        let pass = self.pass(key.pass)?;
+        let target = key.target;
         let (vertex, geometry, fragment) = match key.interpolation {
             Interpolation::Flat => (shaders::FLAT_VERT, Some(shaders::FLAT_GEOM), shaders::FLAT_FRAG),
             Interpolation::Gouraud => (shaders::GOURAUD_VERT, None, shaders::GOURAUD_FRAG),
@@ -323,7 +405,13 @@ impl Renderer {
         let normal = (1, vk::Format::R32G32B32_SFLOAT, 12);
         let (vertex_stride, attributes): (u32, &[_]) =
             if key.interpolation == Interpolation::Flat { (12, &[position]) } else { (24, &[position, normal]) };
+        let rendering = match target.pass {
+            TargetPass::RenderPass { render_pass, subpass } => Rendering::Pass(render_pass, subpass),
+            TargetPass::Dynamic => Rendering::Dynamic { color: target.color_format, depth: target.depth_format },
+        };
         let desc = GraphicsPipelineDesc {
+            rendering,
+            samples: plan::sample_flag(target.samples),
             vertex,
             geometry,
             fragment,
@@ -334,10 +422,10 @@ impl Renderer {
             tex_coords: key.textured,
             attributes,
             cull_back_faces: key.cull_back_faces,
-            depth_compare: key.pass.depth.then_some(vk::CompareOp::GREATER),
+            depth_compare: target.depth_format.is_some().then_some(vk::CompareOp::GREATER),
         };
         let layout = if key.textured { &self.textured_layout } else { &self.pipeline_layout };
-        let pipeline = Arc::new(GraphicsPipeline::new(&self.device, layout, &pass, Some(&self.cache), &desc)?);
+        let pipeline = Arc::new(GraphicsPipeline::new(&self.device, layout, Some(&self.cache), &desc)?);
         self.pipelines.insert(key, Arc::clone(&pipeline));
         Ok((pipeline, true))
     }

@@ -3,28 +3,26 @@
 //!
 //! `Renderer::render` is `prepare` then [`Prepared::draw`]. Drawing one `Prepared` again costs
 //! only the frame itself, which is what timing needs (the study, the stability suite, benches);
-//! [`Prepared::record`] puts the render pass into any command buffer.
+//! [`Prepared::record`] puts the render pass into any command buffer. The draws inside the pass
+//! are a [`Drawable`]'s, the same an engine records into its own pass.
 
-use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use super::geometry::{Geometry, Textured};
-use super::{gpu, Frame, Plan, DEPTH_FORMAT};
+use super::{Drawable, Frame, Plan, DEPTH_FORMAT};
 use crate::error::Result;
-use crate::lighting;
-use crate::scene::{Mesh, Scene};
-use crate::vk::{
-    Buffer, Commands, DescriptorPool, DescriptorSetLayout, Device, Framebuffer, GraphicsPipeline, Image, PipelineLayout,
-    RenderPass, Timestamps,
-};
+use crate::scene::Scene;
+use crate::vk::{Buffer, Commands, Device, Framebuffer, Image, RenderPass, Timestamps};
 
-/// Everything one frame of a scene needs on the device. Field order is drop order; the GPU is
-/// idle whenever a `Prepared` can be dropped, since [`Prepared::draw`] waits for its frame.
+/// A scene's offscreen frame: its [`Drawable`] (recorded into vkshade's own render pass) and
+/// the pass's attachments, the frame's commands and the readback buffer. Field order is drop
+/// order; the GPU is idle whenever a `Prepared` can be dropped, since [`Prepared::draw`] waits
+/// for its frame.
 pub struct Prepared {
+    /// What was made, and what left out.
     pub plan: Plan,
     /// Wall time spent creating the pipelines this scene needed that were not cached yet: the
     /// driver's shader compile, kept out of frame times.
@@ -34,73 +32,21 @@ pub struct Prepared {
     timestamps: Option<Timestamps>,
     /// Where the frame is copied to for the host, unless the target is read in place.
     staging: Option<Buffer>,
-    /// Per object, its base colour texture where the plan draws one.
-    textures: Vec<Option<Textured>>,
-    geometry: Vec<Arc<Geometry>>,
-    white: Buffer,
-    uniforms: Uniforms,
-    target: Target,
-    /// Per object, the pipeline it is drawn with.
-    pipelines: Vec<Arc<GraphicsPipeline>>,
-    pipeline_layout: Arc<PipelineLayout>,
-    textured_layout: Arc<PipelineLayout>,
+    drawable: Drawable,
+    attachments: Attachments,
     pass: Arc<RenderPass>,
     clear: [vk::ClearValue; 2],
     device: Arc<Device>,
 }
 
-/// What `Prepared::new` needs from the renderer's caches.
-pub(super) struct Parts<'a> {
-    /// Whether the readback image is linear and host-visible (read in place, no copy).
-    pub host_read: bool,
-    pub device: &'a Arc<Device>,
-    pub set_layout: &'a DescriptorSetLayout,
-    pub texture_layout: &'a DescriptorSetLayout,
-    pub pipeline_layout: &'a Arc<PipelineLayout>,
-    pub textured_layout: &'a Arc<PipelineLayout>,
-    pub pass: Arc<RenderPass>,
-    pub pipelines: Vec<Arc<GraphicsPipeline>>,
-    pub compile_time: Duration,
-    pub frame_timeout: Duration,
-}
-
 impl Prepared {
-    pub(super) fn new(parts: Parts<'_>, scene: &Scene, meshes: &[Arc<Mesh>], plan: Plan) -> Result<Self> {
-        let device = parts.device;
-        let target = Target::new(device, &parts.pass, &plan, parts.host_read)?;
-        let uniforms = Uniforms::new(device, parts.set_layout, scene, &plan)?;
-        // Meshes go to device-local memory once, through staging buffers, in one submission;
-        // objects drawing the same mesh the same way share its buffers.
-        let mut upload = Commands::new(device)?;
-        let mut staging = Vec::new();
-        let mut uploaded: HashMap<(*const Mesh, bool), Arc<Geometry>> = HashMap::new();
-        let mut geometry = Vec::with_capacity(meshes.len());
-        for (mesh, object) in meshes.iter().zip(&plan.objects) {
-            let shared = match uploaded.entry((Arc::as_ptr(mesh), object.flip_winding)) {
-                std::collections::hash_map::Entry::Occupied(made) => Arc::clone(made.get()),
-                std::collections::hash_map::Entry::Vacant(slot) => {
-                    let made = Geometry::new(device, &upload, &mut staging, mesh, object, plan.vertex_normals())?;
-                    Arc::clone(slot.insert(Arc::new(made)))
-                }
-            };
-            geometry.push(shared);
-        }
-        let textures = scene
-            .objects
-            .iter()
-            .zip(meshes)
-            .zip(&plan.objects)
-            .map(|((object, mesh), object_plan)| match (&object.texture, object_plan.textured) {
-                (Some(texture), true) => Textured::new(device, parts.texture_layout, texture, mesh, &upload, &mut staging).map(Some),
-                _ => Ok(None),
-            })
-            .collect::<Result<Vec<_>>>()?;
-        // Binding 1 for meshes without vertex colours: one white, read by every vertex.
-        let white = Buffer::device_local(device, "white", vk::BufferUsageFlags::VERTEX_BUFFER, &[[1.0f32; 3]], &upload, &mut staging)?;
-        upload.set_timeout(parts.frame_timeout);
-        upload.submit_and_wait()?;
-        drop(staging);
-        let staging = if parts.host_read {
+    /// `host_read`: whether the readback image is linear and host-visible (read in place, no
+    /// copy).
+    pub(super) fn new(drawable: Drawable, pass: Arc<RenderPass>, host_read: bool, scene: &Scene, frame_timeout: Duration) -> Result<Self> {
+        let device = &Arc::clone(drawable.device());
+        let plan = drawable.plan.clone();
+        let attachments = Attachments::new(device, &pass, &plan, host_read)?;
+        let staging = if host_read {
             None
         } else {
             let size = plan.bytes_per_pixel() * plan.width as u64 * plan.height as u64;
@@ -113,80 +59,71 @@ impl Prepared {
             // Reversed Z: the far plane (or infinity) is 0.
             vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } },
         ];
+        let mut commands = Commands::new(device)?;
+        commands.set_timeout(frame_timeout);
         Ok(Prepared {
+            compile_time: drawable.compile_time,
             plan,
-            compile_time: parts.compile_time,
-            commands: Mutex::new(upload),
+            commands: Mutex::new(commands),
             timestamps: Timestamps::new(device)?,
             staging,
-            textures,
-            geometry,
-            white,
-            uniforms,
-            target,
-            pipelines: parts.pipelines,
-            pipeline_layout: Arc::clone(parts.pipeline_layout),
-            textured_layout: Arc::clone(parts.textured_layout),
-            pass: parts.pass,
+            drawable,
+            attachments,
+            pass,
             clear,
             device: Arc::clone(device),
         })
     }
 
-    /// Moves the camera to `scene`'s, for the next frame: `scene` must be the prepared one but
-    /// for its camera (a sequence's next frame), so nothing else is made or uploaded again.
-    pub fn set_camera(&mut self, scene: &Scene) {
-        self.uniforms.write_objects(scene);
+    /// Changes the scene for the next frame, as [`Drawable::update`] does: its camera, lights,
+    /// materials or object transforms; its output (size, format, background) stays as prepared.
+    pub fn update(&mut self, scene: &Scene) -> Result<()> {
+        let o = &scene.output;
+        let background = o.background.as_vec3();
+        // SAFETY: a colour clear value, written as float32 in `new`.
+        let cleared = unsafe { self.clear[0].color.float32 };
+        if (o.width, o.height, o.format, o.color, o.samples) != (self.plan.width, self.plan.height, self.plan.format, self.plan.color, self.plan.requested_samples)
+            || background.to_array() != cleared[..3]
+        {
+            return Err(crate::Error::Changed { what: "the output (size, format, colour encoding, samples or background) is another".into() });
+        }
+        self.drawable.update(0, scene)?;
+        self.plan = self.drawable.plan.clone();
+        Ok(())
+    }
+
+    /// The scene's draws, as recorded into this frame's pass.
+    pub fn drawable(&self) -> &Drawable {
+        &self.drawable
+    }
+
+    /// The render pass, its framebuffer, and the image read back (colour, or with MSAA the
+    /// resolve target), which the pass leaves in `TRANSFER_SRC_OPTIMAL` (or in `GENERAL` where
+    /// it is a linear image the host reads in place).
+    pub fn raw(&self) -> (vk::RenderPass, vk::Framebuffer, vk::Image, vk::ImageView) {
+        let image = self.attachments.readback_image();
+        (self.pass.raw, self.attachments.framebuffer.raw, image.raw, image.view)
     }
 
     /// Records the render pass, begin to end, into `cmd` (outside any render pass). The target
     /// ends ready for a transfer read.
     pub fn record(&self, cmd: vk::CommandBuffer) {
-        let extent = self.target.framebuffer.extent;
+        let extent = self.attachments.framebuffer.extent;
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
         let begin = vk::RenderPassBeginInfo::default()
             .render_pass(self.pass.raw)
-            .framebuffer(self.target.framebuffer.raw)
-            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .framebuffer(self.attachments.framebuffer.raw)
+            .render_area(area)
             .clear_values(&self.clear);
-        let viewport = vk::Viewport {
-            x: 0.0,
-            y: 0.0,
-            width: extent.width as f32,
-            height: extent.height as f32,
-            min_depth: 0.0,
-            max_depth: 1.0,
-        };
         // SAFETY: `cmd` is recording (the caller's promise); every handle used is owned by self,
-        // which the caller keeps alive until the GPU has finished with the command buffer.
+        // which the caller keeps alive until the GPU has finished with the command buffer, and
+        // the drawable was prepared for this pass.
         unsafe {
-            let raw = &self.device.raw;
-            raw.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
-            raw.cmd_set_viewport(cmd, 0, &[viewport]);
-            raw.cmd_set_scissor(cmd, 0, &[vk::Rect2D { offset: vk::Offset2D::default(), extent }]);
-            for (i, (geometry, pipeline)) in self.geometry.iter().zip(&self.pipelines).enumerate() {
-                raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
-                let uniforms = self.uniforms.pool.sets[i];
-                let colours = geometry.colours.as_ref().unwrap_or(&self.white);
-                match &self.textures[i] {
-                    Some(textured) => {
-                        let (layout, sets) = (self.textured_layout.raw, [uniforms, textured.pool.sets[0]]);
-                        raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &sets, &[]);
-                        let buffers = [geometry.vertices.raw, colours.raw, textured.tex_coords.raw];
-                        raw.cmd_bind_vertex_buffers(cmd, 0, &buffers, &[0, 0, 0]);
-                    }
-                    None => {
-                        let layout = self.pipeline_layout.raw;
-                        raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[uniforms], &[]);
-                        raw.cmd_bind_vertex_buffers(cmd, 0, &[geometry.vertices.raw, colours.raw], &[0, 0]);
-                    }
-                }
-                raw.cmd_bind_index_buffer(cmd, geometry.indices.raw, 0, vk::IndexType::UINT32);
-                raw.cmd_draw_indexed(cmd, geometry.count, 1, 0, 0, 0);
-            }
-            raw.cmd_end_render_pass(cmd);
+            self.device.raw.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
+            self.drawable.record(cmd, 0, area);
+            self.device.raw.cmd_end_render_pass(cmd);
         }
     }
-
     /// Renders one frame, waits for it and reads it back, with the GPU time of the render pass.
     pub fn draw(&self) -> Result<Frame> {
         let mut frame = Frame::from_rgba8(0, 0, Vec::new());
@@ -208,14 +145,14 @@ impl Prepared {
             t.write(&commands, 1);
         }
         if let Some(staging) = &self.staging {
-            commands.copy_image_to_buffer(self.target.readback_image(), staging);
+            commands.copy_image_to_buffer(self.attachments.readback_image(), staging);
         }
         commands.submit_and_wait()?;
         let len = (self.plan.bytes_per_pixel() * self.plan.width as u64 * self.plan.height as u64) as usize;
         let out = frame.pixels.reuse_as(self.plan.format, len);
         match &self.staging {
             Some(staging) => out.copy_from_slice(staging.mapped()),
-            None => self.target.readback_image().read_rows(self.plan.bytes_per_pixel() as usize, out),
+            None => self.attachments.readback_image().read_rows(self.plan.bytes_per_pixel() as usize, out),
         }
         frame.width = self.plan.width;
         frame.height = self.plan.height;
@@ -226,7 +163,7 @@ impl Prepared {
 }
 
 /// The attachments of one frame and their framebuffer. Field order is drop order.
-struct Target {
+struct Attachments {
     framebuffer: Framebuffer,
     /// The single-sample image the colour attachment resolves into, with MSAA.
     resolve: Option<Image>,
@@ -234,7 +171,7 @@ struct Target {
     color: Image,
 }
 
-impl Target {
+impl Attachments {
     /// `host_read`: the image read back (colour, or with MSAA the resolve target) is linear and
     /// host-visible, read in place; otherwise a copy source.
     fn new(device: &Arc<Device>, pass: &RenderPass, plan: &Plan, host_read: bool) -> Result<Self> {
@@ -262,60 +199,11 @@ impl Target {
         attachments.extend(depth.as_ref());
         attachments.extend(resolve.as_ref());
         let framebuffer = Framebuffer::new(device, pass, &attachments)?;
-        Ok(Target { framebuffer, resolve, _depth: depth, color })
+        Ok(Attachments { framebuffer, resolve, _depth: depth, color })
     }
 
     /// What is read back: the colour image, or with MSAA the resolve target.
     fn readback_image(&self) -> &Image {
         self.resolve.as_ref().unwrap_or(&self.color)
-    }
-}
-
-/// Per object, a scene block (the lights in the object's lighting frame) and an object block,
-/// each at an aligned stride, and a descriptor set pointing at both.
-struct Uniforms {
-    pool: DescriptorPool,
-    objects: Buffer,
-    object_stride: u64,
-    /// Per object, the scene's lights in its slot order.
-    slots: Vec<Vec<usize>>,
-    _scenes: Buffer,
-}
-
-impl Uniforms {
-    fn new(device: &Arc<Device>, layout: &DescriptorSetLayout, scene: &Scene, plan: &Plan) -> Result<Self> {
-        let lights = lighting::SceneUniforms::from_scene(scene);
-        let align = device.min_uniform_offset_alignment();
-        let stride = |size: usize| (size as u64).div_ceil(align) * align;
-        let (scene_size, object_size) = (std::mem::size_of::<gpu::SceneBlock>(), std::mem::size_of::<gpu::ObjectBlock>());
-        let count = scene.objects.len().max(1) as u64;
-        let usage = vk::BufferUsageFlags::UNIFORM_BUFFER;
-        let mut scenes = Buffer::new(device, "scene blocks", stride(scene_size) * count, usage, MemoryLocation::CpuToGpu)?;
-        let objects = Buffer::new(device, "object blocks", stride(object_size) * count, usage, MemoryLocation::CpuToGpu)?;
-        let pool = DescriptorPool::new(device, layout, scene.objects.len() as u32)?;
-        let slots: Vec<Vec<usize>> = plan.objects.iter().map(|o| o.slots.iter().map(|s| s.light).collect()).collect();
-        for (i, (object, slots)) in scene.objects.iter().zip(&slots).enumerate() {
-            let scene_block = gpu::SceneBlock::new(&lights, slots, &gpu::LightingFrame::of(object));
-            let (scene_offset, object_offset) = (i as u64 * stride(scene_size), i as u64 * stride(object_size));
-            scenes.write(scene_offset as usize, bytemuck::bytes_of(&scene_block));
-            pool.write(layout, i, &[(&scenes, scene_offset, scene_size as u64), (&objects, object_offset, object_size as u64)]);
-        }
-        let mut uniforms = Uniforms { pool, objects, object_stride: stride(object_size), slots, _scenes: scenes };
-        uniforms.write_objects(scene);
-        Ok(uniforms)
-    }
-
-    /// The object blocks: what depends on the camera (the matrices, the eye) and the materials.
-    fn write_objects(&mut self, scene: &Scene) {
-        let lights = lighting::SceneUniforms::from_scene(scene);
-        let aspect = scene.output.width as f64 / scene.output.height as f64;
-        let view_projection = scene.camera.projection(aspect) * scene.camera.view();
-        for (i, (object, slots)) in scene.objects.iter().zip(&self.slots).enumerate() {
-            let material = lighting::Material::from_scene(&object.material);
-            let ambient = (lighting::folded_ambient(&lights, &material), lighting::folded_ambient_ka(&lights, &material));
-            let slot_lights: Vec<&lighting::Light> = slots.iter().map(|&l| &lights.uLight[l]).collect();
-            let block = gpu::ObjectBlock::new(object, view_projection, scene.camera.eye, &material, ambient, &slot_lights);
-            self.objects.write((i as u64 * self.object_stride) as usize, bytemuck::bytes_of(&block));
-        }
     }
 }

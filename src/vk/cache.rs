@@ -13,6 +13,8 @@ use crate::error::{Result, VkResultExt};
 
 pub struct PipelineCache {
     pub(crate) raw: vk::PipelineCache,
+    /// Whether vkshade created it (and destroys it).
+    owned: bool,
     device: Arc<Device>,
 }
 
@@ -44,7 +46,12 @@ impl PipelineCache {
         let info = vk::PipelineCacheCreateInfo::default().initial_data(initial);
         // SAFETY: a valid create info; the initial data's header was checked against this device.
         let raw = unsafe { device.raw.create_pipeline_cache(&info, None) }.vk("vkCreatePipelineCache")?;
-        Ok((PipelineCache { raw, device: Arc::clone(device) }, refused))
+        Ok((PipelineCache { raw, owned: true, device: Arc::clone(device) }, refused))
+    }
+
+    /// The caller's cache, borrowed: used, never destroyed here.
+    pub fn borrowed(device: &Arc<Device>, raw: vk::PipelineCache) -> Self {
+        PipelineCache { raw, owned: false, device: Arc::clone(device) }
     }
 
     /// What the cache holds, to save.
@@ -57,7 +64,9 @@ impl PipelineCache {
 impl Drop for PipelineCache {
     fn drop(&mut self) {
         // SAFETY: no pipeline creation using it is in progress (creation is synchronous).
-        unsafe { self.device.raw.destroy_pipeline_cache(self.raw, None) };
+        if self.owned {
+            unsafe { self.device.raw.destroy_pipeline_cache(self.raw, None) };
+        }
     }
 }
 

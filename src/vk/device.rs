@@ -1,11 +1,12 @@
-//! Physical-device choice, the logical device with one graphics queue, and its memory allocator.
+//! Physical-device choice, the logical device with one graphics queue, and its memory allocator
+//! (or the caller's device, queue and allocator: `external.rs`).
 //!
 //! The choice prefers discrete > integrated > virtual > CPU; the caller's choice (an index in
 //! enumeration order or part of the device name: the CLI's `VKSHADE_DEVICE`) overrides it.
 
 use std::fmt;
 use std::mem::ManuallyDrop;
-use std::sync::{Mutex, MutexGuard};
+use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme, Allocator, AllocatorCreateDesc};
@@ -48,10 +49,12 @@ impl fmt::Display for DeviceKind {
     }
 }
 
-/// The logical device. Field order is drop order: the allocator goes (by hand, in Drop) before
-/// the device is destroyed, and the instance is dropped last.
+/// The logical device: vkshade's own, or the caller's ([`Device::from_raw`]), with the memory
+/// allocator. Field order is drop order: the allocator goes (by hand, in Drop) before vkshade's
+/// own device is destroyed, and the instance is dropped last. A borrowed device, its instance
+/// and the caller's allocator are never destroyed here.
 pub struct Device {
-    allocator: ManuallyDrop<Mutex<Allocator>>,
+    allocator: ManuallyDrop<Arc<Mutex<Allocator>>>,
     pub(crate) raw: ash::Device,
     /// The queue, behind a lock: Vulkan requires submissions to one queue (and waiting for the
     /// device to be idle) to be externally synchronised, and a `Device` is shared across threads.
@@ -61,9 +64,25 @@ pub struct Device {
     pub(crate) timestamp_valid_bits: u32,
     physical: vk::PhysicalDevice,
     geometry_shader: bool,
+    dynamic_rendering: bool,
+    /// Whether vkshade created the device (and destroys it).
+    owned: bool,
     name: String,
     kind: DeviceKind,
     pub(crate) instance: Instance,
+}
+
+/// What [`Device::assemble`] puts together.
+pub(super) struct Parts {
+    pub instance: Instance,
+    pub physical: vk::PhysicalDevice,
+    pub raw: ash::Device,
+    pub queue_family: u32,
+    pub queue: vk::Queue,
+    pub geometry_shader: bool,
+    pub dynamic_rendering: bool,
+    pub allocator: Option<Arc<Mutex<Allocator>>>,
+    pub owned: bool,
 }
 
 impl Device {
@@ -72,13 +91,6 @@ impl Device {
         let instance = Instance::new(validation)?;
         let (physical, queue_family) = choose_physical_device(&instance, wanted)?;
         // SAFETY: `physical` was enumerated from this instance.
-        let (properties, families) = unsafe {
-            (
-                instance.raw.get_physical_device_properties(physical),
-                instance.raw.get_physical_device_queue_family_properties(physical),
-            )
-        };
-        // SAFETY: as above.
         let supported = unsafe { instance.raw.get_physical_device_features(physical) };
         // Flat shading computes face normals in a geometry shader; everything else needs nothing.
         let features = vk::PhysicalDeviceFeatures::default().geometry_shader(supported.geometry_shader == vk::TRUE);
@@ -91,35 +103,59 @@ impl Device {
         let raw = unsafe { instance.raw.create_device(physical, &create_info, None) }.vk("vkCreateDevice")?;
         // SAFETY: queue 0 of this family was requested above.
         let queue = unsafe { raw.get_device_queue(queue_family, 0) };
-        let allocator = Allocator::new(&AllocatorCreateDesc {
-            instance: instance.raw.clone(),
-            device: raw.clone(),
-            physical_device: physical,
-            debug_settings: Default::default(),
-            buffer_device_address: false,
-            allocation_sizes: Default::default(),
-        });
+        let geometry_shader = features.geometry_shader == vk::TRUE;
+        Device::assemble(Parts { instance, physical, raw, queue_family, queue, geometry_shader, dynamic_rendering: false, allocator: None, owned: true })
+    }
+
+    /// The device around its parts, with a new allocator unless the parts bring one. Where that
+    /// fails, a device vkshade created is destroyed again.
+    pub(super) fn assemble(parts: Parts) -> Result<Self> {
+        let Parts { instance, physical, raw, queue_family, queue, geometry_shader, dynamic_rendering, allocator, owned } = parts;
         let allocator = match allocator {
-            Ok(a) => a,
-            Err(e) => {
-                // SAFETY: nothing was created from the device yet.
-                unsafe { raw.destroy_device(None) };
-                return Err(e.into());
+            Some(allocator) => allocator,
+            None => {
+                let made = Allocator::new(&AllocatorCreateDesc {
+                    instance: instance.raw.clone(),
+                    device: raw.clone(),
+                    physical_device: physical,
+                    debug_settings: Default::default(),
+                    buffer_device_address: false,
+                    allocation_sizes: Default::default(),
+                });
+                match made {
+                    Ok(a) => Arc::new(Mutex::new(a)),
+                    Err(e) => {
+                        if owned {
+                            // SAFETY: nothing was created from the device yet.
+                            unsafe { raw.destroy_device(None) };
+                        }
+                        return Err(e.into());
+                    }
+                }
             }
+        };
+        // SAFETY: `physical` belongs to this instance (the caller's promise where it is theirs).
+        let (properties, families) = unsafe {
+            (
+                instance.raw.get_physical_device_properties(physical),
+                instance.raw.get_physical_device_queue_family_properties(physical),
+            )
         };
         let name = properties
             .device_name_as_c_str()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|_| "unnamed device".into());
         Ok(Device {
-            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            allocator: ManuallyDrop::new(allocator),
             raw,
             queue: Mutex::new(queue),
             queue_family,
             properties,
-            timestamp_valid_bits: families[queue_family as usize].timestamp_valid_bits,
+            timestamp_valid_bits: families.get(queue_family as usize).map_or(0, |f| f.timestamp_valid_bits),
             physical,
-            geometry_shader: features.geometry_shader == vk::TRUE,
+            geometry_shader,
+            dynamic_rendering,
+            owned,
             kind: DeviceKind::of(properties.device_type),
             name,
             instance,
@@ -204,6 +240,23 @@ impl Device {
         self.geometry_shader
     }
 
+    /// Whether dynamic rendering is on (a [`crate::render::Target::dynamic`] needs it).
+    pub fn has_dynamic_rendering(&self) -> bool {
+        self.dynamic_rendering
+    }
+
+    /// The allocator every vkshade buffer and image comes from: the caller's where they gave one.
+    pub fn allocator_handle(&self) -> Arc<Mutex<Allocator>> {
+        Arc::clone(&self.allocator)
+    }
+
+    /// The raw handles: the `ash` device, the physical device and the queue (family, queue).
+    /// Submitting to the queue while vkshade does (prepare uploads, an offscreen frame) is the
+    /// caller's to keep apart.
+    pub fn raw(&self) -> (&ash::Device, vk::PhysicalDevice, u32) {
+        (&self.raw, self.physical, self.queue_family)
+    }
+
     /// Whether `format` can be a colour attachment in linear tiling (rendered into, then read
     /// by the host in place).
     pub fn linear_color_attachment(&self, format: vk::Format) -> bool {
@@ -248,11 +301,16 @@ impl Device {
 impl Drop for Device {
     fn drop(&mut self) {
         // SAFETY: every resource holds an Arc<Device>, so none is left when this runs; waiting for
-        // idle makes sure the GPU no longer uses any of them.
+        // idle makes sure the GPU no longer uses any of them. A borrowed device is the caller's
+        // to wait for and destroy; only this device's share of the allocator goes.
         unsafe {
-            let _ = self.raw.device_wait_idle(); // no other owner is left: no lock needed
+            if self.owned {
+                let _ = self.raw.device_wait_idle(); // no other owner is left: no lock needed
+            }
             ManuallyDrop::drop(&mut self.allocator);
-            self.raw.destroy_device(None);
+            if self.owned {
+                self.raw.destroy_device(None);
+            }
         }
     }
 }

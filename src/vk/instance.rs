@@ -43,11 +43,13 @@ impl ValidationLog {
     }
 }
 
-/// Owns the loader entry and the instance; destroys the messenger, then the instance.
+/// The instance: vkshade's own (with the loader entry, destroyed with its messenger in Drop), or
+/// the caller's (borrowed: never destroyed here).
 pub struct Instance {
     debug: Option<(debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
     pub(crate) raw: ash::Instance,
-    pub(crate) entry: ash::Entry,
+    /// The loader, for vkshade's own instance: dropping it would unload libvulkan.
+    entry: Option<ash::Entry>,
     /// The messenger's user data: kept alive as long as the messenger.
     log: Arc<ValidationLog>,
     validated: bool,
@@ -101,9 +103,9 @@ impl Instance {
             result => Error::Vulkan { call: "vkCreateInstance", result },
         })?;
 
-        let mut instance = Instance { debug: None, raw, entry, log, validated };
-        if validated {
-            let loader = debug_utils::Instance::new(&instance.entry, &instance.raw);
+        let loader = validated.then(|| debug_utils::Instance::new(&entry, &raw));
+        let mut instance = Instance { debug: None, raw, entry: Some(entry), log, validated };
+        if let Some(loader) = loader {
             let info = messenger_create_info(&instance.log);
             // SAFETY: the user-data pointer is the log's Arc, which this Instance keeps alive
             // until after the messenger is destroyed in Drop.
@@ -112,6 +114,12 @@ impl Instance {
             instance.debug = Some((loader, messenger));
         }
         Ok(instance)
+    }
+
+    /// The caller's instance, borrowed: vkshade never destroys it, and its validation (if any)
+    /// reports to the caller's own messenger, not to this instance's log.
+    pub(crate) fn borrowed(raw: ash::Instance) -> Self {
+        Instance { debug: None, raw, entry: None, log: Arc::default(), validated: false }
     }
 
     /// Whether the validation layer is on.
@@ -127,6 +135,9 @@ impl Instance {
 
 impl Drop for Instance {
     fn drop(&mut self) {
+        if self.entry.is_none() {
+            return; // the caller's
+        }
         // SAFETY: every child object (the device) is gone: Device owns its Instance and drops it last.
         unsafe {
             if let Some((loader, messenger)) = self.debug.take() {

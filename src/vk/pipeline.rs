@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use super::{DescriptorSetLayout, Device, PipelineCache, RenderPass};
+use super::{DescriptorSetLayout, Device, PipelineCache};
 use crate::error::{Result, VkResultExt};
 
 pub struct PipelineLayout {
@@ -73,8 +73,25 @@ impl Specialization {
     }
 }
 
+/// Where a pipeline draws: a subpass of a render pass, or dynamic rendering with these formats.
+#[derive(Clone, Copy, Debug)]
+pub enum Rendering {
+    /// The render pass and subpass.
+    Pass(vk::RenderPass, u32),
+    /// Dynamic rendering: the colour attachment's format and the depth attachment's, if any.
+    Dynamic {
+        /// The colour attachment's format.
+        color: vk::Format,
+        /// The depth attachment's format, if there is one.
+        depth: Option<vk::Format>,
+    },
+}
+
 /// What differs between the graphics pipelines vkshade makes.
 pub struct GraphicsPipelineDesc<'a> {
+    /// Where it draws, and at how many samples.
+    pub rendering: Rendering,
+    pub samples: vk::SampleCountFlags,
     pub vertex: &'a [u32],
     pub geometry: Option<&'a [u32]>,
     pub fragment: &'a [u32],
@@ -102,7 +119,6 @@ impl GraphicsPipeline {
     pub fn new(
         device: &Arc<Device>,
         layout: &PipelineLayout,
-        pass: &RenderPass,
         cache: Option<&PipelineCache>,
         desc: &GraphicsPipelineDesc<'_>,
     ) -> Result<Self> {
@@ -151,7 +167,7 @@ impl GraphicsPipeline {
             .cull_mode(if desc.cull_back_faces { vk::CullModeFlags::BACK } else { vk::CullModeFlags::NONE })
             .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
             .line_width(1.0);
-        let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(pass.samples);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(desc.samples);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(desc.depth_compare.is_some())
             .depth_write_enable(desc.depth_compare.is_some())
@@ -160,7 +176,12 @@ impl GraphicsPipeline {
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-        let info = vk::GraphicsPipelineCreateInfo::default()
+        let colour_formats = match desc.rendering {
+            Rendering::Dynamic { color, .. } => [color],
+            Rendering::Pass(..) => [vk::Format::UNDEFINED],
+        };
+        let mut dynamic_rendering = vk::PipelineRenderingCreateInfo::default().color_attachment_formats(&colour_formats);
+        let mut info = vk::GraphicsPipelineCreateInfo::default()
             .stages(&stages)
             .vertex_input_state(&vertex_input)
             .input_assembly_state(&input_assembly)
@@ -170,9 +191,14 @@ impl GraphicsPipeline {
             .depth_stencil_state(&depth)
             .color_blend_state(&blend)
             .dynamic_state(&dynamic)
-            .layout(layout.raw)
-            .render_pass(pass.raw)
-            .subpass(0);
+            .layout(layout.raw);
+        match desc.rendering {
+            Rendering::Pass(pass, subpass) => info = info.render_pass(pass).subpass(subpass),
+            Rendering::Dynamic { depth, .. } => {
+                dynamic_rendering = dynamic_rendering.depth_attachment_format(depth.unwrap_or(vk::Format::UNDEFINED));
+                info = info.push_next(&mut dynamic_rendering);
+            }
+        }
         // SAFETY: every state struct and module is alive for the call.
         let cache = cache.map_or(vk::PipelineCache::null(), |c| c.raw);
         let raw = unsafe { device.raw.create_graphics_pipelines(cache, &[info], None) }

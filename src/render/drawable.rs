@@ -1,0 +1,333 @@
+//! A scene's draws, ready to be recorded into a pass: its pipelines, device-local geometry and
+//! textures, and per frame in flight its uniform buffers and descriptor sets.
+//!
+//! [`Drawable::record`] binds and draws, nothing else: no submission, no wait, no allocation.
+//! [`Drawable::update`] writes one frame's uniforms from a changed scene (camera, lights,
+//! materials, transforms), refusing a change the pipelines cannot follow.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::time::Duration;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use super::budget::MeshKey;
+use super::geometry::{Geometry, Textured};
+use super::{gpu, Plan, Target};
+use crate::error::{Error, Result};
+use crate::lighting;
+use crate::scene::{Mesh, Scene};
+use crate::vk::{Buffer, Commands, DescriptorPool, DescriptorSetLayout, Device, GraphicsPipeline, PipelineLayout};
+
+/// A scene prepared for the caller's [`Target`] by [`super::Renderer::prepare_for`]. Field order
+/// is drop order. Dropping it destroys its buffers, images and descriptor pools at once: the
+/// caller first makes sure the GPU has finished every command buffer it was recorded into.
+pub struct Drawable {
+    /// What was made, and what left out (its samples are the target's).
+    pub plan: Plan,
+    /// Wall time spent creating the pipelines this scene needed that were not cached yet.
+    pub compile_time: Duration,
+    /// Per object, its base colour texture where the plan draws one.
+    textures: Vec<Option<Textured>>,
+    geometry: Vec<Arc<Geometry>>,
+    white: Buffer,
+    uniforms: Uniforms,
+    /// Per object, the pipeline it is drawn with.
+    pipelines: Vec<Arc<GraphicsPipeline>>,
+    pipeline_layout: Arc<PipelineLayout>,
+    textured_layout: Arc<PipelineLayout>,
+    /// The scene's meshes (what [`Drawable::update`] plans with), and per object what its mesh
+    /// and texture were made from.
+    meshes: Vec<Arc<Mesh>>,
+    sources: Vec<Sources>,
+    target: Target,
+    device: Arc<Device>,
+}
+
+/// What `Drawable::new` needs from the renderer's caches.
+pub(super) struct Parts<'a> {
+    pub device: &'a Arc<Device>,
+    pub set_layout: &'a DescriptorSetLayout,
+    pub texture_layout: &'a DescriptorSetLayout,
+    pub pipeline_layout: &'a Arc<PipelineLayout>,
+    pub textured_layout: &'a Arc<PipelineLayout>,
+    pub pipelines: Vec<Arc<GraphicsPipeline>>,
+    pub compile_time: Duration,
+    pub upload_timeout: Duration,
+}
+
+impl Drawable {
+    pub(super) fn new(parts: Parts<'_>, scene: &Scene, meshes: Vec<Arc<Mesh>>, plan: Plan, target: Target) -> Result<Self> {
+        let device = parts.device;
+        let mut uniforms = Uniforms::new(device, parts.set_layout, scene.objects.len(), target.frames_in_flight)?;
+        for frame in 0..target.frames_in_flight {
+            uniforms.write(frame, scene, &plan);
+        }
+        // Meshes go to device-local memory once, through staging buffers, in one submission;
+        // objects drawing the same mesh the same way share its buffers.
+        let upload = Commands::new(device)?;
+        let mut staging = Vec::new();
+        let mut uploaded: HashMap<(*const Mesh, bool), Arc<Geometry>> = HashMap::new();
+        let mut geometry = Vec::with_capacity(meshes.len());
+        for (mesh, object) in meshes.iter().zip(&plan.objects) {
+            let shared = match uploaded.entry((Arc::as_ptr(mesh), object.flip_winding)) {
+                std::collections::hash_map::Entry::Occupied(made) => Arc::clone(made.get()),
+                std::collections::hash_map::Entry::Vacant(slot) => {
+                    let made = Geometry::new(device, &upload, &mut staging, mesh, object, plan.vertex_normals())?;
+                    Arc::clone(slot.insert(Arc::new(made)))
+                }
+            };
+            geometry.push(shared);
+        }
+        let textures = scene
+            .objects
+            .iter()
+            .zip(&meshes)
+            .zip(&plan.objects)
+            .map(|((object, mesh), object_plan)| match (&object.texture, object_plan.textured) {
+                (Some(texture), true) => Textured::new(device, parts.texture_layout, texture, mesh, &upload, &mut staging).map(Some),
+                _ => Ok(None),
+            })
+            .collect::<Result<Vec<_>>>()?;
+        // Binding 1 for meshes without vertex colours: one white, read by every vertex.
+        let white = Buffer::device_local(device, "white", vk::BufferUsageFlags::VERTEX_BUFFER, &[[1.0f32; 3]], &upload, &mut staging)?;
+        let mut upload = upload;
+        upload.set_timeout(parts.upload_timeout);
+        upload.submit_and_wait()?;
+        drop(staging);
+        Ok(Drawable {
+            plan,
+            compile_time: parts.compile_time,
+            textures,
+            geometry,
+            white,
+            uniforms,
+            pipelines: parts.pipelines,
+            pipeline_layout: Arc::clone(parts.pipeline_layout),
+            textured_layout: Arc::clone(parts.textured_layout),
+            sources: scene.objects.iter().map(Sources::of).collect(),
+            meshes,
+            target,
+            device: Arc::clone(device),
+        })
+    }
+
+    pub(super) fn device(&self) -> &Arc<Device> {
+        &self.device
+    }
+
+    /// The target it was prepared for.
+    pub fn target(&self) -> &Target {
+        &self.target
+    }
+
+    /// Records the scene's draws into `cmd`, reading frame `frame`'s uniforms (`frame` modulo the
+    /// frames in flight): per object, its pipeline, descriptor sets, vertex and index buffers,
+    /// and one indexed draw; the viewport and scissor are set to `area` first. Nothing is
+    /// submitted, waited for or allocated.
+    ///
+    /// # Safety
+    /// `cmd` is a command buffer of this renderer's device, recording, inside the target's pass
+    /// (the subpass [`Target`] names, or dynamic rendering with its formats). `self` outlives
+    /// the GPU's use of `cmd`, and frame `frame`'s uniforms are not updated until that use ends.
+    pub unsafe fn record(&self, cmd: vk::CommandBuffer, frame: usize, area: vk::Rect2D) {
+        let viewport = vk::Viewport {
+            x: area.offset.x as f32,
+            y: area.offset.y as f32,
+            width: area.extent.width as f32,
+            height: area.extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        let frame = frame % self.target.frames_in_flight;
+        // SAFETY: the caller's promise above; every handle used is owned by self.
+        unsafe {
+            let raw = &self.device.raw;
+            raw.cmd_set_viewport(cmd, 0, &[viewport]);
+            raw.cmd_set_scissor(cmd, 0, &[area]);
+            for (i, (geometry, pipeline)) in self.geometry.iter().zip(&self.pipelines).enumerate() {
+                raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
+                let uniforms = self.uniforms.set(frame, i);
+                let colours = geometry.colours.as_ref().unwrap_or(&self.white);
+                match &self.textures[i] {
+                    Some(textured) => {
+                        let (layout, sets) = (self.textured_layout.raw, [uniforms, textured.pool.sets[0]]);
+                        raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &sets, &[]);
+                        let buffers = [geometry.vertices.raw, colours.raw, textured.tex_coords.raw];
+                        raw.cmd_bind_vertex_buffers(cmd, 0, &buffers, &[0, 0, 0]);
+                    }
+                    None => {
+                        let layout = self.pipeline_layout.raw;
+                        raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[uniforms], &[]);
+                        raw.cmd_bind_vertex_buffers(cmd, 0, &[geometry.vertices.raw, colours.raw], &[0, 0]);
+                    }
+                }
+                raw.cmd_bind_index_buffer(cmd, geometry.indices.raw, 0, vk::IndexType::UINT32);
+                raw.cmd_draw_indexed(cmd, geometry.count, 1, 0, 0, 0);
+            }
+        }
+    }
+
+    /// Writes frame `frame`'s uniforms (modulo the frames in flight) from `scene`: the prepared
+    /// scene with its camera, lights, materials or object transforms changed. A change the
+    /// prepared pipelines or meshes cannot follow (another mesh, a light culled or no longer
+    /// culled, a light's kind, a material's model) is refused with `Error::Changed`, and nothing
+    /// is written: prepare the scene again (`Options::uber` culls and specialises nothing).
+    ///
+    /// Synchronisation: the GPU must have finished every command buffer that read frame
+    /// `frame`'s uniforms (wait for that frame's fence first); other frames' are untouched.
+    pub fn update(&mut self, frame: usize, scene: &Scene) -> Result<()> {
+        let plan = self.replan(scene)?;
+        self.uniforms.write(frame % self.target.frames_in_flight, scene, &plan);
+        self.plan = plan;
+        Ok(())
+    }
+
+    /// `scene`'s plan, where it draws with what was prepared; else what changed.
+    pub(super) fn replan(&self, scene: &Scene) -> Result<Plan> {
+        let changed = |what: String| Err(Error::Changed { what });
+        if scene.objects.len() != self.sources.len() {
+            return changed(format!("{} objects were prepared, the scene has {}", self.sources.len(), scene.objects.len()));
+        }
+        if let Some(i) = scene.objects.iter().zip(&self.sources).position(|(o, sources)| Sources::of(o) != *sources) {
+            return changed(format!("object {i}'s mesh or texture is another one"));
+        }
+        let mut plan = Plan::new(scene, &self.meshes, self.device.framebuffer_sample_counts(), self.plan.uber);
+        plan.samples = self.plan.samples;
+        if plan.depth && !self.plan.depth {
+            return changed("its objects can now hide each other: a depth test is needed".into());
+        }
+        plan.depth = self.plan.depth;
+        for (i, (old, new)) in self.plan.objects.iter().zip(&plan.objects).enumerate() {
+            let lights = |p: &super::ObjectPlan| p.slots.iter().map(|s| s.light).collect::<Vec<_>>();
+            if lights(old) != lights(new) {
+                return changed(format!("object {i} is lit by lights {:?}, prepared with {:?}", lights(new), lights(old)));
+            }
+            let same = self.plan.specialization(i) == plan.specialization(i)
+                && (old.cull_back_faces, old.flip_winding, old.textured, old.vertex_colours)
+                    == (new.cull_back_faces, new.flip_winding, new.textured, new.vertex_colours);
+            if !same {
+                return changed(format!("object {i}'s pipeline would be another (its lights' kinds, its model or its faces)"));
+            }
+        }
+        if plan.interpolation != self.plan.interpolation {
+            return changed("the interpolation is another".into());
+        }
+        Ok(plan)
+    }
+
+    /// Writes object `object`'s uniform blocks of frame `frame` as given, for an engine that
+    /// fills them itself (`gpu::SceneBlock`, `gpu::ObjectBlock`; their layout is documented in
+    /// `docs/engine.md`). The lights must stay those of the object's slots (`plan.objects`).
+    pub fn write_blocks(&mut self, frame: usize, object: usize, scene: Option<&gpu::SceneBlock>, block: Option<&gpu::ObjectBlock>) {
+        let frame = frame % self.target.frames_in_flight;
+        self.uniforms.write_blocks(frame, object, scene, block);
+    }
+
+    /// The Vulkan pipeline each object is drawn with, in scene order.
+    pub fn pipelines(&self) -> Vec<vk::Pipeline> {
+        self.pipelines.iter().map(|p| p.raw).collect()
+    }
+
+    /// The pipeline layouts: untextured (set 0: the uniforms), and textured (set 0, and set 1
+    /// the base colour texture).
+    pub fn pipeline_layouts(&self) -> (vk::PipelineLayout, vk::PipelineLayout) {
+        (self.pipeline_layout.raw, self.textured_layout.raw)
+    }
+
+    /// Object `object`'s descriptor set 0 for frame `frame`: binding 0 its `SceneBlock`, binding 1
+    /// its `ObjectBlock`.
+    pub fn descriptor_set(&self, frame: usize, object: usize) -> vk::DescriptorSet {
+        self.uniforms.set(frame % self.target.frames_in_flight, object)
+    }
+
+    /// Where object `object`'s blocks of frame `frame` are: (buffer, offset, size) of its
+    /// `SceneBlock` and of its `ObjectBlock`, in host-visible, coherent memory.
+    pub fn uniform_ranges(&self, frame: usize, object: usize) -> [(vk::Buffer, u64, u64); 2] {
+        self.uniforms.ranges(frame % self.target.frames_in_flight, object)
+    }
+}
+
+/// What an object's mesh and texture were made from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Sources {
+    mesh: MeshKey,
+    /// The texture's address, where it has one.
+    texture: Option<usize>,
+}
+
+impl Sources {
+    fn of(object: &crate::scene::Object) -> Sources {
+        Sources { mesh: MeshKey::of(object), texture: object.texture.as_ref().map(|t| Arc::as_ptr(t) as usize) }
+    }
+}
+
+/// Per frame in flight and per object, a scene block (the lights in the object's lighting
+/// frame) and an object block, each at an aligned stride, and a descriptor set pointing at both.
+struct Uniforms {
+    pool: DescriptorPool,
+    scenes: Buffer,
+    objects: Buffer,
+    scene_stride: u64,
+    object_stride: u64,
+    /// Objects per frame.
+    count: usize,
+}
+
+const SCENE_SIZE: usize = std::mem::size_of::<gpu::SceneBlock>();
+const OBJECT_SIZE: usize = std::mem::size_of::<gpu::ObjectBlock>();
+
+impl Uniforms {
+    fn new(device: &Arc<Device>, layout: &DescriptorSetLayout, count: usize, frames: usize) -> Result<Self> {
+        let align = device.min_uniform_offset_alignment();
+        let stride = |size: usize| (size as u64).div_ceil(align) * align;
+        let blocks = (count * frames).max(1) as u64;
+        let usage = vk::BufferUsageFlags::UNIFORM_BUFFER;
+        let scenes = Buffer::new(device, "scene blocks", stride(SCENE_SIZE) * blocks, usage, MemoryLocation::CpuToGpu)?;
+        let objects = Buffer::new(device, "object blocks", stride(OBJECT_SIZE) * blocks, usage, MemoryLocation::CpuToGpu)?;
+        let pool = DescriptorPool::new(device, layout, (count * frames) as u32)?;
+        let uniforms = Uniforms { pool, scenes, objects, scene_stride: stride(SCENE_SIZE), object_stride: stride(OBJECT_SIZE), count };
+        for set in 0..count * frames {
+            let (scene_offset, object_offset) = (set as u64 * uniforms.scene_stride, set as u64 * uniforms.object_stride);
+            let buffers = [(&uniforms.scenes, scene_offset, SCENE_SIZE as u64), (&uniforms.objects, object_offset, OBJECT_SIZE as u64)];
+            uniforms.pool.write(layout, set, &buffers);
+        }
+        Ok(uniforms)
+    }
+
+    fn set(&self, frame: usize, object: usize) -> vk::DescriptorSet {
+        self.pool.sets[frame * self.count + object]
+    }
+
+    fn ranges(&self, frame: usize, object: usize) -> [(vk::Buffer, u64, u64); 2] {
+        let set = (frame * self.count + object) as u64;
+        [(self.scenes.raw, set * self.scene_stride, SCENE_SIZE as u64), (self.objects.raw, set * self.object_stride, OBJECT_SIZE as u64)]
+    }
+
+    /// Frame `frame`'s blocks of every object of `scene`, planned by `plan`.
+    fn write(&mut self, frame: usize, scene: &Scene, plan: &Plan) {
+        let lights = lighting::SceneUniforms::from_scene(scene);
+        let aspect = scene.output.width as f64 / scene.output.height as f64;
+        let view_projection = scene.camera.projection(aspect) * scene.camera.view();
+        for (i, (object, object_plan)) in scene.objects.iter().zip(&plan.objects).enumerate() {
+            let slots: Vec<usize> = object_plan.slots.iter().map(|s| s.light).collect();
+            let scene_block = gpu::SceneBlock::new(&lights, &slots, &gpu::LightingFrame::of(object));
+            let material = lighting::Material::from_scene(&object.material);
+            let ambient = (lighting::folded_ambient(&lights, &material), lighting::folded_ambient_ka(&lights, &material));
+            let slot_lights: Vec<&lighting::Light> = slots.iter().map(|&l| &lights.uLight[l]).collect();
+            let block = gpu::ObjectBlock::new(object, view_projection, scene.camera.eye, &material, ambient, &slot_lights);
+            self.write_blocks(frame, i, Some(&scene_block), Some(&block));
+        }
+    }
+
+    fn write_blocks(&mut self, frame: usize, object: usize, scene: Option<&gpu::SceneBlock>, block: Option<&gpu::ObjectBlock>) {
+        let set = frame * self.count + object;
+        if let Some(scene) = scene {
+            self.scenes.write(set * self.scene_stride as usize, bytemuck::bytes_of(scene));
+        }
+        if let Some(block) = block {
+            self.objects.write(set * self.object_stride as usize, bytemuck::bytes_of(block));
+        }
+    }
+}
