@@ -12,6 +12,11 @@ pub enum Error {
     #[error("{path}:{line}:{col}: {message}")]
     Scene { path: String, line: usize, col: usize, message: String },
 
+    /// A scene built in code breaks a rule of the scene format ([`crate::Scene::validate`]);
+    /// `field` is its path in the scene (`lights[1].attenuation`).
+    #[error("scene {field}: {message}")]
+    Invalid { field: String, message: String },
+
     /// A glTF file (or what it points to) is invalid or unsafe to load; `pointer` is the JSON
     /// pointer of the offending part (`/accessors/3`), empty for the file as a whole.
     #[error("{path}: {}{message}", if pointer.is_empty() { String::new() } else { format!("{pointer}: ") })]

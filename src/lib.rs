@@ -43,8 +43,9 @@ pub mod study;
 pub mod vk;
 
 pub use error::{Error, Result};
-/// The `ash` and `gpu-allocator` versions vkshade's raw handles and allocator belong to.
-pub use {ash, gpu_allocator};
+/// The `ash` and `gpu-allocator` versions vkshade's raw handles and allocator belong to, and
+/// the `glam` its scenes' vectors are.
+pub use {ash, glam, gpu_allocator};
 pub use render::{Drawable, Frame, Options, Plan, Renderer, Target};
 pub use scene::Scene;
 pub use vk::{RawVulkan, Validation};

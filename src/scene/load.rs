@@ -66,17 +66,7 @@ pub fn from_str_with(text: &str, path: &str, models: &LoadOptions) -> Result<Sce
 /// Parsing takes about 50 bytes of memory per byte of file: scene files are kept small.
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
-/// The largest colour component: the product of two (a light's colour and a material's) stays
-/// below f32's largest value, so the shader never computes inf * 0.
-const COLOUR_MAX: f64 = 1e18;
-
-/// Numbers go to the GPU as f32: 0, or a normal f32 (no overflow to inf, no flush to 0).
-const F32_RANGE: &str = "1.2e-38 to 3.4e38";
-
-fn fits_f32(x: f64) -> bool {
-    x == 0.0 || (f32::MIN_POSITIVE as f64..=f32::MAX as f64).contains(&x.abs())
-}
-
+use super::rules::{self, COLOUR_MAX};
 
 struct Context<'a> {
     path: &'a str,
@@ -102,63 +92,46 @@ impl Context<'_> {
         if ok { Ok(()) } else { Err(self.error(value.span(), message())) }
     }
 
-    fn finite(&self, value: &S<f64>, what: &str) -> Result<f64> {
-        let x = *value.get_ref();
-        self.check(value, x.is_finite(), || format!("{what} must be a finite number, got {x}"))?;
-        self.check(value, fits_f32(x), || format!("{what} must be 0 or of magnitude {F32_RANGE} (the GPU computes in f32), got {x:e}"))?;
-        Ok(x)
+    /// A rule of `rules`, broken at `value`'s place in the file.
+    fn at<T>(&self, value: &S<T>, rule: rules::Rule) -> Result<()> {
+        rule.map_err(|message| self.error(value.span(), message))
     }
 
     fn non_negative(&self, value: &S<f64>, what: &str) -> Result<f64> {
-        let x = self.finite(value, what)?;
-        self.check(value, x >= 0.0, || format!("{what} must be >= 0, got {x}"))?;
-        Ok(x)
+        self.at(value, rules::non_negative(*value.get_ref(), what))?;
+        Ok(*value.get_ref())
     }
 
     /// A number in `[lo, hi]`, or the default when absent.
     fn number(&self, value: &Option<S<f64>>, default: f64, lo: f64, hi: f64, what: &str) -> Result<f64> {
         let Some(value) = value else { return Ok(default) };
-        let x = self.finite(value, what)?;
-        self.check(value, (lo..=hi).contains(&x), || format!("{what} must be in [{lo}, {hi}], got {x}"))?;
-        Ok(x)
+        self.at(value, rules::within(*value.get_ref(), lo, hi, what))?;
+        Ok(*value.get_ref())
     }
 
     fn integer(&self, value: &Option<S<i64>>, default: i64, lo: i64, hi: i64, what: &str) -> Result<i64> {
         let Some(value) = value else { return Ok(default) };
-        let x = *value.get_ref();
-        self.check(value, (lo..=hi).contains(&x), || format!("{what} must be in {lo}..={hi}, got {x}"))?;
-        Ok(x)
+        self.at(value, rules::integer(*value.get_ref(), lo, hi, what))?;
+        Ok(*value.get_ref())
     }
 
     fn vector(&self, value: &S<Vec3>, what: &str) -> Result<DVec3> {
-        let v = value.get_ref().0;
-        self.check(value, v.iter().all(|c| c.is_finite()), || format!("{what} must be three finite numbers, got {v:?}"))?;
-        self.check(value, v.iter().all(|&c| fits_f32(c)), || {
-            format!("{what} components must be 0 or of magnitude {F32_RANGE} (the GPU computes in f32), got {v:?}")
-        })?;
-        Ok(DVec3::from_array(v))
+        let v = DVec3::from_array(value.get_ref().0);
+        self.at(value, rules::vector(v, what))?;
+        Ok(v)
     }
 
     fn nonzero_vector(&self, value: &S<Vec3>, what: &str) -> Result<DVec3> {
-        let v = self.vector(value, what)?;
-        self.check(value, v.length_squared() > 0.0, || format!("{what} must not be the zero vector"))?;
+        let v = DVec3::from_array(value.get_ref().0);
+        self.at(value, rules::nonzero_vector(v, what))?;
         Ok(v)
     }
 
     /// A colour: components >= 0 (and <= `max`), or the default when absent.
     fn color(&self, value: &Option<S<Vec3>>, default: DVec3, max: f64, what: &str) -> Result<DVec3> {
         let Some(value) = value else { return Ok(default) };
-        let v = self.vector(value, what)?;
-        let ok = v.to_array().iter().all(|c| (0.0..=max).contains(c));
-        self.check(value, ok, || {
-            if max < COLOUR_MAX {
-                format!("{what} components must be in [0, {max}], got {:?}", v.to_array())
-            } else if v.min_element() < 0.0 {
-                format!("{what} components must be >= 0, got {:?}", v.to_array())
-            } else {
-                format!("{what} components must be at most 1e18 (a light's colour times a material's must stay finite in f32), got {:?}", v.to_array())
-            }
-        })?;
+        let v = DVec3::from_array(value.get_ref().0);
+        self.at(value, rules::color(v, max, what))?;
         Ok(v)
     }
 
@@ -212,9 +185,8 @@ impl Context<'_> {
         let defaults = Output::default();
         let Some(raw) = raw else { return Ok(defaults) };
         let samples = raw.samples.as_ref().map_or(Ok::<u32, Error>(defaults.samples), |s| {
-            let n = *s.get_ref();
-            self.check(s, [1, 2, 4, 8].contains(&n), || format!("samples must be 1, 2, 4 or 8, got {n}"))?;
-            Ok(n as u32)
+            self.at(s, rules::samples(*s.get_ref()))?;
+            Ok(*s.get_ref() as u32)
         })?;
         Ok(Output {
             width: self.integer(&raw.width, defaults.width as i64, 1, 16384, "width")? as u32,
@@ -299,9 +271,8 @@ impl Context<'_> {
         };
         let attenuation = match &raw.attenuation {
             Some(a) => {
-                let v = self.vector(a, "attenuation")?;
-                self.check(a, v.min_element() >= 0.0, || format!("attenuation a, b, c must each be >= 0, got {:?}", v.to_array()))?;
-                self.check(a, v.max_element() > 0.0, || "attenuation a, b, c must not all be zero (1/(a + b d + c d^2))".into())?;
+                let v = DVec3::from_array(a.get_ref().0);
+                self.at(a, rules::attenuation(v))?;
                 v
             }
             None => DVec3::X,
@@ -328,7 +299,7 @@ impl Context<'_> {
                 let outer = self.number(&raw.outer_angle, 0.0, 0.0, 90.0, "outer_angle")?;
                 let inner = self.number(&raw.inner_angle, 0.0, 0.0, 90.0, "inner_angle")?;
                 if let Some(inner_s) = &raw.inner_angle {
-                    self.check(inner_s, inner <= outer, || format!("inner_angle ({inner}) must not exceed outer_angle ({outer})"))?;
+                    self.at(inner_s, rules::inner_outer(inner, outer))?;
                 }
                 Ok(Cone::InnerOuter { inner, outer })
             }
@@ -336,10 +307,8 @@ impl Context<'_> {
                 if let Some(i) = &raw.inner_angle {
                     return Err(self.error(i.span(), "`inner_angle` needs `outer_angle`, and does not go with `cutoff`"));
                 }
-                let cutoff = self.finite(c, "cutoff")?;
-                self.check(c, (0.0..=90.0).contains(&cutoff) || cutoff == 180.0, || {
-                    format!("cutoff must be in [0, 90] degrees, or 180 for a point light; got {cutoff}")
-                })?;
+                let cutoff = *c.get_ref();
+                self.at(c, rules::cutoff(cutoff))?;
                 let exponent = raw.exponent.as_ref().map_or(Ok(0.0), |e| self.non_negative(e, "exponent"))?;
                 Ok(Cone::Exponent { cutoff, exponent })
             }

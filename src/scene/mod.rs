@@ -13,6 +13,7 @@ mod from_model;
 mod load;
 pub mod materials;
 pub mod mesh;
+mod rules;
 
 pub use from_model::model_scene_text;
 pub use load::{from_path, from_path_with, from_str, from_str_with};
@@ -419,6 +420,13 @@ impl Object {
 }
 
 impl Scene {
+    /// Checks a scene built or changed in code by the rules a scene file is read by (the same
+    /// functions): the first broken one is `Error::Invalid`, naming the field
+    /// (`lights[1].attenuation`). A renderer draws what it is given; validate a scene before.
+    pub fn validate(&self) -> crate::Result<()> {
+        rules::scene(self).map_err(|(field, message)| crate::Error::Invalid { field, message })
+    }
+
     /// The embedded default scene.
     pub fn default_scene() -> Scene {
         from_str(DEFAULT_SCENE, "<default scene>").expect("the embedded default scene is valid")

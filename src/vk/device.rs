@@ -213,8 +213,10 @@ impl Device {
         self.properties.limits.min_uniform_buffer_offset_alignment.max(1)
     }
 
-    /// Submits `submits` to the queue, signalling `fence`, holding the queue's lock.
-    pub(crate) fn submit(&self, submits: &[vk::SubmitInfo<'_>], fence: vk::Fence) -> Result<()> {
+    /// Submits `submits` to the queue, signalling `fence`, holding the queue's lock (Vulkan's
+    /// external synchronisation of the queue): how an application submits to vkshade's own
+    /// device alongside it.
+    pub fn submit(&self, submits: &[vk::SubmitInfo<'_>], fence: vk::Fence) -> Result<()> {
         let queue = self.queue.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         // SAFETY: the queue is this device's and externally synchronised by the lock; the caller
         // passes valid submit infos.
@@ -246,6 +248,8 @@ impl Device {
     }
 
     /// The allocator every vkshade buffer and image comes from: the caller's where they gave one.
+    /// Let go of it before the last renderer on vkshade's own device: that device is not
+    /// destroyed while its allocator is held.
     pub fn allocator_handle(&self) -> Arc<Mutex<Allocator>> {
         Arc::clone(&self.allocator)
     }
@@ -304,13 +308,19 @@ impl Drop for Device {
         // idle makes sure the GPU no longer uses any of them. A borrowed device is the caller's
         // to wait for and destroy; only this device's share of the allocator goes.
         unsafe {
-            if self.owned {
-                let _ = self.raw.device_wait_idle(); // no other owner is left: no lock needed
+            let allocator = ManuallyDrop::take(&mut self.allocator);
+            if !self.owned {
+                return;
             }
-            ManuallyDrop::drop(&mut self.allocator);
-            if self.owned {
-                self.raw.destroy_device(None);
+            let _ = self.raw.device_wait_idle(); // no other owner is left: no lock needed
+            // The allocator frees its memory blocks on this device: it must go first. Where
+            // someone still holds it (`allocator_handle`), the device is left, not destroyed
+            // under it.
+            if Arc::try_unwrap(allocator).is_err() {
+                log::error!("the allocator of device {} is still held: the device is not destroyed", self.name);
+                return;
             }
+            self.raw.destroy_device(None);
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::{Context, RawCamera};
+use super::{rules, Context, RawCamera};
 use crate::error::Result;
 use crate::scene::{Camera, Projection};
 
@@ -12,52 +12,37 @@ impl Context<'_> {
     pub(super) fn camera(&self, raw: RawCamera, height: u32) -> Result<Camera> {
         let eye = self.vector(&raw.eye, "eye")?;
         let target = self.vector(&raw.target, "target")?;
-        self.check(&raw.target, eye != target, || "target must differ from eye".into())?;
         // The view direction is target - eye in f64: it needs enough of its bits to be a direction.
-        let (distance, far_out) = ((target - eye).length(), eye.abs().max_element().max(target.abs().max_element()));
-        self.check(&raw.target, distance >= 1e-9 * far_out, || {
-            format!("target is {distance:e} from eye, too close for points {far_out:e} from the origin: the view direction would be rounding noise (keep them at least 1e-9 of that apart)")
-        })?;
+        self.at(&raw.target, rules::view(eye, target))?;
         let up = match &raw.up {
             Some(up) => {
-                let v = self.nonzero_vector(up, "up")?;
-                let parallel = v.normalize().cross((target - eye).normalize()).length() < 1e-9;
-                self.check(up, !parallel, || "up must not be parallel to the view direction (target - eye)".into())?;
+                let v = DVec3::from_array(up.get_ref().0);
+                self.at(up, rules::up(v, target - eye, true))?;
                 v
             }
             None => {
-                let parallel = DVec3::Y.cross((target - eye).normalize()).length() < 1e-9;
-                self.check(&raw.target, !parallel, || {
-                    "the view direction is parallel to the default up (+Y); give [camera] up".into()
-                })?;
+                self.at(&raw.target, rules::up(DVec3::Y, target - eye, false))?;
                 DVec3::Y
             }
         };
         let fov_y = match &raw.fov_y {
             Some(f) => {
-                let x = self.finite(f, "fov_y")?;
-                self.check(f, x > 0.0 && x < 180.0, || format!("fov_y must be in (0, 180) degrees, got {x}"))?;
-                let narrowest = Camera::narrowest_fov_y(height);
-                self.check(f, x >= narrowest, || {
-                    format!("fov_y = {x:e} degrees over {height} pixels is finer than f32 resolves (the triangles would crack or vanish): at least {narrowest:e}")
-                })?;
-                x
+                self.at(f, rules::fov_y(*f.get_ref(), height))?;
+                *f.get_ref()
             }
             None => 45.0,
         };
         let near = match &raw.near {
             Some(n) => {
-                let x = self.finite(n, "near")?;
-                self.check(n, x > 0.0, || format!("near must be > 0, got {x}"))?;
-                x
+                self.at(n, rules::near(*n.get_ref()))?;
+                *n.get_ref()
             }
             None => 0.1,
         };
         let far = match &raw.far {
             Some(f) => {
-                let x = self.finite(f, "far")?;
-                self.check(f, x > near, || format!("far must be greater than near ({near}), got {x}"))?;
-                Some(x)
+                self.at(f, rules::far(*f.get_ref(), near))?;
+                Some(*f.get_ref())
             }
             None => None,
         };
@@ -86,8 +71,8 @@ impl Context<'_> {
                 let Some(ymag) = &raw.ymag else {
                     return Err(self.error(kind.span(), "an orthographic camera needs `ymag`, half the height it sees"));
                 };
-                let y = self.finite(ymag, "ymag")?;
-                self.check(ymag, y > 0.0, || format!("ymag must be > 0, got {y}"))?;
+                let y = *ymag.get_ref();
+                self.at(ymag, rules::ymag(y))?;
                 if far.is_none() {
                     return Err(self.error(kind.span(), "an orthographic camera needs `far` (its depth range cannot be infinite)"));
                 }

@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use glam::{DMat4, DVec3};
 
-use super::{materials, Context, RawMaterial, RawObject, Vec3, COLOUR_MAX, S};
+use super::{materials, rules, Context, RawMaterial, RawObject, Vec3, COLOUR_MAX, S};
 use crate::error::{Error, Result};
 use crate::model::{self, LoadOptions};
 use crate::scene::{Material, MeshSource, Object, MAX_SEGMENTS};
@@ -137,11 +137,9 @@ impl Context<'_> {
     /// The entry's translation, rotation (degrees) and scale.
     fn transform(&self, raw: &RawObject) -> Result<(DVec3, DVec3, DVec3)> {
         let vector = |v: &Option<S<Vec3>>, default: DVec3, what: &str| v.as_ref().map_or(Ok(default), |v| self.vector(v, what));
-        let scale = vector(&raw.scale, DVec3::ONE, "scale")?;
+        let scale = raw.scale.as_ref().map_or(DVec3::ONE, |s| DVec3::from_array(s.get_ref().0));
         if let Some(s) = &raw.scale {
-            self.check(s, scale.to_array().iter().all(|c| *c != 0.0), || {
-                "scale components must be non-zero (a zero scale has no normal matrix)".into()
-            })?;
+            self.at(s, rules::scale(scale))?;
         }
         Ok((vector(&raw.translation, DVec3::ZERO, "translation")?, vector(&raw.rotation, DVec3::ZERO, "rotation")?, scale))
     }

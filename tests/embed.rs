@@ -1,0 +1,431 @@
+//! vkshade inside someone else's Vulkan: the examples run (validation on and fatal) and match
+//! the library's own render; an ash program written from the crate's documentation records
+//! vkshade into its own dynamic-rendering pass with two frames in flight; what a prepared scene
+//! cannot follow is refused; a scene built in code is validated like a file.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use vkshade::ash::{self, vk};
+use vkshade::glam::{DQuat, DVec3};
+use vkshade::gpu_allocator::vulkan::{AllocationCreateDesc, AllocationScheme};
+use vkshade::gpu_allocator::MemoryLocation;
+use vkshade::{Error, Frame, RawVulkan, Renderer, Scene, Target};
+
+/// An example built by `cargo test` (next to this test's own binary).
+fn example(name: &str) -> Command {
+    let exe = std::env::current_exe().unwrap();
+    let path = exe.parent().unwrap().parent().unwrap().join("examples").join(name);
+    assert!(path.exists(), "{} is not built: `cargo test` builds the examples, `cargo test --test embed` alone does not (cargo build --release --examples)", path.display());
+    let mut command = Command::new(path);
+    command.current_dir(env!("CARGO_MANIFEST_DIR"));
+    command
+}
+
+fn scene(path: &str) -> Scene {
+    vkshade::scene::from_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap()
+}
+
+fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let image = image::open(path).unwrap().to_rgba8();
+    (image.width(), image.height(), image.into_raw())
+}
+
+/// The largest difference (8-bit steps) over the pixels `frame` covers fully, outside
+/// `skip` (x, y, width, height: where the application drew over them), and how many there are.
+fn lit_difference(frame: &Frame, pixels: &[u8], skip: [u32; 4]) -> (u8, usize) {
+    let (mut worst, mut count) = (0u8, 0usize);
+    for y in 0..frame.height {
+        for x in 0..frame.width {
+            let inside = x >= skip[0] && x < skip[0] + skip[2] && y >= skip[1] && y < skip[1] + skip[3];
+            let expected = frame.pixel(x, y);
+            if inside || expected[3] < 255 {
+                continue;
+            }
+            let i = 4 * (y * frame.width + x) as usize;
+            count += 1;
+            worst = worst.max((0..3).map(|c| expected[c].abs_diff(pixels[i + c])).max().unwrap());
+        }
+    }
+    (worst, count)
+}
+
+fn tempdir() -> tempfile::TempDir {
+    tempfile::tempdir().unwrap()
+}
+
+#[test]
+fn embed_ash_records_vkshade_into_its_own_pass_validation_clean_and_as_vkshade_renders() {
+    let Some(mut renderer) = common::renderer() else { return };
+    let dir = tempdir();
+    let png = dir.path().join("embed.png");
+    let out = example("embed_ash").arg("scenes/attenuation.toml").arg("-o").arg(&png).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "embed_ash failed: {stderr}");
+    assert!(!stderr.contains("validation"), "{stderr}");
+    let (width, height, pixels) = read_png(&png);
+    let frame = renderer.render(&scene("scenes/attenuation.toml")).unwrap();
+    assert_eq!((width, height), (frame.width, frame.height));
+    // The application's own commands: a band along the top, a square in the corner.
+    assert_eq!(&pixels[..4], &[51, 51, 51, 255], "the application's band");
+    let corner = 4 * (20 * width + 20) as usize;
+    assert_eq!(&pixels[corner..corner + 4], &[255, 128, 0, 255], "the application's square, drawn after vkshade's");
+    let (worst, lit) = lit_difference(&frame, &pixels, [0, 0, width, height / 8]);
+    assert!(lit > 50_000, "{lit} lit pixels");
+    assert_eq!(worst, 0, "the lit objects differ from vkshade render by up to {worst} steps");
+}
+
+#[test]
+fn turntable_frames_in_flight_match_a_render_at_each_camera() {
+    let Some(mut renderer) = common::renderer() else { return };
+    let dir = tempdir();
+    let count = 6;
+    let out = example("turntable").arg("-o").arg(dir.path()).args(["--frames", &count.to_string()]).output().unwrap();
+    assert!(out.status.success(), "turntable failed: {}", String::from_utf8_lossy(&out.stderr));
+    let mut scene = scene("scenes/attenuation.toml");
+    let (centre, orbit) = (scene.camera.target, scene.camera.eye - scene.camera.target);
+    for n in 0..count {
+        let turn = DQuat::from_axis_angle(DVec3::Y, std::f64::consts::TAU * n as f64 / count as f64);
+        scene.camera.eye = centre + turn * orbit;
+        let frame = renderer.render(&scene).unwrap();
+        let (_, _, pixels) = read_png(&dir.path().join(format!("frame_{n:03}.png")));
+        let (worst, lit) = lit_difference(&frame, &pixels, [0; 4]);
+        assert!(lit > 10_000, "frame {n}: {lit} lit pixels");
+        assert_eq!(worst, 0, "frame {n} differs by up to {worst} steps: a frame read another's uniforms");
+    }
+}
+
+#[test]
+fn render_to_memory_prints_its_frame() {
+    if common::renderer().is_none() {
+        return;
+    }
+    let out = example("render_to_memory").output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.starts_with("256x240 RGBA8, 245760 bytes"), "{stdout}");
+}
+
+/// The application of the next test: its own instance (Vulkan 1.3, validation with a
+/// messenger of its own), device with dynamic rendering, and queue.
+struct App {
+    messages: Box<std::sync::Mutex<Vec<String>>>,
+    messenger: vk::DebugUtilsMessengerEXT,
+    debug: ash::ext::debug_utils::Instance,
+    queue: vk::Queue,
+    family: u32,
+    device: ash::Device,
+    physical: vk::PhysicalDevice,
+    instance: ash::Instance,
+    _entry: ash::Entry,
+}
+
+unsafe extern "system" fn collect(
+    _: vk::DebugUtilsMessageSeverityFlagsEXT,
+    _: vk::DebugUtilsMessageTypeFlagsEXT,
+    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
+    user: *mut std::ffi::c_void,
+) -> vk::Bool32 {
+    let messages = unsafe { &*(user as *const std::sync::Mutex<Vec<String>>) };
+    let text = unsafe { (*data).message_as_c_str() }.map(|m| m.to_string_lossy().into_owned()).unwrap_or_default();
+    messages.lock().unwrap().push(text);
+    vk::FALSE
+}
+
+impl App {
+    fn new() -> App {
+        let entry = unsafe { ash::Entry::load() }.unwrap();
+        let app = vk::ApplicationInfo::default().api_version(vk::API_VERSION_1_3);
+        let layers = [c"VK_LAYER_KHRONOS_validation".as_ptr()];
+        let extensions = [ash::ext::debug_utils::NAME.as_ptr()];
+        let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
+        let info = vk::InstanceCreateInfo::default()
+            .application_info(&app)
+            .enabled_layer_names(&layers)
+            .enabled_extension_names(&extensions)
+            .push_next(&mut features);
+        let instance = unsafe { entry.create_instance(&info, None) }.unwrap();
+        let messages = Box::new(std::sync::Mutex::new(Vec::new()));
+        let debug = ash::ext::debug_utils::Instance::new(&entry, &instance);
+        let info = vk::DebugUtilsMessengerCreateInfoEXT::default()
+            .message_severity(vk::DebugUtilsMessageSeverityFlagsEXT::WARNING | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR)
+            .message_type(vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE)
+            .pfn_user_callback(Some(collect))
+            .user_data(&*messages as *const _ as *mut std::ffi::c_void);
+        let messenger = unsafe { debug.create_debug_utils_messenger(&info, None) }.unwrap();
+        let physical = unsafe { instance.enumerate_physical_devices() }.unwrap()[0];
+        let family = unsafe { instance.get_physical_device_queue_family_properties(physical) }
+            .iter()
+            .position(|f| f.queue_flags.contains(vk::QueueFlags::GRAPHICS))
+            .unwrap() as u32;
+        let mut dynamic = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
+        let queues = [vk::DeviceQueueCreateInfo::default().queue_family_index(family).queue_priorities(&[1.0])];
+        let info = vk::DeviceCreateInfo::default().queue_create_infos(&queues).push_next(&mut dynamic);
+        let device = unsafe { instance.create_device(physical, &info, None) }.unwrap();
+        let queue = unsafe { device.get_device_queue(family, 0) };
+        App { messages, messenger, debug, queue, family, device, physical, instance, _entry: entry }
+    }
+
+    fn raw(&self) -> RawVulkan {
+        RawVulkan::new(self.instance.clone(), vk::API_VERSION_1_3, self.physical, self.device.clone(), self.family, self.queue)
+    }
+}
+
+impl Drop for App {
+    fn drop(&mut self) {
+        unsafe {
+            self.device.destroy_device(None);
+            self.debug.destroy_debug_utils_messenger(self.messenger, None);
+            self.instance.destroy_instance(None);
+        }
+    }
+}
+
+/// Written from the crate's documentation: `Renderer::from_raw` on the application's device,
+/// `prepare_for` a `Target::dynamic` with two frames in flight, `update` of frame 1 while frame
+/// 0 is recorded, `record` inside `vkCmdBeginRendering`, both frames in one submission.
+#[test]
+fn an_ash_program_records_two_frames_in_flight_into_dynamic_rendering() {
+    let Some(mut reference) = common::renderer() else { return };
+    let app = App::new();
+    let scene = scene("scenes/spot_inner_outer.toml");
+    let first = reference.render(&scene).unwrap();
+    let mut moved = scene.clone();
+    moved.camera.eye += DVec3::new(1.5, 0.5, 0.0);
+    let second = reference.render(&moved).unwrap();
+
+    // SAFETY: the app's handles outlive the renderer (dropped at the end of this block).
+    let mut renderer = unsafe { Renderer::from_raw(app.raw().with_features(false, true), Default::default()) }.unwrap();
+    let format = vk::Format::R8G8B8A8_UNORM;
+    let target = Target::dynamic(format).with_depth(vk::Format::D32_SFLOAT).with_frames_in_flight(2);
+    let mut drawable = renderer.prepare_for(&scene, &target).unwrap();
+    drawable.update(1, &moved).unwrap();
+
+    let (width, height) = (first.width, first.height);
+    let device = &app.device;
+    let allocator = renderer.device().allocator_handle();
+    let extent = vk::Extent3D { width, height, depth: 1 };
+    let mut allocations = Vec::new();
+    let mut allocate = |requirements, location, linear| {
+        let desc = AllocationCreateDesc { name: "app", requirements, location, linear, allocation_scheme: AllocationScheme::GpuAllocatorManaged };
+        let allocation = allocator.lock().unwrap().allocate(&desc).unwrap();
+        let (memory, offset) = unsafe { (allocation.memory(), allocation.offset()) };
+        allocations.push(allocation);
+        (memory, offset)
+    };
+    let mut image = |format, usage, aspect| {
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(format)
+            .extent(extent)
+            .mip_levels(1)
+            .array_layers(1)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .usage(usage);
+        let image = unsafe { device.create_image(&info, None) }.unwrap();
+        let (memory, offset) = allocate(unsafe { device.get_image_memory_requirements(image) }, MemoryLocation::GpuOnly, false);
+        unsafe { device.bind_image_memory(image, memory, offset) }.unwrap();
+        let range = vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 };
+        let view = vk::ImageViewCreateInfo::default().image(image).view_type(vk::ImageViewType::TYPE_2D).format(format).subresource_range(range);
+        (image, unsafe { device.create_image_view(&view, None) }.unwrap(), range)
+    };
+    let colour_usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+    let frames: Vec<_> = (0..2)
+        .map(|_| (image(format, colour_usage, vk::ImageAspectFlags::COLOR), image(vk::Format::D32_SFLOAT, vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT, vk::ImageAspectFlags::DEPTH)))
+        .collect();
+    let size = width as u64 * height as u64 * 4;
+    let buffers: Vec<_> = (0..2)
+        .map(|_| {
+            let buffer = unsafe { device.create_buffer(&vk::BufferCreateInfo::default().size(size).usage(vk::BufferUsageFlags::TRANSFER_DST), None) }.unwrap();
+            let (memory, offset) = allocate(unsafe { device.get_buffer_memory_requirements(buffer) }, MemoryLocation::GpuToCpu, true);
+            unsafe { device.bind_buffer_memory(buffer, memory, offset) }.unwrap();
+            buffer
+        })
+        .collect();
+    let pool = unsafe { device.create_command_pool(&vk::CommandPoolCreateInfo::default().queue_family_index(app.family), None) }.unwrap();
+    let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(2);
+    let commands = unsafe { device.allocate_command_buffers(&alloc) }.unwrap();
+    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width, height } };
+    for (frame, &cmd) in commands.iter().enumerate() {
+        let ((colour, colour_view, range), (_, depth_view, depth_range)) = frames[frame];
+        let barrier = |image, range, old, new, src_stage, src, dst_stage, dst| {
+            vk::ImageMemoryBarrier2::default()
+                .image(image)
+                .subresource_range(range)
+                .old_layout(old)
+                .new_layout(new)
+                .src_stage_mask(src_stage)
+                .src_access_mask(src)
+                .dst_stage_mask(dst_stage)
+                .dst_access_mask(dst)
+        };
+        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
+        let before = [
+            barrier(colour, range, L::UNDEFINED, L::COLOR_ATTACHMENT_OPTIMAL, P::NONE, A::NONE, P::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE),
+            barrier(frames[frame].1 .0, depth_range, L::UNDEFINED, L::DEPTH_ATTACHMENT_OPTIMAL, P::NONE, A::NONE, P::EARLY_FRAGMENT_TESTS | P::LATE_FRAGMENT_TESTS, A::DEPTH_STENCIL_ATTACHMENT_WRITE | A::DEPTH_STENCIL_ATTACHMENT_READ),
+        ];
+        let after = [barrier(colour, range, L::COLOR_ATTACHMENT_OPTIMAL, L::TRANSFER_SRC_OPTIMAL, P::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE, P::COPY, A::TRANSFER_READ)];
+        let colour_attachment = [vk::RenderingAttachmentInfo::default()
+            .image_view(colour_view)
+            .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: [0.0, 0.0, 0.0, 0.0] } })];
+        let depth_attachment = vk::RenderingAttachmentInfo::default()
+            .image_view(depth_view)
+            .image_layout(L::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
+        let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colour_attachment).depth_attachment(&depth_attachment);
+        let layers = vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 };
+        let region = vk::BufferImageCopy::default().image_subresource(layers).image_extent(extent);
+        let to_host = [vk::MemoryBarrier2::default().src_stage_mask(P::COPY).src_access_mask(A::TRANSFER_WRITE).dst_stage_mask(P::HOST).dst_access_mask(A::HOST_READ)];
+        unsafe {
+            device.begin_command_buffer(cmd, &vk::CommandBufferBeginInfo::default()).unwrap();
+            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&before));
+            device.cmd_begin_rendering(cmd, &rendering);
+            drawable.record(cmd, frame, area);
+            device.cmd_end_rendering(cmd);
+            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&after));
+            device.cmd_copy_image_to_buffer(cmd, colour, L::TRANSFER_SRC_OPTIMAL, buffers[frame], &[region]);
+            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
+            device.end_command_buffer(cmd).unwrap();
+        }
+    }
+    let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }.unwrap();
+    renderer.device().submit(&[vk::SubmitInfo::default().command_buffers(&commands)], fence).unwrap();
+    unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.unwrap();
+
+    for (frame, expected) in [&first, &second].into_iter().enumerate() {
+        let pixels = allocations[2 * 2 + frame].mapped_slice().unwrap();
+        let (worst, lit) = lit_difference(expected, pixels, [0; 4]);
+        assert!(lit > 10_000, "frame {frame}: {lit} lit pixels");
+        assert_eq!(worst, 0, "frame {frame} differs from the library's render by up to {worst} steps");
+    }
+    let messages = app.messages.lock().unwrap().clone();
+    assert!(messages.is_empty(), "validation: {messages:#?}");
+
+    drop(drawable);
+    unsafe {
+        device.destroy_fence(fence, None);
+        device.destroy_command_pool(pool, None);
+        for ((colour, colour_view, _), (depth, depth_view, _)) in frames {
+            device.destroy_image_view(colour_view, None);
+            device.destroy_image_view(depth_view, None);
+            device.destroy_image(colour, None);
+            device.destroy_image(depth, None);
+        }
+        for buffer in buffers {
+            device.destroy_buffer(buffer, None);
+        }
+    }
+    for allocation in allocations {
+        allocator.lock().unwrap().free(allocation).unwrap();
+    }
+    drop(allocator);
+    drop(renderer);
+    assert!(app.messages.lock().unwrap().is_empty(), "validation at teardown: {:#?}", app.messages.lock().unwrap());
+}
+
+#[test]
+fn the_callers_vulkan_is_checked_for_what_vkshade_needs() {
+    if common::renderer().is_none() {
+        return;
+    }
+    let app = App::new();
+    let unsupported = |raw: RawVulkan, needle: &str| match unsafe { Renderer::from_raw(raw, Default::default()) } {
+        Err(Error::Unsupported { what, .. }) => assert!(what.contains(needle), "{what}"),
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("accepted, expected a refusal naming {needle}"),
+    };
+    let mut old = app.raw();
+    old.api_version = vk::API_VERSION_1_0;
+    unsupported(old, "Vulkan 1.1");
+    let mut family = app.raw();
+    family.queue_family = 99;
+    unsupported(family, "queue family 99");
+    // Without dynamic rendering said to be on, a dynamic target is refused at prepare.
+    let mut renderer = unsafe { Renderer::from_raw(app.raw(), Default::default()) }.unwrap();
+    let scene = scene("scenes/spot_inner_outer.toml");
+    match renderer.prepare_for(&scene, &Target::dynamic(vk::Format::R8G8B8A8_UNORM).with_depth(vk::Format::D32_SFLOAT)) {
+        Err(Error::Unsupported { what, .. }) => assert!(what.contains("dynamicRendering"), "{what}"),
+        other => panic!("expected a refusal, got {:?}", other.err()),
+    }
+    drop(renderer);
+    assert!(app.messages.lock().unwrap().is_empty(), "{:#?}", app.messages.lock().unwrap());
+}
+
+#[test]
+fn an_update_the_prepared_pipelines_cannot_follow_is_refused_and_one_they_can_is_drawn() {
+    let Some(mut renderer) = common::renderer() else { return };
+    let scene = scene("scenes/attenuation.toml");
+    let mut prepared = renderer.prepare(&scene).unwrap();
+    // Lights and materials change: the same pipelines draw it, as a fresh render does.
+    let mut changed = scene.clone();
+    changed.lights[0].diffuse *= 0.5;
+    changed.objects[1].material.shininess *= 2.0;
+    changed.objects[2].translation.x += 0.25;
+    prepared.update(&changed).unwrap();
+    assert_eq!(prepared.draw().unwrap().pixels, renderer.render(&changed).unwrap().pixels);
+    // Another mesh, or a light that no longer reaches an object, is not what was prepared.
+    let mut finer = scene.clone();
+    finer.objects[1].segments *= 2;
+    let refused = |result: vkshade::Result<()>| match result {
+        Err(Error::Changed { what }) => what,
+        other => panic!("expected Error::Changed, got {other:?}"),
+    };
+    assert!(refused(prepared.update(&finer)).contains("object 1's mesh"));
+    let mut darker = scene.clone();
+    darker.lights.iter_mut().for_each(|l| {
+        l.diffuse = DVec3::ZERO;
+        l.specular = DVec3::ZERO;
+        l.ambient = DVec3::ZERO;
+    });
+    assert!(refused(prepared.update(&darker)).contains("lit by lights"));
+    // After a refusal the last accepted scene is still the one drawn.
+    assert_eq!(prepared.draw().unwrap().pixels, renderer.render(&changed).unwrap().pixels);
+}
+
+#[test]
+fn a_scene_built_in_code_is_validated_by_the_files_rules() {
+    for entry in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")).unwrap() {
+        let path: PathBuf = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            vkshade::scene::from_path(&path).unwrap().validate().unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        }
+    }
+    let base = scene("scenes/spot_inner_outer.toml");
+    let broken = |change: &dyn Fn(&mut Scene), field: &str, needle: &str| {
+        let mut scene = base.clone();
+        change(&mut scene);
+        match scene.validate() {
+            Err(Error::Invalid { field: f, message }) => {
+                assert_eq!(f, field, "{message}");
+                assert!(message.contains(needle), "{message}");
+            }
+            other => panic!("{field}: expected Error::Invalid, got {other:?}"),
+        }
+    };
+    broken(&|s| s.lights[1].attenuation = DVec3::ZERO, "lights[1].attenuation", "must not all be zero");
+    broken(&|s| s.objects[0].material.shininess = -1.0, "objects[0].material.shininess", ">= 0");
+    broken(&|s| s.objects[0].scale = DVec3::new(1.0, 0.0, 1.0), "objects[0].scale", "non-zero");
+    broken(&|s| s.camera.fov_y = 1e-9, "camera.fov_y", "finer than f32 resolves");
+    broken(&|s| s.camera.target = s.camera.eye, "camera.target", "must differ from eye");
+    broken(&|s| s.output.samples = 3, "output.samples", "1, 2, 4 or 8");
+    broken(&|s| s.lights[0].diffuse = DVec3::splat(f64::NAN), "lights[0].diffuse", "finite");
+    broken(&|s| s.shading.gooch.alpha = 2.0, "shading.gooch.alpha", "[0, 1]");
+    // The same rule from a file says where, with the same words.
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/spot_inner_outer.toml")).unwrap();
+    let from_file = vkshade::scene::from_str(&text.replacen("inner_angle = 10.0", "inner_angle = 30.0", 1), "s.toml").unwrap_err().to_string();
+    let mut scene = base.clone();
+    if let vkshade::scene::LightKind::Spot { cone: vkshade::scene::Cone::InnerOuter { inner, .. }, .. } = &mut scene.lights[0].kind {
+        *inner = 30.0;
+    }
+    let from_code = scene.validate().unwrap_err().to_string();
+    assert!(from_file.ends_with("inner_angle (30) must not exceed outer_angle (25)"), "{from_file}");
+    assert!(from_code.ends_with("inner_angle (30) must not exceed outer_angle (25)"), "{from_code}");
+}
