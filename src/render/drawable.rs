@@ -169,8 +169,8 @@ impl Drawable {
         }
     }
 
-    /// Writes frame `frame`'s uniforms (modulo the frames in flight) from `scene`: the prepared
-    /// scene with its camera, lights, materials or object transforms changed. A change the
+    /// Writes frame `frame`'s uniforms (modulo the frames in flight) from `scene` (validated
+    /// first, [`Scene::validate`]): the prepared scene with its camera, lights, materials or object transforms changed. A change the
     /// prepared pipelines or meshes cannot follow (another mesh, a light culled or no longer
     /// culled, a light's kind, a material's model) is refused with `Error::Changed`, and nothing
     /// is written: prepare the scene again (`Options::uber` culls and specialises nothing).
@@ -178,6 +178,7 @@ impl Drawable {
     /// Synchronisation: the GPU must have finished every command buffer that read frame
     /// `frame`'s uniforms (wait for that frame's fence first); other frames' are untouched.
     pub fn update(&mut self, frame: usize, scene: &Scene) -> Result<()> {
+        scene.validate()?;
         let plan = self.replan(scene)?;
         self.uniforms.write(frame % self.target.frames_in_flight, scene, &plan);
         self.plan = plan;

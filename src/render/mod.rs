@@ -258,8 +258,10 @@ impl Renderer {
     }
 
     /// Makes everything a frame of `scene` needs on the device, compiling the pipelines that are
-    /// not cached yet (the time that takes is [`Prepared::compile_time`]).
+    /// not cached yet (the time that takes is [`Prepared::compile_time`]). The scene is
+    /// validated first ([`Scene::validate`]): one built in code is held to a file's rules.
     pub fn prepare(&mut self, scene: &Scene) -> Result<Prepared> {
+        scene.validate()?;
         self.check_memory(scene)?;
         let (meshes, plan) = self.meshes_and_plan(scene);
         let max = self.device.max_image_dimension();
@@ -308,11 +310,13 @@ impl Renderer {
     /// buffers and descriptor sets of each frame in flight, and the pipelines for the target's
     /// pass. What the returned [`Drawable`] records then draws into the caller's frame.
     ///
-    /// Refused (`Error::Unsupported`) where the target cannot show the scene: flat shading
+    /// The scene is validated first ([`Scene::validate`]). Refused (`Error::Unsupported`) where
+    /// the target cannot show the scene: flat shading
     /// without geometry shaders, dynamic rendering where the device does not have it on, a
     /// sample count the device does not offer, no depth attachment for objects that can hide
     /// each other.
     pub fn prepare_for(&mut self, scene: &Scene, target: &Target) -> Result<Drawable> {
+        scene.validate()?;
         self.check_memory(scene)?;
         let (meshes, mut plan) = self.meshes_and_plan(scene);
         let refuse = |what: String| Err(Error::Unsupported { device: self.device_description(), what });
