@@ -45,7 +45,7 @@ fn main() {
         match compiler.compile_into_spirv(&source, kind, &path.display().to_string(), "main", Some(&options)) {
             Ok(artifact) => {
                 let ident = name.replace('.', "_").to_uppercase();
-                writeln!(out, "pub static {ident}: &[u32] = &{:?};", artifact.as_binary()).unwrap();
+                writeln!(out, "/// The SPIR-V of `glsl/{name}`.\npub static {ident}: &[u32] = &{:?};", artifact.as_binary()).unwrap();
             }
             // Each line of shaderc's message reads `path:line: error: ...`. An error in a
             // shared include shows once, not once per stage that includes it.

@@ -4,30 +4,20 @@
 //! `cargo run --release --example render_to_memory` prints the frame's size, its GPU time,
 //! and the mean of each channel over the lit pixels.
 
+use vkshade::glam::DVec3;
+use vkshade::scene::{Camera, Light, LightKind, MeshSource, Object, Scene};
+
 fn main() -> Result<(), vkshade::Error> {
-    // A scene from text (a file's contents, or one made in code) ...
-    let mut scene = vkshade::scene::from_str(
-        r#"
-format = 1
-[output]
-width = 320
-height = 240
-samples = 4
-[camera]
-eye = [0.0, 0.0, 4.0]
-target = [0.0, 0.0, 0.0]
-fov_y = 40.0
-[[lights]]
-type = "point"
-position = [2.0, 2.0, 3.0]
-[[objects]]
-mesh = "sphere"
-material = "gold"
-"#,
-        "in-memory scene",
-    )?;
-    // ... changed in code, and checked again by the file's rules before it is used.
+    // A scene built in code: the format's defaults, changed ...
+    let mut scene = Scene::new(Camera::look_at(DVec3::new(0.0, 0.0, 4.0), DVec3::ZERO));
     scene.output.width = 256;
+    scene.output.height = 240;
+    scene.output.samples = 4;
+    scene.camera.fov_y = 40.0;
+    scene.lights.push(Light::new(LightKind::Point { position: DVec3::new(2.0, 2.0, 3.0) }));
+    let gold = vkshade::scene::materials::classic("gold").expect("a classic material");
+    scene.objects.push(Object::new(MeshSource::Sphere, gold));
+    // ... and checked by the scene file's rules before it is used (prepare checks again).
     scene.validate()?;
 
     let mut renderer = vkshade::Renderer::new(vkshade::Options::default())?;

@@ -29,7 +29,7 @@ fn main() -> Result<(), support::Error> {
     }
     std::fs::create_dir_all(&folder)?;
     let mut scene = vkshade::scene::from_path(scene_path.as_ref())?;
-    let options = vkshade::Options { validation: vkshade::Validation::IfInstalled, ..Default::default() };
+    let options = vkshade::Options::default().with_validation(vkshade::Validation::IfInstalled);
     let mut renderer = vkshade::Renderer::new(options)?;
     let device = Arc::clone(renderer.device());
     let (raw, _, family) = device.raw();

@@ -10,21 +10,47 @@ use ash::vk;
 pub enum Error {
     /// A scene file (or a value in it) is invalid; `line` and `col` are 1-based.
     #[error("{path}:{line}:{col}: {message}")]
-    Scene { path: String, line: usize, col: usize, message: String },
+    Scene {
+        /// The scene file, as named.
+        path: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column, in characters.
+        col: usize,
+        /// What is wrong, and what is expected.
+        message: String,
+    },
 
     /// A scene built in code breaks a rule of the scene format ([`crate::Scene::validate`]);
     /// `field` is its path in the scene (`lights[1].attenuation`).
     #[error("scene {field}: {message}")]
-    Invalid { field: String, message: String },
+    Invalid {
+        /// Where in the scene (`objects[0].material.shininess`).
+        field: String,
+        /// The rule broken, in the file loader's words.
+        message: String,
+    },
 
     /// A glTF file (or what it points to) is invalid or unsafe to load; `pointer` is the JSON
     /// pointer of the offending part (`/accessors/3`), empty for the file as a whole.
     #[error("{path}: {}{message}", if pointer.is_empty() { String::new() } else { format!("{pointer}: ") })]
-    Model { path: String, pointer: String, message: String },
+    Model {
+        /// The glTF file, as named.
+        path: String,
+        /// The JSON pointer of the offending part.
+        pointer: String,
+        /// What is wrong.
+        message: String,
+    },
 
     /// A Vulkan call failed.
     #[error("{call} failed: {result}")]
-    Vulkan { call: &'static str, result: vk::Result },
+    Vulkan {
+        /// The Vulkan function.
+        call: &'static str,
+        /// What it returned.
+        result: vk::Result,
+    },
 
     /// No usable Vulkan loader, driver or device.
     #[error("no Vulkan device: {0}")]
@@ -36,20 +62,36 @@ pub enum Error {
 
     /// The device cannot do what the scene asks (and there is no fallback).
     #[error("unsupported by {device}: {what}")]
-    Unsupported { device: String, what: String },
+    Unsupported {
+        /// The device's name and kind.
+        device: String,
+        /// What it cannot do, and what to do instead.
+        what: String,
+    },
 
     /// The GPU had not finished a submission when its time was up.
     #[error("the GPU has not finished the frame after {seconds:.0} s; a larger frame may need a longer timeout")]
-    Timeout { seconds: f64 },
+    Timeout {
+        /// How long it waited.
+        seconds: f64,
+    },
 
     /// A prepared scene was updated with a scene its pipelines or meshes cannot draw; nothing
     /// was written, and the scene needs preparing again.
     #[error("the scene no longer fits what was prepared: {what}; prepare it again")]
-    Changed { what: String },
+    Changed {
+        /// What differs from what was prepared.
+        what: String,
+    },
 
     /// The scene would take more memory than the budget allows; nothing was allocated.
     #[error("the scene needs {estimate}, over the memory budget of {}", crate::render::budget_text(*budget))]
-    OverBudget { estimate: crate::render::MemoryEstimate, budget: u64 },
+    OverBudget {
+        /// What the scene would take.
+        estimate: crate::render::MemoryEstimate,
+        /// The budget, bytes.
+        budget: u64,
+    },
 
     /// GPU memory could not be allocated.
     #[error("GPU memory allocation failed: {0}")]
@@ -57,23 +99,42 @@ pub enum Error {
 
     /// Reading or writing a file failed; `path` is the one the user named.
     #[error("{}: {error}", path.display())]
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The file, as the user named it.
+        path: PathBuf,
+        /// The system's error.
+        error: std::io::Error,
+    },
 
     /// An output path vkshade will not write (an input, a folder, an unknown format, a missing
     /// folder), found before anything is rendered.
     #[error("{}: {message}", path.display())]
-    Output { path: PathBuf, message: String },
+    Output {
+        /// The output path, as given.
+        path: PathBuf,
+        /// Why it is refused.
+        message: String,
+    },
 
     /// A float frame holds NaN or infinite pixels: every accepted scene has finite, bounded
     /// colours, so this is the renderer's fault, never the scene's.
     #[error("{count} pixels are not finite (NaN or infinity); that is a bug in vkshade, not in the scene: please report it with the scene")]
-    NonFinite { count: usize },
+    NonFinite {
+        /// How many pixels.
+        count: usize,
+    },
 
     /// Encoding an image failed (other than in writing it: that is `Io`).
     #[error("{}: cannot encode the image: {error}", path.display())]
-    Image { path: PathBuf, error: image::ImageError },
+    Image {
+        /// The file being written.
+        path: PathBuf,
+        /// The encoder's error.
+        error: image::ImageError,
+    },
 }
 
+/// vkshade's result: [`Error`] unless said otherwise.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {

@@ -1,3 +1,4 @@
+#![deny(missing_docs)]
 //! vkshade: the classic local lighting and shading model of a computer-graphics lecture
 //! (Phong, Blinn-Phong, point / directional / spot lights, the OpenGL material table), rendered
 //! offscreen with explicit Vulkan and checked against an f64 twin of the same equations.

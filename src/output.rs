@@ -43,6 +43,7 @@ impl FileFormat {
 pub struct Destination {
     /// The path as the user gave it (what messages name).
     pub path: PathBuf,
+    /// What is written there (from the extension).
     pub format: FileFormat,
     kind: Kind,
 }

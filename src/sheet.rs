@@ -9,15 +9,21 @@ use crate::scene::{self, Scene};
 
 /// One picture in a sheet.
 pub struct Cell {
+    /// The caption under it.
     pub label: String,
+    /// What it shows.
     pub scene: Scene,
 }
 
+/// A contact sheet: labelled renders of one lecture topic side by side (`vkshade sheet`).
 pub struct Sheet {
     /// File-name friendly: `interpolation`, `shininess`, ...
     pub name: &'static str,
+    /// The heading above the pictures.
     pub title: &'static str,
+    /// Pictures in a row.
     pub columns: usize,
+    /// The pictures, row by row.
     pub cells: Vec<Cell>,
 }
 
@@ -67,6 +73,7 @@ impl Sheet {
         Frame { gpu_time: frames.iter().map(|f| f.gpu_time).sum(), ..Frame::from_rgba8(width as u32, height as u32, pixels) }
     }
 
+    /// Renders every cell and composes the sheet, captions and heading included.
     pub fn render(&self, renderer: &mut Renderer) -> Result<Frame> {
         Ok(self.compose(&self.render_cells(renderer)?))
     }
@@ -111,6 +118,7 @@ pub fn all() -> Vec<Sheet> {
     NAMES.iter().map(|n| by_name(n).expect("listed")).collect()
 }
 
+/// The sheet called `name` (one of [`NAMES`]), or None.
 pub fn by_name(name: &str) -> Option<Sheet> {
     Some(match name {
         "lighting" => lighting(),

@@ -55,7 +55,7 @@ fn the_length_of_a_light_direction_does_not_matter() {
         for light in &mut unit.lights {
             match &mut light.kind {
                 LightKind::Directional { direction } | LightKind::Spot { direction, .. } => *direction = direction.normalize(),
-                LightKind::Point { .. } => {}
+                _ => {}
             }
         }
         let (a, b) = (renderer.render(&scene).unwrap(), renderer.render(&unit).unwrap());

@@ -28,7 +28,9 @@ pub struct Request {
     pub name: String,
     /// The frame's number in its sequence (0 in a batch).
     pub frame: u32,
+    /// The scene of the frame.
     pub scene: Scene,
+    /// Where it is written.
     pub path: PathBuf,
 }
 
@@ -36,11 +38,14 @@ pub struct Request {
 /// no overlap and no gap.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
+    /// This shard's number, `I`.
     pub index: u32,
+    /// How many shards, `N`.
     pub count: u32,
 }
 
 impl Shard {
+    /// The whole capture: one shard.
     pub const ALL: Shard = Shard { index: 0, count: 1 };
 
     /// `I/N` with 0 <= I < N.
@@ -52,6 +57,7 @@ impl Shard {
         }
     }
 
+    /// Whether `frame` is this shard's.
     pub fn has(&self, frame: u32) -> bool {
         frame % self.count == self.index
     }
@@ -87,11 +93,17 @@ pub fn sequence(name: &str, scene: &Scene, frames: u32, orbit_degrees: f64, patt
 /// A frame that was written.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Written {
+    /// The frame's number in its sequence.
     pub frame: u32,
+    /// Its name (the batch entry's or the sequence's).
     pub name: String,
+    /// The file written.
     pub path: PathBuf,
+    /// Pixels across.
     pub width: u32,
+    /// Pixels down.
     pub height: u32,
+    /// The GPU time of its render pass, where the device can tell.
     pub gpu: Option<Duration>,
     /// Submit to pixels in host memory.
     pub render: Duration,
@@ -99,6 +111,7 @@ pub struct Written {
     pub encode: Duration,
     /// Frames written so far, this one included, of `total`.
     pub done: usize,
+    /// Frames in the capture (this shard's).
     pub total: usize,
 }
 
@@ -106,8 +119,11 @@ pub struct Written {
 #[derive(Debug, thiserror::Error)]
 #[error("frame {frame} ({}): {source}", path.display())]
 pub struct Failed {
+    /// The frame's number.
     pub frame: u32,
+    /// The file it was to be written to (nothing is left there).
     pub path: PathBuf,
+    /// Why it failed.
     #[source]
     pub source: Error,
 }

@@ -311,7 +311,13 @@ pub(crate) fn renderer(device: &DeviceArgs, memory_budget: u64) -> Result<Render
     let pipeline_cache_dir = if device.no_pipeline_cache { None } else { cache_dir() };
     let frame_timeout = device.timeout.map(std::time::Duration::from_secs_f64);
     let chosen = std::env::var("VKSHADE_DEVICE").ok().filter(|d| !d.is_empty());
-    let options = Options { validation, uber: device.uber, pipeline_cache_dir, memory_budget: Some(memory_budget), frame_timeout, device: chosen.clone() };
+    let options = Options::default()
+        .with_validation(validation)
+        .with_uber(device.uber)
+        .with_pipeline_cache_dir(pipeline_cache_dir)
+        .with_memory_budget(Some(memory_budget))
+        .with_frame_timeout(frame_timeout)
+        .with_device(chosen.clone());
     let renderer = Renderer::new(options)
         .map_err(|e| match (&e, std::env::var_os("VK_DRIVER_FILES")) {
             (vkshade::Error::NoDevice(why), _) if chosen.is_some() && why.contains("matches none of") => {

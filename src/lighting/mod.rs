@@ -14,71 +14,107 @@ pub use crate::scene::MAX_LIGHTS;
 /// `uLight[i].type`, as in the lecture's switch.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LightType {
+    /// `POINT_LIGHT`.
     Point = 1,
+    /// `DIRECTIONAL_LIGHT`.
     Directional = 2,
+    /// `SPOT_LIGHT`.
     Spot = 3,
 }
 
 /// `uLight[i].spotMode`: the lecture's two spotlight approaches.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SpotMode {
+    /// Full inside the inner angle, none outside the outer, linear between.
     InnerOuter = 0,
+    /// `cos^exponent` inside the cutoff.
     Exponent = 1,
 }
 
 /// The GLSL `Light` (angles in radians).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Light {
+    /// The light's ambient intensity.
     pub La: DVec3,
+    /// `type`.
     pub kind: LightType,
+    /// The light's diffuse intensity.
     pub Ld: DVec3,
+    /// The spot's inner half-angle, radians.
     pub innerAngle: f64,
+    /// The light's specular intensity.
     pub Ls: DVec3,
+    /// The spot's outer half-angle, radians.
     pub outerAngle: f64,
+    /// a, b, c of 1/(a + b d + c d^2).
     pub att: DVec3,
     /// The spot cutoff half-angle (exponent approach), radians.
     pub cutoff: f64,
+    /// Position (point, spot).
     pub pos: DVec3,
+    /// The spot exponent.
     pub exponent: f64,
     /// The unit direction the light travels (normalised here, in f64).
     pub dir: DVec3,
+    /// Which spotlight approach.
     pub spotMode: SpotMode,
     /// The cosines of `innerAngle`, `outerAngle` and `cutoff`, which the shader's faster path
     /// compares with (the twin itself compares the angles).
     pub cosInner: f64,
+    /// See `cosInner`.
     pub cosOuter: f64,
+    /// See `cosInner`.
     pub cosCutoff: f64,
 }
 
 /// The GLSL `Material`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
+    /// Ambient reflection coefficient.
     pub Ka: DVec3,
+    /// Phong's alpha.
     pub shininess: f64,
+    /// Diffuse reflection coefficient.
     pub Kd: DVec3,
+    /// Blinn-Phong's beta.
     pub blinnShininess: f64,
+    /// Specular reflection coefficient.
     pub Ks: DVec3,
+    /// Emission.
     pub Ke: DVec3,
+    /// Gooch's (and unlit's) surface colour.
     pub surfaceColour: DVec3,
 }
 
 /// The GLSL `SceneBlock`, plus `MODEL`, the specialization constant that picks the model.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneUniforms {
+    /// The lights, in the scene's order (a pipeline's slots pick from them).
     pub uLight: Vec<Light>,
+    /// The global ambient I_a'.
     pub uGlobalAmbient: DVec3,
+    /// Gooch's cool colour.
     pub uCoolColour: DVec3,
+    /// Gooch's alpha.
     pub uAlpha: f64,
+    /// Gooch's warm colour.
     pub uWarmColour: DVec3,
+    /// Gooch's beta.
     pub uBeta: f64,
+    /// Toon edge thickness.
     pub uEdgeThickness: f64,
+    /// Toon specular cutoff.
     pub uSpecularCutoff: f64,
+    /// Toon bands.
     pub uNumOfThresholds: f64,
+    /// Gooch's mix of l.n.
     pub uGoochMix: GoochMix,
+    /// The model (`MODEL` in the shader).
     pub MODEL: Model,
 }
 
 impl SceneUniforms {
+    /// The uniforms of `scene`, as the renderer fills them (in f64).
     pub fn from_scene(scene: &scene::Scene) -> SceneUniforms {
         let shading = &scene.shading;
         SceneUniforms {
@@ -156,6 +192,7 @@ impl Material {
         Material { Ka: self.Ka * c, Kd: self.Kd * c, surfaceColour: self.surfaceColour * c, ..*self }
     }
 
+    /// The material's coefficients, Blinn-Phong's beta resolved.
     pub fn from_scene(m: &scene::Material) -> Material {
         Material {
             Ka: m.ambient,
@@ -233,7 +270,9 @@ pub fn mix(x: DVec3, y: DVec3, a: f64) -> DVec3 {
 /// The shader's view of its uniforms for one object: `uLight[]` and the rest of the scene
 /// block in `u`, and `uMaterial`. Its methods are the GLSL functions, in the same order.
 pub struct Shader<'a> {
+    /// The scene block's uniforms.
     pub u: &'a SceneUniforms,
+    /// The object's material.
     pub uMaterial: &'a Material,
 }
 
@@ -281,6 +320,7 @@ impl Shader<'_> {
         (Ia, Id, Is)
     }
 
+    /// GLSL `point_light(i, p, n, v)`: light `i`'s attenuated ambient, diffuse and specular at `p`.
     pub fn point_light(&self, i: usize, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
         let light = &self.u.uLight[i];
         let l = safe_normalize(light.pos - p);
@@ -289,6 +329,7 @@ impl Shader<'_> {
         self.attenuation(i, dist) * (Id + Is) + Ia
     }
 
+    /// GLSL `directional_light(i, p, n, v)`: light `i`'s ambient, diffuse and specular.
     pub fn directional_light(&self, i: usize, _p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
         let l = -self.u.uLight[i].dir; // dir is a unit vector
         let (Ia, Id, Is) = self.phong_terms(i, l, n, v);
@@ -313,6 +354,7 @@ impl Shader<'_> {
         ((outer - angle) / (outer - inner)).clamp(0.0, 1.0)
     }
 
+    /// GLSL `spotlight(i, p, n, v)`: light `i`'s attenuated, cone-weighted terms at `p`.
     pub fn spotlight(&self, i: usize, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
         let light = &self.u.uLight[i];
         let l = safe_normalize(light.pos - p);

@@ -12,10 +12,11 @@ use crate::scene::Mesh;
 /// What reading one primitive found besides its mesh.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct PrimitiveStats {
+    /// Triangles dropped: zero area, or a repeated index.
     pub degenerate: usize,
-    /// Normals made by averaging (the file had none), and normals of the file that were zero or
-    /// not finite and were replaced.
+    /// Normals made by averaging the faces' (the file had none).
     pub normals_made: bool,
+    /// Normals of the file that were zero or not finite, replaced by the faces' average.
     pub normals_replaced: usize,
 }
 

@@ -49,24 +49,32 @@ impl Default for LoadOptions {
 /// One primitive of the file as a mesh in its own coordinates, shared by the nodes that draw it.
 #[derive(Debug, PartialEq)]
 pub struct MeshData {
+    /// The triangles, in the primitive's coordinates.
     pub mesh: Arc<Mesh>,
     /// "Duck.gltf mesh 0 (\"LOD3spShape\") primitive 0"
     pub label: String,
     /// A sphere around the mesh, in its coordinates.
     pub centre: DVec3,
+    /// The sphere's radius.
     pub radius: f64,
+    /// What loading it dropped or repaired.
     pub stats: PrimitiveStats,
 }
 
 /// A primitive drawn by a node: the mesh, where the node puts it, and its material.
 #[derive(Clone, Debug)]
 pub struct Instance {
+    /// The primitive.
     pub mesh: Arc<MeshData>,
     /// The node's world matrix (the scene's root to the node).
     pub transform: DMat4,
+    /// Its glTF material, as the lecture's terms.
     pub material: Material,
+    /// The material's name in the file (or its index).
     pub material_name: String,
+    /// glTF `doubleSided`: lit on both sides.
     pub double_sided: bool,
+    /// `KHR_materials_unlit`: drawn unlit.
     pub unlit: bool,
     /// The material's base colour texture (it multiplies Ka, Kd and the surface colour).
     pub texture: Option<Arc<texture::Texture>>,
@@ -75,11 +83,15 @@ pub struct Instance {
 /// What a glTF file gives a scene.
 #[derive(Debug)]
 pub struct Model {
+    /// The glTF file.
     pub path: PathBuf,
     /// The files read: the glTF file and those beside it that its buffers and images name.
     pub files: Vec<PathBuf>,
+    /// The primitives the chosen scene's nodes draw.
     pub instances: Vec<Instance>,
+    /// Its cameras, where its nodes put them.
     pub cameras: Vec<ModelCamera>,
+    /// Its `KHR_lights_punctual` lights.
     pub lights: Vec<ModelLight>,
     /// Said in the plan: what was skipped and why.
     pub notes: Vec<String>,

@@ -10,23 +10,35 @@ use super::{Failure, LoadOptions};
 pub struct ModelCamera {
     /// The camera's index in the file and its name (or its node's).
     pub index: usize,
+    /// The camera's name in the file, or its node's.
     pub name: Option<String>,
     /// The node's world matrix: the camera looks down its -Z with +Y up.
     pub transform: DMat4,
     /// Perspective: the vertical field of view (radians), near and far (None: infinite).
     /// Orthographic: None, and `ymag` its half-height.
     pub yfov: Option<f64>,
+    /// See `yfov`.
     pub ymag: Option<f64>,
+    /// See `yfov`.
     pub znear: f64,
+    /// See `yfov`.
     pub zfar: Option<f64>,
 }
 
 /// A punctual light's type; a spot's cone half-angles in radians.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LightKind {
+    /// Along the node's -Z.
     Directional,
+    /// From the node's origin.
     Point,
-    Spot { inner: f64, outer: f64 },
+    /// From the node's origin along its -Z, within a cone.
+    Spot {
+        /// Half-angle of the full cone, radians.
+        inner: f64,
+        /// Half-angle beyond which it is dark, radians.
+        outer: f64,
+    },
 }
 
 /// A `KHR_lights_punctual` light of the chosen scene, where its node puts it.
@@ -34,11 +46,17 @@ pub enum LightKind {
 pub struct ModelLight {
     /// Its node's index (lights are in node order).
     pub node: usize,
+    /// The light's name in the file.
     pub name: Option<String>,
+    /// Its type.
     pub kind: LightKind,
+    /// Its linear RGB colour.
     pub color: DVec3,
+    /// Its intensity (candela, or lux for a directional light).
     pub intensity: f64,
+    /// Where it ends (None: nowhere).
     pub range: Option<f64>,
+    /// Its node's world matrix.
     pub transform: DMat4,
 }
 

@@ -9,24 +9,33 @@ use super::Failure;
 /// How a texture coordinate outside [0, 1] wraps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Wrap {
+    /// Tiles: the coordinate's fraction.
     Repeat,
+    /// Clamped to the edge texel.
     Clamp,
+    /// Tiles, every other tile mirrored.
     Mirror,
 }
 
 /// Between mip levels: none (level 0 only), the nearest level, or a blend of the two nearest.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Mipmap {
+    /// Level 0 only.
     None,
+    /// The nearest level.
     Nearest,
+    /// A blend of the two nearest levels (trilinear).
     Linear,
 }
 
 /// The file's sampler (glTF's defaults where it has none: linear, trilinear, repeat).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Sampler {
+    /// Magnification blends the four nearest texels (else the nearest).
     pub mag_linear: bool,
+    /// Minification blends the four nearest texels (else the nearest).
     pub min_linear: bool,
+    /// Between mip levels.
     pub mipmap: Mipmap,
     /// s (u) and t (v).
     pub wrap: [Wrap; 2],
@@ -35,8 +44,11 @@ pub struct Sampler {
 /// One mip level: sRGB-encoded RGBA8, row 0 at v = 0.
 #[derive(Debug, PartialEq)]
 pub struct Level {
+    /// Texels across.
     pub width: u32,
+    /// Texels down.
     pub height: u32,
+    /// The texels, 4 bytes each.
     pub rgba: Vec<u8>,
 }
 
@@ -44,8 +56,11 @@ pub struct Level {
 /// TEXCOORD_n it reads.
 #[derive(Debug, PartialEq)]
 pub struct Texture {
+    /// Level 0 (the image) and its mips, each half the last.
     pub levels: Vec<Level>,
+    /// How it is sampled.
     pub sampler: Sampler,
+    /// The `n` of the `TEXCOORD_n` it reads.
     pub tex_coord: u32,
     /// "/textures/0 (image 0, 512x512)"
     pub label: String,

@@ -56,19 +56,24 @@ struct Shape {
 /// Where a ray meets the nearest visible surface.
 #[derive(Clone, Copy, Debug)]
 pub struct ExactHit {
+    /// The object's index in the scene.
     pub object: usize,
     /// The smooth piece of the object's surface (a cube's face; 0 for the other shapes).
     pub patch: u8,
     /// View depth.
     pub depth: f64,
+    /// World position of the hit.
     pub position: DVec3,
     /// Unit outward normal.
     pub normal: DVec3,
+    /// Whether the ray meets the surface from outside.
     pub front_facing: bool,
     /// A glTF mesh's vertex colour at the hit.
     pub colour: Option<DVec3>,
 }
 
+/// The f64 twin on the exact shapes (sphere, ellipsoid, plane, cube slabs, torus quartic), ray
+/// traced at the device's sample positions: the image a triangle mesh approximates.
 pub struct Exact {
     shapes: Vec<Shape>,
     background: DVec3,
@@ -79,6 +84,7 @@ pub struct Exact {
 }
 
 impl Exact {
+    /// The exact shapes of `scene`'s objects (a glTF mesh stays its triangles).
     pub fn new(scene: &Scene) -> Exact {
         let uniforms = SceneUniforms::from_scene(scene);
         let shapes = scene
@@ -178,6 +184,7 @@ impl Exact {
     }
 }
 
+/// One pixel of the exact image.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ExactPixel {
     /// The mean of the linear colours at the sample positions (surface or background).
@@ -190,7 +197,9 @@ pub struct ExactPixel {
 
 /// The exact image of a scene.
 pub struct ExactImage {
+    /// Pixels across.
     pub width: u32,
+    /// Pixels down.
     pub height: u32,
     /// How the scene's 8-bit images are encoded.
     pub color: ColorEncoding,
@@ -199,6 +208,7 @@ pub struct ExactImage {
 }
 
 impl ExactImage {
+    /// The pixel at column `x`, row `y` (row 0 at the top).
     pub fn at(&self, x: u32, y: u32) -> &ExactPixel {
         &self.pixels[y as usize * self.width as usize + x as usize]
     }

@@ -51,20 +51,26 @@ struct WorldMesh {
 /// Where a pixel's ray meets the nearest surface.
 #[derive(Clone, Copy, Debug)]
 pub struct Hit {
+    /// The object's index in the scene.
     pub object: usize,
+    /// The triangle's index in the object's mesh.
     pub triangle: usize,
     /// View depth (distance along -Z of the camera).
     pub depth: f64,
+    /// World position of the hit.
     pub position: DVec3,
     /// Interpolated vertex normal, not normalised (as the fragment stage receives it).
     pub normal: DVec3,
     /// Weights of the triangle's three vertices at the hit.
     pub barycentric: [f64; 3],
+    /// Whether the ray meets the triangle's front (counter-clockwise) side.
     pub front_facing: bool,
     /// The image point whose ray made the hit (a texture's level of detail needs it).
     pub image_point: (f64, f64),
 }
 
+/// The f64 twin of the GPU renderer: the same triangles, rasterised by ray casting at the pixel
+/// centres (or sample positions), lit by `lighting`, the twin of `glsl/lighting.glsl`.
 pub struct Reference {
     objects: Vec<WorldMesh>,
     interpolation: Interpolation,
@@ -74,6 +80,7 @@ pub struct Reference {
 }
 
 impl Reference {
+    /// The scene's meshes in world space, ready to be cast against.
     pub fn new(scene: &Scene) -> Reference {
         let uniforms = SceneUniforms::from_scene(scene);
         let objects = scene

@@ -44,6 +44,7 @@ impl MeshKey {
 }
 
 impl MemoryEstimate {
+    /// What `scene` takes, computed from its sizes without building a mesh.
     pub fn of(scene: &Scene) -> MemoryEstimate {
         let mut seen = HashSet::new();
         let mut meshes = 0u64;
@@ -66,6 +67,7 @@ impl MemoryEstimate {
         MemoryEstimate { meshes, targets, objects: scene.objects.len() as u64 * BYTES_PER_OBJECT }
     }
 
+    /// All of it, in bytes.
     pub fn total(&self) -> u64 {
         self.meshes.saturating_add(self.targets).saturating_add(self.objects)
     }

@@ -13,13 +13,16 @@ use crate::scene::{MeshSource, Object, Scene};
 /// Where an object can be: a sphere around it, and for a plane its one normal.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {
+    /// The sphere's centre, world space.
     pub centre: DVec3,
+    /// The sphere's radius.
     pub radius: f64,
     /// A plane's unit normal and a point on it (world space).
     pub plane: Option<(DVec3, DVec3)>,
 }
 
 impl Bounds {
+    /// The object's bounds, from its mesh's known radius and its transform.
     pub fn of(object: &Object) -> Bounds {
         // The built-in meshes' radii about their origin: sphere 1, cube sqrt(3), plane sqrt(2),
         // torus 1 + 0.25. Rotation keeps lengths; the largest scale bounds the rest.
@@ -108,8 +111,11 @@ pub fn largest_contribution(light: &Light, material: &Material, bounds: &Bounds,
 /// why it is small.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Culled {
+    /// The light's index in the scene.
     pub light: usize,
+    /// The most it could change a pixel of the object, in 8-bit steps.
     pub bound: f64,
+    /// Why that is small enough.
     pub reason: Reason,
 }
 

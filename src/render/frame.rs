@@ -43,10 +43,14 @@ impl Pixels {
     }
 }
 
+/// A rendered frame in host memory: its pixels, how they are encoded, and the GPU time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
+    /// Pixels across.
     pub width: u32,
+    /// Pixels down.
     pub height: u32,
+    /// RGBA8 or RGBA32F, row 0 at the top.
     pub pixels: Pixels,
     /// How float values become 8-bit ones (`pixel`, `rgb`, PNG): the scene's colour encoding.
     /// An 8-bit target has applied it already.
@@ -61,6 +65,7 @@ impl Frame {
         Frame { width, height, pixels: Pixels::Rgba8(pixels), color: ColorEncoding::Linear, gpu_time: None }
     }
 
+    /// Whether the pixels are float (RGBA32F).
     pub fn is_float(&self) -> bool {
         matches!(self.pixels, Pixels::Rgba32F(_))
     }

@@ -20,21 +20,37 @@ fn v3(v: DVec3) -> [f32; 3] {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct LightStd140 {
+    /// `La`, offset 0.
     pub la: [f32; 3],
+    /// `type`: 1 point, 2 directional, 3 spot (`LightType`).
     pub kind: i32,
+    /// `Ld`, offset 16.
     pub ld: [f32; 3],
+    /// `innerAngle`, radians.
     pub inner_angle: f32,
+    /// `Ls`, offset 32.
     pub ls: [f32; 3],
+    /// `outerAngle`, radians.
     pub outer_angle: f32,
+    /// `att`: a, b, c of 1/(a + b d + c d^2), for distances in the object's lighting frame.
     pub att: [f32; 3],
+    /// `cutoff`, radians.
     pub cutoff: f32,
+    /// `pos`, in the object's lighting frame ([`LightingFrame`]).
     pub pos: [f32; 3],
+    /// `exponent`.
     pub exponent: f32,
+    /// `dir`: the unit direction the light travels.
     pub dir: [f32; 3],
+    /// `spotMode`: 0 inner/outer, 1 exponent (`SpotMode`).
     pub spot_mode: i32,
+    /// `cosInner`: cos of `innerAngle`, in f64 on the host.
     pub cos_inner: f32,
+    /// `cosOuter`.
     pub cos_outer: f32,
+    /// `cosCutoff`.
     pub cos_cutoff: f32,
+    /// Padding to a 16-byte multiple.
     pub _pad: f32,
 }
 
@@ -42,16 +58,27 @@ pub struct LightStd140 {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct SceneBlock {
+    /// `uLight[MAX_LIGHTS]`: slot i is the object's i-th lit light (its plan's slots), offset 0.
     pub lights: [LightStd140; MAX_LIGHTS],
+    /// `uGlobalAmbient`, offset 784.
     pub global_ambient: [f32; 3],
+    /// `uNumLights`: the slots in use.
     pub num_lights: i32,
+    /// `uCoolColour` (Gooch).
     pub cool_colour: [f32; 3],
+    /// `uAlpha` (Gooch).
     pub alpha: f32,
+    /// `uWarmColour` (Gooch).
     pub warm_colour: [f32; 3],
+    /// `uBeta` (Gooch).
     pub beta: f32,
+    /// `uEdgeThickness` (toon).
     pub edge_thickness: f32,
+    /// `uSpecularCutoff` (toon).
     pub specular_cutoff: f32,
+    /// `uNumOfThresholds` (toon bands).
     pub num_of_thresholds: f32,
+    /// `uGoochMix`: 0 the paper's t = (1 + l.n) / 2, 1 the lecture's max(l.n, 0).
     pub gooch_mix: i32,
 }
 
@@ -59,15 +86,25 @@ pub struct SceneBlock {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct MaterialStd140 {
+    /// `Ka`, offset 0.
     pub ka: [f32; 3],
+    /// `shininess`: Phong's alpha.
     pub shininess: f32,
+    /// `Kd`, offset 16.
     pub kd: [f32; 3],
+    /// `blinnShininess`: Blinn-Phong's beta.
     pub blinn_shininess: f32,
+    /// `Ks`, offset 32.
     pub ks: [f32; 3],
+    /// Padding.
     pub _pad0: f32,
+    /// `Ke`, offset 48.
     pub ke: [f32; 3],
+    /// Padding.
     pub _pad1: f32,
+    /// `surfaceColour`, offset 64.
     pub surface_colour: [f32; 3],
+    /// Padding.
     pub _pad2: f32,
 }
 
@@ -75,18 +112,29 @@ pub struct MaterialStd140 {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct ObjectBlock {
+    /// `uModelViewProjectionMatrix`: object to clip space (reversed Z), offset 0.
     pub model_view_projection: [[f32; 4]; 4],
+    /// `uModelMatrix`: object to its lighting frame, offset 64.
     pub model: [[f32; 4]; 4],
+    /// `uNormalMatrix`: transpose(inverse(M)), scaled to a largest entry of 1, offset 128.
     pub normal: [[f32; 4]; 3],
+    /// `uViewpoint`: the eye in the lighting frame, offset 176.
     pub viewpoint: [f32; 3],
+    /// Padding.
     pub _pad0: f32,
+    /// `uMaterial`, offset 192.
     pub material: MaterialStd140,
+    /// `uAmbient`: Ke + Ka I_a' + Σᵢ Ka Laᵢ, folded in f64, offset 272.
     pub ambient: [f32; 3],
+    /// Padding.
     pub _pad1: f32,
+    /// `uAmbientKa`: the same without Ke (what a vertex colour multiplies), offset 288.
     pub ambient_ka: [f32; 3],
+    /// Padding.
     pub _pad2: f32,
     /// Per light slot, Kd Ld and Ks Ls (a std140 vec3 array: 16 bytes an element).
     pub kd_ld: [[f32; 4]; MAX_LIGHTS],
+    /// `uKsLs[MAX_LIGHTS]`: per slot, Ks Ls, offset 416.
     pub ks_ls: [[f32; 4]; MAX_LIGHTS],
 }
 
@@ -146,12 +194,14 @@ impl From<&lighting::Light> for LightStd140 {
 /// square them in f32. The renderer moves everything there in f64.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightingFrame {
+    /// The frame's origin (world): the object's bounding sphere's centre.
     pub origin: DVec3,
     /// World length of one unit of the frame.
     pub unit: f64,
 }
 
 impl LightingFrame {
+    /// The lighting frame of `object`.
     pub fn of(object: &Object) -> LightingFrame {
         let bounds = Bounds::of(object);
         LightingFrame { origin: bounds.centre, unit: 2f64.powi(bounds.radius.log2().round() as i32) }

@@ -40,9 +40,12 @@ pub use target::{Target, TargetPass};
 
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
-/// How to set up a [`Renderer`].
+/// How to set up a [`Renderer`]: `Options::default()` and the `with_*` methods (fields may be
+/// added, so it is not built literally outside vkshade).
 #[derive(Clone, Debug, Default)]
+#[non_exhaustive]
 pub struct Options {
+    /// The Khronos validation layer: off unless asked for.
     pub validation: Validation,
     /// Draw with the uniform-driven pipeline (the lecture's loop over `uNumLights`), leaving
     /// nothing out that the specialised plan would: to measure what the plan is worth.
@@ -59,6 +62,44 @@ pub struct Options {
     /// The device: its index in enumeration order or part of its name; None: discrete >
     /// integrated > virtual > CPU.
     pub device: Option<String>,
+}
+
+impl Options {
+    /// With the validation layer as `validation` says.
+    pub fn with_validation(mut self, validation: Validation) -> Self {
+        self.validation = validation;
+        self
+    }
+
+    /// With the uniform-driven pipeline (`uber`).
+    pub fn with_uber(mut self, uber: bool) -> Self {
+        self.uber = uber;
+        self
+    }
+
+    /// With the pipeline cache kept in `folder`.
+    pub fn with_pipeline_cache_dir(mut self, folder: Option<PathBuf>) -> Self {
+        self.pipeline_cache_dir = folder;
+        self
+    }
+
+    /// With a memory budget of `bytes`.
+    pub fn with_memory_budget(mut self, bytes: Option<u64>) -> Self {
+        self.memory_budget = bytes;
+        self
+    }
+
+    /// With a frame timeout.
+    pub fn with_frame_timeout(mut self, timeout: Option<Duration>) -> Self {
+        self.frame_timeout = timeout;
+        self
+    }
+
+    /// With the device chosen by its index or part of its name.
+    pub fn with_device(mut self, device: Option<String>) -> Self {
+        self.device = device;
+        self
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -179,6 +220,7 @@ impl Renderer {
         })
     }
 
+    /// vkshade's device: its raw handles, allocator and queue (`Device::raw`, `Device::submit`).
     pub fn device(&self) -> &Arc<Device> {
         &self.device
     }

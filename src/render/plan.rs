@@ -12,18 +12,27 @@ use crate::scene::{ColorEncoding, Interpolation, Mesh, MeshSource, Model, Object
 /// The pipeline variants and attachments a scene needs. `Display` prints it, with what was left
 /// out and why.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Plan {
+    /// The image's width, pixels.
     pub width: u32,
+    /// The image's height, pixels.
     pub height: u32,
     /// MSAA samples the scene asked for, and what is used: the most the device offers up to that.
     pub requested_samples: u32,
+    /// See `requested_samples`.
     pub samples: u32,
+    /// The colour encoding.
     pub color: ColorEncoding,
+    /// 8-bit or float.
     pub format: PixelFormat,
+    /// The scene's reflection model.
     pub model: Model,
+    /// Flat, Gouraud or Phong.
     pub interpolation: Interpolation,
     /// The scene's lights.
     pub num_lights: usize,
+    /// The scene's two-sided lighting.
     pub two_sided: bool,
     /// The uniform-driven pipeline (the lecture's loop over `uNumLights` with its type switch),
     /// with none of what the specialised plan leaves out; kept to measure against.
@@ -33,15 +42,19 @@ pub struct Plan {
     pub depth: bool,
     /// The most, in 8-bit steps, that the lights culled from an object may change a pixel.
     pub light_cull_threshold: f64,
+    /// Per object, what its pipeline evaluates and leaves out.
     pub objects: Vec<ObjectPlan>,
     /// What loading the scene's models skipped or made up (`Scene::notes`).
     pub notes: Vec<String>,
 }
 
+/// What one object is drawn with.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct ObjectPlan {
     /// The mesh's name: `sphere`, `cube`, ..., or the glTF file's primitive.
     pub mesh: String,
+    /// Its triangles.
     pub triangles: usize,
     /// Closed meshes seen from outside never show back faces: the rasteriser drops them.
     pub cull_back_faces: bool,
@@ -52,10 +65,11 @@ pub struct ObjectPlan {
     /// Its model and two-sidedness: the scene's, or its material's own (glTF unlit,
     /// doubleSided).
     pub model: Model,
+    /// See `model`.
     pub two_sided: bool,
     /// The lights left out of this object's pipeline, with their largest contribution to it.
     pub culled: Vec<Culled>,
-    /// A specular exponent above [`PRECISE_EXPONENT`]: cos^e from sin^2.
+    /// A specular exponent above 1000 (`PRECISE_EXPONENT`): cos^e from sin^2.
     pub precise_specular: bool,
     /// The mesh has vertex colours (they multiply Ka, Kd and the surface colour).
     pub vertex_colours: bool,
@@ -70,7 +84,9 @@ pub struct ObjectPlan {
 /// specialisation constant, `KIND_*` in glsl/lighting.glsl).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Slot {
+    /// The light's index in the scene.
     pub light: usize,
+    /// The slot's kind: `LightType` and the `KIND_*` bits.
     pub kind: u32,
 }
 
@@ -91,6 +107,8 @@ pub const PRECISE_CONE: f64 = 2.0 * std::f64::consts::PI / 180.0;
 pub const PRECISE_RAMP: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
 impl Plan {
+    /// What `scene` needs from a device with `device_samples`, through its `meshes` (one per
+    /// object); `uber`: the uniform-driven pipeline, culling nothing.
     pub fn new(scene: &Scene, meshes: &[Arc<Mesh>], device_samples: vk::SampleCountFlags, uber: bool) -> Plan {
         let lights: Vec<lighting::Light> = scene.lights.iter().map(lighting::Light::from_scene).collect();
         let two_sided = scene.shading.two_sided;
@@ -157,6 +175,7 @@ impl Plan {
         }
     }
 
+    /// The MSAA sample count, as Vulkan's flag.
     pub fn sample_count(&self) -> vk::SampleCountFlags {
         sample_flag(self.samples)
     }
@@ -170,7 +189,6 @@ impl Plan {
         }
     }
 
-    /// Bytes per pixel of the colour target, as read back.
     /// How long a frame of this plan may take before the wait for it gives up: a minute, and
     /// far more than a CPU device needs for its triangles (1 µs each) and its lit samples (100 ns
     /// a light), so only a hang or a lost device reaches it.
@@ -181,6 +199,7 @@ impl Plan {
         std::time::Duration::from_secs(60) + std::time::Duration::from_nanos(triangles * 1000 + samples * 100)
     }
 
+    /// Bytes per pixel of the colour target, as read back.
     pub fn bytes_per_pixel(&self) -> u64 {
         match self.format {
             PixelFormat::Rgba8 => 4,

@@ -15,6 +15,8 @@ use crate::vk::{shaders, Buffer, Commands, ComputePipeline, DescriptorPool, Desc
 /// with and without the emission, and each slot's Kd Ld and Ks Ls.
 pub const PROBE_LEN: usize = 7 * 27 + 16 + 16 + 16 + 9 + 3 + 4 + 4 + 3 + 3 + 3 + 3 + 3 + 7 * 3 * 2;
 
+/// Runs `glsl/layout_probe.comp` over the two blocks and returns the floats it read, in
+/// [`PROBE_LEN`] order: what the shader sees where the host wrote each field.
 pub fn read_back(device: &Arc<Device>, lights: &SceneBlock, object: &ObjectBlock) -> Result<Vec<f32>> {
     let stage = vk::ShaderStageFlags::COMPUTE;
     let set_layout = DescriptorSetLayout::new(

@@ -22,12 +22,16 @@ pub struct FrameTime {
 /// The median, least and most of some times.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stats {
+    /// The middle time (the mean of the two middle ones for an even count).
     pub median: Duration,
+    /// The least.
     pub min: Duration,
+    /// The most.
     pub max: Duration,
 }
 
 impl Stats {
+    /// The statistics of `times`; None where there are none.
     pub fn of(times: impl IntoIterator<Item = Duration>) -> Option<Stats> {
         let mut sorted: Vec<Duration> = times.into_iter().collect();
         sorted.sort();
@@ -61,14 +65,17 @@ impl Timing {
         self.gpu().map_or(Duration::ZERO, |s| s.median)
     }
 
+    /// GPU times of the render pass, where timestamps exist.
     pub fn gpu(&self) -> Option<Stats> {
         Stats::of(self.frames.iter().map(|f| f.gpu))
     }
 
+    /// Frame times: submit to pixels in host memory.
     pub fn frame(&self) -> Option<Stats> {
         Stats::of(self.frames.iter().map(|f| f.frame))
     }
 
+    /// PNG encoding times, where asked.
     pub fn encode(&self) -> Option<Stats> {
         Stats::of(self.frames.iter().filter_map(|f| f.encode))
     }

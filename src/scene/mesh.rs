@@ -7,15 +7,19 @@ use std::f64::consts::{PI, TAU};
 
 use glam::DVec3;
 
+/// A triangle mesh in object space, as the GPU draws it (counter-clockwise from outside).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
+    /// Per vertex, its position.
     pub positions: Vec<[f32; 3]>,
+    /// Per vertex, its unit normal.
     pub normals: Vec<[f32; 3]>,
     /// Per vertex, a colour that multiplies Ka, Kd and the surface colour (glTF COLOR_0);
     /// empty for none.
     pub colours: Vec<[f32; 3]>,
     /// Per vertex, the texture coordinates a base colour texture reads; empty for none.
     pub uvs: Vec<[f32; 2]>,
+    /// Three per triangle.
     pub indices: Vec<u32>,
     /// Closed (watertight): back faces are never visible from outside, so they can be culled.
     pub closed: bool,
@@ -120,6 +124,7 @@ impl Mesh {
         }
     }
 
+    /// Triangles: a third of the indices.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }

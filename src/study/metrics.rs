@@ -15,13 +15,17 @@ pub const INTERIOR_RADIUS: u32 = 2;
 /// Error figures over one set of pixels, in 8-bit steps.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Errors {
+    /// How many pixels.
     pub pixels: usize,
+    /// Root mean square error over their channels.
     pub rmse: f64,
+    /// The largest per-pixel error (its largest channel).
     pub max: f64,
     /// 99th percentile of the per-pixel error.
     pub p99: f64,
     /// Shares (0..1) of pixels whose error exceeds 2 and 8 steps.
     pub over2: f64,
+    /// See `over2`.
     pub over8: f64,
 }
 
@@ -54,7 +58,9 @@ impl Errors {
 /// A frame's error over all covered pixels and over the interior.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Measured {
+    /// Over every covered pixel.
     pub all: Errors,
+    /// Over the interior: pixels whose 3 x 3 neighbourhood is covered in both images (no edges).
     pub interior: Errors,
 }
 

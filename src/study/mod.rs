@@ -30,7 +30,9 @@ pub use report::{write_csv, write_markdown, CSV_HEADER};
 pub struct StudyScene {
     /// The file's stem: `point_sphere`.
     pub name: String,
+    /// The scene file.
     pub path: PathBuf,
+    /// The scene.
     pub scene: Scene,
 }
 
@@ -66,18 +68,25 @@ impl StudyScene {
 /// What is varied, and how frames are timed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grid {
+    /// Reflection models.
     pub models: Vec<Model>,
+    /// Interpolations.
     pub interpolations: Vec<Interpolation>,
+    /// Tessellations (`segments`).
     pub segments: Vec<u32>,
+    /// MSAA sample counts.
     pub samples: Vec<u32>,
     /// Sizes besides each scene's own, measured on `resolution_scene` (or the first scene) with
     /// the first model.
     pub resolutions: Vec<(u32, u32)>,
+    /// The scene measured at the extra sizes.
     pub resolution_scene: String,
     /// Light-cull thresholds (8-bit steps), measured on the scenes where they cull differently
     /// (elsewhere each scene's own threshold).
     pub cull_thresholds: Vec<f64>,
+    /// Frames drawn before timing (pipeline compile and caches).
     pub warmup: usize,
+    /// Frames timed.
     pub frames: usize,
 }
 
@@ -109,14 +118,23 @@ impl Grid {
 /// One configuration of the grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Config {
+    /// The scene's name.
     pub scene: String,
+    /// Its file.
     pub path: PathBuf,
+    /// The reflection model.
     pub model: Model,
+    /// The interpolation.
     pub interpolation: Interpolation,
+    /// The tessellation.
     pub segments: u32,
+    /// The samples per pixel.
     pub samples: u32,
+    /// Image width.
     pub width: u32,
+    /// Image height.
     pub height: u32,
+    /// The light-cull threshold, 8-bit steps.
     pub light_cull_threshold: f64,
     /// Whether that is the scene file's own threshold (the other rows measure culling).
     pub own_threshold: bool,
@@ -159,7 +177,9 @@ impl Config {
 /// What one configuration measured.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
+    /// The configuration.
     pub config: Config,
+    /// Triangles drawn.
     pub triangles: usize,
     /// Object-light pairs left out by light culling.
     pub culled_lights: usize,
@@ -173,6 +193,7 @@ pub struct Row {
     pub errors: Measured,
     /// The float frame's error, before rounding to 8 bits.
     pub errors_f32: Measured,
+    /// The 8-bit frame's mean FLIP (nv-flip) against the exact image.
     pub flip: f64,
     /// Non-finite pixels of the float frame.
     pub nonfinite: usize,
@@ -183,16 +204,23 @@ pub struct Row {
 
 /// The study's result.
 pub struct Study {
+    /// The device measured on.
     pub device: String,
+    /// The grid measured.
     pub grid: Grid,
+    /// One row per configuration.
     pub rows: Vec<Row>,
+    /// Wall time of the whole study.
     pub elapsed: Duration,
 }
 
 /// Where the study is: `done` of `total` configurations, and the one measured next.
 pub struct Progress<'a> {
+    /// Configurations measured.
     pub done: usize,
+    /// Configurations in all.
     pub total: usize,
+    /// The next configuration.
     pub config: &'a Config,
 }
 
@@ -315,9 +343,13 @@ pub fn pareto(rows: &[&Row], error: impl Fn(&Row) -> f64) -> Vec<usize> {
 
 /// The rows of one plot: one scene, model and image size.
 pub struct PlotGroup<'a> {
+    /// The scene's name.
     pub scene: String,
+    /// The reflection model.
     pub model: Model,
+    /// Image size.
     pub size: (u32, u32),
+    /// The rows, every interpolation and tessellation.
     pub rows: Vec<&'a Row>,
 }
 
@@ -327,6 +359,7 @@ impl PlotGroup<'_> {
         format!("{}-{}-{}x{}", self.scene, self.model.name(), self.size.0, self.size.1)
     }
 
+    /// The plot's heading.
     pub fn title(&self) -> String {
         format!("{}: {} model, {}x{}, error against GPU time", self.scene, self.model.name(), self.size.0, self.size.1)
     }

@@ -10,12 +10,14 @@ use crate::reference::{Exact, ExactImage};
 use crate::render::{Frame, Renderer};
 use crate::scene::{PixelFormat, Scene};
 
-/// The bounds a case must keep.
+/// The bounds a case must keep: the largest mean error, in 8-bit steps.
 pub const MEAN_LIMIT: f64 = 1.0;
+/// The most pixels a case may have off by more than 8 steps.
 pub const OVER8_LIMIT: usize = 32;
 /// A speckle: a pixel off from all 8 neighbours by more than this many steps where the exact
 /// image is smooth (its 3 x 3 neighbourhood within `SMOOTH` steps of its centre).
 pub const SPECKLE: f64 = 64.0;
+/// See `SPECKLE`.
 pub const SMOOTH: f64 = 32.0;
 /// A black hole: a pixel below 1 step in every channel, fully covered in the frame and in the
 /// exact image, where the exact colour reaches at least this many steps.
@@ -24,23 +26,31 @@ pub const HOLE: f64 = 8.0;
 /// What one stiff scene measured.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
+    /// The case's file stem.
     pub name: String,
     /// Pixels either image covers.
     pub pixels: usize,
+    /// Non-finite pixels of the float frame.
     pub nonfinite: usize,
+    /// Speckles (see [`SPECKLE`]).
     pub speckles: usize,
+    /// Black holes (see [`HOLE`]).
     pub holes: usize,
     /// The 8-bit frame: mean and largest per-pixel error (the largest channel), in steps, and
     /// the count of pixels off by more than 8 steps.
     pub mean: f64,
+    /// See `mean`.
     pub max: f64,
+    /// See `mean`.
     pub over8: usize,
     /// The float frame's mean and largest error, in steps.
     pub mean_f32: f64,
+    /// See `mean_f32`.
     pub max_f32: f64,
 }
 
 impl Outcome {
+    /// Whether every bound holds.
     pub fn passed(&self) -> bool {
         self.nonfinite == 0 && self.speckles == 0 && self.holes == 0 && self.mean <= MEAN_LIMIT && self.over8 <= OVER8_LIMIT
     }
@@ -158,8 +168,11 @@ pub fn table(outcomes: &[(Outcome, bool)]) -> String {
 /// A stiff scene file, and whether it is ill-posed by nature (measured and shown, not held to
 /// the bounds).
 pub struct Case {
+    /// The file's stem.
     pub name: String,
+    /// The scene.
     pub scene: Scene,
+    /// Ill-posed by nature (shown, not held to the bounds).
     pub ill_posed: bool,
 }
 

@@ -9,14 +9,17 @@ use gpu_allocator::MemoryLocation;
 use super::{Commands, Device};
 use crate::error::{Result, VkResultExt};
 
+/// A buffer and its memory (host-visible and mapped, or device-local).
 pub struct Buffer {
     pub(crate) raw: vk::Buffer,
     allocation: Option<Allocation>,
+    /// Bytes.
     pub size: u64,
     device: Arc<Device>,
 }
 
 impl Buffer {
+    /// A buffer of `size` bytes for `usage` in memory at `location` (mapped where the host sees it).
     pub fn new(
         device: &Arc<Device>,
         name: &str,
@@ -114,6 +117,7 @@ impl Buffer {
         &mut allocation.mapped_slice_mut().expect("buffer is not host-visible")[..size]
     }
 
+    /// Binding info for `range` bytes from `offset`.
     pub fn descriptor(&self, offset: u64, range: u64) -> vk::DescriptorBufferInfo {
         vk::DescriptorBufferInfo { buffer: self.raw, offset, range }
     }

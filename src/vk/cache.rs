@@ -11,6 +11,7 @@ use ash::vk;
 use super::Device;
 use crate::error::{Result, VkResultExt};
 
+/// A `VkPipelineCache`: vkshade's own (made from saved data where its header matches the device), or the caller's, borrowed.
 pub struct PipelineCache {
     pub(crate) raw: vk::PipelineCache,
     /// Whether vkshade created it (and destroys it).

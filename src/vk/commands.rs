@@ -24,6 +24,7 @@ pub struct Commands {
 }
 
 impl Commands {
+    /// A pool with one primary buffer and a fence, the buffer recording.
     pub fn new(device: &Arc<Device>) -> Result<Self> {
         let info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(device.queue_family)
@@ -153,6 +154,7 @@ impl Timestamps {
         Ok(Some(Timestamps { pool, period_ns, device: Arc::clone(device) }))
     }
 
+    /// Records the reset of both queries.
     pub fn reset(&self, commands: &Commands) {
         // SAFETY: recording, outside a render pass.
         unsafe { self.device.raw.cmd_reset_query_pool(commands.buffer, self.pool, 0, 2) };

@@ -7,6 +7,7 @@ use ash::vk;
 use super::{Buffer, Device, Texture};
 use crate::error::{Result, VkResultExt};
 
+/// A descriptor set layout: binding i of `types[i]`, for the given stages.
 pub struct DescriptorSetLayout {
     pub(crate) raw: vk::DescriptorSetLayout,
     pub(crate) types: Vec<vk::DescriptorType>,
@@ -49,6 +50,7 @@ pub struct DescriptorPool {
 }
 
 impl DescriptorPool {
+    /// A pool with `count` sets of `layout`, allocated.
     pub fn new(device: &Arc<Device>, layout: &DescriptorSetLayout, count: u32) -> Result<Self> {
         let count = count.max(1);
         let sizes: Vec<_> = layout

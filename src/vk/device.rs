@@ -18,10 +18,15 @@ use crate::error::{Error, Result, VkResultExt};
 /// What kind of device answered, in order of preference.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum DeviceKind {
+    /// A discrete GPU.
     Discrete,
+    /// An integrated GPU.
     Integrated,
+    /// A virtual GPU.
     Virtual,
+    /// A CPU implementation (lavapipe, SwiftShader).
     Cpu,
+    /// Anything else.
     Other,
 }
 
@@ -167,6 +172,7 @@ impl Device {
         &self.name
     }
 
+    /// What kind of device it is.
     pub fn kind(&self) -> DeviceKind {
         self.kind
     }
@@ -176,6 +182,7 @@ impl Device {
         self.instance.log()
     }
 
+    /// Whether the validation layer is on (vkshade's own instance only).
     pub fn validated(&self) -> bool {
         self.instance.validated()
     }
@@ -209,6 +216,7 @@ impl Device {
         limits.framebuffer_color_sample_counts & limits.framebuffer_depth_sample_counts
     }
 
+    /// The alignment of a uniform buffer's offset in a descriptor.
     pub fn min_uniform_offset_alignment(&self) -> u64 {
         self.properties.limits.min_uniform_buffer_offset_alignment.max(1)
     }
@@ -297,6 +305,7 @@ impl Device {
         properties.ok().map(|p| p.max_resource_size).filter(|&size| size > 0)
     }
 
+    /// The largest 2D image side.
     pub fn max_image_dimension(&self) -> u32 {
         self.properties.limits.max_image_dimension2_d
     }

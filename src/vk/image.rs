@@ -9,16 +9,20 @@ use gpu_allocator::MemoryLocation;
 use super::Device;
 use crate::error::{Result, VkResultExt};
 
+/// A 2D image with its view and memory.
 pub struct Image {
     pub(crate) view: vk::ImageView,
     pub(crate) raw: vk::Image,
     allocation: Option<Allocation>,
+    /// Its format.
     pub format: vk::Format,
+    /// Its size.
     pub extent: vk::Extent2D,
     device: Arc<Device>,
 }
 
 impl Image {
+    /// An optimally tiled, device-local image of `samples` samples for `usage`.
     pub fn new(
         device: &Arc<Device>,
         name: &str,

@@ -56,6 +56,7 @@ pub struct Instance {
 }
 
 impl Instance {
+    /// vkshade's own instance (Vulkan 1.1), with the validation layer as `validation` says.
     pub fn new(validation: Validation) -> Result<Self> {
         // SAFETY: loading the system's Vulkan loader runs its initialisers; nothing else holds it.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| {

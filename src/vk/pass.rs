@@ -13,8 +13,10 @@ use ash::vk;
 use super::{Device, Image};
 use crate::error::{Result, VkResultExt};
 
+/// vkshade's offscreen render pass.
 pub struct RenderPass {
     pub(crate) raw: vk::RenderPass,
+    /// Its sample count.
     pub samples: vk::SampleCountFlags,
     device: Arc<Device>,
 }
@@ -117,8 +119,10 @@ impl Drop for RenderPass {
     }
 }
 
+/// A framebuffer of the offscreen pass.
 pub struct Framebuffer {
     pub(crate) raw: vk::Framebuffer,
+    /// Its size.
     pub extent: vk::Extent2D,
     device: Arc<Device>,
 }

@@ -10,12 +10,14 @@ use ash::vk;
 use super::{DescriptorSetLayout, Device, PipelineCache};
 use crate::error::{Result, VkResultExt};
 
+/// A pipeline layout of some descriptor set layouts (no push constants).
 pub struct PipelineLayout {
     pub(crate) raw: vk::PipelineLayout,
     device: Arc<Device>,
 }
 
 impl PipelineLayout {
+    /// The layout of `set_layouts`, set 0 first.
     pub fn new(device: &Arc<Device>, set_layouts: &[&DescriptorSetLayout]) -> Result<Self> {
         let raw_layouts: Vec<_> = set_layouts.iter().map(|l| l.raw).collect();
         let info = vk::PipelineLayoutCreateInfo::default().set_layouts(&raw_layouts);
@@ -91,12 +93,17 @@ pub enum Rendering {
 pub struct GraphicsPipelineDesc<'a> {
     /// Where it draws, and at how many samples.
     pub rendering: Rendering,
+    /// Samples per pixel.
     pub samples: vk::SampleCountFlags,
+    /// The vertex stage's SPIR-V.
     pub vertex: &'a [u32],
+    /// The geometry stage's, if any.
     pub geometry: Option<&'a [u32]>,
+    /// The fragment stage's.
     pub fragment: &'a [u32],
     /// Values of constant_id 0, 1, ... shared by all stages.
     pub specialization: &'a [u32],
+    /// The stride of binding 0.
     pub vertex_stride: u32,
     /// The stride of binding 1, the vertex colours at location 2 (0: one colour for all).
     pub colour_stride: u32,
@@ -104,18 +111,21 @@ pub struct GraphicsPipelineDesc<'a> {
     pub tex_coords: bool,
     /// (location, format, offset) of each vertex attribute in binding 0.
     pub attributes: &'a [(u32, vk::Format, u32)],
+    /// Cull back faces (counter-clockwise is front).
     pub cull_back_faces: bool,
     /// The depth test, where the pass has a depth attachment. Reversed Z: depth 1 at the near
     /// plane, 0 at the far one; nearer is greater.
     pub depth_compare: Option<vk::CompareOp>,
 }
 
+/// A graphics pipeline.
 pub struct GraphicsPipeline {
     pub(crate) raw: vk::Pipeline,
     device: Arc<Device>,
 }
 
 impl GraphicsPipeline {
+    /// A graphics pipeline of `desc`, through `cache` where given.
     pub fn new(
         device: &Arc<Device>,
         layout: &PipelineLayout,
@@ -215,12 +225,14 @@ impl Drop for GraphicsPipeline {
     }
 }
 
+/// A compute pipeline.
 pub struct ComputePipeline {
     pub(crate) raw: vk::Pipeline,
     device: Arc<Device>,
 }
 
 impl ComputePipeline {
+    /// The compute pipeline of `code` (entry point `main`).
     pub fn new(device: &Arc<Device>, layout: &PipelineLayout, code: &[u32]) -> Result<Self> {
         let module = ShaderModule::new(device, code)?;
         let stage = vk::PipelineShaderStageCreateInfo::default()

@@ -13,13 +13,17 @@ use crate::error::{Result, VkResultExt};
 /// How a texture is sampled (Vulkan's terms).
 #[derive(Clone, Copy, Debug)]
 pub struct SamplerDesc {
+    /// Magnification filter.
     pub mag: vk::Filter,
+    /// Minification filter.
     pub min: vk::Filter,
     /// None: level 0 only.
     pub mipmap: Option<vk::SamplerMipmapMode>,
+    /// Address mode in u and v.
     pub address: [vk::SamplerAddressMode; 2],
 }
 
+/// A sampled RGBA8 sRGB image with its mips, view and sampler.
 pub struct Texture {
     pub(crate) sampler: vk::Sampler,
     pub(crate) view: vk::ImageView,

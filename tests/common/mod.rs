@@ -17,17 +17,17 @@ const LAVAPIPE_ICD: &str = "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json";
 /// A renderer with the Khronos validation layer required. Where no Vulkan device exists this
 /// says so and returns None (the test then skips), except under CI, where it fails.
 pub fn renderer() -> Option<Renderer> {
-    renderer_with(Options { validation: Validation::Required, ..Default::default() })
+    renderer_with(Options::default().with_validation(Validation::Required))
 }
 
 /// The uniform-driven uber pipeline, with the validation layer required.
 pub fn uber_renderer() -> Option<Renderer> {
-    renderer_with(Options { validation: Validation::Required, uber: true, ..Default::default() })
+    renderer_with(Options::default().with_validation(Validation::Required).with_uber(true))
 }
 
 /// A renderer with the validation layer required and a memory budget of `bytes`.
 pub fn renderer_with_budget(bytes: u64) -> Option<Renderer> {
-    renderer_with(Options { validation: Validation::Required, memory_budget: Some(bytes), ..Default::default() })
+    renderer_with(Options::default().with_validation(Validation::Required).with_memory_budget(Some(bytes)))
 }
 
 fn renderer_with(options: Options) -> Option<Renderer> {
