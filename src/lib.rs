@@ -1,11 +1,26 @@
 #![deny(missing_docs)]
 //! vkshade: the classic local lighting and shading model of a computer-graphics lecture
 //! (Phong, Blinn-Phong, point / directional / spot lights, the OpenGL material table), rendered
-//! offscreen with explicit Vulkan and checked against an f64 twin of the same equations.
+//! with explicit Vulkan and checked against an f64 twin of the same equations.
+//!
+//! # Three ways to use it
+//!
+//! **The command line**: `vkshade render scene.toml -o frame.png` (the scene format is
+//! `SCENE_FORMAT.md`; batches, sequences, studies and sheets are the CLI's other commands).
+//!
+//! **Render to memory**: vkshade makes its own device, render pass and readback, and hands
+//! back a [`Frame`] of bytes (`examples/render_to_memory.rs`).
 //!
 //! ```no_run
-//! let scene = vkshade::scene::from_path("scenes/spot_inner_outer.toml".as_ref())?;
-//! let mut renderer = vkshade::Renderer::new(Default::default())?;
+//! use vkshade::glam::DVec3;
+//! use vkshade::scene::{materials, Camera, Light, LightKind, MeshSource, Object, Scene};
+//!
+//! let mut scene = Scene::new(Camera::look_at(DVec3::new(0.0, 0.0, 4.0), DVec3::ZERO));
+//! scene.lights.push(Light::new(LightKind::Point { position: DVec3::new(2.0, 2.0, 3.0) }));
+//! scene.objects.push(Object::new(MeshSource::Sphere, materials::classic("gold").unwrap()));
+//! scene.validate()?; // a scene built in code keeps the file format's rules
+//!
+//! let mut renderer = vkshade::Renderer::new(vkshade::Options::default())?;
 //! let frame = renderer.render(&scene)?;
 //! frame.save("frame.png".as_ref())?;
 //!
@@ -15,6 +30,48 @@
 //! println!("median {:?}, compile {:?}, {} non-finite", timing.median(), timing.compile, frame.non_finite());
 //! # Ok::<(), vkshade::Error>(())
 //! ```
+//!
+//! **Record into your own frame**: on your instance, device, queue and (optionally) allocator
+//! ([`Renderer::from_raw`] with a [`RawVulkan`]), [`Renderer::prepare_for`] a scene for your
+//! [`Target`] (your render pass and subpass, or dynamic rendering; formats, samples, frames in
+//! flight), then per frame [`Drawable::update`] the uniforms of one frame in flight and
+//! [`Drawable::record`] the draws into your command buffer, inside your pass: no submission, no
+//! wait, no allocation (`examples/embed_ash.rs`, `examples/turntable.rs`).
+//!
+//! ```no_run
+//! # fn frame(instance: ash::Instance, physical: ash::vk::PhysicalDevice, device: ash::Device,
+//! #          family: u32, queue: ash::vk::Queue, render_pass: ash::vk::RenderPass,
+//! #          cmd: ash::vk::CommandBuffer, area: ash::vk::Rect2D, mut scene: vkshade::Scene) -> vkshade::Result<()> {
+//! use vkshade::ash::vk;
+//! use vkshade::{RawVulkan, Renderer, Target};
+//!
+//! let raw = RawVulkan::new(instance, vk::API_VERSION_1_1, physical, device, family, queue);
+//! // SAFETY: the handles are valid and outlive the renderer; nothing else submits to `queue`
+//! // while prepare_for uploads.
+//! let mut renderer = unsafe { Renderer::from_raw(raw, vkshade::Options::default())? };
+//! let target = Target::render_pass(render_pass, 0, vk::Format::B8G8R8A8_SRGB)
+//!     .with_depth(vk::Format::D32_SFLOAT) // cleared to 0.0: vkshade's depth is reversed
+//!     .with_frames_in_flight(2);
+//! let mut drawable = renderer.prepare_for(&scene, &target)?;
+//! // Each frame, after waiting for the fence of the frame that last used `slot`:
+//! let slot = 0;
+//! scene.camera.eye.x += 0.1;
+//! drawable.update(slot, &scene)?;
+//! // SAFETY: `cmd` is recording inside subpass 0 of `render_pass`; `drawable` outlives it.
+//! unsafe { drawable.record(cmd, slot, area) };
+//! # Ok(()) }
+//! ```
+//!
+//! `docs/engine.md` is the contract for this third way: what vkshade needs of your device
+//! (Vulkan 1.1, a graphics queue; `geometryShader` and `dynamicRendering` where enabled), the
+//! synchronisation rules, the descriptor and vertex layouts, the std140 blocks byte by byte
+//! ([`render::gpu`]), the specialisation constants, and `glsl/lighting.glsl` as an include for
+//! your own shaders ([`vk::shaders::LIGHTING_GLSL`]).
+//!
+//! The library prints nothing (it logs through the `log` crate), reads no environment
+//! variable, and runs without the validation layer unless [`Options::validation`] asks.
+//!
+//! # Inside
 //!
 //! Data flows one way: `scene` (validated plain data) → `render::Plan` (what this scene needs)
 //! → `vk` (explicit Vulkan) → [`Frame`]. `lighting` is the f64 twin of `glsl/lighting.glsl`;

@@ -184,6 +184,137 @@ impl Drop for App {
     }
 }
 
+const COLOUR: vk::Format = vk::Format::R8G8B8A8_UNORM;
+const DEPTH: vk::Format = vk::Format::D32_SFLOAT;
+
+impl App {
+    /// Records `frames` frames of `width` x `height` into the application's own images with
+    /// dynamic rendering (colour cleared to transparent black, depth to 0), `record(cmd, frame)`
+    /// inside each, submits them together, waits, and returns each frame's RGBA8 pixels.
+    /// Memory comes from `renderer`'s allocator; everything is destroyed before it returns.
+    fn draw_frames(&self, renderer: &Renderer, (width, height): (u32, u32), frames: usize, record: impl Fn(vk::CommandBuffer, usize)) -> Vec<Vec<u8>> {
+        let device = &self.device;
+        let allocator = renderer.device().allocator_handle();
+        let extent = vk::Extent3D { width, height, depth: 1 };
+        let mut allocations = Vec::new();
+        let mut bind = |requirements, location, linear| {
+            let desc = AllocationCreateDesc { name: "app", requirements, location, linear, allocation_scheme: AllocationScheme::GpuAllocatorManaged };
+            let allocation = allocator.lock().unwrap().allocate(&desc).unwrap();
+            let place = unsafe { (allocation.memory(), allocation.offset()) };
+            allocations.push(allocation);
+            place
+        };
+        let mut images = Vec::new();
+        let mut image = |format, usage, aspect| {
+            let info = vk::ImageCreateInfo::default()
+                .image_type(vk::ImageType::TYPE_2D)
+                .format(format)
+                .extent(extent)
+                .mip_levels(1)
+                .array_layers(1)
+                .samples(vk::SampleCountFlags::TYPE_1)
+                .usage(usage);
+            let image = unsafe { device.create_image(&info, None) }.unwrap();
+            let (memory, offset) = bind(unsafe { device.get_image_memory_requirements(image) }, MemoryLocation::GpuOnly, false);
+            unsafe { device.bind_image_memory(image, memory, offset) }.unwrap();
+            let range = vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 };
+            let view = vk::ImageViewCreateInfo::default().image(image).view_type(vk::ImageViewType::TYPE_2D).format(format).subresource_range(range);
+            let view = unsafe { device.create_image_view(&view, None) }.unwrap();
+            images.push((image, view));
+            (image, view, range)
+        };
+        let colour_usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+        let targets: Vec<_> = (0..frames)
+            .map(|_| (image(COLOUR, colour_usage, vk::ImageAspectFlags::COLOR), image(DEPTH, vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT, vk::ImageAspectFlags::DEPTH)))
+            .collect();
+        let size = width as u64 * height as u64 * 4;
+        let buffers: Vec<_> = (0..frames)
+            .map(|_| {
+                let buffer = unsafe { device.create_buffer(&vk::BufferCreateInfo::default().size(size).usage(vk::BufferUsageFlags::TRANSFER_DST), None) }.unwrap();
+                let (memory, offset) = bind(unsafe { device.get_buffer_memory_requirements(buffer) }, MemoryLocation::GpuToCpu, true);
+                unsafe { device.bind_buffer_memory(buffer, memory, offset) }.unwrap();
+                buffer
+            })
+            .collect();
+        let pool = unsafe { device.create_command_pool(&vk::CommandPoolCreateInfo::default().queue_family_index(self.family), None) }.unwrap();
+        let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(frames as u32);
+        let commands = unsafe { device.allocate_command_buffers(&alloc) }.unwrap();
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width, height } };
+        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
+        for (frame, &cmd) in commands.iter().enumerate() {
+            let ((colour, colour_view, range), (depth, depth_view, depth_range)) = targets[frame];
+            let barrier = |image, range, (old, new), (src_stage, src), (dst_stage, dst)| {
+                vk::ImageMemoryBarrier2::default()
+                    .image(image)
+                    .subresource_range(range)
+                    .old_layout(old)
+                    .new_layout(new)
+                    .src_stage_mask(src_stage)
+                    .src_access_mask(src)
+                    .dst_stage_mask(dst_stage)
+                    .dst_access_mask(dst)
+            };
+            let depth_access = A::DEPTH_STENCIL_ATTACHMENT_WRITE | A::DEPTH_STENCIL_ATTACHMENT_READ;
+            let before = [
+                barrier(colour, range, (L::UNDEFINED, L::COLOR_ATTACHMENT_OPTIMAL), (P::NONE, A::NONE), (P::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE)),
+                barrier(depth, depth_range, (L::UNDEFINED, L::DEPTH_ATTACHMENT_OPTIMAL), (P::NONE, A::NONE), (P::EARLY_FRAGMENT_TESTS | P::LATE_FRAGMENT_TESTS, depth_access)),
+            ];
+            let after = [barrier(colour, range, (L::COLOR_ATTACHMENT_OPTIMAL, L::TRANSFER_SRC_OPTIMAL), (P::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE), (P::COPY, A::TRANSFER_READ))];
+            let colour_attachment = [vk::RenderingAttachmentInfo::default()
+                .image_view(colour_view)
+                .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
+                .load_op(vk::AttachmentLoadOp::CLEAR)
+                .store_op(vk::AttachmentStoreOp::STORE)
+                .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: [0.0; 4] } })];
+            let depth_attachment = vk::RenderingAttachmentInfo::default()
+                .image_view(depth_view)
+                .image_layout(L::DEPTH_ATTACHMENT_OPTIMAL)
+                .load_op(vk::AttachmentLoadOp::CLEAR)
+                .store_op(vk::AttachmentStoreOp::DONT_CARE)
+                .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
+            let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colour_attachment).depth_attachment(&depth_attachment);
+            let layers = vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 };
+            let region = vk::BufferImageCopy::default().image_subresource(layers).image_extent(extent);
+            let to_host = [vk::MemoryBarrier2::default().src_stage_mask(P::COPY).src_access_mask(A::TRANSFER_WRITE).dst_stage_mask(P::HOST).dst_access_mask(A::HOST_READ)];
+            unsafe {
+                device.begin_command_buffer(cmd, &vk::CommandBufferBeginInfo::default()).unwrap();
+                device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&before));
+                device.cmd_begin_rendering(cmd, &rendering);
+                record(cmd, frame);
+                device.cmd_end_rendering(cmd);
+                device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&after));
+                device.cmd_copy_image_to_buffer(cmd, colour, L::TRANSFER_SRC_OPTIMAL, buffers[frame], &[region]);
+                device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
+                device.end_command_buffer(cmd).unwrap();
+            }
+        }
+        let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }.unwrap();
+        renderer.device().submit(&[vk::SubmitInfo::default().command_buffers(&commands)], fence).unwrap();
+        unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.unwrap();
+        let pixels = (0..frames).map(|frame| allocations[2 * frames + frame].mapped_slice().unwrap().to_vec()).collect();
+        unsafe {
+            device.destroy_fence(fence, None);
+            device.destroy_command_pool(pool, None);
+            for (image, view) in images {
+                device.destroy_image_view(view, None);
+                device.destroy_image(image, None);
+            }
+            for buffer in buffers {
+                device.destroy_buffer(buffer, None);
+            }
+        }
+        for allocation in allocations {
+            allocator.lock().unwrap().free(allocation).unwrap();
+        }
+        pixels
+    }
+
+    fn assert_validation_clean(&self) {
+        let messages = self.messages.lock().unwrap().clone();
+        assert!(messages.is_empty(), "validation: {messages:#?}");
+    }
+}
+
 /// Written from the crate's documentation: `Renderer::from_raw` on the application's device,
 /// `prepare_for` a `Target::dynamic` with two frames in flight, `update` of frame 1 while frame
 /// 0 is recorded, `record` inside `vkCmdBeginRendering`, both frames in one submission.
@@ -197,138 +328,156 @@ fn an_ash_program_records_two_frames_in_flight_into_dynamic_rendering() {
     moved.camera.eye += DVec3::new(1.5, 0.5, 0.0);
     let second = reference.render(&moved).unwrap();
 
-    // SAFETY: the app's handles outlive the renderer (dropped at the end of this block).
+    // SAFETY: the app's handles outlive the renderer (dropped before the app).
     let mut renderer = unsafe { Renderer::from_raw(app.raw().with_features(false, true), Default::default()) }.unwrap();
-    let format = vk::Format::R8G8B8A8_UNORM;
-    let target = Target::dynamic(format).with_depth(vk::Format::D32_SFLOAT).with_frames_in_flight(2);
+    let target = Target::dynamic(COLOUR).with_depth(DEPTH).with_frames_in_flight(2);
     let mut drawable = renderer.prepare_for(&scene, &target).unwrap();
     drawable.update(1, &moved).unwrap();
-
-    let (width, height) = (first.width, first.height);
-    let device = &app.device;
-    let allocator = renderer.device().allocator_handle();
-    let extent = vk::Extent3D { width, height, depth: 1 };
-    let mut allocations = Vec::new();
-    let mut allocate = |requirements, location, linear| {
-        let desc = AllocationCreateDesc { name: "app", requirements, location, linear, allocation_scheme: AllocationScheme::GpuAllocatorManaged };
-        let allocation = allocator.lock().unwrap().allocate(&desc).unwrap();
-        let (memory, offset) = unsafe { (allocation.memory(), allocation.offset()) };
-        allocations.push(allocation);
-        (memory, offset)
-    };
-    let mut image = |format, usage, aspect| {
-        let info = vk::ImageCreateInfo::default()
-            .image_type(vk::ImageType::TYPE_2D)
-            .format(format)
-            .extent(extent)
-            .mip_levels(1)
-            .array_layers(1)
-            .samples(vk::SampleCountFlags::TYPE_1)
-            .usage(usage);
-        let image = unsafe { device.create_image(&info, None) }.unwrap();
-        let (memory, offset) = allocate(unsafe { device.get_image_memory_requirements(image) }, MemoryLocation::GpuOnly, false);
-        unsafe { device.bind_image_memory(image, memory, offset) }.unwrap();
-        let range = vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 };
-        let view = vk::ImageViewCreateInfo::default().image(image).view_type(vk::ImageViewType::TYPE_2D).format(format).subresource_range(range);
-        (image, unsafe { device.create_image_view(&view, None) }.unwrap(), range)
-    };
-    let colour_usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
-    let frames: Vec<_> = (0..2)
-        .map(|_| (image(format, colour_usage, vk::ImageAspectFlags::COLOR), image(vk::Format::D32_SFLOAT, vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT, vk::ImageAspectFlags::DEPTH)))
-        .collect();
-    let size = width as u64 * height as u64 * 4;
-    let buffers: Vec<_> = (0..2)
-        .map(|_| {
-            let buffer = unsafe { device.create_buffer(&vk::BufferCreateInfo::default().size(size).usage(vk::BufferUsageFlags::TRANSFER_DST), None) }.unwrap();
-            let (memory, offset) = allocate(unsafe { device.get_buffer_memory_requirements(buffer) }, MemoryLocation::GpuToCpu, true);
-            unsafe { device.bind_buffer_memory(buffer, memory, offset) }.unwrap();
-            buffer
-        })
-        .collect();
-    let pool = unsafe { device.create_command_pool(&vk::CommandPoolCreateInfo::default().queue_family_index(app.family), None) }.unwrap();
-    let alloc = vk::CommandBufferAllocateInfo::default().command_pool(pool).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(2);
-    let commands = unsafe { device.allocate_command_buffers(&alloc) }.unwrap();
-    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width, height } };
-    for (frame, &cmd) in commands.iter().enumerate() {
-        let ((colour, colour_view, range), (_, depth_view, depth_range)) = frames[frame];
-        let barrier = |image, range, old, new, src_stage, src, dst_stage, dst| {
-            vk::ImageMemoryBarrier2::default()
-                .image(image)
-                .subresource_range(range)
-                .old_layout(old)
-                .new_layout(new)
-                .src_stage_mask(src_stage)
-                .src_access_mask(src)
-                .dst_stage_mask(dst_stage)
-                .dst_access_mask(dst)
-        };
-        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
-        let before = [
-            barrier(colour, range, L::UNDEFINED, L::COLOR_ATTACHMENT_OPTIMAL, P::NONE, A::NONE, P::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE),
-            barrier(frames[frame].1 .0, depth_range, L::UNDEFINED, L::DEPTH_ATTACHMENT_OPTIMAL, P::NONE, A::NONE, P::EARLY_FRAGMENT_TESTS | P::LATE_FRAGMENT_TESTS, A::DEPTH_STENCIL_ATTACHMENT_WRITE | A::DEPTH_STENCIL_ATTACHMENT_READ),
-        ];
-        let after = [barrier(colour, range, L::COLOR_ATTACHMENT_OPTIMAL, L::TRANSFER_SRC_OPTIMAL, P::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE, P::COPY, A::TRANSFER_READ)];
-        let colour_attachment = [vk::RenderingAttachmentInfo::default()
-            .image_view(colour_view)
-            .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: [0.0, 0.0, 0.0, 0.0] } })];
-        let depth_attachment = vk::RenderingAttachmentInfo::default()
-            .image_view(depth_view)
-            .image_layout(L::DEPTH_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::DONT_CARE)
-            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
-        let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colour_attachment).depth_attachment(&depth_attachment);
-        let layers = vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 };
-        let region = vk::BufferImageCopy::default().image_subresource(layers).image_extent(extent);
-        let to_host = [vk::MemoryBarrier2::default().src_stage_mask(P::COPY).src_access_mask(A::TRANSFER_WRITE).dst_stage_mask(P::HOST).dst_access_mask(A::HOST_READ)];
-        unsafe {
-            device.begin_command_buffer(cmd, &vk::CommandBufferBeginInfo::default()).unwrap();
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&before));
-            device.cmd_begin_rendering(cmd, &rendering);
-            drawable.record(cmd, frame, area);
-            device.cmd_end_rendering(cmd);
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&after));
-            device.cmd_copy_image_to_buffer(cmd, colour, L::TRANSFER_SRC_OPTIMAL, buffers[frame], &[region]);
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
-            device.end_command_buffer(cmd).unwrap();
-        }
-    }
-    let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }.unwrap();
-    renderer.device().submit(&[vk::SubmitInfo::default().command_buffers(&commands)], fence).unwrap();
-    unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.unwrap();
-
-    for (frame, expected) in [&first, &second].into_iter().enumerate() {
-        let pixels = allocations[2 * 2 + frame].mapped_slice().unwrap();
+    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width: first.width, height: first.height } };
+    // SAFETY: recording, inside dynamic rendering of the target's formats; the drawable outlives the frames.
+    let frames = app.draw_frames(&renderer, (first.width, first.height), 2, |cmd, frame| unsafe { drawable.record(cmd, frame, area) });
+    for (frame, (expected, pixels)) in [&first, &second].into_iter().zip(&frames).enumerate() {
         let (worst, lit) = lit_difference(expected, pixels, [0; 4]);
         assert!(lit > 10_000, "frame {frame}: {lit} lit pixels");
         assert_eq!(worst, 0, "frame {frame} differs from the library's render by up to {worst} steps");
     }
-    let messages = app.messages.lock().unwrap().clone();
-    assert!(messages.is_empty(), "validation: {messages:#?}");
-
     drop(drawable);
-    unsafe {
-        device.destroy_fence(fence, None);
-        device.destroy_command_pool(pool, None);
-        for ((colour, colour_view, _), (depth, depth_view, _)) in frames {
-            device.destroy_image_view(colour_view, None);
-            device.destroy_image_view(depth_view, None);
-            device.destroy_image(colour, None);
-            device.destroy_image(depth, None);
+    drop(renderer);
+    app.assert_validation_clean();
+}
+
+/// docs/engine.md's own fragment stage: lighting.glsl included by an engine's shader, made into
+/// a pipeline of the engine's with vkshade's set layout and an object's specialisation, drawing
+/// the engine's copy of the object's mesh with the object's descriptor set.
+#[test]
+fn an_engines_own_shader_includes_lighting_glsl_and_shades_with_vkshades_uniforms() {
+    mod shaders {
+        include!(concat!(env!("OUT_DIR"), "/example_shaders.rs"));
+    }
+    let Some(mut reference) = common::renderer() else { return };
+    let app = App::new();
+    let scene = common::scene(
+        "format = 1\n[output]\nwidth = 160\nheight = 120\n[camera]\neye = [0.0, 0.5, 3.0]\ntarget = [0.0, 0.0, 0.0]\n\
+         [[lights]]\ntype = \"point\"\nposition = [2.0, 2.0, 3.0]\n[[objects]]\nmesh = \"sphere\"\nsegments = 48\nmaterial = \"pearl\"\n",
+    );
+    let expected = reference.render(&scene).unwrap();
+    // SAFETY: as above.
+    let mut renderer = unsafe { Renderer::from_raw(app.raw().with_features(false, true), Default::default()) }.unwrap();
+    let drawable = renderer.prepare_for(&scene, &Target::dynamic(COLOUR).with_depth(DEPTH)).unwrap();
+    let device = &app.device;
+
+    // The engine's pipeline: vkshade's vertex stage, its own fragment stage, vkshade's layout.
+    let module = |code: &[u32]| unsafe { device.create_shader_module(&vk::ShaderModuleCreateInfo::default().code(code), None) }.unwrap();
+    let (vertex, fragment) = (module(vkshade::vk::shaders::PHONG_VERT), module(shaders::STRIPES_FRAG));
+    let mut constants = drawable.plan.specialization(0);
+    constants[11] = 1; // VERTEX_COLOUR: gSurface counts
+    let entries: Vec<_> = (0..12).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
+    let data: Vec<u8> = constants.iter().flat_map(|c| c.to_ne_bytes()).collect();
+    let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(&data);
+    let stages = [
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vertex).name(c"main").specialization_info(&specialization),
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fragment).name(c"main").specialization_info(&specialization),
+    ];
+    let bindings = [
+        vk::VertexInputBindingDescription { binding: 0, stride: 24, input_rate: vk::VertexInputRate::VERTEX },
+        vk::VertexInputBindingDescription { binding: 1, stride: 0, input_rate: vk::VertexInputRate::VERTEX },
+    ];
+    let float3 = vk::Format::R32G32B32_SFLOAT;
+    let attributes = [
+        vk::VertexInputAttributeDescription { location: 0, binding: 0, format: float3, offset: 0 },
+        vk::VertexInputAttributeDescription { location: 1, binding: 0, format: float3, offset: 12 },
+        vk::VertexInputAttributeDescription { location: 2, binding: 1, format: float3, offset: 0 },
+    ];
+    let vertex_input = vk::PipelineVertexInputStateCreateInfo::default().vertex_binding_descriptions(&bindings).vertex_attribute_descriptions(&attributes);
+    let assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+    let raster = vk::PipelineRasterizationStateCreateInfo::default().cull_mode(vk::CullModeFlags::BACK).front_face(vk::FrontFace::COUNTER_CLOCKWISE).line_width(1.0);
+    let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let depth = vk::PipelineDepthStencilStateCreateInfo::default().depth_test_enable(true).depth_write_enable(true).depth_compare_op(vk::CompareOp::GREATER);
+    let blend_attachments = [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+    let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+    let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+    let formats = [COLOUR];
+    let mut rendering = vk::PipelineRenderingCreateInfo::default().color_attachment_formats(&formats).depth_attachment_format(DEPTH);
+    let layout = drawable.pipeline_layouts().0;
+    let info = vk::GraphicsPipelineCreateInfo::default()
+        .stages(&stages)
+        .vertex_input_state(&vertex_input)
+        .input_assembly_state(&assembly)
+        .viewport_state(&viewport)
+        .rasterization_state(&raster)
+        .multisample_state(&multisample)
+        .depth_stencil_state(&depth)
+        .color_blend_state(&blend)
+        .dynamic_state(&dynamic)
+        .layout(layout)
+        .push_next(&mut rendering);
+    let pipeline = unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }.unwrap()[0];
+
+    // The engine's own copy of the object's mesh, in host-visible buffers.
+    let mesh = scene.objects[0].mesh();
+    let vertices: Vec<[f32; 6]> = mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| [p[0], p[1], p[2], n[0], n[1], n[2]]).collect();
+    let allocator = renderer.device().allocator_handle();
+    let mut allocations = Vec::new();
+    let mut buffer = |bytes: &[u8], usage| {
+        let buffer = unsafe { device.create_buffer(&vk::BufferCreateInfo::default().size(bytes.len() as u64).usage(usage), None) }.unwrap();
+        let requirements = unsafe { device.get_buffer_memory_requirements(buffer) };
+        let desc = AllocationCreateDesc { name: "mesh", requirements, location: MemoryLocation::CpuToGpu, linear: true, allocation_scheme: AllocationScheme::GpuAllocatorManaged };
+        let mut allocation = allocator.lock().unwrap().allocate(&desc).unwrap();
+        allocation.mapped_slice_mut().unwrap()[..bytes.len()].copy_from_slice(bytes);
+        unsafe { device.bind_buffer_memory(buffer, allocation.memory(), allocation.offset()) }.unwrap();
+        allocations.push(allocation);
+        buffer
+    };
+    let vertex_buffer = buffer(bytemuck::cast_slice(&vertices), vk::BufferUsageFlags::VERTEX_BUFFER);
+    let white = buffer(bytemuck::cast_slice(&[[1.0f32; 3]]), vk::BufferUsageFlags::VERTEX_BUFFER);
+    let index_buffer = buffer(bytemuck::cast_slice(&mesh.indices), vk::BufferUsageFlags::INDEX_BUFFER);
+    let set = drawable.descriptor_set(0, 0);
+    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width: expected.width, height: expected.height } };
+    let frames = app.draw_frames(&renderer, (expected.width, expected.height), 1, |cmd, _| unsafe {
+        let viewport = vk::Viewport { x: 0.0, y: 0.0, width: area.extent.width as f32, height: area.extent.height as f32, min_depth: 0.0, max_depth: 1.0 };
+        device.cmd_set_viewport(cmd, 0, &[viewport]);
+        device.cmd_set_scissor(cmd, 0, &[area]);
+        device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+        device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[set], &[]);
+        device.cmd_bind_vertex_buffers(cmd, 0, &[vertex_buffer, white], &[0, 0]);
+        device.cmd_bind_index_buffer(cmd, index_buffer, 0, vk::IndexType::UINT32);
+        device.cmd_draw_indexed(cmd, mesh.indices.len() as u32, 1, 0, 0, 0);
+    });
+    // Where the stripe is 1 the engine's shading is vkshade's; where it is 0.5 it is darker
+    // (ambient and diffuse halved; the highlight kept).
+    let (mut same, mut darker, mut brighter) = (0, 0, 0);
+    for (got, want) in frames[0].chunks_exact(4).zip(expected_pixels(&expected).chunks_exact(4)) {
+        if want[3] < 255 || got[3] < 255 {
+            continue;
         }
-        for buffer in buffers {
-            device.destroy_buffer(buffer, None);
+        let differences: Vec<i32> = (0..3).map(|c| got[c] as i32 - want[c] as i32).collect();
+        match differences.iter().copied().max().unwrap() {
+            d if d > 1 => brighter += 1,
+            _ if differences.iter().all(|d| d.abs() <= 1) => same += 1,
+            _ => darker += 1,
+        }
+    }
+    assert_eq!(brighter, 0, "{brighter} pixels brighter than vkshade's own shading");
+    assert!(same > 2000 && darker > 2000, "{same} pixels as vkshade shades them, {darker} darker: the stripes did not show");
+    unsafe {
+        device.destroy_pipeline(pipeline, None);
+        device.destroy_shader_module(vertex, None);
+        device.destroy_shader_module(fragment, None);
+        for b in [vertex_buffer, white, index_buffer] {
+            device.destroy_buffer(b, None);
         }
     }
     for allocation in allocations {
         allocator.lock().unwrap().free(allocation).unwrap();
     }
-    drop(allocator);
-    drop(renderer);
-    assert!(app.messages.lock().unwrap().is_empty(), "validation at teardown: {:#?}", app.messages.lock().unwrap());
+    drop((allocator, drawable, renderer));
+    app.assert_validation_clean();
+}
+
+fn expected_pixels(frame: &Frame) -> Vec<u8> {
+    (0..frame.height).flat_map(|y| (0..frame.width).flat_map(move |x| frame.pixel(x, y))).collect()
 }
 
 #[test]

@@ -225,6 +225,13 @@ impl Renderer {
         &self.device
     }
 
+    /// The descriptor set layouts every pipeline is made with: set 0 (binding 0 the
+    /// `SceneBlock`, binding 1 the `ObjectBlock`) and set 1 of the textured pipelines (binding 0
+    /// the base colour texture), for an engine's own pipelines to share (`docs/engine.md`).
+    pub fn descriptor_set_layouts(&self) -> (vk::DescriptorSetLayout, vk::DescriptorSetLayout) {
+        (self.set_layout.raw(), self.texture_layout.raw())
+    }
+
     /// "llvmpipe (LLVM 15.0.6, 256 bits) (CPU)"
     pub fn device_description(&self) -> String {
         format!("{} ({})", self.device.name(), self.device.kind())

@@ -19,6 +19,11 @@ pub struct Buffer {
 }
 
 impl Buffer {
+    /// The Vulkan handle.
+    pub fn raw(&self) -> vk::Buffer {
+        self.raw
+    }
+
     /// A buffer of `size` bytes for `usage` in memory at `location` (mapped where the host sees it).
     pub fn new(
         device: &Arc<Device>,

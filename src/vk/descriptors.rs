@@ -15,6 +15,11 @@ pub struct DescriptorSetLayout {
 }
 
 impl DescriptorSetLayout {
+    /// The Vulkan handle.
+    pub fn raw(&self) -> vk::DescriptorSetLayout {
+        self.raw
+    }
+
     /// One binding per entry, numbered from 0, each a single descriptor.
     pub fn new(device: &Arc<Device>, bindings: &[(vk::DescriptorType, vk::ShaderStageFlags)]) -> Result<Self> {
         let raw_bindings: Vec<_> = bindings

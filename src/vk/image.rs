@@ -22,6 +22,11 @@ pub struct Image {
 }
 
 impl Image {
+    /// The Vulkan image and its view.
+    pub fn raw(&self) -> (vk::Image, vk::ImageView) {
+        (self.raw, self.view)
+    }
+
     /// An optimally tiled, device-local image of `samples` samples for `usage`.
     pub fn new(
         device: &Arc<Device>,

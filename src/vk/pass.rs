@@ -22,6 +22,11 @@ pub struct RenderPass {
 }
 
 impl RenderPass {
+    /// The Vulkan handle.
+    pub fn raw(&self) -> vk::RenderPass {
+        self.raw
+    }
+
     /// `host_read`: the image read back is a linear, host-visible one, left in `GENERAL` for the
     /// host to read in place; otherwise it ends in `TRANSFER_SRC_OPTIMAL` for a copy.
     pub fn offscreen(
@@ -128,6 +133,11 @@ pub struct Framebuffer {
 }
 
 impl Framebuffer {
+    /// The Vulkan handle.
+    pub fn raw(&self) -> vk::Framebuffer {
+        self.raw
+    }
+
     /// `attachments` in the render pass's order: colour, depth if any, then the resolve target
     /// if any.
     pub fn new(device: &Arc<Device>, pass: &RenderPass, attachments: &[&Image]) -> Result<Self> {

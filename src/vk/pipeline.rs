@@ -17,6 +17,11 @@ pub struct PipelineLayout {
 }
 
 impl PipelineLayout {
+    /// The Vulkan handle.
+    pub fn raw(&self) -> vk::PipelineLayout {
+        self.raw
+    }
+
     /// The layout of `set_layouts`, set 0 first.
     pub fn new(device: &Arc<Device>, set_layouts: &[&DescriptorSetLayout]) -> Result<Self> {
         let raw_layouts: Vec<_> = set_layouts.iter().map(|l| l.raw).collect();
@@ -125,6 +130,11 @@ pub struct GraphicsPipeline {
 }
 
 impl GraphicsPipeline {
+    /// The Vulkan handle.
+    pub fn raw(&self) -> vk::Pipeline {
+        self.raw
+    }
+
     /// A graphics pipeline of `desc`, through `cache` where given.
     pub fn new(
         device: &Arc<Device>,
