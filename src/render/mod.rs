@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use ash::vk;
 
@@ -12,8 +12,7 @@ use crate::error::{Error, Result};
 use crate::scene::{Interpolation, Mesh, Scene};
 use budget::MeshKey;
 use crate::vk::{
-    shaders, DescriptorSetLayout, Device, GraphicsPipeline, GraphicsPipelineDesc, PipelineCache, PipelineLayout,
-    RenderPass, Rendering, Validation, ValidationLog,
+    DescriptorSetLayout, Device, GraphicsPipeline, PipelineCache, PipelineLayout, RenderPass, ValidationLog,
 };
 
 mod budget;
@@ -22,12 +21,14 @@ mod drawable;
 mod frame;
 mod geometry;
 pub mod gpu;
+mod options;
 mod plan;
 mod plan_text;
 mod prepared;
 pub mod probe;
 mod target;
 pub mod timing;
+mod variants;
 
 pub use budget::{budget_text, MemoryEstimate};
 pub use frame::{srgb_encode, unorm8, Frame, Pixels};
@@ -35,72 +36,11 @@ pub use crate::output::FileFormat;
 pub use cull::{culled_lights, Bounds, Culled, Reason};
 pub use plan::{ObjectPlan, Plan, Slot};
 pub use drawable::Drawable;
+pub use options::Options;
 pub use prepared::Prepared;
 pub use target::{Target, TargetPass};
 
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
-
-/// How to set up a [`Renderer`]: `Options::default()` and the `with_*` methods (fields may be
-/// added, so it is not built literally outside vkshade).
-#[derive(Clone, Debug, Default)]
-#[non_exhaustive]
-pub struct Options {
-    /// The Khronos validation layer: off unless asked for.
-    pub validation: Validation,
-    /// Draw with the uniform-driven pipeline (the lecture's loop over `uNumLights`), leaving
-    /// nothing out that the specialised plan would: to measure what the plan is worth.
-    pub uber: bool,
-    /// A folder for the pipeline cache (`pipelines-<driver's cache UUID>.bin`): read when the
-    /// renderer starts, written by [`Renderer::save_pipeline_cache`].
-    pub pipeline_cache_dir: Option<PathBuf>,
-    /// The most bytes (host and device together) a scene may take: a larger one is refused by
-    /// [`Renderer::check_memory`] and [`Renderer::prepare`] before anything is allocated.
-    pub memory_budget: Option<u64>,
-    /// How long to wait for a frame before giving up with `Error::Timeout`; None: scaled to the
-    /// frame's work ([`Plan::frame_timeout`]).
-    pub frame_timeout: Option<Duration>,
-    /// The device: its index in enumeration order or part of its name; None: discrete >
-    /// integrated > virtual > CPU.
-    pub device: Option<String>,
-}
-
-impl Options {
-    /// With the validation layer as `validation` says.
-    pub fn with_validation(mut self, validation: Validation) -> Self {
-        self.validation = validation;
-        self
-    }
-
-    /// With the uniform-driven pipeline (`uber`).
-    pub fn with_uber(mut self, uber: bool) -> Self {
-        self.uber = uber;
-        self
-    }
-
-    /// With the pipeline cache kept in `folder`.
-    pub fn with_pipeline_cache_dir(mut self, folder: Option<PathBuf>) -> Self {
-        self.pipeline_cache_dir = folder;
-        self
-    }
-
-    /// With a memory budget of `bytes`.
-    pub fn with_memory_budget(mut self, bytes: Option<u64>) -> Self {
-        self.memory_budget = bytes;
-        self
-    }
-
-    /// With a frame timeout.
-    pub fn with_frame_timeout(mut self, timeout: Option<Duration>) -> Self {
-        self.frame_timeout = timeout;
-        self
-    }
-
-    /// With the device chosen by its index or part of its name.
-    pub fn with_device(mut self, device: Option<String>) -> Self {
-        self.device = device;
-        self
-    }
-}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct PassKey {
@@ -395,91 +335,8 @@ impl Renderer {
         self.pipelines.retain(|key, _| key.target.pass != target.pass);
     }
 
-    /// The pipelines of `plan` for `target` (compiling those not cached), and the drawable.
-    fn drawable(&mut self, scene: &Scene, meshes: Vec<Arc<Mesh>>, plan: Plan, target: Target) -> Result<Drawable> {
-        let mut compile_time = Duration::ZERO;
-        let mut pipelines = Vec::with_capacity(plan.objects.len());
-        for (index, object) in plan.objects.iter().enumerate() {
-            let key = PipelineKey {
-                target: target.pipeline_key(),
-                interpolation: plan.interpolation,
-                specialization: plan.specialization(index),
-                cull_back_faces: object.cull_back_faces,
-                vertex_colours: object.vertex_colours,
-                textured: object.textured,
-            };
-            let started = Instant::now();
-            let (pipeline, compiled) = self.pipeline(key)?;
-            if compiled {
-                compile_time += started.elapsed();
-            }
-            pipelines.push(pipeline);
-        }
-        let parts = drawable::Parts {
-            device: &self.device,
-            set_layout: &self.set_layout,
-            texture_layout: &self.texture_layout,
-            pipeline_layout: &self.pipeline_layout,
-            textured_layout: &self.textured_layout,
-            pipelines,
-            compile_time,
-            upload_timeout: self.frame_timeout.unwrap_or_else(|| plan.frame_timeout()),
-        };
-        Drawable::new(parts, scene, meshes, plan, target)
-    }
-
     /// Renders one frame of `scene`: [`Renderer::prepare`], then [`Prepared::draw`].
     pub fn render(&mut self, scene: &Scene) -> Result<Frame> {
         self.prepare(scene)?.draw()
-    }
-
-    fn pass(&mut self, key: PassKey) -> Result<Arc<RenderPass>> {
-        if !self.passes.contains_key(&key) {
-            let depth = key.depth.then_some(DEPTH_FORMAT);
-            let pass = RenderPass::offscreen(&self.device, key.format, depth, plan::sample_flag(key.samples), key.host_read)?;
-            self.passes.insert(key, Arc::new(pass));
-        }
-        Ok(Arc::clone(&self.passes[&key]))
-    }
-
-    /// The pipeline for `key`, and whether it had to be created now.
-    fn pipeline(&mut self, key: PipelineKey) -> Result<(Arc<GraphicsPipeline>, bool)> {
-        if let Some(pipeline) = self.pipelines.get(&key) {
-            return Ok((Arc::clone(pipeline), false));
-        }
-        let target = key.target;
-        let (vertex, geometry, fragment) = match key.interpolation {
-            Interpolation::Flat => (shaders::FLAT_VERT, Some(shaders::FLAT_GEOM), shaders::FLAT_FRAG),
-            Interpolation::Gouraud => (shaders::GOURAUD_VERT, None, shaders::GOURAUD_FRAG),
-            Interpolation::Phong if key.textured => (shaders::PHONG_TEXTURED_VERT, None, shaders::PHONG_TEXTURED_FRAG),
-            Interpolation::Phong => (shaders::PHONG_VERT, None, shaders::PHONG_FRAG),
-        };
-        let position = (0, vk::Format::R32G32B32_SFLOAT, 0);
-        let normal = (1, vk::Format::R32G32B32_SFLOAT, 12);
-        let (vertex_stride, attributes): (u32, &[_]) =
-            if key.interpolation == Interpolation::Flat { (12, &[position]) } else { (24, &[position, normal]) };
-        let rendering = match target.pass {
-            TargetPass::RenderPass { render_pass, subpass } => Rendering::Pass(render_pass, subpass),
-            TargetPass::Dynamic => Rendering::Dynamic { color: target.color_format, depth: target.depth_format },
-        };
-        let desc = GraphicsPipelineDesc {
-            rendering,
-            samples: plan::sample_flag(target.samples),
-            vertex,
-            geometry,
-            fragment,
-            specialization: &key.specialization,
-            vertex_stride,
-            // With vertex colours, one per vertex; without, one white for all (stride 0).
-            colour_stride: if key.vertex_colours { 12 } else { 0 },
-            tex_coords: key.textured,
-            attributes,
-            cull_back_faces: key.cull_back_faces,
-            depth_compare: target.depth_format.is_some().then_some(vk::CompareOp::GREATER),
-        };
-        let layout = if key.textured { &self.textured_layout } else { &self.pipeline_layout };
-        let pipeline = Arc::new(GraphicsPipeline::new(&self.device, layout, Some(&self.cache), &desc)?);
-        self.pipelines.insert(key, Arc::clone(&pipeline));
-        Ok((pipeline, true))
     }
 }
