@@ -302,7 +302,37 @@ fn the_callers_vulkan_is_checked_for_what_vkshade_needs() {
         other => panic!("expected a refusal, got {:?}", other.err()),
     }
     drop(renderer);
-    assert!(app.messages.lock().unwrap().is_empty(), "{:#?}", app.messages.lock().unwrap());
+    // The caller's pipeline cache and render pass are used and outlive the renderer: had vkshade
+    // destroyed either, using them below would be a validation error. (lavapipe keeps its
+    // pipelines in Mesa's disk cache, so the VkPipelineCache's data stays its 32-byte header.)
+    let cache = unsafe { app.device.create_pipeline_cache(&vk::PipelineCacheCreateInfo::default(), None) }.unwrap();
+    let pass = render_pass(&app.device);
+    let mut renderer = unsafe { Renderer::from_raw(app.raw().with_pipeline_cache(cache), Default::default()) }.unwrap();
+    drop(renderer.prepare_for(&scene, &Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH)).unwrap());
+    drop(renderer);
+    assert!(unsafe { app.device.get_pipeline_cache_data(cache) }.unwrap().len() >= 32);
+    unsafe {
+        app.device.destroy_pipeline_cache(cache, None);
+        app.device.destroy_render_pass(pass, None);
+    }
+    app.assert_validation_clean();
+}
+
+/// A render pass of one colour and one depth attachment, for pipelines to be made against.
+fn render_pass(device: &vkshade::ash::Device) -> vk::RenderPass {
+    let attachment = |format, layout| {
+        vk::AttachmentDescription::default()
+            .format(format)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .final_layout(layout)
+    };
+    let attachments = [attachment(COLOUR, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL), attachment(DEPTH, vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL)];
+    let colour = [vk::AttachmentReference { attachment: 0, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
+    let depth = vk::AttachmentReference { attachment: 1, layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
+    let subpasses = [vk::SubpassDescription::default().color_attachments(&colour).depth_stencil_attachment(&depth)];
+    unsafe { device.create_render_pass(&vk::RenderPassCreateInfo::default().attachments(&attachments).subpasses(&subpasses), None) }.unwrap()
 }
 
 #[test]
