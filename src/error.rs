@@ -124,6 +124,13 @@ pub enum Error {
         count: usize,
     },
 
+    /// Two images that cannot be compared (their sizes differ).
+    #[error("{message}")]
+    Incomparable {
+        /// Why.
+        message: String,
+    },
+
     /// Encoding an image failed (other than in writing it: that is `Io`).
     #[error("{}: cannot encode the image: {error}", path.display())]
     Image {

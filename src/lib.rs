@@ -88,8 +88,9 @@
 //! two devices and share nothing. `output::remove_partial_files` may be called from any thread,
 //! a signal handler's included.
 
-pub mod output;
 pub mod capture;
+pub mod compare;
+pub mod output;
 pub mod error;
 pub mod lighting;
 pub mod model;

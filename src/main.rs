@@ -10,6 +10,7 @@ use clap::{Parser, Subcommand};
 mod cli;
 
 use cli::bench::BenchArgs;
+use cli::compare::{CompareArgs, ReferenceArgs};
 use cli::render::{PlanArgs, RenderArgs};
 use cli::sheet::SheetArgs;
 use cli::study::StudyArgs;
@@ -42,6 +43,12 @@ enum Command {
     /// Time a scene's frames: GPU, frame (submit to pixels in host memory) and PNG encode, with
     /// the pipeline creation apart.
     Bench(BenchArgs),
+    /// Render a scene with the f64 twin on the CPU (the same triangles, at pixel centres): the
+    /// oracle a GPU frame is checked against.
+    Reference(ReferenceArgs),
+    /// Compare two images as the golden tests do: mean, max, RMSE, PSNR and FLIP, and the share
+    /// of pixels over the tolerance; exit 1 where they differ.
+    Compare(CompareArgs),
 }
 
 /// On SIGINT, SIGTERM or SIGHUP: remove the temporary files being written, then end as the
@@ -107,6 +114,8 @@ fn main() -> ExitCode {
         Some(Command::Sheet(args)) => cli::sheet::sheet(args),
         Some(Command::Study(args)) => cli::study::study(args),
         Some(Command::Bench(args)) => cli::bench::bench(args),
+        Some(Command::Reference(args)) => cli::compare::reference(args),
+        Some(Command::Compare(args)) => cli::compare::compare(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

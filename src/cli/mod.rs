@@ -31,6 +31,7 @@ macro_rules! note {
 
 pub mod bench;
 pub mod capture;
+pub mod compare;
 pub mod render;
 pub mod sheet;
 pub mod study;

@@ -13,7 +13,8 @@ use std::sync::Arc;
 use glam::{DMat3, DVec2, DVec3};
 
 use crate::lighting::{self, Material, SceneUniforms, Shader};
-use crate::scene::{ColorEncoding, Interpolation, Scene};
+use crate::render::Frame;
+use crate::scene::{ColorEncoding, Interpolation, PixelFormat, Scene};
 
 pub mod exact;
 mod rays;
@@ -128,6 +129,59 @@ impl Reference {
             background: scene.output.background,
             color: scene.output.color,
             rays: Rays::new(scene),
+        }
+    }
+
+    /// The whole image of `scene` (the one this reference was made from), one ray through each
+    /// pixel centre, rows shared among `threads` threads: RGBA8 as the GPU stores it (encoded
+    /// where the scene asks), or for a float scene linear RGBA32F; alpha 1 where a surface is
+    /// hit, else 0. MSAA edges are the GPU's own: this is the 1-sample image.
+    pub fn image(&self, scene: &Scene, threads: usize) -> Frame {
+        let (w, h) = (scene.output.width, scene.output.height);
+        let float = scene.output.format == PixelFormat::Rgba32F;
+        let rows: Vec<Vec<f32>> = {
+            let next = std::sync::atomic::AtomicU32::new(0);
+            let mut rows = vec![Vec::new(); h as usize];
+            std::thread::scope(|scope| {
+                let workers: Vec<_> = (0..threads.max(1))
+                    .map(|_| {
+                        scope.spawn(|| {
+                            let mut done = Vec::new();
+                            loop {
+                                let y = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                                if y >= h {
+                                    return done;
+                                }
+                                let row: Vec<f32> = (0..w)
+                                    .flat_map(|x| {
+                                        let (linear, alpha) = match self.hit(x as f64 + 0.5, y as f64 + 0.5) {
+                                            Some(hit) => (self.shade(&hit), 1.0),
+                                            None => (self.background, 0.0),
+                                        };
+                                        let c = if float { linear } else { encode(linear, self.color) };
+                                        [c.x as f32, c.y as f32, c.z as f32, alpha]
+                                    })
+                                    .collect();
+                                done.push((y, row));
+                            }
+                        })
+                    })
+                    .collect();
+                for worker in workers {
+                    for (y, row) in worker.join().expect("a reference worker panicked") {
+                        rows[y as usize] = row;
+                    }
+                }
+            });
+            rows
+        };
+        let values: Vec<f32> = rows.into_iter().flatten().collect();
+        if float {
+            let mut frame = Frame::from_rgba32f(w, h, values);
+            frame.color = self.color;
+            frame
+        } else {
+            Frame::from_rgba8(w, h, values.iter().map(|&v| crate::render::unorm8(v)).collect())
         }
     }
 

@@ -65,6 +65,11 @@ impl Frame {
         Frame { width, height, pixels: Pixels::Rgba8(pixels), color: ColorEncoding::Linear, gpu_time: None }
     }
 
+    /// A float frame from linear RGBA32F values (an OpenEXR file's).
+    pub fn from_rgba32f(width: u32, height: u32, pixels: Vec<f32>) -> Frame {
+        Frame { width, height, pixels: Pixels::Rgba32F(pixels), color: ColorEncoding::Linear, gpu_time: None }
+    }
+
     /// Whether the pixels are float (RGBA32F).
     pub fn is_float(&self) -> bool {
         matches!(self.pixels, Pixels::Rgba32F(_))
