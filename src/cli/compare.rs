@@ -26,7 +26,7 @@ pub(crate) struct ReferenceArgs {
 /// lit in f64 by `src/lighting` (the twin of `glsl/lighting.glsl`), on every CPU.
 pub(crate) fn reference(args: ReferenceArgs) -> Result<(), Failure> {
     let mut scene = super::load(&args.scene, &args.overrides)?;
-    let destination = super::destination(&args.output, &scene, &[args.scene.clone()])?;
+    let destination = super::destination(&args.output, &scene, std::slice::from_ref(&args.scene))?;
     if destination.format == FileFormat::Exr {
         scene.output.format = PixelFormat::Rgba32F;
     }
