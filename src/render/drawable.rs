@@ -66,7 +66,8 @@ impl Drawable {
         }
         // Meshes go to device-local memory once, through staging buffers, in one submission;
         // objects drawing the same mesh the same way share its buffers.
-        let upload = Commands::new(device)?;
+        let mut upload = Commands::new(device)?;
+        upload.set_timeout(parts.upload_timeout);
         let mut staging = Vec::new();
         let mut uploaded: HashMap<(*const Mesh, bool), Arc<Geometry>> = HashMap::new();
         let mut geometry = Vec::with_capacity(meshes.len());
@@ -92,8 +93,6 @@ impl Drawable {
             .collect::<Result<Vec<_>>>()?;
         // Binding 1 for meshes without vertex colours: one white, read by every vertex.
         let white = Buffer::device_local(device, "white", vk::BufferUsageFlags::VERTEX_BUFFER, &[[1.0f32; 3]], &upload, &mut staging)?;
-        let mut upload = upload;
-        upload.set_timeout(parts.upload_timeout);
         upload.submit_and_wait()?;
         drop(staging);
         Ok(Drawable {
