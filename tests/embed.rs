@@ -320,10 +320,15 @@ fn the_callers_vulkan_is_checked_for_what_vkshade_needs() {
 
 /// A render pass of one colour and one depth attachment, for pipelines to be made against.
 fn render_pass(device: &vkshade::ash::Device) -> vk::RenderPass {
+    render_pass_with(device, vk::SampleCountFlags::TYPE_1)
+}
+
+/// The same at `samples` samples per pixel.
+fn render_pass_with(device: &vkshade::ash::Device, samples: vk::SampleCountFlags) -> vk::RenderPass {
     let attachment = |format, layout| {
         vk::AttachmentDescription::default()
             .format(format)
-            .samples(vk::SampleCountFlags::TYPE_1)
+            .samples(samples)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::STORE)
             .final_layout(layout)
@@ -333,6 +338,29 @@ fn render_pass(device: &vkshade::ash::Device) -> vk::RenderPass {
     let depth = vk::AttachmentReference { attachment: 1, layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
     let subpasses = [vk::SubpassDescription::default().color_attachments(&colour).depth_stencil_attachment(&depth)];
     unsafe { device.create_render_pass(&vk::RenderPassCreateInfo::default().attachments(&attachments).subpasses(&subpasses), None) }.unwrap()
+}
+
+/// A multisampled pass of the caller's: the pipelines are made at the target's sample count
+/// (the validation layer checks it against the subpass's attachments), and a sample count the
+/// device does not offer is refused.
+#[test]
+fn a_multisampled_target_gets_pipelines_of_its_sample_count() {
+    if common::renderer().is_none() {
+        return;
+    }
+    let app = App::new();
+    let scene = scene("scenes/attenuation.toml");
+    let pass = render_pass_with(&app.device, vk::SampleCountFlags::TYPE_4);
+    let mut renderer = unsafe { Renderer::from_raw(app.raw(), Default::default()) }.unwrap();
+    let drawable = renderer.prepare_for(&scene, &Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH).with_samples(4)).unwrap();
+    assert_eq!(drawable.plan.samples, 4);
+    match renderer.prepare_for(&scene, &Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH).with_samples(3)) {
+        Err(Error::Unsupported { what, .. }) => assert!(what.contains("3 samples per pixel"), "{what}"),
+        other => panic!("expected a refusal, got {:?}", other.err()),
+    }
+    drop((drawable, renderer));
+    unsafe { app.device.destroy_render_pass(pass, None) };
+    app.assert_validation_clean();
 }
 
 #[test]
