@@ -11,6 +11,7 @@ mod cli;
 
 use cli::bench::BenchArgs;
 use cli::compare::{CompareArgs, ReferenceArgs};
+use cli::watch::WatchArgs;
 use cli::render::{PlanArgs, RenderArgs};
 use cli::sheet::SheetArgs;
 use cli::study::StudyArgs;
@@ -46,6 +47,9 @@ enum Command {
     /// Render a scene with the f64 twin on the CPU (the same triangles, at pixel centres): the
     /// oracle a GPU frame is checked against.
     Reference(ReferenceArgs),
+    /// Render a scene again whenever its file (or a file it reads) changes; a broken edit is
+    /// reported and the last good frame stays.
+    Watch(WatchArgs),
     /// Compare two images as the golden tests do: mean, max, RMSE, PSNR and FLIP, and the share
     /// of pixels over the tolerance; exit 1 where they differ.
     Compare(CompareArgs),
@@ -65,19 +69,6 @@ fn handle_signals() {
             }
         }
     });
-}
-
-/// The error and its causes, each said once: an error that names its cause in its own message
-/// is not followed by the cause again.
-fn message(error: &anyhow::Error) -> String {
-    let mut message = error.to_string();
-    for cause in error.chain().skip(1) {
-        let cause = cause.to_string();
-        if !message.contains(&cause) {
-            message = format!("{message}: {cause}");
-        }
-    }
-    message
 }
 
 /// The library's log on standard error: warnings and errors, each line named by where it came
@@ -116,13 +107,14 @@ fn main() -> ExitCode {
         Some(Command::Bench(args)) => cli::bench::bench(args),
         Some(Command::Reference(args)) => cli::compare::reference(args),
         Some(Command::Compare(args)) => cli::compare::compare(args),
+        Some(Command::Watch(args)) => cli::watch::watch(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) if failure.code == 0 => ExitCode::SUCCESS,
         Err(failure) => {
             use std::io::Write as _;
-            let _ = writeln!(std::io::stderr(), "vkshade: error: {}", message(&failure.error));
+            let _ = writeln!(std::io::stderr(), "vkshade: error: {}", cli::message(&failure.error));
             ExitCode::from(failure.code)
         }
     }

@@ -35,6 +35,7 @@ pub mod compare;
 pub mod render;
 pub mod sheet;
 pub mod study;
+pub mod watch;
 
 #[derive(Args)]
 pub(crate) struct DeviceArgs {
@@ -157,6 +158,19 @@ pub(crate) fn write_stdout(args: std::fmt::Arguments) -> Result<(), Failure> {
         let code = if e.kind() == std::io::ErrorKind::BrokenPipe { 0 } else { 1 };
         Failure { code, error: anyhow::anyhow!("cannot write to standard output: {e}") }
     })
+}
+
+/// The error and its causes, each said once: an error that names its cause in its own message
+/// is not followed by the cause again.
+pub(crate) fn message(error: &anyhow::Error) -> String {
+    let mut message = error.to_string();
+    for cause in error.chain().skip(1) {
+        let cause = cause.to_string();
+        if !message.contains(&cause) {
+            message = format!("{message}: {cause}");
+        }
+    }
+    message
 }
 
 pub(crate) fn bad_input(error: impl Into<anyhow::Error>) -> Failure {

@@ -1,0 +1,96 @@
+//! `vkshade watch`: renders a scene again whenever its file (or a file it reads) changes, keeping
+//! the last good image when an edit is broken.
+
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use notify::Watcher as _;
+
+use super::{renderer, runtime, DeviceArgs, Failure, Overrides};
+use vkshade::output::FileFormat;
+use vkshade::scene::PixelFormat;
+use vkshade::Renderer;
+
+#[derive(Args)]
+pub(crate) struct WatchArgs {
+    /// The scene file (TOML) or glTF file to watch.
+    pub(crate) scene: PathBuf,
+    /// Where to write each frame: .png or .exr, replaced only by a complete, good frame.
+    #[arg(short, long, default_value = "frame.png")]
+    pub(crate) output: PathBuf,
+    #[command(flatten)]
+    pub(crate) overrides: Overrides,
+    #[command(flatten)]
+    pub(crate) device: DeviceArgs,
+}
+
+/// Edits arrive as several events (a write, a rename into place): wait this long for the rest.
+const SETTLE: Duration = Duration::from_millis(50);
+
+/// Runs until interrupted. A scene that cannot be read or rendered is reported with its
+/// `file:line:col` on standard error; the last good image stays.
+pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
+    let mut renderer = renderer(&args.device, args.overrides.budget())?;
+    let (events, changes) = mpsc::channel();
+    let mut watcher = notify::recommended_watcher(move |event: notify::Result<notify::Event>| {
+        use notify::event::{EventKind, ModifyKind};
+        // What changes a file's content: not reading it (vkshade's own reads are events too),
+        // nor its times or permissions.
+        match event {
+            Ok(event) if matches!(event.kind, EventKind::Create(_) | EventKind::Remove(_) | EventKind::Modify(ModifyKind::Data(_) | ModifyKind::Name(_) | ModifyKind::Any)) => {
+                let _ = events.send(event.paths);
+            }
+            _ => {}
+        }
+    })
+    .map_err(runtime)?;
+    // The folders of what the scene reads are watched, not the files: an editor that saves by
+    // renaming a new file into place would end a file's watch.
+    let mut inputs: HashSet<PathBuf> = HashSet::from([absolute(&args.scene)]);
+    let mut folders: HashSet<PathBuf> = HashSet::new();
+    loop {
+        let start = Instant::now();
+        match render_once(&args, &mut renderer) {
+            Ok((read, size)) => {
+                inputs.extend(read.iter().map(|p| absolute(p)));
+                outln!("{} -> {}: {}x{}, {:.2} s", args.scene.display(), args.output.display(), size.0, size.1, start.elapsed().as_secs_f64());
+            }
+            Err(failure) => note!("vkshade: error: {}; {} keeps the last good frame", super::message(&failure.error), args.output.display()),
+        }
+        for folder in inputs.iter().filter_map(|p| p.parent()) {
+            if folders.insert(folder.to_path_buf()) {
+                watcher.watch(folder, notify::RecursiveMode::NonRecursive).map_err(runtime)?;
+            }
+        }
+        // The next change to one of the inputs, and whatever follows it closely.
+        loop {
+            let paths = changes.recv().map_err(runtime)?;
+            if paths.iter().any(|p| inputs.contains(&absolute(p))) {
+                break;
+            }
+        }
+        while changes.recv_timeout(SETTLE).is_ok() {}
+    }
+}
+
+/// One frame of the scene as it is now, written to the output; the files it read, and its size.
+fn render_once(args: &WatchArgs, renderer: &mut Renderer) -> Result<(Vec<PathBuf>, (u32, u32)), Failure> {
+    let mut scene = super::load(&args.scene, &args.overrides)?;
+    let destination = super::destination(&args.output, &scene, std::slice::from_ref(&args.scene))?;
+    if destination.format == FileFormat::Exr {
+        scene.output.format = PixelFormat::Rgba32F;
+    }
+    let frame = renderer.render(&scene).map_err(runtime)?;
+    if frame.non_finite() > 0 {
+        return Err(runtime(vkshade::Error::NonFinite { count: frame.non_finite() }));
+    }
+    frame.save_to(&destination).map_err(runtime)?;
+    Ok((scene.inputs.clone(), (frame.width, frame.height)))
+}
+
+fn absolute(path: &Path) -> PathBuf {
+    std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf())
+}
