@@ -354,9 +354,16 @@ fn a_multisampled_target_gets_pipelines_of_its_sample_count() {
     let mut renderer = unsafe { Renderer::from_raw(app.raw(), Default::default()) }.unwrap();
     let drawable = renderer.prepare_for(&scene, &Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH).with_samples(4)).unwrap();
     assert_eq!(drawable.plan.samples, 4);
-    match renderer.prepare_for(&scene, &Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH).with_samples(3)) {
-        Err(Error::Unsupported { what, .. }) => assert!(what.contains("3 samples per pixel"), "{what}"),
-        other => panic!("expected a refusal, got {:?}", other.err()),
+    for (target, needle) in [
+        (Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH).with_samples(3), "3 samples per pixel"),
+        (Target::render_pass(pass, 0, DEPTH).with_depth(DEPTH).with_samples(4), "D32_SFLOAT as a colour attachment"),
+        (Target::render_pass(pass, 0, COLOUR).with_depth(COLOUR).with_samples(4), "R8G8B8A8_UNORM as a depth attachment"),
+        (Target::render_pass(pass, 0, COLOUR).with_samples(4), "needs a depth attachment"),
+    ] {
+        match renderer.prepare_for(&scene, &target) {
+            Err(Error::Unsupported { what, .. }) => assert!(what.contains(needle), "{what}"),
+            other => panic!("expected a refusal naming {needle}, got {:?}", other.err()),
+        }
     }
     drop((drawable, renderer));
     unsafe { app.device.destroy_render_pass(pass, None) };

@@ -302,8 +302,8 @@ impl Renderer {
     /// The scene is validated first ([`Scene::validate`]). Refused (`Error::Unsupported`) where
     /// the target cannot show the scene: flat shading
     /// without geometry shaders, dynamic rendering where the device does not have it on, a
-    /// sample count the device does not offer, no depth attachment for objects that can hide
-    /// each other.
+    /// sample count the device does not offer, formats that cannot be the attachments they are
+    /// given as, no depth attachment for objects that can hide each other.
     pub fn prepare_for(&mut self, scene: &Scene, target: &Target) -> Result<Drawable> {
         scene.validate()?;
         self.check_memory(scene)?;
@@ -320,6 +320,13 @@ impl Renderer {
         }
         if target.frames_in_flight == 0 {
             return refuse("0 frames in flight: a target has at least 1".into());
+        }
+        if !self.device.optimal_format_feature(target.color_format, vk::FormatFeatureFlags::COLOR_ATTACHMENT) {
+            return refuse(format!("{:?} as a colour attachment", target.color_format));
+        }
+        let depth_feature = vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT;
+        if let Some(depth) = target.depth_format.filter(|&f| !self.device.optimal_format_feature(f, depth_feature)) {
+            return refuse(format!("{depth:?} as a depth attachment"));
         }
         if plan.depth && target.depth_format.is_none() {
             return refuse("this scene's objects can hide each other: the target needs a depth attachment".into());

@@ -235,6 +235,13 @@ impl Device {
         properties.linear_tiling_features.contains(vk::FormatFeatureFlags::COLOR_ATTACHMENT)
     }
 
+    /// Whether `format` offers `feature` in optimal tiling (a colour or a depth attachment).
+    pub fn optimal_format_feature(&self, format: vk::Format, feature: vk::FormatFeatureFlags) -> bool {
+        // SAFETY: a plain query about this device's physical device.
+        let properties = unsafe { self.instance.raw.get_physical_device_format_properties(self.physical, format) };
+        properties.optimal_tiling_features.contains(feature)
+    }
+
     /// The driver's pipeline-cache UUID, in hex: what a saved pipeline cache must match.
     pub fn pipeline_cache_uuid(&self) -> String {
         self.properties.pipeline_cache_uuid.iter().map(|b| format!("{b:02x}")).collect()
