@@ -7,8 +7,6 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use vkshade::capture::{self, Pattern, Request, Shard, Written};
-use vkshade::output::FileFormat;
-use vkshade::scene::PixelFormat;
 
 use super::render::RenderArgs;
 use super::{bad_input, load, renderer, runtime, Failure};
@@ -85,9 +83,7 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
             super::output_folder(&folder)?;
             checked.push(folder);
         }
-        if super::destination(&request.path, &request.scene, &args.scenes)?.format == FileFormat::Exr {
-            request.scene.output.format = PixelFormat::Rgba32F;
-        }
+        super::destination(&request.path, &mut request.scene, &args.scenes)?;
     }
     Ok(requests)
 }

@@ -8,8 +8,6 @@ use clap::Args;
 
 use super::{bad_input, runtime, Failure, Overrides};
 use vkshade::compare::{Comparison, Tolerance};
-use vkshade::output::FileFormat;
-use vkshade::scene::PixelFormat;
 
 #[derive(Args)]
 pub(crate) struct ReferenceArgs {
@@ -26,10 +24,7 @@ pub(crate) struct ReferenceArgs {
 /// lit in f64 by `src/lighting` (the twin of `glsl/lighting.glsl`), on every CPU.
 pub(crate) fn reference(args: ReferenceArgs) -> Result<(), Failure> {
     let mut scene = super::load(&args.scene, &args.overrides)?;
-    let destination = super::destination(&args.output, &scene, std::slice::from_ref(&args.scene))?;
-    if destination.format == FileFormat::Exr {
-        scene.output.format = PixelFormat::Rgba32F;
-    }
+    let destination = super::destination(&args.output, &mut scene, std::slice::from_ref(&args.scene))?;
     let start = Instant::now();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let frame = vkshade::reference::Reference::new(&scene).image(&scene, threads);

@@ -181,10 +181,15 @@ pub(crate) fn runtime(error: impl Into<anyhow::Error>) -> Failure {
     Failure { code: 1, error: error.into() }
 }
 
-/// `path` checked as the output of `scene` (read from `given`): never one of its inputs.
-pub(crate) fn destination(path: &Path, scene: &Scene, given: &[std::path::PathBuf]) -> Result<vkshade::output::Destination, Failure> {
+/// `path` checked as the output of `scene` (read from `given`): never one of its inputs. An
+/// OpenEXR output makes the scene render in float (RGBA32F).
+pub(crate) fn destination(path: &Path, scene: &mut Scene, given: &[std::path::PathBuf]) -> Result<vkshade::output::Destination, Failure> {
     let inputs: Vec<_> = scene.inputs.iter().chain(given).cloned().collect();
-    vkshade::output::Destination::resolve(path, &inputs).map_err(bad_input)
+    let destination = vkshade::output::Destination::resolve(path, &inputs).map_err(bad_input)?;
+    if destination.format == vkshade::output::FileFormat::Exr {
+        scene.output.format = vkshade::scene::PixelFormat::Rgba32F;
+    }
+    Ok(destination)
 }
 
 /// On a terminal, a frame that takes more than two seconds shows a spinner with the time it has

@@ -4,8 +4,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
-use vkshade::output::{Destination, FileFormat};
-use vkshade::scene::PixelFormat;
+use vkshade::output::Destination;
 use vkshade::{Renderer, Scene};
 
 use super::{bad_input, load, renderer, runtime, DeviceArgs, Failure, Overrides};
@@ -61,8 +60,8 @@ pub(crate) struct PlanArgs {
 }
 
 pub(crate) fn render_default() -> Result<(), Failure> {
-    let scene = Scene::default_scene();
-    let destination = super::destination(Path::new("frame.png"), &scene, &[])?;
+    let mut scene = Scene::default_scene();
+    let destination = super::destination(Path::new("frame.png"), &mut scene, &[])?;
     let renderer = renderer(&DeviceArgs { validation: None, uber: false, no_pipeline_cache: false, timeout: None }, super::default_memory_budget())?;
     draw(renderer, &scene, "the default scene", &destination, false)
 }
@@ -82,10 +81,7 @@ pub(crate) fn render(args: RenderArgs) -> Result<(), Failure> {
         return super::capture::capture(args);
     }
     let mut scene = load(&args.scenes[0], &args.overrides)?;
-    let destination = super::destination(&args.output, &scene, &args.scenes)?;
-    if destination.format == FileFormat::Exr {
-        scene.output.format = PixelFormat::Rgba32F;
-    }
+    let destination = super::destination(&args.output, &mut scene, &args.scenes)?;
     let renderer = renderer(&args.device, args.overrides.budget())?;
     draw(renderer, &scene, &args.scenes[0].display().to_string(), &destination, args.plan)
 }

@@ -10,8 +10,6 @@ use clap::Args;
 use notify::Watcher as _;
 
 use super::{renderer, runtime, DeviceArgs, Failure, Overrides};
-use vkshade::output::FileFormat;
-use vkshade::scene::PixelFormat;
 use vkshade::Renderer;
 
 #[derive(Args)]
@@ -79,10 +77,7 @@ pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
 /// One frame of the scene as it is now, written to the output; the files it read, and its size.
 fn render_once(args: &WatchArgs, renderer: &mut Renderer) -> Result<(Vec<PathBuf>, (u32, u32)), Failure> {
     let mut scene = super::load(&args.scene, &args.overrides)?;
-    let destination = super::destination(&args.output, &scene, std::slice::from_ref(&args.scene))?;
-    if destination.format == FileFormat::Exr {
-        scene.output.format = PixelFormat::Rgba32F;
-    }
+    let destination = super::destination(&args.output, &mut scene, std::slice::from_ref(&args.scene))?;
     let frame = renderer.render(&scene).map_err(runtime)?;
     if frame.non_finite() > 0 {
         return Err(runtime(vkshade::Error::NonFinite { count: frame.non_finite() }));
