@@ -246,13 +246,26 @@ impl Renderer {
         (meshes, plan)
     }
 
+    /// What `prepare` and `prepare_for` start from: the scene validated and within the memory
+    /// budget, its meshes and plan, and the plan's shading one this device can do.
+    fn checked_plan(&self, scene: &Scene) -> Result<(Vec<Arc<Mesh>>, Plan)> {
+        scene.validate()?;
+        self.check_memory(scene)?;
+        let (meshes, plan) = self.meshes_and_plan(scene);
+        if plan.interpolation == Interpolation::Flat && !self.device.has_geometry_shader() {
+            return Err(Error::Unsupported {
+                device: self.device_description(),
+                what: "flat shading needs geometry shaders (the geometryShader feature)".into(),
+            });
+        }
+        Ok((meshes, plan))
+    }
+
     /// Makes everything a frame of `scene` needs on the device, compiling the pipelines that are
     /// not cached yet (the time that takes is [`Prepared::compile_time`]). The scene is
     /// validated first ([`Scene::validate`]): one built in code is held to a file's rules.
     pub fn prepare(&mut self, scene: &Scene) -> Result<Prepared> {
-        scene.validate()?;
-        self.check_memory(scene)?;
-        let (meshes, plan) = self.meshes_and_plan(scene);
+        let (meshes, plan) = self.checked_plan(scene)?;
         let max = self.device.max_image_dimension();
         if plan.width > max || plan.height > max {
             return Err(Error::Unsupported {
@@ -274,12 +287,6 @@ impl Renderer {
                     mib(image_bytes),
                     max >> 20
                 ),
-            });
-        }
-        if plan.interpolation == Interpolation::Flat && !self.device.has_geometry_shader() {
-            return Err(Error::Unsupported {
-                device: self.device_description(),
-                what: "flat shading needs geometry shaders (the geometryShader feature)".into(),
             });
         }
         let host_read = self.device.linear_color_attachment(plan.color_format());
@@ -305,13 +312,8 @@ impl Renderer {
     /// sample count the device does not offer, formats that cannot be the attachments they are
     /// given as, no depth attachment for objects that can hide each other.
     pub fn prepare_for(&mut self, scene: &Scene, target: &Target) -> Result<Drawable> {
-        scene.validate()?;
-        self.check_memory(scene)?;
-        let (meshes, mut plan) = self.meshes_and_plan(scene);
+        let (meshes, mut plan) = self.checked_plan(scene)?;
         let refuse = |what: String| Err(Error::Unsupported { device: self.device_description(), what });
-        if plan.interpolation == Interpolation::Flat && !self.device.has_geometry_shader() {
-            return refuse("flat shading needs geometry shaders (the geometryShader feature)".into());
-        }
         if target.pass == TargetPass::Dynamic && !self.device.has_dynamic_rendering() {
             return refuse("a dynamic-rendering target needs the dynamicRendering feature on".into());
         }

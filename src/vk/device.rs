@@ -230,16 +230,17 @@ impl Device {
     /// Whether `format` can be a colour attachment in linear tiling (rendered into, then read
     /// by the host in place).
     pub fn linear_color_attachment(&self, format: vk::Format) -> bool {
+        self.format_properties(format).linear_tiling_features.contains(vk::FormatFeatureFlags::COLOR_ATTACHMENT)
+    }
+
+    fn format_properties(&self, format: vk::Format) -> vk::FormatProperties {
         // SAFETY: a plain query about this device's physical device.
-        let properties = unsafe { self.instance.raw.get_physical_device_format_properties(self.physical, format) };
-        properties.linear_tiling_features.contains(vk::FormatFeatureFlags::COLOR_ATTACHMENT)
+        unsafe { self.instance.raw.get_physical_device_format_properties(self.physical, format) }
     }
 
     /// Whether `format` offers `feature` in optimal tiling (a colour or a depth attachment).
     pub fn optimal_format_feature(&self, format: vk::Format, feature: vk::FormatFeatureFlags) -> bool {
-        // SAFETY: a plain query about this device's physical device.
-        let properties = unsafe { self.instance.raw.get_physical_device_format_properties(self.physical, format) };
-        properties.optimal_tiling_features.contains(feature)
+        self.format_properties(format).optimal_tiling_features.contains(feature)
     }
 
     /// The driver's pipeline-cache UUID, in hex: what a saved pipeline cache must match.
