@@ -16,7 +16,7 @@ pub struct Options {
     /// nothing out that the specialised plan would: to measure what the plan is worth.
     pub uber: bool,
     /// A folder for the pipeline cache (`pipelines-<driver's cache UUID>.bin`): read when the
-    /// renderer starts, written by [`Renderer::save_pipeline_cache`].
+    /// renderer starts, written by [`super::Renderer::save_pipeline_cache`].
     pub pipeline_cache_dir: Option<PathBuf>,
     /// The most bytes (host and device together) a scene may take: a larger one is refused by
     /// [`super::Renderer::check_memory`] and [`super::Renderer::prepare`] before anything is allocated.
