@@ -9,42 +9,57 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+// The compile options vkshade uses at run time too (`vk::shaders::Folder`).
+#[path = "src/vk/glsl_options.rs"]
+mod glsl_options;
+
 fn main() {
     let glsl = Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl");
     println!("cargo:rerun-if-changed={}", glsl.display());
 
     let compiler = shaderc::Compiler::new().expect("shaderc: cannot create a compiler");
-    let mut options = shaderc::CompileOptions::new().expect("shaderc: cannot create options");
-    options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_1 as u32);
-    options.set_source_language(shaderc::SourceLanguage::GLSL);
-    options.set_optimization_level(shaderc::OptimizationLevel::Performance);
-    options.set_warnings_as_errors();
     let include_dir = glsl.clone();
-    options.set_include_callback(move |name, _kind, from, _depth| {
+    let options = glsl_options::compile_options(move |name| {
         let path = include_dir.join(name);
-        std::fs::read_to_string(&path)
-            .map(|content| shaderc::ResolvedInclude {
-                resolved_name: path.display().to_string(),
-                content,
-            })
-            .map_err(|e| format!("{from}: cannot include \"{name}\": {e}"))
+        std::fs::read_to_string(&path).map(|text| (path.display().to_string(), text)).map_err(|e| e.to_string())
     });
 
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").unwrap());
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    compile_dir(&compiler, &options, &glsl, &out_dir.join("shaders.rs"));
+    let mut shaders = compile_dir(&compiler, &options, &glsl);
+    // The stages by file name, and every file's text (what a folder of GLSL read at run time
+    // falls back to).
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&glsl).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    shaders += "/// Each stage's SPIR-V, by its file name.\npub static STAGES: &[(&str, &[u32])] = &[\n";
+    for path in files.iter().filter(|p| glsl_options::stage_kind(&p.display().to_string()).is_some()) {
+        let name = path.file_name().unwrap().to_string_lossy();
+        writeln!(shaders, "    ({name:?}, {}),", ident(&name)).unwrap();
+    }
+    shaders += "];\n/// Each file's GLSL, by its name.\npub static SOURCES: &[(&str, &str)] = &[\n";
+    for path in &files {
+        writeln!(shaders, "    ({:?}, include_str!({:?})),", path.file_name().unwrap().to_string_lossy(), path.display().to_string()).unwrap();
+    }
+    shaders += "];\n";
+    std::fs::write(out_dir.join("shaders.rs"), shaders).expect("cannot write the generated shaders");
     // The examples' own shaders (an engine's, including lighting.glsl), for the examples and tests.
     let examples = root.join("examples/shaders");
     println!("cargo:rerun-if-changed={}", examples.display());
-    compile_dir(&compiler, &options, &examples, &out_dir.join("example_shaders.rs"));
+    let example_shaders = compile_dir(&compiler, &options, &examples);
+    std::fs::write(out_dir.join("example_shaders.rs"), example_shaders).expect("cannot write the generated shaders");
 }
 
-/// Every stage in `dir`, as `pub static NAME: &[u32]` lines in `out`; a GLSL error fails the build.
-fn compile_dir(compiler: &shaderc::Compiler, options: &shaderc::CompileOptions, dir: &Path, out_file: &Path) {
+/// The Rust name of a stage's SPIR-V: `phong.frag` is `PHONG_FRAG`.
+fn ident(file_name: &str) -> String {
+    file_name.replace('.', "_").to_uppercase()
+}
+
+/// Every stage in `dir`, as `pub static NAME: &[u32]` lines; a GLSL error fails the build.
+fn compile_dir(compiler: &shaderc::Compiler, options: &shaderc::CompileOptions, dir: &Path) -> String {
     let mut stages: Vec<PathBuf> = std::fs::read_dir(dir)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
         .map(|entry| entry.expect("a readable folder entry").path())
-        .filter(|path| stage_kind(path).is_some())
+        .filter(|path| glsl_options::stage_kind(&path.display().to_string()).is_some())
         .collect();
     stages.sort();
 
@@ -55,17 +70,13 @@ fn compile_dir(compiler: &shaderc::Compiler, options: &shaderc::CompileOptions, 
         println!("cargo:rerun-if-changed={}", path.display());
         let source = std::fs::read_to_string(path).expect("cannot read shader");
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let kind = stage_kind(path).unwrap();
+        let kind = glsl_options::stage_kind(&name).unwrap();
         match compiler.compile_into_spirv(&source, kind, &path.display().to_string(), "main", Some(options)) {
             Ok(artifact) => {
-                let ident = name.replace('.', "_").to_uppercase();
-                writeln!(out, "/// The SPIR-V of `{folder}/{name}`.\npub static {ident}: &[u32] = &{:?};", artifact.as_binary()).unwrap();
+                writeln!(out, "/// The SPIR-V of `{folder}/{name}`.\npub static {}: &[u32] = &{:?};", ident(&name), artifact.as_binary()).unwrap();
             }
-            // Each line of shaderc's message reads `path:line: error: ...`. An error in a
-            // shared include shows once, not once per stage that includes it.
-            Err(e) => failures.extend(
-                e.to_string().lines().map(str::trim).filter(|l| l.contains(": error") || l.contains(": warning")).map(String::from),
-            ),
+            // An error in a shared include shows once, not once per stage that includes it.
+            Err(e) => failures.extend(glsl_options::error_lines(&e)),
         }
     }
     if !failures.is_empty() {
@@ -76,15 +87,5 @@ fn compile_dir(compiler: &shaderc::Compiler, options: &shaderc::CompileOptions, 
         }
         panic!("GLSL compilation failed:\n{}", failures.join("\n"));
     }
-    std::fs::write(out_file, out).expect("cannot write the generated shaders");
-}
-
-fn stage_kind(path: &Path) -> Option<shaderc::ShaderKind> {
-    match path.extension()?.to_str()? {
-        "vert" => Some(shaderc::ShaderKind::Vertex),
-        "frag" => Some(shaderc::ShaderKind::Fragment),
-        "geom" => Some(shaderc::ShaderKind::Geometry),
-        "comp" => Some(shaderc::ShaderKind::Compute),
-        _ => None,
-    }
+    out
 }

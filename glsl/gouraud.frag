@@ -10,6 +10,7 @@ layout(location = 0) out vec4 fColor;
 void main() {
     // With MSAA a pixel's centre can lie outside the triangle that covers some of its samples;
     // there the vertex colours are extrapolated, past [0, 1]. Inside the triangle they stay in it.
+    // (A term, and the slide as written, are not clamped: see finish().)
     vec3 color = TWO_SIDED && !gl_FrontFacing ? vBackColor : vColor;
-    fColor = vec4(clamp(color, 0.0, 1.0), 1.0);
+    fColor = vec4(finish(color), 1.0);
 }

@@ -40,6 +40,26 @@ layout(constant_id = 10) const bool PRECISE_SPECULAR = true;
 // Ka, Kd and the surface colour are multiplied at each point by gSurface: the mesh's vertex
 // colours (glTF COLOR_0) and, where there is one, its base colour texture.
 layout(constant_id = 11) const bool VERTEX_COLOUR = false;
+// One part of the equation instead of all of it (vkshade render --term): the sums add up to the
+// whole image (unclamped), the factors are of one light. TERM_FULL is the equation itself.
+layout(constant_id = 12) const int  TERM = 0;
+// The slide's code as written, without the guards below (vkshade's [shading] literal): each
+// place it differs says "LITERAL".
+layout(constant_id = 13) const bool LITERAL = false;
+
+// TERM's values, in the order of `vkshade render --term` (src/scene/term.rs)
+#define TERM_FULL           0
+#define TERM_EMISSION       1   // Ke
+#define TERM_GLOBAL_AMBIENT 2   // Ka I_a'
+#define TERM_AMBIENT        3   // sum of Ia = Ka La
+#define TERM_DIFFUSE        4   // sum of att spot Id
+#define TERM_SPECULAR       5   // sum of att spot Is
+#define TERM_ATTENUATION    6   // att, of the one light
+#define TERM_SPOT           7   // spot, of the one light
+#define TERM_N_DOT_L        8   // n.l
+#define TERM_R_DOT_V        9   // r.v
+#define TERM_N_DOT_H       10   // n.h
+#define TERM_NORMAL        11   // 0.5 + 0.5 n
 
 // A slot's kind: the light's type, and what the whole object can leave out for it.
 #define KIND_TYPE           3   // the bits of POINT_LIGHT, DIRECTIONAL_LIGHT or SPOTLIGHT
@@ -135,6 +155,7 @@ int light_kind(int i) {
 // normalize() of a zero vector is NaN: a light or the eye exactly on the surface gives one.
 // dot(x, x) under- or overflows f32 for lengths below 1e-19 or above 1e19: scale x first.
 vec3 safe_normalize(vec3 x) {
+    if (LITERAL) return normalize(x);
     float m = max(max(abs(x.x), abs(x.y)), abs(x.z));
     vec3 y = x * (1.0 / max(m, FLT_MIN));
     return m >= FLT_MIN ? y * inversesqrt(dot(y, y)) : vec3(0.0);
@@ -145,6 +166,11 @@ vec3 safe_normalize(vec3 x) {
 // away (KIND_FAR: then x is scaled as in safe_normalize first); it is 0 with the light at p.
 void to_light(int i, vec3 p, out vec3 l, out float dist) {
     vec3 x = uLight[i].pos - p;
+    if (LITERAL) {
+        l = normalize(x);
+        dist = length(x);
+        return;
+    }
     if ((light_kind(i) & KIND_FAR) != 0) {
         float m = max(max(abs(x.x), abs(x.y)), abs(x.z));
         vec3 y = x * (1.0 / max(m, FLT_MIN));
@@ -178,6 +204,7 @@ float pow_cos(vec3 a, vec3 b, float e) {
 
 // pow(0, 0) is undefined in GLSL: shininess 0 (or spot exponent 0) means the factor is 1.
 float clamped_pow(float x, float e) {
+    if (LITERAL) return pow(max(x, 0.0), e);
     return e == 0.0 ? 1.0 : pow(max(x, 0.0), e);
 }
 
@@ -189,6 +216,7 @@ float attenuation(int i, float d) {
         return 1.0;
     }
     vec3 k = uLight[i].att;
+    if (LITERAL) return 1.0 / (k.x + k.y * d + k.z * d * d);
     return 1.0 / max(k.x + k.y * d + k.z * d * d, FLT_MIN);
 }
 
@@ -200,11 +228,12 @@ float specular_factor(vec3 l, vec3 n, vec3 v) {
         // only h's direction: l + v itself.)
         vec3 h = l + v;
         float exponent = MODEL == MODEL_TOON ? uMaterial.shininess : uMaterial.blinnShininess;
+        if (LITERAL) return clamped_pow(dot(n, normalize(h)), exponent);
         if (dot(h, h) == 0.0) return exponent == 0.0 ? 1.0 : 0.0;
         return PRECISE_SPECULAR ? pow_cos(n, h, exponent) : clamped_pow(dot(n, normalize(h)), exponent);
     }
     vec3 r = reflect(-l, n);  // r = 2 (l.n) n - l
-    return PRECISE_SPECULAR ? pow_cos(r, v, uMaterial.shininess) : clamped_pow(dot(r, v), uMaterial.shininess);
+    return PRECISE_SPECULAR && !LITERAL ? pow_cos(r, v, uMaterial.shininess) : clamped_pow(dot(r, v), uMaterial.shininess);
 }
 
 // Ia = Ka La, Id = Kd Ld max(l.n, 0), Is = Ks Ls (specular factor), for the unit vector l to light i
@@ -220,12 +249,27 @@ void phong_terms(int i, vec3 l, vec3 n, vec3 v, out vec3 Ia, out vec3 Id, out ve
     Id = (VERTEX_COLOUR ? uKdLd[i] * gSurface : uKdLd[i]) * diffuseFactor;
     Is = vec3(0.0);
     // The slide lets specular leak onto the side facing away from the light: gate it on l.n > 0.
-    if (dotLN > 0.0 && (light_kind(i) & KIND_NO_SPECULAR) == 0) {
+    if ((LITERAL || dotLN > 0.0) && (light_kind(i) & KIND_NO_SPECULAR) == 0) {
         float specularFactor = specular_factor(l, n, v);
         if (MODEL != MODEL_TOON || specularFactor > uSpecularCutoff) {
             Is = uKsLs[i] * specularFactor;
         }
     }
+}
+
+// Light i's part of the sum, att spot (Id + Is) + Ia, or under TERM one term of it: its
+// ambient, diffuse or specular part, or one of its factors.
+vec3 light_terms(float att, float spot, vec3 l, vec3 n, vec3 v, vec3 Ia, vec3 Id, vec3 Is) {
+    if (TERM == TERM_FULL) return att * spot * (Id + Is) + Ia;
+    if (TERM == TERM_AMBIENT) return Ia;
+    if (TERM == TERM_DIFFUSE) return att * spot * Id;
+    if (TERM == TERM_SPECULAR) return att * spot * Is;
+    if (TERM == TERM_ATTENUATION) return vec3(att);
+    if (TERM == TERM_SPOT) return vec3(spot);
+    if (TERM == TERM_N_DOT_L) return vec3(dot(n, l));
+    if (TERM == TERM_R_DOT_V) return vec3(dot(reflect(-l, n), v));
+    if (TERM == TERM_N_DOT_H) return vec3(dot(n, safe_normalize(l + v)));
+    return vec3(0.0);  // emission, global ambient and the normal are no light's
 }
 
 vec3 point_light(int i, vec3 p, vec3 n, vec3 v) {
@@ -234,14 +278,14 @@ vec3 point_light(int i, vec3 p, vec3 n, vec3 v) {
     to_light(i, p, l, dist);
     vec3 Ia, Id, Is;
     phong_terms(i, l, n, v, Ia, Id, Is);
-    return attenuation(i, dist) * (Id + Is) + Ia;
+    return light_terms(attenuation(i, dist), 1.0, l, n, v, Ia, Id, Is);
 }
 
 vec3 directional_light(int i, vec3 p, vec3 n, vec3 v) {
     vec3 l = -uLight[i].dir;  // dir was normalised in f64 on the CPU
     vec3 Ia, Id, Is;
     phong_terms(i, l, n, v, Ia, Id, Is);
-    return Id + Is + Ia;
+    return light_terms(1.0, 1.0, l, n, v, Ia, Id, Is);
 }
 
 // The spotlight's falloff for the unit vector l from p to the light. Which side of a cone's edge
@@ -253,6 +297,11 @@ vec3 directional_light(int i, vec3 p, vec3 n, vec3 v) {
 float spot_falloff(int i, vec3 l) {
     vec3 axis = -uLight[i].dir;  // unit, normalised in f64 on the CPU
     float cosAngle = dot(l, axis);
+    if (LITERAL) {
+        if ((light_kind(i) & KIND_EXPONENT) != 0) return cosAngle >= uLight[i].cosCutoff ? pow(cosAngle, uLight[i].exponent) : 0.0;
+        float angle = acos(cosAngle);
+        return clamp((uLight[i].outerAngle - angle) / (uLight[i].outerAngle - uLight[i].innerAngle), 0.0, 1.0);
+    }
     if ((light_kind(i) & KIND_PRECISE_SPOT) != 0) {
         // l = 0 (the light at p) has no angle, and atan(0, 0) is undefined: take it as on the axis.
         float angle = dot(l, l) > 0.0 ? atan(length(cross(l, axis)), cosAngle) : 0.0;
@@ -280,7 +329,7 @@ vec3 spotlight(int i, vec3 p, vec3 n, vec3 v) {
     to_light(i, p, l, dist);
     vec3 Ia, Id, Is;
     phong_terms(i, l, n, v, Ia, Id, Is);
-    return attenuation(i, dist) * spot_falloff(i, l) * (Id + Is) + Ia;
+    return light_terms(attenuation(i, dist), spot_falloff(i, l), l, n, v, Ia, Id, Is);
 }
 
 // Light i's part of the sum, by its kind.
@@ -291,18 +340,27 @@ vec3 light_contribution(int i, vec3 p, vec3 n, vec3 v) {
     return spotlight(i, p, n, v);
 }
 
+// The colour the equation ends with: clamped to [0, 1], but a term is shown as it is.
+vec3 finish(vec3 color) {
+    return TERM == TERM_FULL && !LITERAL ? clamp(color, 0.0, 1.0) : color;
+}
+
 // I = Ke + Ka I_a' + sum over lights, clamped to [0, 1]; n and v are unit vectors.
 // Phong, Blinn-Phong and toon share this loop; they differ in phong_terms().
 vec3 phong_illumination(vec3 p, vec3 n, vec3 v) {
+    // Under TERM, the emission only where it is the term (the CPU folds uAmbient and
+    // uAmbientKa to the term's own part).
+    vec3 Ke = TERM == TERM_FULL || TERM == TERM_EMISSION ? uMaterial.Ke : vec3(0.0);
     if (NUM_LIGHTS < 0) {
-        vec3 color = uMaterial.Ke + material_Ka() * uGlobalAmbient;
+        vec3 Ka = TERM == TERM_FULL || TERM == TERM_GLOBAL_AMBIENT ? material_Ka() : vec3(0.0);
+        vec3 color = Ke + Ka * uGlobalAmbient;
         for (int i = 0; i < uNumLights; i++)
             color += light_contribution(i, p, n, v);
-        return clamp(color, 0.0, 1.0);
+        return finish(color);
     }
     // Unrolled by hand (the driver does not unroll the loop): each slot's index and kind are
     // constants, and a slot past NUM_LIGHTS is no code at all.
-    vec3 color = VERTEX_COLOUR ? uMaterial.Ke + gSurface * uAmbientKa : uAmbient;
+    vec3 color = VERTEX_COLOUR ? Ke + gSurface * uAmbientKa : uAmbient;
     if (NUM_LIGHTS > 0) color += light_contribution(0, p, n, v);
     if (NUM_LIGHTS > 1) color += light_contribution(1, p, n, v);
     if (NUM_LIGHTS > 2) color += light_contribution(2, p, n, v);
@@ -310,7 +368,7 @@ vec3 phong_illumination(vec3 p, vec3 n, vec3 v) {
     if (NUM_LIGHTS > 4) color += light_contribution(4, p, n, v);
     if (NUM_LIGHTS > 5) color += light_contribution(5, p, n, v);
     if (NUM_LIGHTS > 6) color += light_contribution(6, p, n, v);
-    return clamp(color, 0.0, 1.0);
+    return finish(color);
 }
 
 // Gooch's cool-to-warm tone for the key light (light 0; with no light, a headlight at the eye).
@@ -320,7 +378,7 @@ vec3 gooch(vec3 p, vec3 n, vec3 v) {
         l = uLight[0].type == DIRECTIONAL_LIGHT ? -uLight[0].dir : safe_normalize(uLight[0].pos - p);
     }
     float dotLN = dot(l, n);
-    float t = uGoochMix == GOOCH_MIX_LECTURE ? max(dotLN, 0.0) : 0.5 * (1.0 + dotLN);
+    float t = uGoochMix == GOOCH_MIX_LECTURE || LITERAL ? max(dotLN, 0.0) : 0.5 * (1.0 + dotLN);
     vec3 kCool = uCoolColour + uAlpha * surface_colour();
     vec3 kWarm = uWarmColour + uBeta * surface_colour();
     return clamp(mix(kCool, kWarm, t), 0.0, 1.0);
@@ -328,6 +386,9 @@ vec3 gooch(vec3 p, vec3 n, vec3 v) {
 
 // The scene's model at point p with unit normal n and unit vector v to the eye.
 vec3 illuminate(vec3 p, vec3 n, vec3 v) {
+    if (TERM == TERM_NORMAL) {
+        return 0.5 + 0.5 * n;
+    }
     if (MODEL == MODEL_UNLIT) {
         return clamp(surface_colour(), 0.0, 1.0);  // "without lighting"
     }

@@ -124,6 +124,14 @@ pub enum Error {
         count: usize,
     },
 
+    /// GLSL read at run time ([`crate::vk::shaders::Folder`]) does not compile; each line is
+    /// shaderc's `file:line: error: ...`.
+    #[error("GLSL does not compile:\n{}", lines.join("\n"))]
+    Glsl {
+        /// The compiler's messages, each with its file and line.
+        lines: Vec<String>,
+    },
+
     /// Two images that cannot be compared (their sizes differ).
     #[error("{message}")]
     Incomparable {

@@ -168,7 +168,7 @@ fn an_engines_own_shader_includes_lighting_glsl_and_shades_with_vkshades_uniform
     let (vertex, fragment) = (module(vkshade::vk::shaders::PHONG_VERT), module(shaders::STRIPES_FRAG));
     let mut constants = drawable.plan.specialization(0);
     constants[11] = 1; // VERTEX_COLOUR: gSurface counts
-    let entries: Vec<_> = (0..12).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
+    let entries: Vec<_> = (0..constants.len() as u32).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
     let data: Vec<u8> = constants.iter().flat_map(|c| c.to_ne_bytes()).collect();
     let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(&data);
     let stages = [

@@ -26,7 +26,8 @@ fn check_sheet(name: &str) {
     let frames = sheet.render_cells(&mut renderer).expect("render");
     drop(renderer);
     common::assert_validation_clean(&log);
-    for (cell, frame) in sheet.cells.iter().zip(&frames) {
+    // The slide's code as written has no twin (the robustness sheet's top row).
+    for (cell, frame) in sheet.cells.iter().zip(&frames).filter(|(cell, _)| !cell.scene.shading.literal) {
         common::check_against_twin(&cell.scene, frame, 4);
     }
     common::golden::compare(&format!("sheet-{name}"), &sheet.compose(&frames));
@@ -59,6 +60,7 @@ golden!(
     duck_spot,
     bunny_materials,
     milk_truck_gooch,
+    terms,
 );
 
 macro_rules! sheets {
@@ -76,6 +78,8 @@ sheets!(
     sheet_toon => "toon",
     sheet_gooch => "gooch",
     sheet_materials => "materials",
+    sheet_terms => "terms",
+    sheet_robustness => "robustness",
 );
 
 #[test]

@@ -58,10 +58,14 @@ fn every_link_names_the_code_on_its_line() {
 /// Breaking a link is caught: the check above is not vacuous.
 #[test]
 fn a_link_to_the_wrong_line_is_caught() {
-    let shifted = lecture().replace("lighting.glsl#L187", "lighting.glsl#L188");
-    let (text, path, line) = links(&shifted).into_iter().find(|l| l.2 == Some(188)).unwrap();
-    let code = std::fs::read_to_string(Path::new(ROOT).join(&path)).unwrap().lines().nth(line.unwrap() - 1).unwrap().to_string();
-    assert!(!code.contains(&text), "line 188 of {path} would still name {text}");
+    let doc = lecture();
+    let (text, path, line) = links(&doc).into_iter().find(|l| l.1 == "glsl/lighting.glsl" && l.2.is_some()).unwrap();
+    let line = line.unwrap();
+    let shifted = doc.replace(&format!("lighting.glsl#L{line}"), &format!("lighting.glsl#L{}", line + 1));
+    let (text_after, _, moved) = links(&shifted).into_iter().find(|l| l.0 == text && l.1 == path).unwrap();
+    assert_eq!((text_after.as_str(), moved), (text.as_str(), Some(line + 1)));
+    let code = std::fs::read_to_string(Path::new(ROOT).join(&path)).unwrap().lines().nth(line).unwrap().to_string();
+    assert!(!code.contains(text.trim_end_matches("()")), "line {} of {path} would still name {text}", line + 1);
 }
 
 #[test]
@@ -71,6 +75,7 @@ fn every_command_runs() {
     }
     let dir = tempfile::tempdir().unwrap();
     std::os::unix::fs::symlink(Path::new(ROOT).join("scenes"), dir.path().join("scenes")).unwrap();
+    std::os::unix::fs::symlink(Path::new(ROOT).join("glsl"), dir.path().join("glsl")).unwrap();
     let doc = lecture();
     let mut in_block = false;
     let mut commands = 0;

@@ -210,7 +210,7 @@ pub fn run(
                 prepared = Some(renderer.prepare(&request.scene).map_err(fail)?);
             }
             let frame = prepared.as_ref().expect("prepared above").draw().map_err(fail)?;
-            if frame.non_finite() > 0 {
+            if frame.non_finite() > 0 && !request.scene.shading.literal {
                 return Err(fail(Error::NonFinite { count: frame.non_finite() }));
             }
             previous = Some(&request.scene);

@@ -24,6 +24,13 @@ pub(crate) struct ReferenceArgs {
 /// lit in f64 by `src/lighting` (the twin of `glsl/lighting.glsl`), on every CPU.
 pub(crate) fn reference(args: ReferenceArgs) -> Result<(), Failure> {
     let mut scene = super::load(&args.scene, &args.overrides)?;
+    if scene.shading.literal {
+        return Err(super::bad_input(anyhow::anyhow!(
+            "{}: the twin is the oracle of lighting.glsl with its guards; the slide as written ([shading] literal) is undefined \
+             where they matter (NaN on the GPU), and has no reference: `vkshade sheet robustness` shows what each guard changes",
+            args.scene.display()
+        )));
+    }
     let destination = super::destination(&args.output, &mut scene, std::slice::from_ref(&args.scene))?;
     let start = Instant::now();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());

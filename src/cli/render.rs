@@ -62,7 +62,7 @@ pub(crate) struct PlanArgs {
 pub(crate) fn render_default() -> Result<(), Failure> {
     let mut scene = Scene::default_scene();
     let destination = super::destination(Path::new("frame.png"), &mut scene, &[])?;
-    let renderer = renderer(&DeviceArgs { validation: None, uber: false, no_pipeline_cache: false, timeout: None }, super::default_memory_budget())?;
+    let renderer = renderer(&DeviceArgs { validation: None, uber: false, no_pipeline_cache: false, timeout: None, shaders: None }, super::default_memory_budget())?;
     draw(renderer, &scene, "the default scene", &destination, false)
 }
 
@@ -121,10 +121,10 @@ pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, destinatio
     }
     let spinner = super::Spinner::start("rendering");
     let frame = renderer.render(scene).map_err(|e| match e {
-        vkshade::Error::Timeout { .. } => anyhow::anyhow!("rendering failed: {e} (--timeout SECONDS)"),
-        e => anyhow::Error::new(e).context("rendering failed"),
+        vkshade::Error::Timeout { .. } => runtime(anyhow::anyhow!("rendering failed: {e} (--timeout SECONDS)")),
+        e @ vkshade::Error::Glsl { .. } => super::render_failure(e),
+        e => runtime(anyhow::Error::new(e).context("rendering failed")),
     });
-    let frame = frame.map_err(runtime);
     drop(spinner);
     let frame = frame?;
     super::save_pipeline_cache(&renderer);
@@ -142,7 +142,9 @@ pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, destinatio
         renderer.device_description(),
         start.elapsed().as_secs_f64(),
     ))?;
-    if non_finite > 0 {
+    if non_finite > 0 && scene.shading.literal {
+        note!("vkshade: note: {non_finite} pixels are not finite: the slide's code as written ([shading] literal) is undefined there");
+    } else if non_finite > 0 {
         // Every accepted scene has finite, bounded colours: a NaN or infinity is the renderer's fault.
         return Err(runtime(anyhow::anyhow!(
             "{non_finite} pixels are not finite (NaN or infinity); that is a bug in vkshade, not in the scene: \

@@ -1,5 +1,5 @@
-//! `vkshade watch`: renders a scene again whenever its file (or a file it reads) changes, keeping
-//! the last good image when an edit is broken.
+//! `vkshade watch`: renders a scene again whenever its file (or a file it reads) changes, or
+//! with `--shaders DIR` a GLSL file in DIR, keeping the last good image when an edit is broken.
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -29,7 +29,8 @@ pub(crate) struct WatchArgs {
 const SETTLE: Duration = Duration::from_millis(50);
 
 /// Runs until interrupted. A scene that cannot be read or rendered is reported with its
-/// `file:line:col` on standard error; the last good image stays.
+/// `file:line:col` on standard error, GLSL that does not compile with its `file:line`; the last
+/// good image stays.
 pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
     let mut renderer = renderer(&args.device, args.overrides.budget())?;
     let (events, changes) = mpsc::channel();
@@ -49,6 +50,11 @@ pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
     // renaming a new file into place would end a file's watch.
     let mut inputs: HashSet<PathBuf> = HashSet::from([absolute(&args.scene)]);
     let mut folders: HashSet<PathBuf> = HashSet::new();
+    let shaders = args.device.shaders.as_deref().map(absolute);
+    if let Some(dir) = &shaders {
+        watcher.watch(dir, notify::RecursiveMode::NonRecursive).map_err(runtime)?;
+        folders.insert(dir.clone());
+    }
     loop {
         let start = Instant::now();
         match render_once(&args, &mut renderer) {
@@ -63,14 +69,26 @@ pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
                 watcher.watch(folder, notify::RecursiveMode::NonRecursive).map_err(runtime)?;
             }
         }
-        // The next change to one of the inputs, and whatever follows it closely.
+        // The next change to one of the inputs or shaders, and whatever follows it closely.
+        let in_shaders = |paths: &[PathBuf]| paths.iter().any(|p| shaders.as_ref().is_some_and(|dir| p.parent() == Some(dir.as_path())));
+        let mut shaders_changed = false;
         loop {
             let paths = changes.recv().map_err(runtime)?;
-            if paths.iter().any(|p| inputs.contains(&absolute(p))) {
+            shaders_changed |= in_shaders(&paths);
+            if shaders_changed || paths.iter().any(|p| inputs.contains(&absolute(p))) {
                 break;
             }
         }
-        while changes.recv_timeout(SETTLE).is_ok() {}
+        while let Ok(paths) = changes.recv_timeout(SETTLE) {
+            shaders_changed |= in_shaders(&paths);
+        }
+        if let (true, Some(dir)) = (shaders_changed, &shaders) {
+            // Compiled again when the frame needs them.
+            match vkshade::vk::shaders::Folder::new(dir) {
+                Ok(folder) => renderer.set_shaders(Some(folder)),
+                Err(e) => note!("vkshade: error: --shaders: {e}"),
+            }
+        }
     }
 }
 
@@ -78,8 +96,8 @@ pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
 fn render_once(args: &WatchArgs, renderer: &mut Renderer) -> Result<(Vec<PathBuf>, (u32, u32)), Failure> {
     let mut scene = super::load(&args.scene, &args.overrides)?;
     let destination = super::destination(&args.output, &mut scene, std::slice::from_ref(&args.scene))?;
-    let frame = renderer.render(&scene).map_err(runtime)?;
-    if frame.non_finite() > 0 {
+    let frame = renderer.render(&scene).map_err(super::render_failure)?;
+    if frame.non_finite() > 0 && !scene.shading.literal {
         return Err(runtime(vkshade::Error::NonFinite { count: frame.non_finite() }));
     }
     frame.save_to(&destination).map_err(runtime)?;

@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 
-use crate::scene::{self, GoochMix, Model};
+use crate::scene::{self, GoochMix, Model, Term};
 
 pub use crate::scene::MAX_LIGHTS;
 
@@ -111,6 +111,8 @@ pub struct SceneUniforms {
     pub uGoochMix: GoochMix,
     /// The model (`MODEL` in the shader).
     pub MODEL: Model,
+    /// The whole equation or one part of it (`TERM` in the shader).
+    pub TERM: Term,
 }
 
 impl SceneUniforms {
@@ -129,6 +131,7 @@ impl SceneUniforms {
             uNumOfThresholds: shading.toon.bands as f64,
             uGoochMix: shading.gooch.mix,
             MODEL: shading.model,
+            TERM: scene.output.term,
         }
     }
 }
@@ -246,15 +249,29 @@ pub fn pow_cos(a: DVec3, b: DVec3, e: f64) -> f64 {
     if s2 < 0.5 { (0.5 * e * (-s2).ln_1p()).exp() } else { c.powf(e) }
 }
 
-/// The ambient light of the whole scene on a material, `Ke + Ka I_a' + sum of Ka La`: what the
-/// specialised pipelines add once (`uAmbient`) instead of per light.
+/// The ambient light of the whole scene on a material, `Ke + Ka I_a' + sum of Ka La` (under a
+/// term, that term's part of it): what the specialised pipelines add once (`uAmbient`) instead
+/// of per light.
 pub fn folded_ambient(u: &SceneUniforms, m: &Material) -> DVec3 {
-    u.uLight.iter().fold(m.Ke + m.Ka * u.uGlobalAmbient, |sum, light| sum + light.La * m.Ka)
+    let (emission, ka) = ambient_parts(u, m);
+    emission + ka
 }
 
 /// [`folded_ambient`] without the emission: `uAmbientKa`, what a vertex colour multiplies.
 pub fn folded_ambient_ka(u: &SceneUniforms, m: &Material) -> DVec3 {
-    u.uLight.iter().fold(m.Ka * u.uGlobalAmbient, |sum, light| sum + light.La * m.Ka)
+    ambient_parts(u, m).1
+}
+
+/// The emission, and the ambient light that Ka multiplies, of `u.TERM`.
+fn ambient_parts(u: &SceneUniforms, m: &Material) -> (DVec3, DVec3) {
+    let lights = u.uLight.iter().fold(DVec3::ZERO, |sum, light| sum + light.La * m.Ka);
+    match u.TERM {
+        Term::Full => (m.Ke, m.Ka * u.uGlobalAmbient + lights),
+        Term::Emission => (m.Ke, DVec3::ZERO),
+        Term::GlobalAmbient => (DVec3::ZERO, m.Ka * u.uGlobalAmbient),
+        Term::Ambient => (DVec3::ZERO, lights),
+        _ => (DVec3::ZERO, DVec3::ZERO),
+    }
 }
 
 /// GLSL's `reflect(i, n) = i - 2 (n.i) n`.
@@ -320,20 +337,38 @@ impl Shader<'_> {
         (Ia, Id, Is)
     }
 
+    /// GLSL `light_terms`: light `i`'s part of the sum, `att spot (Id + Is) + Ia`, or under
+    /// `TERM` one term of it.
+    pub fn light_terms(&self, att: f64, spot: f64, (l, n, v): (DVec3, DVec3, DVec3), (Ia, Id, Is): (DVec3, DVec3, DVec3)) -> DVec3 {
+        match self.u.TERM {
+            Term::Full => att * spot * (Id + Is) + Ia,
+            Term::Ambient => Ia,
+            Term::Diffuse => att * spot * Id,
+            Term::Specular => att * spot * Is,
+            Term::Attenuation => DVec3::splat(att),
+            Term::Spot => DVec3::splat(spot),
+            Term::NDotL => DVec3::splat(n.dot(l)),
+            Term::RDotV => DVec3::splat(reflect(-l, n).dot(v)),
+            Term::NDotH => DVec3::splat(n.dot(safe_normalize(l + v))),
+            // Emission, global ambient and the normal are no light's.
+            _ => DVec3::ZERO,
+        }
+    }
+
     /// GLSL `point_light(i, p, n, v)`: light `i`'s attenuated ambient, diffuse and specular at `p`.
     pub fn point_light(&self, i: usize, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
         let light = &self.u.uLight[i];
         let l = safe_normalize(light.pos - p);
-        let (Ia, Id, Is) = self.phong_terms(i, l, n, v);
+        let terms = self.phong_terms(i, l, n, v);
         let dist = safe_length(light.pos - p);
-        self.attenuation(i, dist) * (Id + Is) + Ia
+        self.light_terms(self.attenuation(i, dist), 1.0, (l, n, v), terms)
     }
 
     /// GLSL `directional_light(i, p, n, v)`: light `i`'s ambient, diffuse and specular.
     pub fn directional_light(&self, i: usize, _p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
         let l = -self.u.uLight[i].dir; // dir is a unit vector
-        let (Ia, Id, Is) = self.phong_terms(i, l, n, v);
-        Id + Is + Ia
+        let terms = self.phong_terms(i, l, n, v);
+        self.light_terms(1.0, 1.0, (l, n, v), terms)
     }
 
     /// The spotlight's falloff for the unit vector l from the point to the light. The angle to
@@ -358,15 +393,17 @@ impl Shader<'_> {
     pub fn spotlight(&self, i: usize, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
         let light = &self.u.uLight[i];
         let l = safe_normalize(light.pos - p);
-        let (Ia, Id, Is) = self.phong_terms(i, l, n, v);
+        let terms = self.phong_terms(i, l, n, v);
         let dist = safe_length(light.pos - p);
-        self.attenuation(i, dist) * self.spot_falloff(i, l) * (Id + Is) + Ia
+        self.light_terms(self.attenuation(i, dist), self.spot_falloff(i, l), (l, n, v), terms)
     }
 
-    /// I = Ke + Ka I_a' + the sum over lights, clamped to [0, 1]; n and v are unit vectors.
+    /// I = Ke + Ka I_a' + the sum over lights, clamped to [0, 1] (a term is not clamped); n
+    /// and v are unit vectors.
     pub fn phong_illumination(&self, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
         let m = self.uMaterial;
-        let mut color = m.Ke + m.Ka * self.u.uGlobalAmbient;
+        let shows = |term: Term| if self.u.TERM == Term::Full || self.u.TERM == term { 1.0 } else { 0.0 };
+        let mut color = shows(Term::Emission) * m.Ke + shows(Term::GlobalAmbient) * m.Ka * self.u.uGlobalAmbient;
         for (i, light) in self.u.uLight.iter().enumerate() {
             color += match light.kind {
                 LightType::Point => self.point_light(i, p, n, v),
@@ -374,7 +411,7 @@ impl Shader<'_> {
                 LightType::Spot => self.spotlight(i, p, n, v),
             };
         }
-        color.clamp(DVec3::ZERO, DVec3::ONE)
+        if self.u.TERM == Term::Full { color.clamp(DVec3::ZERO, DVec3::ONE) } else { color }
     }
 
     /// Gooch's cool-to-warm tone for the key light (light 0; with no light, a headlight).
@@ -398,6 +435,7 @@ impl Shader<'_> {
     /// The scene's model at point p with unit normal n and unit vector v to the eye.
     pub fn illuminate(&self, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
         match self.u.MODEL {
+            _ if self.u.TERM == Term::Normal => 0.5 + 0.5 * n,
             Model::Unlit => self.uMaterial.surfaceColour.clamp(DVec3::ZERO, DVec3::ONE),
             Model::Gooch => self.gooch(p, n, v),
             Model::Toon if self.u.uEdgeThickness > 0.0 && v.dot(n) < self.u.uEdgeThickness => DVec3::ZERO,
@@ -407,145 +445,4 @@ impl Shader<'_> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn light(kind: LightType) -> Light {
-        Light {
-            La: DVec3::splat(0.1),
-            kind,
-            Ld: DVec3::ONE,
-            innerAngle: 0.2,
-            Ls: DVec3::ONE,
-            outerAngle: 0.3,
-            att: DVec3::X,
-            cutoff: std::f64::consts::PI,
-            pos: DVec3::new(0.0, 2.0, 0.0),
-            exponent: 0.0,
-            dir: DVec3::NEG_Y,
-            spotMode: SpotMode::InnerOuter,
-            cosInner: 0.2f64.cos(),
-            cosOuter: 0.3f64.cos(),
-            cosCutoff: -1.0,
-        }
-    }
-
-    const M: Material = Material {
-        Ka: DVec3::ONE,
-        shininess: 10.0,
-        Kd: DVec3::splat(0.5),
-        blinnShininess: 40.0,
-        Ks: DVec3::splat(0.5),
-        Ke: DVec3::ZERO,
-        surfaceColour: DVec3::splat(0.5),
-    };
-
-    fn uniforms(lights: Vec<Light>, model: Model) -> SceneUniforms {
-        SceneUniforms {
-            uLight: lights,
-            uGlobalAmbient: DVec3::ZERO,
-            uCoolColour: DVec3::new(0.0, 0.0, 0.4),
-            uAlpha: 0.2,
-            uWarmColour: DVec3::new(0.4, 0.4, 0.0),
-            uBeta: 0.6,
-            uEdgeThickness: 0.2,
-            uSpecularCutoff: 0.5,
-            uNumOfThresholds: 4.0,
-            uGoochMix: GoochMix::Paper,
-            MODEL: model,
-        }
-    }
-
-    #[test]
-    fn head_on_point_light_is_ambient_plus_diffuse_plus_full_specular() {
-        let u = uniforms(vec![light(LightType::Point)], Model::Phong);
-        let c = Shader { u: &u, uMaterial: &M }.point_light(0, DVec3::ZERO, DVec3::Y, DVec3::Y);
-        assert!((c - DVec3::splat(0.1 + 0.5 + 0.5)).length() < 1e-12, "{c}");
-    }
-
-    #[test]
-    fn no_specular_leak_behind_the_light() {
-        let mut l = light(LightType::Point);
-        l.pos = DVec3::new(0.0, -2.0, 0.0);
-        for model in [Model::Phong, Model::BlinnPhong, Model::Toon] {
-            let u = uniforms(vec![l], model);
-            let c = Shader { u: &u, uMaterial: &M }.point_light(0, DVec3::ZERO, DVec3::Y, DVec3::Y);
-            assert!((c - DVec3::splat(0.1)).length() < 1e-12, "{model:?}: {c}");
-        }
-    }
-
-    #[test]
-    fn stiff_inputs_stay_finite() {
-        let mut l = light(LightType::Spot);
-        l.pos = DVec3::ZERO; // light on the surface
-        l.att = DVec3::new(0.0, 1.0, 0.0); // a = 0
-        l.innerAngle = 0.3; // inner == outer
-        let mut m = M;
-        for model in [Model::Phong, Model::BlinnPhong, Model::Toon, Model::Gooch, Model::Unlit] {
-            let u = uniforms(vec![l, light(LightType::Point)], model);
-            for shininess in [0.0, 1e-9, 1e9, f64::MAX] {
-                m.shininess = shininess;
-                m.blinnShininess = shininess;
-                for p in [DVec3::ZERO, DVec3::new(0.0, 1e-300, 0.0), DVec3::new(1e300, 0.0, 0.0)] {
-                    // v = 0 (the eye on the surface) and l = -v (h undefined) included.
-                    for v in [DVec3::ZERO, DVec3::Y, DVec3::NEG_Y] {
-                        let c = Shader { u: &u, uMaterial: &m }.illuminate(p, DVec3::Y, v);
-                        assert!(c.is_finite(), "{model:?}: {c} for shininess {shininess} at {p}");
-                    }
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn spot_inner_outer_is_linear_in_the_angle() {
-        let u = uniforms(vec![light(LightType::Spot)], Model::Phong);
-        let s = Shader { u: &u, uMaterial: &M };
-        let at = |angle: f64| s.spot_falloff(0, DVec3::new(angle.sin(), angle.cos(), 0.0));
-        assert_eq!(at(0.1), 1.0);
-        assert!((at(0.25) - 0.5).abs() < 1e-12);
-        assert_eq!(at(0.35), 0.0);
-    }
-
-    #[test]
-    fn blinn_phong_at_4_alpha_matches_phong_near_the_highlight() {
-        // Eye on the mirror direction, then off it by small angles: the two factors agree.
-        let (pu, bu) = (uniforms(vec![], Model::Phong), uniforms(vec![], Model::BlinnPhong));
-        let (phong, blinn) = (Shader { u: &pu, uMaterial: &M }, Shader { u: &bu, uMaterial: &M });
-        let l = DVec3::new(0.3, 1.0, 0.0).normalize();
-        for off in [0.0f64, 0.05, 0.1] {
-            let r = reflect(-l, DVec3::Y);
-            let v = glam::DQuat::from_rotation_z(off) * r;
-            let (a, b) = (phong.specular_factor(l, DVec3::Y, v), blinn.specular_factor(l, DVec3::Y, v));
-            assert!((a - b).abs() < 0.02, "{off}: phong {a}, blinn {b}");
-        }
-    }
-
-    #[test]
-    fn toon_quantises_diffuse_and_cuts_specular() {
-        let u = uniforms(vec![light(LightType::Directional)], Model::Toon);
-        let s = Shader { u: &u, uMaterial: &M };
-        // l.n = cos(50 deg) = 0.64 -> floor(2.57) / 4 = 0.5; the eye far from the highlight.
-        let n = DVec3::new(50f64.to_radians().sin(), 50f64.to_radians().cos(), 0.0);
-        let (_, Id, Is) = s.phong_terms(0, DVec3::Y, n, DVec3::Z);
-        assert!((Id - DVec3::splat(0.25)).length() < 1e-12, "{Id}");
-        assert_eq!(Is, DVec3::ZERO);
-        // The outline: v nearly perpendicular to n.
-        assert_eq!(s.illuminate(DVec3::ZERO, DVec3::Y, DVec3::new(1.0, 0.1, 0.0).normalize()), DVec3::ZERO);
-    }
-
-    #[test]
-    fn gooch_mixes_cool_to_warm() {
-        let mut u = uniforms(vec![light(LightType::Directional)], Model::Gooch);
-        let s = Shader { u: &u, uMaterial: &M };
-        let (warm, cool) = (s.gooch(DVec3::ZERO, DVec3::Y, DVec3::Y), s.gooch(DVec3::ZERO, DVec3::NEG_Y, DVec3::Y));
-        assert!((warm - (u.uWarmColour + 0.6 * M.surfaceColour)).length() < 1e-12);
-        assert!((cool - (u.uCoolColour + 0.2 * M.surfaceColour)).length() < 1e-12);
-        // Side-on: the paper's mapping is half way, the lecture's is all cool.
-        let side = Shader { u: &u, uMaterial: &M }.gooch(DVec3::ZERO, DVec3::X, DVec3::Y);
-        assert!((side - (warm + cool) / 2.0).length() < 1e-12);
-        u.uGoochMix = GoochMix::Lecture;
-        let side = Shader { u: &u, uMaterial: &M }.gooch(DVec3::ZERO, DVec3::X, DVec3::Y);
-        assert!((side - cool).length() < 1e-12);
-    }
-}
+mod tests;

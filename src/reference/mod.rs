@@ -284,7 +284,7 @@ impl Reference {
             Some(hit) => self.shade(&hit),
             None => self.background,
         };
-        encode(linear, self.color)
+        encode(linear, self.color).clamp(DVec3::ZERO, DVec3::ONE)
     }
 
     /// True where the pixel is well inside one smooth surface: the rays through its centre and

@@ -34,7 +34,7 @@ pub use budget::{budget_text, MemoryEstimate};
 pub use frame::{srgb_encode, unorm8, Frame, Pixels};
 pub use crate::output::FileFormat;
 pub use cull::{culled_lights, Bounds, Culled, Reason};
-pub use plan::{ObjectPlan, Plan, Slot};
+pub use plan::{ObjectPlan, Plan, Slot, SPECIALIZATION_CONSTANTS};
 pub use drawable::Drawable;
 pub use options::Options;
 pub use prepared::Prepared;
@@ -56,7 +56,7 @@ struct PipelineKey {
     /// The target, with one frame in flight (the pipelines do not depend on it).
     target: Target,
     interpolation: Interpolation,
-    specialization: [u32; 12],
+    specialization: [u32; plan::SPECIALIZATION_CONSTANTS],
     cull_back_faces: bool,
     /// Vertex colours in binding 1 (else one white for all), and a base colour texture (its
     /// coordinates in binding 2, its sampler in set 1).
@@ -74,6 +74,8 @@ pub struct Renderer {
     /// Where the pipeline cache is saved, and the cache.
     cache_file: Option<PathBuf>,
     pipelines: HashMap<PipelineKey, Arc<GraphicsPipeline>>,
+    /// GLSL compiled at run time in place of the embedded SPIR-V ([`Renderer::set_shaders`]).
+    shaders: Option<crate::vk::shaders::Folder>,
     cache: PipelineCache,
     passes: HashMap<PassKey, Arc<RenderPass>>,
     pipeline_layout: Arc<PipelineLayout>,
@@ -150,6 +152,7 @@ impl Renderer {
             notes,
             cache_file,
             pipelines: HashMap::new(),
+            shaders: None,
             cache,
             passes: HashMap::new(),
             pipeline_layout,
@@ -158,6 +161,16 @@ impl Renderer {
             set_layout,
             device,
         })
+    }
+
+    /// Draws with the GLSL of `folder` from now on (`None`: the SPIR-V built in), compiled when
+    /// a scene first needs a stage: a student's edited `lighting.glsl` without a rebuild
+    /// (`vkshade watch --shaders`). The pipelines made so far are dropped (what was prepared with
+    /// them keeps its own); a GLSL error is `Error::Glsl` from the `prepare` or `render` that
+    /// compiles it.
+    pub fn set_shaders(&mut self, folder: Option<crate::vk::shaders::Folder>) {
+        self.shaders = folder;
+        self.pipelines.clear();
     }
 
     /// vkshade's device: its raw handles, allocator and queue (`Device::raw`, `Device::submit`).

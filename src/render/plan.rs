@@ -7,7 +7,7 @@ use ash::vk;
 use super::cull::{self, Culled};
 use super::gpu::LightingFrame;
 use crate::lighting::{self, LightType};
-use crate::scene::{ColorEncoding, Interpolation, Mesh, MeshSource, Model, Object, PixelFormat, Scene};
+use crate::scene::{ColorEncoding, Interpolation, Mesh, MeshSource, Model, Object, PixelFormat, Scene, Term};
 
 /// The pipeline variants and attachments a scene needs. `Display` prints it, with what was left
 /// out and why.
@@ -34,6 +34,10 @@ pub struct Plan {
     pub num_lights: usize,
     /// The scene's two-sided lighting.
     pub two_sided: bool,
+    /// The whole equation, or the one term of it shown (`[output] term`).
+    pub term: Term,
+    /// The slide's code as written (`[shading] literal`).
+    pub literal: bool,
     /// The uniform-driven pipeline (the lecture's loop over `uNumLights` with its type switch),
     /// with none of what the specialised plan leaves out; kept to measure against.
     pub uber: bool,
@@ -97,6 +101,9 @@ pub const KIND_NO_SPECULAR: u32 = 16;
 pub const KIND_PRECISE_SPOT: u32 = 32;
 pub const KIND_FAR: u32 = 64;
 
+/// The specialization constants of glsl/lighting.glsl (`constant_id` 0 to 13).
+pub const SPECIALIZATION_CONSTANTS: usize = 14;
+
 /// Above this exponent (specular or spot), f32's rounding of cos near 1 would show in the slide's
 /// pow(): the shader takes cos^e from sin^2 instead (glsl/lighting.glsl, pow_cos).
 pub const PRECISE_EXPONENT: f64 = 1000.0;
@@ -114,7 +121,9 @@ impl Plan {
         let two_sided = scene.shading.two_sided;
         // Gooch and unlit shading have no loop over the lights: nothing to specialise or cull.
         let loops_over_lights = |model: Model| !matches!(model, Model::Gooch | Model::Unlit);
-        let culled = if uber { vec![Vec::new(); scene.objects.len()] } else { cull::culled_lights(scene) };
+        // A factor of a light is shown however faint the light.
+        let term = scene.output.term;
+        let culled = if uber || term.is_factor() { vec![Vec::new(); scene.objects.len()] } else { cull::culled_lights(scene) };
         let objects: Vec<ObjectPlan> = scene
             .objects
             .iter()
@@ -167,6 +176,8 @@ impl Plan {
             interpolation: scene.shading.interpolation,
             num_lights: lights.len(),
             two_sided,
+            term,
+            literal: scene.shading.literal,
             uber,
             depth,
             light_cull_threshold: scene.shading.light_cull_threshold,
@@ -209,8 +220,9 @@ impl Plan {
 
     /// The specialization constants of an object's shaders, in `constant_id` order
     /// (glsl/lighting.glsl): two-sided, the model, the light count (-1: the uber pipeline's
-    /// uniforms), each slot's kind, and whether the specular exponent needs pow_cos.
-    pub fn specialization(&self, object: usize) -> [u32; 12] {
+    /// uniforms), each slot's kind, whether the specular exponent needs pow_cos, whether Ka and
+    /// Kd are multiplied by a vertex colour or texture, the term shown, and the slide as written.
+    pub fn specialization(&self, object: usize) -> [u32; SPECIALIZATION_CONSTANTS] {
         let model = match self.objects[object].model {
             Model::Phong => 0,
             Model::BlinnPhong => 1,
@@ -218,7 +230,7 @@ impl Plan {
             Model::Gooch => 3,
             Model::Unlit => 4,
         };
-        let mut constants = [0u32; 12];
+        let mut constants = [0u32; SPECIALIZATION_CONSTANTS];
         constants[0] = self.objects[object].two_sided as u32;
         constants[1] = model;
         let slots = &self.objects[object].slots;
@@ -228,16 +240,14 @@ impl Plan {
         }
         constants[10] = (self.uber || self.objects[object].precise_specular) as u32;
         constants[11] = (self.objects[object].vertex_colours || self.objects[object].textured) as u32;
+        constants[12] = self.term.constant();
+        constants[13] = self.literal as u32;
         constants
     }
 
     /// The shader files of the pipeline: vertex, geometry (if any), fragment.
     pub fn stages(&self) -> (&'static str, Option<&'static str>, &'static str) {
-        match self.interpolation {
-            Interpolation::Flat => ("flat.vert", Some("flat.geom"), "flat.frag"),
-            Interpolation::Gouraud => ("gouraud.vert", None, "gouraud.frag"),
-            Interpolation::Phong => ("phong.vert", None, "phong.frag"),
-        }
+        stage_files(self.interpolation, false)
     }
 
     /// Whether the vertex buffer carries normals (flat shading uses face normals instead).
@@ -245,6 +255,16 @@ impl Plan {
         self.interpolation != Interpolation::Flat
     }
 
+}
+
+/// The shader files (in `glsl/`) of a pipeline: vertex, geometry (if any), fragment.
+pub(crate) fn stage_files(interpolation: Interpolation, textured: bool) -> (&'static str, Option<&'static str>, &'static str) {
+    match interpolation {
+        Interpolation::Flat => ("flat.vert", Some("flat.geom"), "flat.frag"),
+        Interpolation::Gouraud => ("gouraud.vert", None, "gouraud.frag"),
+        Interpolation::Phong if textured => ("phong_textured.vert", None, "phong_textured.frag"),
+        Interpolation::Phong => ("phong.vert", None, "phong.frag"),
+    }
 }
 
 /// A slot's kind for `light` on an object of `material`: its type, and what it can leave out.

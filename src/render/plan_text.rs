@@ -7,7 +7,7 @@ use std::fmt;
 use super::cull::Reason;
 use super::plan::{Plan, KIND_NO_SPECULAR, KIND_UNATTENUATED};
 use crate::lighting;
-use crate::scene::{Interpolation, Model};
+use crate::scene::{Interpolation, Model, Term};
 
 /// The names of a slot's light type (the low bits of its kind).
 fn type_name(kind: u32) -> &'static str {
@@ -58,6 +58,9 @@ impl Plan {
         .map(|(_, name)| name)
         .collect();
         out.push(format!("the {} code (not this scene's model)", others.join(", ")));
+        if self.term == Term::Full {
+            out.push("the code of single terms (no [output] term: the whole equation)".into());
+        }
         match self.interpolation {
             Interpolation::Flat => {
                 out.push("vertex normals (flat shading uses each polygon's face normal)".into());
@@ -164,6 +167,13 @@ impl fmt::Display for Plan {
             stages += " (phong_textured.vert + phong_textured.frag for the textured objects)";
         }
         writeln!(f, "  shading    {:?} model, {:?} interpolation", self.model, self.interpolation)?;
+        if self.term != Term::Full {
+            let of = if self.term.is_factor() { ", of the one light, as a grey level" } else { "" };
+            writeln!(f, "  term       {} ({}){of}, not clamped", self.term.name(), self.term.symbol())?;
+        }
+        if self.literal {
+            writeln!(f, "  literal    the slide's code as written: none of lighting.glsl's guards ([shading] literal)")?;
+        }
         let how = if self.uber {
             "uber: the light count and kinds from uniforms (--uber)"
         } else if self.specialised() {

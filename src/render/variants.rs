@@ -62,12 +62,9 @@ impl Renderer {
             return Ok((Arc::clone(pipeline), false));
         }
         let target = key.target;
-        let (vertex, geometry, fragment) = match key.interpolation {
-            Interpolation::Flat => (shaders::FLAT_VERT, Some(shaders::FLAT_GEOM), shaders::FLAT_FRAG),
-            Interpolation::Gouraud => (shaders::GOURAUD_VERT, None, shaders::GOURAUD_FRAG),
-            Interpolation::Phong if key.textured => (shaders::PHONG_TEXTURED_VERT, None, shaders::PHONG_TEXTURED_FRAG),
-            Interpolation::Phong => (shaders::PHONG_VERT, None, shaders::PHONG_FRAG),
-        };
+        let (vertex, geometry, fragment) = plan::stage_files(key.interpolation, key.textured);
+        let (vertex, fragment) = (self.stage(vertex)?, self.stage(fragment)?);
+        let geometry = geometry.map(|g| self.stage(g)).transpose()?;
         let position = (0, vk::Format::R32G32B32_SFLOAT, 0);
         let normal = (1, vk::Format::R32G32B32_SFLOAT, 12);
         let (vertex_stride, attributes): (u32, &[_]) =
@@ -79,9 +76,9 @@ impl Renderer {
         let desc = GraphicsPipelineDesc {
             rendering,
             samples: plan::sample_flag(target.samples),
-            vertex,
-            geometry,
-            fragment,
+            vertex: &vertex,
+            geometry: geometry.as_deref(),
+            fragment: &fragment,
             specialization: &key.specialization,
             vertex_stride,
             // With vertex colours, one per vertex; without, one white for all (stride 0).
@@ -95,5 +92,13 @@ impl Renderer {
         let pipeline = Arc::new(GraphicsPipeline::new(&self.device, layout, Some(&self.cache), &desc)?);
         self.pipelines.insert(key, Arc::clone(&pipeline));
         Ok((pipeline, true))
+    }
+
+    /// The SPIR-V of stage `name`: from the shader folder where there is one, else built in.
+    fn stage(&mut self, name: &str) -> Result<std::borrow::Cow<'static, [u32]>> {
+        match &mut self.shaders {
+            Some(folder) => Ok(std::borrow::Cow::Owned(folder.stage(name)?.to_vec())),
+            None => Ok(std::borrow::Cow::Borrowed(shaders::embedded(name).expect("every stage is built in"))),
+        }
     }
 }

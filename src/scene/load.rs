@@ -155,6 +155,7 @@ impl Context<'_> {
         self.check(&raw.format, *raw.format.get_ref() == 1, || {
             format!("unsupported format {}; this vkshade reads format = 1", raw.format.get_ref())
         })?;
+        let (term_span, light) = raw.output.as_ref().map_or((None, None), |o| (o.term.as_ref().map(|t| t.span()), o.light.clone()));
         let output = self.output(raw.output)?;
         let Some(camera) = raw.camera else {
             return Err(self.error(0..0, "missing table [camera] (eye and target at least)"));
@@ -178,7 +179,18 @@ impl Context<'_> {
             objects.extend(self.objects(object, &materials, &mut notes)?);
         }
         let inputs = self.loaded.borrow().values().flat_map(|m| m.files.clone()).collect();
-        Ok(Scene { output, camera, shading, lights, objects, notes, inputs })
+        let mut scene = Scene { output, camera, shading, lights, objects, notes, inputs };
+        if let Some(light) = light {
+            self.at(&light, rules::integer(*light.get_ref(), 1, MAX_LIGHTS as i64, "light"))?;
+            scene.only_light(*light.get_ref() as usize - 1).map_err(|e| match e {
+                Error::Invalid { message, .. } => self.error(light.span(), message),
+                other => other,
+            })?;
+        }
+        if let Some(span) = term_span {
+            rules::term(&scene).map_err(|message| self.error(span, message))?;
+        }
+        Ok(scene)
     }
 
     fn output(&self, raw: Option<RawOutput>) -> Result<Output> {
@@ -195,6 +207,7 @@ impl Context<'_> {
             background: self.color(&raw.background, defaults.background, 1.0, "background")?,
             color: self.choice(&raw.color, defaults.color, &[("linear", ColorEncoding::Linear), ("srgb", ColorEncoding::Srgb)], "color encoding")?,
             format: self.choice(&raw.format, defaults.format, &[("rgba8", PixelFormat::Rgba8), ("rgba32f", PixelFormat::Rgba32F)], "pixel format")?,
+            term: self.choice(&raw.term, defaults.term, TERMS, "term")?,
         })
     }
 
@@ -227,6 +240,7 @@ impl Context<'_> {
             global_ambient: self.color(&raw.global_ambient, DVec3::ZERO, COLOUR_MAX, "global_ambient")?,
             two_sided: raw.two_sided.unwrap_or(false),
             light_cull_threshold: self.number(&raw.light_cull_threshold, defaults.light_cull_threshold, 0.0, 255.0, "light_cull_threshold")?,
+            literal: raw.literal.unwrap_or(false),
             toon,
             gooch,
         })
@@ -342,6 +356,7 @@ mod tests {
             background: DVec3::ZERO,
             color: ColorEncoding::Linear,
             format: PixelFormat::Rgba8,
+            term: Term::Full,
         };
         assert_eq!(s.output, output);
         assert_eq!((s.camera.up, s.camera.fov_y, s.camera.near, s.camera.far), (DVec3::Y, 45.0, 0.1, None));

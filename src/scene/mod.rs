@@ -15,6 +15,7 @@ mod load;
 pub mod materials;
 pub mod mesh;
 mod rules;
+mod term;
 
 pub use camera::{Camera, Projection};
 pub use from_model::model_scene_text;
@@ -22,6 +23,7 @@ pub use light::{Cone, Light, LightKind};
 pub use object::{Material, MeshSource, Object, MAX_SEGMENTS};
 pub use load::{from_path, from_path_with, from_str, from_str_with};
 pub use mesh::Mesh;
+pub use term::{Term, SUMMANDS, TERMS};
 
 /// The most lights one scene may have: the lecture's `MAX_LIGHTS`.
 pub const MAX_LIGHTS: usize = 7;
@@ -89,12 +91,14 @@ pub struct Output {
     pub color: ColorEncoding,
     /// 8-bit or float pixels (`format`).
     pub format: PixelFormat,
+    /// The whole equation, or one part of it (`term`).
+    pub term: Term,
 }
 
 impl Default for Output {
     /// The scene format's defaults: 800 x 600, one sample, black, linear, 8 bits.
     fn default() -> Self {
-        Output { width: 800, height: 600, samples: 1, background: DVec3::ZERO, color: ColorEncoding::Linear, format: PixelFormat::Rgba8 }
+        Output { width: 800, height: 600, samples: 1, background: DVec3::ZERO, color: ColorEncoding::Linear, format: PixelFormat::Rgba8, term: Term::Full }
     }
 }
 
@@ -204,6 +208,9 @@ pub struct Shading {
     /// The most, in 8-bit steps (1/255), that the lights culled from an object may change any of
     /// its pixels; 0 culls only lights that add nothing to it.
     pub light_cull_threshold: f64,
+    /// The slide's code as written, without vkshade's guards (`literal`): to see what each
+    /// guard changes (`vkshade sheet robustness`). The f64 twin has no such mode.
+    pub literal: bool,
     /// Toon parameters.
     pub toon: Toon,
     /// Gooch parameters.
@@ -218,6 +225,7 @@ impl Default for Shading {
             global_ambient: DVec3::ZERO,
             two_sided: false,
             light_cull_threshold: 0.5,
+            literal: false,
             toon: Toon { bands: 4, edge_thickness: 0.2, specular_cutoff: 0.5 },
             gooch: Gooch {
                 cool: DVec3::new(0.0, 0.0, 0.4),
@@ -251,6 +259,29 @@ impl Scene {
     /// (`lights[1].attenuation`). A renderer draws what it is given; validate a scene before.
     pub fn validate(&self) -> crate::Result<()> {
         rules::scene(self).map_err(|(field, message)| crate::Error::Invalid { field, message })
+    }
+
+    /// Keeps `lights[index]` and leaves the others out, with a note saying so (`[output]
+    /// light`, `vkshade render --light`, which count lights from 1 as the plan does); an index
+    /// past the last light is `Error::Invalid`.
+    pub fn only_light(&mut self, index: usize) -> crate::Result<()> {
+        let count = self.lights.len();
+        if index >= count {
+            let has = match count {
+                0 => "no lights".to_string(),
+                1 => "one light, light 1".to_string(),
+                n => format!("{n} lights, 1 to {n}"),
+            };
+            let message = format!("light {}: the scene has {has}", index + 1);
+            return Err(crate::Error::Invalid { field: "output.light".into(), message });
+        }
+        if count > 1 {
+            let others: Vec<String> = (0..count).filter(|&i| i != index).map(|i| (i + 1).to_string()).collect();
+            let lights = if others.len() == 1 { "light" } else { "lights" };
+            self.notes.push(format!("only light {} is drawn ([output] light): {lights} {} left out", index + 1, others.join(", ")));
+        }
+        self.lights = vec![self.lights.swap_remove(index)];
+        Ok(())
     }
 
     /// The embedded default scene.

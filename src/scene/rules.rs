@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-use super::{Camera, Cone, LightKind, Material, Object, Projection, Scene};
+use super::{Camera, Cone, LightKind, Material, Model, Object, Projection, Scene};
 
 pub(crate) type Rule = Result<(), String>;
 
@@ -190,6 +190,29 @@ pub(crate) fn scene(scene: &Scene) -> Result<(), (String, String)> {
     }
     for (i, object) in scene.objects.iter().enumerate() {
         self::object(object).map_err(|(name, m)| (format!("objects[{i}].{name}"), m))?;
+    }
+    term(scene).map_err(at("output.term"))
+}
+
+/// `[output] term` fits the scene: a factor is of one light, and only the models that sum the
+/// lecture's equation have its terms.
+pub(crate) fn term(scene: &Scene) -> Rule {
+    let term = scene.output.term;
+    if term == super::Term::Full {
+        return Ok(());
+    }
+    let name = term.name();
+    if term.is_factor() && scene.lights.len() > 1 {
+        return Err(format!(
+            "term \"{name}\" is a factor of one light and the scene has {} lights: pick one with `light = K` in [output] (--light K), K from 1",
+            scene.lights.len()
+        ));
+    }
+    if let Some((i, model)) = scene.objects.iter().map(|o| o.model(&scene.shading)).enumerate().find(|(_, m)| matches!(m, Model::Gooch | Model::Unlit)) {
+        return Err(format!(
+            "term \"{name}\": object {i} is shaded {}, which is not a sum of the equation's terms (they are phong's, blinn-phong's and toon's)",
+            model.name()
+        ));
     }
     Ok(())
 }

@@ -57,6 +57,8 @@ pub(super) struct RawOutput {
     pub(super) background: Option<S<Vec3>>,
     pub(super) color: Option<S<String>>,
     pub(super) format: Option<S<String>>,
+    pub(super) term: Option<S<String>>,
+    pub(super) light: Option<S<i64>>,
 }
 
 #[derive(Deserialize)]
@@ -80,6 +82,7 @@ pub(super) struct RawShading {
     pub(super) global_ambient: Option<S<Vec3>>,
     pub(super) two_sided: Option<bool>,
     pub(super) light_cull_threshold: Option<S<f64>>,
+    pub(super) literal: Option<bool>,
     pub(super) toon: Option<RawToon>,
     pub(super) gooch: Option<RawGooch>,
 }

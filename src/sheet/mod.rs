@@ -7,6 +7,10 @@ use crate::error::Result;
 use crate::render::{Frame, Renderer};
 use crate::scene::{self, Scene};
 
+mod teaching;
+
+pub use teaching::{robustness, terms, TERMS_SCENE};
+
 /// One picture in a sheet.
 pub struct Cell {
     /// The caption under it.
@@ -20,7 +24,7 @@ pub struct Sheet {
     /// File-name friendly: `interpolation`, `shininess`, ...
     pub name: &'static str,
     /// The heading above the pictures.
-    pub title: &'static str,
+    pub title: String,
     /// Pictures in a row.
     pub columns: usize,
     /// The pictures, row by row.
@@ -51,7 +55,7 @@ impl Sheet {
         let mut canvas = Canvas { width, pixels: BACKGROUND.repeat(width * height) };
         // A title too long for the sheet at TITLE_SCALE is drawn smaller.
         let scale = if self.title.chars().count() * 8 * TITLE_SCALE + 2 * GAP <= width { TITLE_SCALE } else { 1 };
-        canvas.text(self.title, GAP, GAP + (TITLE_SCALE - scale) * 4, scale);
+        canvas.text(&self.title, GAP, GAP + (TITLE_SCALE - scale) * 4, scale);
         // One label size for the sheet: smaller where a label would not fit under its cell
         // (and cut if it still does not).
         let longest = self.cells.iter().map(|c| c.label.chars().count()).max().unwrap_or(0);
@@ -111,7 +115,8 @@ impl Canvas {
 }
 
 /// The names of every sheet, in the order of the lecture.
-pub const NAMES: &[&str] = &["lighting", "interpolation", "shininess", "blinn-phong", "toon", "gooch", "materials"];
+pub const NAMES: &[&str] =
+    &["lighting", "interpolation", "shininess", "blinn-phong", "toon", "gooch", "materials", "terms", "robustness"];
 
 /// Every sheet.
 pub fn all() -> Vec<Sheet> {
@@ -128,6 +133,9 @@ pub fn by_name(name: &str) -> Option<Sheet> {
         "toon" => toon(),
         "gooch" => gooch(),
         "materials" => materials(),
+        "terms" => terms(&scene::from_str(TERMS_SCENE, "scenes/terms.toml").expect("the terms scene is valid"), "scenes/terms.toml")
+            .expect("the terms scene has the equation's terms"),
+        "robustness" => robustness(),
         _ => return None,
     })
 }
@@ -154,7 +162,7 @@ fn lighting() -> Sheet {
                    [[objects]]\nmesh = \"torus\"\nmaterial = \"gold\"\ntranslation = [0.0, -0.45, 0.0]\nrotation = [70.0, 0.0, 0.0]\nscale = [0.55, 0.55, 0.55]\n";
     Sheet {
         name: "lighting",
-        title: "Without and with lighting",
+        title: "Without and with lighting".into(),
         columns: 2,
         cells: vec![
             cell("without", 280, &format!("[shading]\nmodel = \"unlit\"\n{KEY_LIGHT}{objects}")),
@@ -174,7 +182,7 @@ fn interpolation() -> Sheet {
             ));
         }
     }
-    Sheet { name: "interpolation", title: "Flat, Gouraud and Phong shading, same sphere", columns: 3, cells }
+    Sheet { name: "interpolation", title: "Flat, Gouraud and Phong shading, same sphere".into(), columns: 3, cells }
 }
 
 fn shininess() -> Sheet {
@@ -187,7 +195,7 @@ fn shininess() -> Sheet {
             cell(format!("alpha = {alpha}"), 180, &format!("{material}{KEY_LIGHT}{}", sphere("m", 96)))
         })
         .collect();
-    Sheet { name: "shininess", title: "Specular exponent alpha, 1 to 500", columns: 4, cells }
+    Sheet { name: "shininess", title: "Specular exponent alpha, 1 to 500".into(), columns: 4, cells }
 }
 
 fn blinn_phong() -> Sheet {
@@ -208,7 +216,7 @@ fn blinn_phong() -> Sheet {
             ));
         }
     }
-    Sheet { name: "blinn-phong", title: "Phong (alpha = a), Blinn-Phong (beta = b)", columns: 3, cells }
+    Sheet { name: "blinn-phong", title: "Phong (alpha = a), Blinn-Phong (beta = b)".into(), columns: 3, cells }
 }
 
 fn toon() -> Sheet {
@@ -230,7 +238,7 @@ fn toon() -> Sheet {
             cell(label, 220, &format!("{shading}{light}{torus}"))
         })
         .collect();
-    Sheet { name: "toon", title: "Toon: bands (edge 0.2, cutoff 0.5), then 4 bands", columns: 3, cells }
+    Sheet { name: "toon", title: "Toon: bands (edge 0.2, cutoff 0.5), then 4 bands".into(), columns: 3, cells }
 }
 
 fn gooch() -> Sheet {
@@ -242,7 +250,7 @@ fn gooch() -> Sheet {
             cells.push(cell(format!("{} {mix}", material.replace('_', " ")), 220, &format!("{shading}{light}{}", sphere(material, 96))));
         }
     }
-    Sheet { name: "gooch", title: "Gooch: cool to warm, t = (1 + l.n)/2 (paper) or max(l.n, 0) (lecture)", columns: 3, cells }
+    Sheet { name: "gooch", title: "Gooch: cool to warm, t = (1 + l.n)/2 (paper) or max(l.n, 0) (lecture)".into(), columns: 3, cells }
 }
 
 fn materials() -> Sheet {
@@ -250,5 +258,5 @@ fn materials() -> Sheet {
     let cells = scene::materials::names()
         .map(|name| cell(name.replace('_', " "), 150, &format!("{light}{}", sphere(name, 64))))
         .collect();
-    Sheet { name: "materials", title: "The classic OpenGL materials", columns: 6, cells }
+    Sheet { name: "materials", title: "The classic OpenGL materials".into(), columns: 6, cells }
 }
