@@ -340,7 +340,7 @@ vec3 light_contribution(int i, vec3 p, vec3 n, vec3 v) {
     return spotlight(i, p, n, v);
 }
 
-// The colour the equation ends with: clamped to [0, 1], but a term is shown as it is.
+// The colour the equation ends with: clamped to [0, 1]; a term, and the slide, as they are.
 vec3 finish(vec3 color) {
     return TERM == TERM_FULL && !LITERAL ? clamp(color, 0.0, 1.0) : color;
 }

@@ -142,8 +142,6 @@ pub(crate) fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure>
         scene.only_light(k as usize - 1).map_err(|e| bad_input(anyhow::anyhow!("--light {k}: {}", invalid_message(e))))?;
     }
     scene.shading.literal |= overrides.literal;
-    // An override can break a rule across fields (--model gooch with a file's term).
-    scene.validate().map_err(|e| bad_input(anyhow::anyhow!("{}: {}", path.display(), invalid_message(e))))?;
     if let Some(segments) = overrides.segments {
         for object in &mut scene.objects {
             let min = object.mesh.min_segments();
@@ -161,6 +159,8 @@ pub(crate) fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure>
             scene.camera.fov_y
         )));
     }
+    // An override can break a rule across fields (--model gooch with a file's term).
+    scene.validate().map_err(|e| bad_input(anyhow::anyhow!("{}: {}", path.display(), invalid_message(e))))?;
     // Before anything is built: the plan alone would tessellate every mesh.
     if let Err(error) = vkshade::render::MemoryEstimate::check(&scene, Some(overrides.budget())) {
         return Err(bad_input(anyhow::anyhow!("{}: {error}; --memory-budget MIB raises it", path.display())));
