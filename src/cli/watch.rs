@@ -57,17 +57,21 @@ pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
     }
     loop {
         let start = Instant::now();
-        match render_once(&args, &mut renderer) {
-            Ok((read, size)) => {
-                inputs.extend(read.iter().map(|p| absolute(p)));
-                outln!("{} -> {}: {}x{}, {:.2} s", args.scene.display(), args.output.display(), size.0, size.1, start.elapsed().as_secs_f64());
-            }
-            Err(failure) => note!("vkshade: error: {}; {} keeps the last good frame", super::message(&failure.error), args.output.display()),
+        let result = render_once(&args, &mut renderer);
+        if let Ok((read, _)) = &result {
+            inputs.extend(read.iter().map(|p| absolute(p)));
         }
+        // Watched before the frame is announced: an edit made as soon as it is seen is caught.
         for folder in inputs.iter().filter_map(|p| p.parent()) {
             if folders.insert(folder.to_path_buf()) {
                 watcher.watch(folder, notify::RecursiveMode::NonRecursive).map_err(runtime)?;
             }
+        }
+        match result {
+            Ok((_, size)) => {
+                outln!("{} -> {}: {}x{}, {:.2} s", args.scene.display(), args.output.display(), size.0, size.1, start.elapsed().as_secs_f64());
+            }
+            Err(failure) => note!("vkshade: error: {}; {} keeps the last good frame", super::message(&failure.error), args.output.display()),
         }
         // The next change to one of the inputs or shaders, and whatever follows it closely.
         let in_shaders = |paths: &[PathBuf]| paths.iter().any(|p| shaders.as_ref().is_some_and(|dir| p.parent() == Some(dir.as_path())));
