@@ -1,7 +1,8 @@
 //! Two images compared the way the golden tests compare a render with its golden image: per
 //! pixel, the largest channel difference in 8-bit steps; a pixel differs when that exceeds the
 //! tolerance's steps, and the images match while at most its share of pixels differ. Besides:
-//! the mean, largest and RMS difference, PSNR, and the mean FLIP (nv-flip) of the 8-bit images.
+//! the mean, largest and RMS difference, PSNR, and (feature `study`) the mean FLIP (nv-flip) of
+//! the 8-bit images.
 //!
 //! Values are compared as stored: an 8-bit image's bytes, a float image's values times 255.
 
@@ -9,7 +10,7 @@ use std::fmt;
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::render::Frame;
+use crate::frame::Frame;
 
 /// When two images count as the same.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,8 +38,9 @@ pub struct Comparison {
     pub max: f64,
     /// Root mean square over every channel, steps.
     pub rmse: f64,
-    /// The mean FLIP of the two 8-bit images (0: the same to the eye, 1: as different as can be).
-    pub flip: f64,
+    /// The mean FLIP of the two 8-bit images (0: the same to the eye, 1: as different as can be);
+    /// None without the feature `study`.
+    pub flip: Option<f64>,
     /// Pixels off by more than the tolerance's steps.
     pub differing: usize,
     /// What it was measured against.
@@ -60,10 +62,10 @@ impl Comparison {
         let exact = !a.is_float() && !b.is_float();
         let channel = |frame: &Frame, x: u32, y: u32| -> [f64; 3] {
             if exact {
-                let p = frame.pixel(x, y);
+                let p = frame.pixel_at(x, y);
                 [p[0] as f64, p[1] as f64, p[2] as f64]
             } else {
-                let v = frame.value(x, y);
+                let v = frame.value_at(x, y);
                 [v[0] as f64 * 255.0, v[1] as f64 * 255.0, v[2] as f64 * 255.0]
             }
         };
@@ -85,16 +87,10 @@ impl Comparison {
             }
         }
         let pixels = (w as u64 * h as u64).max(1) as f64;
-        let flip = if w == 0 || h == 0 {
-            0.0
-        } else {
-            let map = nv_flip::flip(
-                nv_flip::FlipImageRgb8::with_data(w, h, &b.rgb()),
-                nv_flip::FlipImageRgb8::with_data(w, h, &a.rgb()),
-                nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-            );
-            map.to_vec().iter().map(|&v| v as f64).sum::<f64>() / pixels
-        };
+        #[cfg(feature = "study")]
+        let flip = Some(if w == 0 || h == 0 { 0.0 } else { flip_map(&b.rgb(), &a.rgb(), (w, h)).iter().map(|&v| v as f64).sum::<f64>() / pixels });
+        #[cfg(not(feature = "study"))]
+        let flip = None;
         Ok(Comparison { size: (w, h), mean: sum / pixels, max, rmse: (squares / (3.0 * pixels)).sqrt(), flip, differing, tolerance, difference })
     }
 
@@ -110,12 +106,12 @@ impl Comparison {
 
     /// 20 log10(255 / RMSE), decibels; infinite for identical images.
     pub fn psnr_db(&self) -> f64 {
-        20.0 * (255.0 / self.rmse).log10()
+        psnr_db(self.rmse)
     }
 
     /// The difference image: each channel's difference times 16, opaque.
     pub fn difference_image(&self) -> Frame {
-        Frame::from_rgba8(self.size.0, self.size.1, self.difference.clone())
+        Frame::from_rgba8(self.size.0, self.size.1, self.difference.clone()).expect("4 bytes for each pixel compared")
     }
 }
 
@@ -124,13 +120,13 @@ impl fmt::Display for Comparison {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let psnr = self.psnr_db();
         let psnr = if psnr.is_finite() { format!("{psnr:.1} dB") } else { "inf".into() };
+        let flip = self.flip.map_or(String::new(), |flip| format!(", FLIP {flip:.4}"));
         write!(
             f,
-            "mean {:.2}, max {}, RMSE {:.2} steps (PSNR {psnr}), FLIP {:.4}; {} pixels ({:.3} %) over {} steps ({:.3} % allowed): {}",
+            "mean {:.2}, max {}, RMSE {:.2} steps (PSNR {psnr}){flip}; {} pixels ({:.3} %) over {} steps ({:.3} % allowed): {}",
             self.mean,
             trim(self.max),
             self.rmse,
-            self.flip,
             self.differing,
             100.0 * self.differing_share(),
             trim(self.tolerance.steps),
@@ -138,6 +134,23 @@ impl fmt::Display for Comparison {
             if self.matches() { "match" } else { "DIFFER" }
         )
     }
+}
+
+/// 20 log10(255 / RMSE) for an RMSE in 8-bit steps: decibels, infinite for an exact match.
+pub fn psnr_db(rmse: f64) -> f64 {
+    20.0 * (255.0 / rmse).log10()
+}
+
+/// Per pixel, FLIP (NVIDIA's perceptual difference, LDR, at 67 pixels per degree) between two
+/// RGB8 images of `size`, `reference` first, their 8-bit values taken as sRGB, as displayed.
+#[cfg(feature = "study")]
+pub fn flip_map(reference: &[u8], test: &[u8], (width, height): (u32, u32)) -> Vec<f32> {
+    nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(width, height, reference),
+        nv_flip::FlipImageRgb8::with_data(width, height, test),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    )
+    .to_vec()
 }
 
 /// A number of steps without trailing zeros (2, 0.5, 3.25).
@@ -152,8 +165,8 @@ pub fn open(path: &Path) -> Result<Frame> {
     let (width, height) = (image.width(), image.height());
     Ok(match image {
         image::DynamicImage::ImageRgba32F(_) | image::DynamicImage::ImageRgb32F(_) => {
-            Frame::from_rgba32f(width, height, image.into_rgba32f().into_raw())
+            Frame::from_rgba32f(width, height, image.into_rgba32f().into_raw())?
         }
-        other => Frame::from_rgba8(width, height, other.into_rgba8().into_raw()),
+        other => Frame::from_rgba8(width, height, other.into_rgba8().into_raw())?,
     })
 }

@@ -76,6 +76,15 @@ pub enum Error {
         seconds: f64,
     },
 
+    /// An earlier submission did not finish within its timeout ([`Error::Timeout`]) and the GPU
+    /// may still be running it: the device takes no more work from vkshade, and nothing on it is
+    /// destroyed.
+    #[error("{device}: an earlier frame did not finish in time and may still be running; this device takes no more work: start a new renderer (a process that exits frees it)")]
+    DeviceLost {
+        /// The device's name.
+        device: String,
+    },
+
     /// A prepared scene was updated with a scene its pipelines or meshes cannot draw; nothing
     /// was written, and the scene needs preparing again.
     #[error("the scene no longer fits what was prepared: {what}; prepare it again")]
@@ -85,10 +94,10 @@ pub enum Error {
     },
 
     /// The scene would take more memory than the budget allows; nothing was allocated.
-    #[error("the scene needs {estimate}, over the memory budget of {}", crate::render::budget_text(*budget))]
+    #[error("the scene needs {estimate}, over the memory budget of {}", crate::memory::mib(*budget))]
     OverBudget {
         /// What the scene would take.
-        estimate: crate::render::MemoryEstimate,
+        estimate: crate::memory::MemoryEstimate,
         /// The budget, bytes.
         budget: u64,
     },
@@ -124,12 +133,20 @@ pub enum Error {
         count: usize,
     },
 
-    /// GLSL read at run time ([`crate::vk::shaders::Folder`]) does not compile; each line is
+    /// GLSL read at run time (`vk::Folder`, feature `runtime-glsl`) does not compile; each line is
     /// shaderc's `file:line: error: ...`.
     #[error("GLSL does not compile:\n{}", lines.join("\n"))]
     Glsl {
         /// The compiler's messages, each with its file and line.
         lines: Vec<String>,
+    },
+
+    /// A call's argument the function cannot take: an index past the end, pixels that do not
+    /// make the size given, an empty input. Nothing was changed.
+    #[error("{message}")]
+    InvalidArgument {
+        /// What is wrong with it.
+        message: String,
     },
 
     /// Two images that cannot be compared (their sizes differ).

@@ -88,24 +88,32 @@
 //! two devices and share nothing. `output::remove_partial_files` may be called from any thread,
 //! a signal handler's included.
 
-pub mod capture;
-pub mod compare;
-pub mod output;
+// The ground: imported by every layer above, importing none of them.
 pub mod error;
-pub mod lighting;
+pub mod frame;
+pub mod memory;
+pub mod mesh;
+pub mod output;
+pub mod pixel;
+// The layers, bottom to top (docs/architecture.md): each imports only those below it.
+pub mod vk;
 pub mod model;
+pub mod scene;
+pub mod lighting;
 pub mod reference;
 pub mod render;
-pub mod scene;
+pub mod capture;
+pub mod compare;
 pub mod sheet;
+#[cfg(feature = "study")]
 pub mod study;
-pub mod vk;
 
 pub use error::{Error, Result};
 /// The `ash` and `gpu-allocator` versions vkshade's raw handles and allocator belong to, and
 /// the `glam` its scenes' vectors are.
 pub use {ash, glam, gpu_allocator};
-pub use render::{Drawable, Frame, Options, Plan, Renderer, Target};
+pub use frame::Frame;
+pub use render::{Drawable, Options, Plan, Renderer, Target};
 pub use scene::Scene;
 pub use vk::{RawVulkan, Validation};
 
@@ -119,6 +127,6 @@ const _: () = {
     shared::<Scene>();
     shared::<Plan>();
     shared::<Error>();
-    shared::<render::MemoryEstimate>();
+    shared::<memory::MemoryEstimate>();
     shared::<output::Destination>();
 };

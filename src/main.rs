@@ -12,7 +12,8 @@ mod cli;
 use cli::bench::BenchArgs;
 use cli::compare::{CompareArgs, ReferenceArgs};
 use cli::watch::WatchArgs;
-use cli::render::{PlanArgs, RenderArgs};
+use cli::args::RenderArgs;
+use cli::render::PlanArgs;
 use cli::sheet::SheetArgs;
 use cli::study::StudyArgs;
 

@@ -14,7 +14,8 @@ use std::time::{Duration, Instant};
 use glam::DQuat;
 
 use crate::error::{Error, Result};
-use crate::render::{Frame, Prepared, Renderer};
+use crate::frame::Frame;
+use crate::render::{Prepared, Renderer};
 use crate::scene::{Camera, Scene};
 
 mod pattern;
@@ -57,9 +58,9 @@ impl Shard {
         }
     }
 
-    /// Whether `frame` is this shard's.
+    /// Whether `frame` is this shard's (none is, of a shard of 0 shards).
     pub fn has(&self, frame: u32) -> bool {
-        frame % self.count == self.index
+        frame.checked_rem(self.count) == Some(self.index)
     }
 }
 
@@ -132,11 +133,6 @@ pub struct Failed {
 /// render, and the time to encode and write it or why that failed.
 type Finished = (usize, Frame, Duration, Result<Duration>);
 
-/// Whether `b` is `a` but for the camera (a sequence's next frame).
-fn same_but_camera(a: &Scene, b: &Scene) -> bool {
-    Scene { camera: b.camera.clone(), ..a.clone() } == *b
-}
-
 /// Renders every request in order and writes its file, encoding on `workers` threads (at least
 /// one) while the next frame renders; at most `2 * workers` frames wait in memory. Calls
 /// `written` for each file, in order of completion.
@@ -146,14 +142,49 @@ pub fn run(
     workers: usize,
     written: &mut dyn FnMut(&Written),
 ) -> std::result::Result<(), Failed> {
-    let workers = workers.max(1);
-    let total = requests.len();
-    let (to_workers, jobs) = mpsc::sync_channel::<(usize, Frame, Duration)>(2 * workers);
-    let jobs = std::sync::Mutex::new(jobs);
-    let (to_main, results) = mpsc::channel::<Finished>();
     std::thread::scope(|scope| {
+        let encoders = Encoders::start(scope, requests, workers.max(1));
+        let mut progress = Progress { requests, written, done: 0, failure: None };
+        let mut frames = Frames { prepared: None, previous: None };
+        for (index, request) in requests.iter().enumerate() {
+            // Files finished meanwhile; the first failure stops the capture.
+            encoders.results.try_iter().for_each(|finished| progress.finished(finished));
+            if progress.failure.is_some() {
+                break;
+            }
+            let start = Instant::now();
+            let frame = frames.draw(renderer, request).map_err(|source| request.failed(source))?;
+            if encoders.frames.send((index, frame, start.elapsed())).is_err() {
+                break;
+            }
+        }
+        let Encoders { frames, results } = encoders;
+        drop(frames);
+        results.into_iter().for_each(|finished| progress.finished(finished));
+        progress.failure.map_or(Ok(()), Err)
+    })
+}
+
+impl Request {
+    fn failed(&self, source: Error) -> Failed {
+        Failed { frame: self.frame, path: self.path.clone(), source }
+    }
+}
+
+/// The encode workers: rendered frames go in (at most two per worker wait), written files' times
+/// (or failures) come out.
+struct Encoders {
+    frames: mpsc::SyncSender<(usize, Frame, Duration)>,
+    results: mpsc::Receiver<Finished>,
+}
+
+impl Encoders {
+    fn start<'scope>(scope: &'scope std::thread::Scope<'scope, '_>, requests: &'scope [Request], workers: usize) -> Encoders {
+        let (frames, jobs) = mpsc::sync_channel::<(usize, Frame, Duration)>(2 * workers);
+        let jobs = std::sync::Arc::new(std::sync::Mutex::new(jobs));
+        let (to_main, results) = mpsc::channel::<Finished>();
         for _ in 0..workers {
-            let (jobs, to_main) = (&jobs, to_main.clone());
+            let (jobs, to_main) = (std::sync::Arc::clone(&jobs), to_main.clone());
             scope.spawn(move || loop {
                 let job = jobs.lock().unwrap_or_else(|p| p.into_inner()).recv();
                 let Ok((index, frame, render)) = job else { break };
@@ -164,64 +195,73 @@ pub fn run(
                 }
             });
         }
-        drop(to_main);
-        let mut done = 0;
-        let mut failure: Option<Failed> = None;
-        let mut report = |(index, frame, render, saved): Finished| {
-            let request: &Request = &requests[index];
-            match saved {
-                Ok(encode) => {
-                    done += 1;
-                    written(&Written {
-                        frame: request.frame,
-                        name: request.name.clone(),
-                        path: request.path.clone(),
-                        width: frame.width,
-                        height: frame.height,
-                        gpu: frame.gpu_time,
-                        render,
-                        encode,
-                        done,
-                        total,
-                    });
-                    None
+        Encoders { frames, results }
+    }
+}
+
+/// What has been written, for the `written` callback, and the first failure.
+struct Progress<'a> {
+    requests: &'a [Request],
+    written: &'a mut dyn FnMut(&Written),
+    done: usize,
+    failure: Option<Failed>,
+}
+
+impl Progress<'_> {
+    fn finished(&mut self, (index, frame, render, saved): Finished) {
+        let request = &self.requests[index];
+        match saved {
+            Ok(encode) => {
+                self.done += 1;
+                (self.written)(&Written {
+                    frame: request.frame,
+                    name: request.name.clone(),
+                    path: request.path.clone(),
+                    width: frame.width,
+                    height: frame.height,
+                    gpu: frame.gpu_time,
+                    render,
+                    encode,
+                    done: self.done,
+                    total: self.requests.len(),
+                });
+            }
+            Err(source) => {
+                if self.failure.is_none() {
+                    self.failure = Some(request.failed(source));
                 }
-                Err(source) => Some(Failed { frame: request.frame, path: request.path.clone(), source }),
             }
+        }
+    }
+}
+
+/// Rendering the requests one after another: a sequence's next frame, the same scene but for
+/// its camera, is the prepared scene with the camera moved; any other is prepared anew.
+struct Frames<'a> {
+    prepared: Option<Prepared>,
+    previous: Option<&'a Scene>,
+}
+
+impl<'a> Frames<'a> {
+    fn draw(&mut self, renderer: &mut Renderer, request: &'a Request) -> Result<Frame> {
+        let moved = match (&mut self.prepared, self.previous) {
+            (Some(p), Some(previous)) => same_but_camera(previous, &request.scene) && p.update(&request.scene).is_ok(),
+            _ => false,
         };
-        let mut prepared: Option<Prepared> = None;
-        let mut previous: Option<&Scene> = None;
-        for (index, request) in requests.iter().enumerate() {
-            // Files finished meanwhile; the first failure stops the capture.
-            while let Ok(result) = results.try_recv() {
-                failure = failure.or(report(result));
-            }
-            if failure.is_some() {
-                break;
-            }
-            let fail = |source| Failed { frame: request.frame, path: request.path.clone(), source };
-            let start = Instant::now();
-            let moved = match (&mut prepared, previous) {
-                (Some(p), Some(prev)) => same_but_camera(prev, &request.scene) && p.update(&request.scene).is_ok(),
-                _ => false,
-            };
-            if !moved {
-                drop(prepared.take()); // its resources go before the next scene's are made
-                prepared = Some(renderer.prepare(&request.scene).map_err(fail)?);
-            }
-            let frame = prepared.as_ref().expect("prepared above").draw().map_err(fail)?;
-            if frame.non_finite() > 0 && !request.scene.shading.literal {
-                return Err(fail(Error::NonFinite { count: frame.non_finite() }));
-            }
-            previous = Some(&request.scene);
-            if to_workers.send((index, frame, start.elapsed())).is_err() {
-                break;
-            }
+        if !moved {
+            self.prepared = None; // its resources go before the next scene's are made
+            self.prepared = Some(renderer.prepare(&request.scene)?);
         }
-        drop(to_workers);
-        for result in results {
-            failure = failure.or(report(result));
+        let frame = self.prepared.as_ref().expect("prepared above").draw()?;
+        if frame.non_finite() > 0 && !request.scene.shading.literal {
+            return Err(Error::NonFinite { count: frame.non_finite() });
         }
-        failure.map_or(Ok(()), Err)
-    })
+        self.previous = Some(&request.scene);
+        Ok(frame)
+    }
+}
+
+/// Whether `b` is `a` but for the camera (a sequence's next frame).
+fn same_but_camera(a: &Scene, b: &Scene) -> bool {
+    Scene { camera: b.camera.clone(), ..a.clone() } == *b
 }

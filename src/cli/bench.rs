@@ -81,7 +81,7 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
         .context("rendering failed")
         .map_err(runtime)?;
     super::save_pipeline_cache(&renderer);
-    let plan = &prepared.plan;
+    let plan = prepared.plan();
     let variant = if plan.uber { "uber" } else { "specialised" };
     let triangles: usize = plan.objects.iter().map(|o| o.triangles).sum();
     let scene_name = args.scene.display().to_string();

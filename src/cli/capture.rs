@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use vkshade::capture::{self, Pattern, Request, Shard, Written};
 
-use super::render::RenderArgs;
+use super::args::RenderArgs;
 use super::{bad_input, load, renderer, runtime, Failure};
 
 /// Whether `args` asks for more than one frame to one file.

@@ -34,14 +34,14 @@ pub(crate) fn reference(args: ReferenceArgs) -> Result<(), Failure> {
     let destination = super::destination(&args.output, &mut scene, std::slice::from_ref(&args.scene))?;
     let start = Instant::now();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let frame = vkshade::reference::Reference::new(&scene).image(&scene, threads);
+    let frame = vkshade::reference::Reference::new(&scene).map_err(bad_input)?.image(threads);
     frame.save_to(&destination).map_err(runtime)?;
     outln!(
         "{} -> {}: {}x{}, the f64 twin at pixel centres, {:.2} s on {threads} threads",
         args.scene.display(),
         args.output.display(),
-        frame.width,
-        frame.height,
+        frame.width(),
+        frame.height(),
         start.elapsed().as_secs_f64()
     );
     Ok(())

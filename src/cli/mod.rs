@@ -4,7 +4,6 @@
 use std::path::Path;
 
 use anyhow::Context as _;
-use clap::{Args, ValueEnum};
 use vkshade::{Options, Renderer, Scene, Validation};
 
 /// print!, for standard output: a failure to write returns from the calling function (see
@@ -34,46 +33,11 @@ pub mod render;
 pub mod sheet;
 pub mod study;
 pub mod watch;
+pub mod args;
 mod scene;
 
-pub(crate) use scene::{default_memory_budget, is_model, load, model_scene, Overrides};
-
-#[derive(Args)]
-pub(crate) struct DeviceArgs {
-    /// Khronos validation layer: off, required (on), or on when installed (auto) [default: off,
-    /// or on where the environment has VKSHADE_VALIDATION=1]. It about doubles a small render's time.
-    #[arg(long, value_enum)]
-    pub(crate) validation: Option<ValidationArg>,
-    /// Draw with the uniform-driven pipeline (the lecture's loop over uNumLights with its type
-    /// switch) and leave nothing out: to measure what the specialised plan is worth.
-    #[arg(long)]
-    pub(crate) uber: bool,
-    /// Neither read nor write the pipeline cache ($XDG_CACHE_HOME/vkshade, else ~/.cache/vkshade).
-    #[arg(long)]
-    pub(crate) no_pipeline_cache: bool,
-    /// Give up on a frame the GPU has not finished after this many seconds [default: a minute
-    /// and more, scaled to the frame's triangles, pixels and lights].
-    #[arg(long, value_parser = parse_timeout)]
-    pub(crate) timeout: Option<f64>,
-    /// Compile the GLSL of this folder at run time instead of the shaders built in (a file it
-    /// lacks is glsl/'s own): edit a copy of lighting.glsl and see it without a rebuild.
-    #[arg(long, value_name = "DIR")]
-    pub(crate) shaders: Option<std::path::PathBuf>,
-}
-
-fn parse_timeout(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(x) if x > 0.0 && x <= 1e6 => Ok(x),
-        _ => Err(format!("must be a number of seconds in (0, 1000000], got {s}")),
-    }
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum ValidationArg {
-    Auto,
-    On,
-    Off,
-}
+pub(crate) use args::{default_memory_budget, DeviceArgs, Overrides, ValidationArg};
+pub(crate) use scene::{is_model, load, model_scene};
 
 /// A failure and the exit code it maps to; code 0 ends the run early and quietly.
 pub(crate) struct Failure {
@@ -235,7 +199,7 @@ pub(crate) fn renderer(device: &DeviceArgs, memory_budget: u64) -> Result<Render
     }
     let mut renderer = renderer;
     if let Some(dir) = &device.shaders {
-        renderer.set_shaders(Some(vkshade::vk::shaders::Folder::new(dir).map_err(|e| bad_input(anyhow::anyhow!("--shaders: {e}")))?));
+        renderer.set_shaders(Some(vkshade::vk::Folder::new(dir).map_err(|e| bad_input(anyhow::anyhow!("--shaders: {e}")))?));
     }
     Ok(renderer)
 }

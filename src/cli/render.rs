@@ -7,47 +7,8 @@ use clap::Args;
 use vkshade::output::Destination;
 use vkshade::{Renderer, Scene};
 
-use super::{bad_input, load, renderer, runtime, DeviceArgs, Failure, Overrides};
-
-#[derive(Args)]
-pub(crate) struct RenderArgs {
-    /// The scene files (TOML, format 1) or glTF files (.gltf, .glb); several are a batch,
-    /// written into the folder -o names.
-    #[arg(required = true)]
-    pub(crate) scenes: Vec<PathBuf>,
-    /// Where to write the frame: .png (8-bit) or .exr (RGBA32F, linear), replaced only by a
-    /// complete file; a folder (DIR/) for several scenes (DIR/NAME.png); a pattern with %d for a
-    /// sequence (out/frame_%04d.png).
-    #[arg(short, long, default_value = "frame.png")]
-    pub(crate) output: PathBuf,
-    /// Render a sequence of this many frames (needs a pattern for -o).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
-    pub(crate) frames: u32,
-    /// Turn the camera this many degrees about its target, around its up axis, over the sequence.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    pub(crate) orbit: f64,
-    /// Render only every N-th frame of the sequence from frame I (I/N, 0 <= I < N): shards
-    /// together write every frame once.
-    #[arg(long, value_parser = vkshade::capture::Shard::parse)]
-    pub(crate) shard: Option<vkshade::capture::Shard>,
-    /// Print one JSON line per written frame (instead of the progress bar and the summary).
-    #[arg(long)]
-    pub(crate) json: bool,
-    /// Threads encoding and writing frames while the next renders [default: the CPU count].
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=256))]
-    pub(crate) workers: Option<u32>,
-    #[command(flatten)]
-    pub(crate) overrides: Overrides,
-    /// Also print the plan: what the scene needs and what is left out.
-    #[arg(long)]
-    pub(crate) plan: bool,
-    /// For a glTF file: print the scene made from it (a scene file to start editing from) and
-    /// render nothing.
-    #[arg(long)]
-    pub(crate) print_scene: bool,
-    #[command(flatten)]
-    pub(crate) device: DeviceArgs,
-}
+use super::args::{DeviceArgs, Overrides, RenderArgs};
+use super::{bad_input, load, renderer, runtime, Failure};
 
 #[derive(Args)]
 pub(crate) struct PlanArgs {
@@ -129,14 +90,14 @@ pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, destinatio
     let frame = frame?;
     super::save_pipeline_cache(&renderer);
     frame.save_to(destination).map_err(runtime)?;
-    let gpu = frame.gpu_time.map(|t| format!(", GPU {:.1} ms", t.as_secs_f64() * 1e3)).unwrap_or_default();
+    let gpu = frame.gpu_time().map(|t| format!(", GPU {:.1} ms", t.as_secs_f64() * 1e3)).unwrap_or_default();
     let non_finite = frame.non_finite();
     let float = if frame.is_float() { format!(", rgba32f, {non_finite} non-finite pixels") } else { String::new() };
     say(format_args!(
         "{name} -> {}: {}x{}, {} sample{}{float}, on {}, {:.2} s{gpu}\n",
         destination.path.display(),
-        frame.width,
-        frame.height,
+        frame.width(),
+        frame.height(),
         plan.samples,
         if plan.samples == 1 { "" } else { "s" },
         renderer.device_description(),

@@ -41,8 +41,8 @@ pub(crate) fn sheet(args: SheetArgs) -> Result<(), Failure> {
         };
         let frame = sheet.render(&mut renderer).with_context(|| format!("rendering sheet {name}")).map_err(runtime)?;
         let path = args.output.join(format!("{name}.png"));
-        frame.save_png(&path).map_err(runtime)?;
-        outln!("{}: {}x{}, {} cells, {:.2} s", path.display(), frame.width, frame.height, sheet.cells.len(), start.elapsed().as_secs_f64());
+        frame.save(&path).map_err(runtime)?;
+        outln!("{}: {}x{}, {} cells, {:.2} s", path.display(), frame.width(), frame.height(), sheet.cells.len(), start.elapsed().as_secs_f64());
     }
     super::save_pipeline_cache(&renderer);
     Ok(())

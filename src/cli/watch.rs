@@ -88,7 +88,7 @@ pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
         }
         if let (true, Some(dir)) = (shaders_changed, &shaders) {
             // Compiled again when the frame needs them.
-            match vkshade::vk::shaders::Folder::new(dir) {
+            match vkshade::vk::Folder::new(dir) {
                 Ok(folder) => renderer.set_shaders(Some(folder)),
                 Err(e) => note!("vkshade: error: --shaders: {e}"),
             }
@@ -105,7 +105,7 @@ fn render_once(args: &WatchArgs, renderer: &mut Renderer) -> Result<(Vec<PathBuf
         return Err(runtime(vkshade::Error::NonFinite { count: frame.non_finite() }));
     }
     frame.save_to(&destination).map_err(runtime)?;
-    Ok((scene.inputs.clone(), (frame.width, frame.height)))
+    Ok((scene.inputs.clone(), (frame.width(), frame.height())))
 }
 
 fn absolute(path: &Path) -> PathBuf {

@@ -7,7 +7,7 @@ use gltf::mesh::Mode;
 use gltf::Semantic;
 
 use super::Failure;
-use crate::scene::Mesh;
+use crate::mesh::Mesh;
 
 /// What reading one primitive found besides its mesh.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -85,20 +85,79 @@ fn triangle_list(mode: Mode, indices: Vec<u32>) -> Option<Vec<u32>> {
     }
 }
 
-/// Reads `primitive` into a mesh; None (with the mode's name) for points and lines. `pointer` is
-/// the primitive's JSON pointer.
-/// `uv_set`: the TEXCOORD_n its material's texture reads, if any.
+/// What a primitive of the file is.
+pub(super) enum Primitive {
+    /// Triangles: its mesh, and what reading it dropped or repaired.
+    Triangles(Mesh, PrimitiveStats),
+    /// Points or lines (the mode's name), which are not lit.
+    Skipped(&'static str),
+}
+
+/// Reads `primitive` (`pointer` is its JSON pointer): its positions and indices checked first,
+/// then, for triangles, its normals (made where the file has none or they are unusable), its
+/// vertex colours, and the texture coordinates of `uv_set` (the TEXCOORD_n its material's
+/// texture reads, if any).
 pub(super) fn read_primitive(
     primitive: &gltf::Primitive,
     buffers: &[Vec<u8>],
     uv_set: Option<u32>,
     pointer: &str,
     fail: &Failure,
-) -> Result<Result<(Mesh, PrimitiveStats), &'static str>, crate::Error> {
+) -> Result<Primitive, crate::error::Error> {
+    let reader = primitive.reader(|buffer| buffers.get(buffer.index()).map(Vec::as_slice));
+    let unreadable = |what: &str| fail.at(pointer, format!("its {what} cannot be read (a buffer without data?)"));
+    let (positions, indices) = positions_and_indices(primitive, &reader, pointer, fail)?;
+    let skipped = match primitive.mode() {
+        Mode::Points => "POINTS",
+        Mode::Lines => "LINES",
+        Mode::LineLoop => "LINE_LOOP",
+        Mode::LineStrip => "LINE_STRIP",
+        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan => "",
+    };
+    let Some(triangles) = triangle_list(primitive.mode(), indices) else { return Ok(Primitive::Skipped(skipped)) };
+    let file_normals: Option<Vec<[f32; 3]>> = match reader.read_normals() {
+        Some(normals) => Some(normals.collect()),
+        None if primitive.get(&Semantic::Normals).is_some() => return Err(unreadable("NORMAL")),
+        None => None,
+    };
+    let mut stats = PrimitiveStats::default();
+    let (kept, normals) = triangles_and_normals(&positions, &triangles, file_normals, &mut stats);
+    let vertices = positions.len();
+    let colours = match reader.read_colors(0) {
+        Some(colours) => colours.into_rgb_f32().collect(),
+        None if primitive.get(&Semantic::Colors(0)).is_some() => return Err(unreadable("COLOR_0")),
+        None => Vec::new(),
+    };
+    if colours.len() != vertices && !colours.is_empty() {
+        return Err(fail.at(pointer, format!("COLOR_0 has {} elements for {vertices} vertices", colours.len())));
+    }
+    let uvs: Vec<[f32; 2]> = match uv_set {
+        Some(set) => match reader.read_tex_coords(set) {
+            Some(uvs) => uvs.into_f32().collect(),
+            None => return Err(fail.at(pointer, format!("its material's baseColorTexture reads TEXCOORD_{set}, which it does not have"))),
+        },
+        None => Vec::new(),
+    };
+    if uvs.len() != vertices && !uvs.is_empty() {
+        return Err(fail.at(pointer, format!("TEXCOORD has {} elements for {vertices} vertices", uvs.len())));
+    }
+    Ok(Primitive::Triangles(Mesh { positions, normals, colours, uvs, indices: kept, closed: false }, stats))
+}
+
+/// The primitive's positions, every one finite, and its indices (0.. without), every one a
+/// vertex.
+fn positions_and_indices<'a, 's, F>(
+    primitive: &gltf::Primitive,
+    reader: &gltf::mesh::Reader<'a, 's, F>,
+    pointer: &str,
+    fail: &Failure,
+) -> Result<(Vec<[f32; 3]>, Vec<u32>), crate::error::Error>
+where
+    F: Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>,
+{
     let Some(position) = primitive.get(&Semantic::Positions) else {
         return Err(fail.at(pointer, "a primitive without POSITION"));
     };
-    let reader = primitive.reader(|buffer| buffers.get(buffer.index()).map(Vec::as_slice));
     let unreadable = |what: &str| fail.at(pointer, format!("its {what} cannot be read (a buffer without data?)"));
     let positions: Vec<[f32; 3]> = reader.read_positions().ok_or_else(|| unreadable("POSITION"))?.collect();
     if let Some(k) = positions.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
@@ -113,20 +172,13 @@ pub(super) fn read_primitive(
     if let Some(k) = indices.iter().position(|&i| i as usize >= vertices) {
         return Err(fail.at(&format!("{pointer}/indices"), format!("index {} at position {k} is beyond the {vertices} vertices", indices[k])));
     }
-    let name = match primitive.mode() {
-        Mode::Points => "POINTS",
-        Mode::Lines => "LINES",
-        Mode::LineLoop => "LINE_LOOP",
-        Mode::LineStrip => "LINE_STRIP",
-        _ => "",
-    };
-    let Some(triangles) = triangle_list(primitive.mode(), indices) else { return Ok(Err(name)) };
-    let file_normals: Option<Vec<[f32; 3]>> = match reader.read_normals() {
-        Some(normals) => Some(normals.collect()),
-        None if primitive.get(&Semantic::Normals).is_some() => return Err(unreadable("NORMAL")),
-        None => None,
-    };
-    let mut stats = PrimitiveStats::default();
+    Ok((positions, indices))
+}
+
+/// The triangles kept (degenerate ones dropped) and each vertex's normal: the file's, or where
+/// it has none (or one is zero or not finite) the area-weighted average of the faces'.
+fn triangles_and_normals(positions: &[[f32; 3]], triangles: &[u32], file_normals: Option<Vec<[f32; 3]>>, stats: &mut PrimitiveStats) -> (Vec<u32>, Vec<[f32; 3]>) {
+    let vertices = positions.len();
     let p = |i: u32| DVec3::from_array(positions[i as usize].map(f64::from));
     let mut kept = Vec::with_capacity(triangles.len());
     let mut face_sums = vec![DVec3::ZERO; vertices];
@@ -171,25 +223,7 @@ pub(super) fn read_primitive(
             (0..vertices).map(averaged).collect()
         }
     };
-    let colours = match reader.read_colors(0) {
-        Some(colours) => colours.into_rgb_f32().collect(),
-        None if primitive.get(&Semantic::Colors(0)).is_some() => return Err(unreadable("COLOR_0")),
-        None => Vec::new(),
-    };
-    if colours.len() != vertices && !colours.is_empty() {
-        return Err(fail.at(pointer, format!("COLOR_0 has {} elements for {vertices} vertices", colours.len())));
-    }
-    let uvs: Vec<[f32; 2]> = match uv_set {
-        Some(set) => match reader.read_tex_coords(set) {
-            Some(uvs) => uvs.into_f32().collect(),
-            None => return Err(fail.at(pointer, format!("its material's baseColorTexture reads TEXCOORD_{set}, which it does not have"))),
-        },
-        None => Vec::new(),
-    };
-    if uvs.len() != vertices && !uvs.is_empty() {
-        return Err(fail.at(pointer, format!("TEXCOORD has {} elements for {vertices} vertices", uvs.len())));
-    }
-    Ok(Ok((Mesh { positions, normals, colours, uvs, indices: kept, closed: false }, stats)))
+    (kept, normals)
 }
 
 #[cfg(test)]

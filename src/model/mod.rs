@@ -12,7 +12,7 @@ use std::sync::Arc;
 use glam::{DMat4, DVec3};
 
 use crate::error::{Error, Result};
-use crate::scene::{Material, Mesh};
+use crate::mesh::Mesh;
 
 mod geometry;
 pub mod material;
@@ -68,8 +68,8 @@ pub struct Instance {
     pub mesh: Arc<MeshData>,
     /// The node's world matrix (the scene's root to the node).
     pub transform: DMat4,
-    /// Its glTF material, as the lecture's terms.
-    pub material: Material,
+    /// Its glTF material's factors (the scene maps them to the lecture's terms).
+    pub material: material::Pbr,
     /// The material's name in the file (or its index).
     pub material_name: String,
     /// glTF `doubleSided`: lit on both sides.
@@ -163,12 +163,58 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
     let mut budget = options.memory_budget;
     let bytes = source::read_bounded(path, budget, &fail)?;
     budget -= bytes.len() as u64;
-    let document = gltf::Gltf::from_slice_without_validation(&bytes).and_then(|gltf| {
+    let gltf::Gltf { document, blob } = parse(&bytes, &fail)?;
+    drop(bytes);
+    let folder = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let scene = chosen_scene(&document, options, &fail)?;
+    let Walk { drawn, mut cameras, mut lights } = nodes::walk(&scene, options, &fail)?;
+    let primitives: Vec<(gltf::Node, DMat4, gltf::Primitive)> = drawn
+        .iter()
+        .filter_map(|(node, world)| node.mesh().map(|mesh| (node, world, mesh)))
+        .flat_map(|(node, world, mesh)| mesh.primitives().map(move |p| (node.clone(), *world, p)))
+        .collect();
+    let buffers = read_buffers(&document, &primitives, blob, &folder, options, &mut budget, &fail)?;
+
+    let file = path.file_name().map_or_else(|| fail.path.clone(), |f| f.to_string_lossy().into_owned());
+    let mut reading = Reading { file, buffers, folder, options, budget, fail, notes: Vec::new(), meshes: HashMap::new(), textures: HashMap::new() };
+    let mut instances = Vec::new();
+    for (node, world, primitive) in primitives {
+        instances.extend(reading.instance(&node, world, &primitive)?);
+    }
+    if instances.is_empty() {
+        return Err(reading.fail.at(&format!("/scenes/{}", scene.index()), "nothing to draw: no triangles in the chosen nodes"));
+    }
+    let mut notes = reading.notes;
+    let (all_meshes, all_images) = (document.meshes().map(|m| m.primitives().len()).sum::<usize>(), document.images().len());
+    let (drawn_meshes, drawn_images) = (reading.meshes.len(), reading.textures.len());
+    if drawn_meshes < all_meshes || drawn_images < all_images {
+        notes.push(format!(
+            "{} of the file's {all_meshes} primitives and {} of its {all_images} images are not drawn here: not read",
+            all_meshes - drawn_meshes,
+            all_images.saturating_sub(drawn_images)
+        ));
+    }
+    if document.skins().len() > 0 {
+        notes.push("skins: drawn in the static pose (no skinning)".into());
+    }
+    if document.animations().len() > 0 {
+        notes.push("animations: drawn in the static pose (not played)".into());
+    }
+    cameras.sort_by_key(|c| c.index);
+    lights.sort_by_key(|l| l.node);
+    let mut files = vec![path.to_path_buf()];
+    files.extend(source::local_files(&document, &reading.folder, options.allow_outside_uris));
+    Ok(Model { path: path.to_path_buf(), files, instances, cameras, lights, notes })
+}
+
+/// The file parsed and validated by the `gltf` crate, its errors said with their JSON pointer.
+fn parse(bytes: &[u8], fail: &Failure) -> Result<gltf::Gltf> {
+    let document = gltf::Gltf::from_slice_without_validation(bytes).and_then(|gltf| {
         positions_in_range(gltf.document.as_json())?;
         let document = gltf::Document::from_json(gltf.document.into_json())?;
         Ok(gltf::Gltf { document, blob: gltf.blob })
     });
-    let mut document = document.map_err(|e| match e {
+    document.map_err(|e| match e {
         gltf::Error::Validation(errors) => {
             let (at, error) = &errors[0];
             let what = match (error, at.0.split_once(" = ")) {
@@ -184,29 +230,30 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
         gltf::Error::Deserialize(e) => fail.at("", format!("not valid glTF JSON: {e}")),
         gltf::Error::Binary(e) => fail.at("", format!("not a valid GLB container: {e:?}")),
         other => fail.at("", other.to_string()),
-    })?;
-    drop(bytes);
-    let mut blob = document.blob.take();
-    let folder = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-    let file = path.file_name().map_or_else(|| fail.path.clone(), |f| f.to_string_lossy().into_owned());
-    let scene = match options.scene {
-        Some(n) => document.scenes().nth(n).ok_or_else(|| fail.at("/scenes", format!("no scene {n} (the file has {})", document.scenes().len())))?,
-        None => match document.default_scene().or_else(|| document.scenes().next()) {
-            Some(scene) => scene,
-            None => return Err(fail.at("/scenes", "the file has no scene to draw")),
-        },
-    };
+    })
+}
 
-    let Walk { drawn, mut cameras, mut lights } = nodes::walk(&scene, options, &fail)?;
+/// The file's scene that `options` names, else its default scene (or scene 0).
+fn chosen_scene<'a>(document: &'a gltf::Document, options: &LoadOptions, fail: &Failure) -> Result<gltf::Scene<'a>> {
+    match options.scene {
+        Some(n) => document.scenes().nth(n).ok_or_else(|| fail.at("/scenes", format!("no scene {n} (the file has {})", document.scenes().len()))),
+        None => document.default_scene().or_else(|| document.scenes().next()).ok_or_else(|| fail.at("/scenes", "the file has no scene to draw")),
+    }
+}
 
-    // Check and read only the buffers the drawn primitives use.
-    let primitives: Vec<(gltf::Node, DMat4, gltf::Primitive)> = drawn
-        .iter()
-        .filter_map(|(node, world)| node.mesh().map(|mesh| (node, world, mesh)))
-        .flat_map(|(node, world, mesh)| mesh.primitives().map(move |p| (node.clone(), *world, p)))
-        .collect();
+/// The buffers the drawn primitives use (the others are left empty), each checked to hold its
+/// byteLength, within what is left of the budget.
+fn read_buffers(
+    document: &gltf::Document,
+    primitives: &[(gltf::Node, DMat4, gltf::Primitive)],
+    mut blob: Option<Vec<u8>>,
+    folder: &Path,
+    options: &LoadOptions,
+    budget: &mut u64,
+    fail: &Failure,
+) -> Result<Vec<Vec<u8>>> {
     let mut needed = vec![false; document.buffers().len()];
-    for (_, _, primitive) in &primitives {
+    for (_, _, primitive) in primitives {
         let accessors = primitive.attributes().map(|(_, a)| a).chain(primitive.indices());
         for accessor in accessors {
             let views = accessor.view().into_iter().chain(accessor.sparse().into_iter().flat_map(|s| [s.indices().view(), s.values().view()]));
@@ -228,124 +275,122 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Model> {
                 // Only buffer 0 may be the binary chunk: it is taken, not copied.
                 blob.take().ok_or_else(|| fail.at(&pointer, "it is the GLB binary chunk, and the file has none"))?
             }
-            (true, gltf::buffer::Source::Uri(uri)) => source::resolve(uri, &folder, options.allow_outside_uris, budget, &pointer, &fail)?,
+            (true, gltf::buffer::Source::Uri(uri)) => source::resolve(uri, folder, options.allow_outside_uris, *budget, &pointer, fail)?,
         };
         if needed && (data.len() as u64) < buffer.length() as u64 {
             return Err(fail.at(&pointer, format!("holds {} bytes, fewer than its byteLength {}", data.len(), buffer.length())));
         }
-        budget = budget.saturating_sub(data.len() as u64);
+        *budget = budget.saturating_sub(data.len() as u64);
         buffers.push(data);
     }
+    Ok(buffers)
+}
 
-    let mut notes = Vec::new();
-    let mut meshes: HashMap<(usize, usize), Option<Arc<MeshData>>> = HashMap::new();
-    let mut instances = Vec::new();
-    let mut textures: HashMap<usize, Arc<texture::Texture>> = HashMap::new();
-    for (node, world, primitive) in primitives {
-        let mesh = node.mesh().expect("filtered on mesh");
+/// Reading the drawn primitives: what is left of the budget, and each primitive's mesh and
+/// each texture read once, however many nodes draw them.
+struct Reading<'a> {
+    file: String,
+    buffers: Vec<Vec<u8>>,
+    folder: PathBuf,
+    options: &'a LoadOptions,
+    budget: u64,
+    fail: Failure,
+    notes: Vec<String>,
+    /// By (mesh, primitive): its mesh, None where it draws no triangles.
+    meshes: HashMap<(usize, usize), Option<Arc<MeshData>>>,
+    /// By texture index.
+    textures: HashMap<usize, Arc<texture::Texture>>,
+}
+
+impl Reading<'_> {
+    /// The instance of `primitive` that `node` draws at `world`, None where it draws no
+    /// triangles.
+    fn instance(&mut self, node: &gltf::Node, world: DMat4, primitive: &gltf::Primitive) -> Result<Option<Instance>> {
+        let mesh = node.mesh().expect("the node draws a mesh");
         let key = (mesh.index(), primitive.index());
-        let pointer = format!("/meshes/{}/primitives/{}", key.0, key.1);
-        let cached = meshes.get(&key).cloned();
-        let data = match cached {
-            Some(data) => data,
+        let data = match self.meshes.get(&key) {
+            Some(data) => data.clone(),
             None => {
-                let mut bytes = 0;
-                for accessor in primitive.attributes().map(|(_, a)| a).chain(primitive.indices()) {
-                    bytes += geometry::check_accessor(&accessor, &buffers, &fail)?;
-                }
-                // Decoded, a vertex takes 24 bytes and an index 4, with room for the strips' growth.
-                let vertices = primitive.get(&gltf::Semantic::Positions).map_or(0, |a| a.count() as u64);
-                let decoded = vertices * 24 + primitive.indices().map_or(vertices, |a| a.count() as u64) * 12 + bytes;
-                if decoded > budget {
-                    return Err(fail.at(&pointer, format!("needs about {decoded} bytes decoded, over what is left of the memory budget ({budget} bytes)")));
-                }
-                budget -= decoded;
-                let uv_set = options.textures.then(|| primitive.material().pbr_metallic_roughness().base_color_texture()).flatten().map(|t| t.tex_coord());
-                let data = match geometry::read_primitive(&primitive, &buffers, uv_set, &pointer, &fail)? {
-                    Ok((mut mesh_data, stats)) => {
-                        // glTF draws the back faces of single-sided materials not at all.
-                        mesh_data.closed = !primitive.material().double_sided();
-                        let label = match mesh.name() {
-                            Some(name) => format!("{file} mesh {} (\"{name}\") primitive {}", key.0, key.1),
-                            None => format!("{file} mesh {} primitive {}", key.0, key.1),
-                        };
-                        if stats.degenerate > 0 {
-                            notes.push(format!("{label}: {} degenerate triangle(s) dropped", stats.degenerate));
-                        }
-                        if stats.normals_made {
-                            notes.push(format!("{label}: no normals in the file; made by averaging the faces' normals, area-weighted"));
-                        }
-                        if stats.normals_replaced > 0 {
-                            notes.push(format!("{label}: {} zero or non-finite normal(s) replaced by averaged ones", stats.normals_replaced));
-                        }
-                        Some(Arc::new(bounded(mesh_data, label, stats)))
-                    }
-                    Err(mode) => {
-                        notes.push(format!("{pointer}: a {mode} primitive, skipped (only triangles are lit)"));
-                        None
-                    }
-                };
-                meshes.insert(key, data.clone());
+                let data = self.mesh(&mesh, primitive)?;
+                self.meshes.insert(key, data.clone());
                 data
             }
         };
-        let Some(data) = data else { continue };
-        if data.mesh.indices.is_empty() {
-            continue;
-        }
+        let Some(data) = data.filter(|d| !d.mesh.indices.is_empty()) else { return Ok(None) };
         let gltf_material = primitive.material();
-        let texture = match (options.textures, gltf_material.pbr_metallic_roughness().base_color_texture()) {
-            (true, Some(info)) => {
-                let index = info.texture().index();
-                let cached = textures.get(&index).cloned();
-                match cached {
-                    Some(texture) => Some(texture),
-                    None => {
-                        let texture = Arc::new(read_texture(&info, &buffers, &folder, options, &mut budget, &fail)?);
-                        textures.insert(index, Arc::clone(&texture));
-                        Some(texture)
-                    }
-                }
-            }
+        let texture = match (self.options.textures, gltf_material.pbr_metallic_roughness().base_color_texture()) {
+            (true, Some(info)) => Some(self.texture(&info)?),
             _ => None,
         };
         let material_name = gltf_material.name().map_or_else(
             || gltf_material.index().map_or("the glTF default material".to_string(), |i| format!("material {i}")),
             str::to_string,
         );
-        instances.push(Instance {
+        Ok(Some(Instance {
             mesh: data,
             transform: world,
-            material: material::classic(&gltf_material),
+            material: material::of(&gltf_material),
             material_name,
             double_sided: gltf_material.double_sided(),
             unlit: gltf_material.unlit(),
             texture,
-        });
+        }))
     }
-    if instances.is_empty() {
-        return Err(fail.at(&format!("/scenes/{}", scene.index()), "nothing to draw: no triangles in the chosen nodes"));
+
+    /// `primitive` of `mesh` read, its accessors checked and its decoded size within the
+    /// budget; None (with a note) for points and lines.
+    fn mesh(&mut self, mesh: &gltf::Mesh, primitive: &gltf::Primitive) -> Result<Option<Arc<MeshData>>> {
+        let key = (mesh.index(), primitive.index());
+        let pointer = format!("/meshes/{}/primitives/{}", key.0, key.1);
+        let mut bytes = 0;
+        for accessor in primitive.attributes().map(|(_, a)| a).chain(primitive.indices()) {
+            bytes += geometry::check_accessor(&accessor, &self.buffers, &self.fail)?;
+        }
+        // Decoded, a vertex takes 24 bytes and an index 4, with room for the strips' growth.
+        let vertices = primitive.get(&gltf::Semantic::Positions).map_or(0, |a| a.count() as u64);
+        let decoded = vertices * 24 + primitive.indices().map_or(vertices, |a| a.count() as u64) * 12 + bytes;
+        if decoded > self.budget {
+            let budget = self.budget;
+            return Err(self.fail.at(&pointer, format!("needs about {decoded} bytes decoded, over what is left of the memory budget ({budget} bytes)")));
+        }
+        self.budget -= decoded;
+        let uv_set = self.options.textures.then(|| primitive.material().pbr_metallic_roughness().base_color_texture()).flatten().map(|t| t.tex_coord());
+        let (mut mesh_data, stats) = match geometry::read_primitive(primitive, &self.buffers, uv_set, &pointer, &self.fail)? {
+            geometry::Primitive::Triangles(mesh_data, stats) => (mesh_data, stats),
+            geometry::Primitive::Skipped(mode) => {
+                self.notes.push(format!("{pointer}: a {mode} primitive, skipped (only triangles are lit)"));
+                return Ok(None);
+            }
+        };
+        // glTF draws the back faces of single-sided materials not at all.
+        mesh_data.closed = !primitive.material().double_sided();
+        let file = &self.file;
+        let label = match mesh.name() {
+            Some(name) => format!("{file} mesh {} (\"{name}\") primitive {}", key.0, key.1),
+            None => format!("{file} mesh {} primitive {}", key.0, key.1),
+        };
+        if stats.degenerate > 0 {
+            self.notes.push(format!("{label}: {} degenerate triangle(s) dropped", stats.degenerate));
+        }
+        if stats.normals_made {
+            self.notes.push(format!("{label}: no normals in the file; made by averaging the faces' normals, area-weighted"));
+        }
+        if stats.normals_replaced > 0 {
+            self.notes.push(format!("{label}: {} zero or non-finite normal(s) replaced by averaged ones", stats.normals_replaced));
+        }
+        Ok(Some(Arc::new(bounded(mesh_data, label, stats))))
     }
-    let drawn_meshes = meshes.len();
-    let (all_meshes, all_images) = (document.meshes().map(|m| m.primitives().len()).sum::<usize>(), document.images().len());
-    if drawn_meshes < all_meshes || textures.len() < all_images {
-        notes.push(format!(
-            "{} of the file's {all_meshes} primitives and {} of its {all_images} images are not drawn here: not read",
-            all_meshes - drawn_meshes,
-            all_images.saturating_sub(textures.len())
-        ));
+
+    /// The base colour texture `info` names, read once.
+    fn texture(&mut self, info: &gltf::texture::Info) -> Result<Arc<texture::Texture>> {
+        let index = info.texture().index();
+        if let Some(texture) = self.textures.get(&index) {
+            return Ok(Arc::clone(texture));
+        }
+        let texture = Arc::new(read_texture(info, &self.buffers, &self.folder, self.options, &mut self.budget, &self.fail)?);
+        self.textures.insert(index, Arc::clone(&texture));
+        Ok(texture)
     }
-    if document.skins().len() > 0 {
-        notes.push("skins: drawn in the static pose (no skinning)".into());
-    }
-    if document.animations().len() > 0 {
-        notes.push("animations: drawn in the static pose (not played)".into());
-    }
-    cameras.sort_by_key(|c| c.index);
-    lights.sort_by_key(|l| l.node);
-    let mut files = vec![path.to_path_buf()];
-    files.extend(source::local_files(&document, &folder, options.allow_outside_uris));
-    Ok(Model { path: path.to_path_buf(), files, instances, cameras, lights, notes })
 }
 
 /// A material's base colour texture: its image's bytes (from a buffer view or a URI), decoded

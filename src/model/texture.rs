@@ -114,7 +114,7 @@ pub(super) fn decode(bytes: &[u8], budget: u64, pointer: &str, fail: &Failure) -
 
 /// sRGB to linear, for each 8-bit value.
 fn decode_table() -> [f32; 256] {
-    std::array::from_fn(|i| crate::reference::srgb_decode(i as f64 / 255.0) as f32)
+    std::array::from_fn(|i| crate::pixel::srgb_decode(i as f64 / 255.0) as f32)
 }
 
 /// Each level half the one before (rounded down, at least 1), down to 1x1, each texel the mean
@@ -144,8 +144,8 @@ fn mip_chain(base: Level) -> Vec<Level> {
                 }
                 for (c, total) in sum.iter().enumerate() {
                     let mean = total / n;
-                    let encoded = if c < 3 { crate::reference::srgb_encode(mean as f64) as f32 } else { mean };
-                    rgba.push((encoded * 255.0).round().clamp(0.0, 255.0) as u8);
+                    let encoded = if c < 3 { crate::pixel::srgb_encode(mean as f64) as f32 } else { mean };
+                    rgba.push(crate::pixel::unorm8(encoded));
                 }
             }
         }

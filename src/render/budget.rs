@@ -1,23 +1,12 @@
-//! What a scene will take in memory, estimated from the scene alone (mesh sizes follow from their
-//! segments; nothing is tessellated), so a scene too large for its budget is refused before
-//! anything is allocated.
+//! What a scene will take in memory ([`MemoryEstimate`]), estimated from the scene alone (mesh
+//! sizes follow from their segments; nothing is tessellated), so a scene too large for its budget
+//! is refused before anything is allocated.
 
 use std::collections::HashSet;
-use std::fmt;
 
 use crate::error::{Error, Result};
-use crate::scene::{MeshSource, Object, PixelFormat, Scene};
-
-/// Bytes a frame needs, host and device together (on a CPU device they are the same memory).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct MemoryEstimate {
-    /// Each distinct mesh: tessellated on the host, staged, and in device memory.
-    pub meshes: u64,
-    /// The attachments, the readback, the frame in host memory and its encoding.
-    pub targets: u64,
-    /// Per object: uniform blocks, descriptor sets, the draw's driver state, the scene's own.
-    pub objects: u64,
-}
+use crate::memory::MemoryEstimate;
+use crate::scene::{MeshSource, Object, Scene};
 
 /// Host bytes of a mesh per vertex (position and normal), interleaved again for the upload, in
 /// a staging buffer and in device memory: 4 copies of 24 bytes.
@@ -56,20 +45,12 @@ impl MemoryEstimate {
         }
         let output = &scene.output;
         let pixels = output.width as u64 * output.height as u64;
-        let bytes = match output.format {
-            PixelFormat::Rgba8 => 4,
-            PixelFormat::Rgba32F => 16,
-        };
+        let bytes = output.format.bytes_per_pixel();
         let samples = output.samples.max(1) as u64;
         // Colour and depth at the sample count, the resolve (with MSAA), the image read back, the
         // frame's pixels, its RGB copy for the encoder and the encoded file.
         let targets = pixels * (samples * (bytes + 4) + if samples > 1 { bytes } else { 0 } + 2 * bytes + 3 + 3);
         MemoryEstimate { meshes, targets, objects: scene.objects.len() as u64 * BYTES_PER_OBJECT }
-    }
-
-    /// All of it, in bytes.
-    pub fn total(&self) -> u64 {
-        self.meshes.saturating_add(self.targets).saturating_add(self.objects)
     }
 
     /// `scene`'s estimate, or `Error::OverBudget` where it is more than `budget` bytes.
@@ -80,19 +61,4 @@ impl MemoryEstimate {
             _ => Ok(estimate),
         }
     }
-}
-
-fn mib(bytes: u64) -> String {
-    format!("{:.0} MiB", (bytes as f64 / (1u64 << 20) as f64).ceil())
-}
-
-impl fmt::Display for MemoryEstimate {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "about {} (meshes {}, images {}, objects {})", mib(self.total()), mib(self.meshes), mib(self.targets), mib(self.objects))
-    }
-}
-
-/// The budget as said in messages.
-pub fn budget_text(budget: u64) -> String {
-    mib(budget)
 }

@@ -7,7 +7,7 @@ use ash::vk;
 
 use super::ObjectPlan;
 use crate::error::Result;
-use crate::scene::Mesh;
+use crate::mesh::Mesh;
 use crate::vk::{Buffer, Commands, DescriptorPool, DescriptorSetLayout, Device};
 
 /// An object's base colour texture on the device: the image with its mip chain and sampler,

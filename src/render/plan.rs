@@ -7,7 +7,9 @@ use ash::vk;
 use super::cull::{self, Culled};
 use super::gpu::LightingFrame;
 use crate::lighting::{self, LightType};
-use crate::scene::{ColorEncoding, Interpolation, Mesh, MeshSource, Model, Object, PixelFormat, Scene, Term};
+use crate::mesh::Mesh;
+use crate::pixel::{ColorEncoding, PixelFormat};
+use crate::scene::{Interpolation, MeshSource, Model, Object, Scene, Term};
 
 /// The pipeline variants and attachments a scene needs. `Display` prints it, with what was left
 /// out and why.
@@ -212,10 +214,7 @@ impl Plan {
 
     /// Bytes per pixel of the colour target, as read back.
     pub fn bytes_per_pixel(&self) -> u64 {
-        match self.format {
-            PixelFormat::Rgba8 => 4,
-            PixelFormat::Rgba32F => 16,
-        }
+        self.format.bytes_per_pixel()
     }
 
     /// The specialization constants of an object's shaders, in `constant_id` order

@@ -6,7 +6,6 @@ use std::fmt;
 
 use super::cull::Reason;
 use super::plan::{Plan, KIND_NO_SPECULAR, KIND_UNATTENUATED};
-use crate::lighting;
 use crate::scene::{Interpolation, Model, Term};
 
 /// The names of a slot's light type (the low bits of its kind).
@@ -116,8 +115,8 @@ impl Plan {
             }
         }
         let most = self.objects.iter().map(|o| o.slots.len()).max().unwrap_or(0);
-        if most < lighting::MAX_LIGHTS {
-            out.push(format!("light slots {}..{} (at most {most} lights per object)", most + 1, lighting::MAX_LIGHTS));
+        if most < crate::scene::MAX_LIGHTS {
+            out.push(format!("light slots {}..{} (at most {most} lights per object)", most + 1, crate::scene::MAX_LIGHTS));
         }
         out.push("per-light ambient, emission and global ambient (folded on the CPU into one constant per object)".into());
         let unattenuated: Vec<usize> =

@@ -5,7 +5,8 @@
 
 use std::time::{Duration, Instant};
 
-use super::{Frame, Prepared};
+use super::Prepared;
+use crate::frame::Frame;
 use crate::error::Result;
 
 /// One frame's times.
@@ -85,9 +86,9 @@ impl Timing {
 /// with the times; with `encode`, each frame is also encoded as a PNG in memory, and timed.
 pub fn time_frames(prepared: &Prepared, warmup: usize, frames: usize, encode: bool) -> Result<(Frame, Timing)> {
     let mut timing =
-        Timing { compile: prepared.compile_time, warmup: Vec::new(), frames: Vec::new(), gpu_timestamps: true };
+        Timing { compile: prepared.compile_time(), warmup: Vec::new(), frames: Vec::new(), gpu_timestamps: true };
     // One frame drawn into again and again, as a caller reading frames in a loop would.
-    let mut frame = Frame::from_rgba8(0, 0, Vec::new());
+    let mut frame = Frame::empty();
     for i in 0..warmup + frames.max(1) {
         let start = Instant::now();
         prepared.draw_into(&mut frame)?;

@@ -20,7 +20,7 @@ use std::path::Path;
 use glam::{DMat4, DVec3};
 
 use crate::error::{Error, Result};
-use crate::lighting::MAX_LIGHTS;
+use super::MAX_LIGHTS;
 use crate::model::{self, LightKind as Kind, LoadOptions, Model, ModelCamera};
 
 /// The scene text for the glTF file at `path` (read with `options`), with the camera `camera`

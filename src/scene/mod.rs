@@ -5,16 +5,14 @@
 
 use glam::DVec3;
 
-pub use crate::model::MeshData;
-
 mod camera;
 mod from_model;
 mod light;
 mod object;
 mod load;
 pub mod materials;
-pub mod mesh;
-mod rules;
+pub mod builtin;
+pub(crate) mod rules;
 mod term;
 
 pub use camera::{Camera, Projection};
@@ -22,7 +20,9 @@ pub use from_model::model_scene_text;
 pub use light::{Cone, Light, LightKind};
 pub use object::{Material, MeshSource, Object, MAX_SEGMENTS};
 pub use load::{from_path, from_path_with, from_str, from_str_with};
-pub use mesh::Mesh;
+pub use crate::mesh::Mesh;
+pub use crate::model::MeshData;
+pub use crate::pixel::{ColorEncoding, PixelFormat};
 pub use term::{Term, SUMMANDS, TERMS};
 
 /// The most lights one scene may have: the lecture's `MAX_LIGHTS`.
@@ -53,26 +53,6 @@ pub struct Scene {
     /// The files the scene was read from: its scene file, glTF files and theirs (an output must
     /// not replace one).
     pub inputs: Vec<std::path::PathBuf>,
-}
-
-/// How the lecture's linear values become 8-bit pixels.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum ColorEncoding {
-    /// Linear values straight into 8-bit UNORM (classic OpenGL, no gamma).
-    Linear,
-    /// Encoded to sRGB on store.
-    Srgb,
-}
-
-/// What the frame is rendered into and read back as.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum PixelFormat {
-    /// 8 bits per channel (PNG).
-    Rgba8,
-    /// 32-bit float per channel, linear (OpenEXR): errors below 1/255 and NaN stay visible.
-    Rgba32F,
 }
 
 /// `[output]`: the image's size, samples, background and encoding.
@@ -257,14 +237,20 @@ impl Scene {
     /// Checks a scene built or changed in code by the rules a scene file is read by (the same
     /// functions): the first broken one is `Error::Invalid`, naming the field
     /// (`lights[1].attenuation`). A renderer draws what it is given; validate a scene before.
-    pub fn validate(&self) -> crate::Result<()> {
-        rules::scene(self).map_err(|(field, message)| crate::Error::Invalid { field, message })
+    pub fn validate(&self) -> crate::error::Result<()> {
+        self.validate_with(rules::Contents::Checked)
+    }
+
+    /// [`Scene::validate`], with the meshes' and textures' contents checked or not (a prepared
+    /// scene draws the meshes and textures it was prepared with).
+    pub(crate) fn validate_with(&self, contents: rules::Contents) -> crate::error::Result<()> {
+        rules::scene(self, contents).map_err(|(field, message)| crate::error::Error::Invalid { field, message })
     }
 
     /// Keeps `lights[index]` and leaves the others out, with a note saying so (`[output]
     /// light`, `vkshade render --light`, which count lights from 1 as the plan does); an index
     /// past the last light is `Error::Invalid`.
-    pub fn only_light(&mut self, index: usize) -> crate::Result<()> {
+    pub fn only_light(&mut self, index: usize) -> crate::error::Result<()> {
         let count = self.lights.len();
         if index >= count {
             let has = match count {
@@ -273,7 +259,7 @@ impl Scene {
                 n => format!("{n} lights, 1 to {n}"),
             };
             let message = format!("light {}: the scene has {has}", index + 1);
-            return Err(crate::Error::Invalid { field: "output.light".into(), message });
+            return Err(crate::error::Error::Invalid { field: "output.light".into(), message });
         }
         if count > 1 {
             let others: Vec<String> = (0..count).filter(|&i| i != index).map(|i| (i + 1).to_string()).collect();

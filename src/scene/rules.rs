@@ -4,7 +4,9 @@
 
 use glam::DVec3;
 
-use super::{Camera, Cone, LightKind, Material, Model, Object, Projection, Scene};
+use super::{Camera, Cone, LightKind, Material, MeshSource, Model, Object, Projection, Scene};
+use crate::mesh::Mesh;
+use crate::model::texture::Texture;
 
 pub(crate) type Rule = Result<(), String>;
 
@@ -145,7 +147,7 @@ fn at(field: &str) -> impl FnOnce(String) -> (String, String) + '_ {
 
 /// Every rule, over a whole scene: the first broken one, with the field it is about
 /// (`lights[1].attenuation`).
-pub(crate) fn scene(scene: &Scene) -> Result<(), (String, String)> {
+pub(crate) fn scene(scene: &Scene, contents: Contents) -> Result<(), (String, String)> {
     let o = &scene.output;
     integer(o.width as i64, 1, 16384, "width").map_err(at("output.width"))?;
     integer(o.height as i64, 1, 16384, "height").map_err(at("output.height"))?;
@@ -162,7 +164,7 @@ pub(crate) fn scene(scene: &Scene) -> Result<(), (String, String)> {
     color(s.gooch.warm, 1.0, "warm").map_err(at("shading.gooch.warm"))?;
     within(s.gooch.alpha, 0.0, 1.0, "alpha").map_err(at("shading.gooch.alpha"))?;
     within(s.gooch.beta, 0.0, 1.0, "beta").map_err(at("shading.gooch.beta"))?;
-    let max = crate::lighting::MAX_LIGHTS;
+    let max = super::MAX_LIGHTS;
     if scene.lights.len() > max {
         return Err(("lights".into(), format!("at most {max} lights (MAX_LIGHTS); the scene has {}", scene.lights.len())));
     }
@@ -189,7 +191,7 @@ pub(crate) fn scene(scene: &Scene) -> Result<(), (String, String)> {
         attenuation(light.attenuation).map_err(|m| (field("attenuation"), m))?;
     }
     for (i, object) in scene.objects.iter().enumerate() {
-        self::object(object).map_err(|(name, m)| (format!("objects[{i}].{name}"), m))?;
+        self::object(object, contents).map_err(|(name, m)| (format!("objects[{i}].{name}"), m))?;
     }
     term(scene).map_err(at("output.term"))
 }
@@ -235,15 +237,79 @@ fn camera(c: &Camera, height: u32) -> Result<(), (String, String)> {
     c.far.map_or(Ok(()), |f| far(f, c.near)).map_err(at("far"))
 }
 
-fn object(o: &Object) -> Result<(), (String, String)> {
-    if !matches!(o.mesh, super::MeshSource::Model(_)) {
-        let what = format!("segments of a {}", o.mesh.name());
-        integer(o.segments as i64, o.mesh.min_segments() as i64, super::MAX_SEGMENTS as i64, &what).map_err(at("segments"))?;
+fn object(o: &Object, contents: Contents) -> Result<(), (String, String)> {
+    match &o.mesh {
+        MeshSource::Model(data) => {
+            if contents == Contents::Checked {
+                mesh(&data.mesh).map_err(at("mesh"))?;
+            }
+            rule(data.centre.is_finite() && data.radius.is_finite() && data.radius >= 0.0, || {
+                format!("the mesh's bounding sphere must be finite, got centre {:?} and radius {}", data.centre.to_array(), data.radius)
+            })
+            .map_err(at("mesh"))?;
+        }
+        builtin => {
+            let what = format!("segments of a {}", builtin.name());
+            integer(o.segments as i64, builtin.min_segments() as i64, super::MAX_SEGMENTS as i64, &what).map_err(at("segments"))?;
+        }
     }
+    if let (Some(t), Contents::Checked) = (&o.texture, contents) {
+        texture(t).map_err(at("texture"))?;
+    }
+    rule(o.placement.is_finite(), || "placement must be a finite matrix".into()).map_err(at("placement"))?;
     material(&o.material).map_err(|(name, m)| (format!("material.{name}"), m))?;
     vector(o.translation, "translation").map_err(at("translation"))?;
     vector(o.rotation, "rotation").map_err(at("rotation"))?;
     scale(o.scale).map_err(at("scale"))
+}
+
+/// Whether a scene's meshes and textures are checked through, or taken as they were when
+/// checked before (`Drawable::update` draws the meshes and textures it prepared, not the
+/// scene's).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Contents {
+    Checked,
+    AsPrepared,
+}
+
+/// A mesh as the GPU draws it and the references cast rays against it: whole triangles, each
+/// index a vertex, one normal (and colour and texture coordinate, where there are any) per
+/// vertex, every number finite.
+pub(crate) fn mesh(m: &Mesh) -> Rule {
+    let n = m.positions.len();
+    rule(n <= u32::MAX as usize, || format!("{n} vertices: at most {} are indexed by u32", u32::MAX))?;
+    rule(m.indices.len() % 3 == 0, || format!("{} indices: three per triangle", m.indices.len()))?;
+    rule(m.normals.len() == n, || format!("{} normals for {n} vertices: one per vertex", m.normals.len()))?;
+    rule(m.colours.is_empty() || m.colours.len() == n, || format!("{} colours for {n} vertices: one per vertex, or none", m.colours.len()))?;
+    rule(m.uvs.is_empty() || m.uvs.len() == n, || format!("{} texture coordinates for {n} vertices: one per vertex, or none", m.uvs.len()))?;
+    if let Some(k) = m.indices.iter().position(|&i| i as usize >= n) {
+        return Err(format!("index {} at position {k} is beyond the {n} vertices", m.indices[k]));
+    }
+    let finite = |values: &[f32]| values.iter().all(|v| v.is_finite());
+    rule(finite(m.positions.as_flattened()), || "a position is not finite".into())?;
+    rule(finite(m.normals.as_flattened()), || "a normal is not finite".into())?;
+    rule(finite(m.colours.as_flattened()), || "a colour is not finite".into())?;
+    rule(finite(m.uvs.as_flattened()), || "a texture coordinate is not finite".into())
+}
+
+/// A texture's mip chain: level 0 at least 1 x 1 and at most 16384 on a side, each level half
+/// the one before (rounded down, at least 1), and 4 bytes a texel.
+pub(crate) fn texture(t: &Texture) -> Rule {
+    let Some(base) = t.levels.first() else { return Err("a texture needs at least one level".into()) };
+    let side = 1..=16384;
+    rule(side.contains(&base.width) && side.contains(&base.height), || {
+        format!("a {}x{} texture: each side is 1 to 16384 texels", base.width, base.height)
+    })?;
+    for (i, level) in t.levels.iter().enumerate() {
+        let want = ((base.width >> i).max(1), (base.height >> i).max(1));
+        rule((level.width, level.height) == want, || format!("level {i} is {}x{}, not {}x{}", level.width, level.height, want.0, want.1))?;
+        let bytes = 4 * level.width as usize * level.height as usize;
+        rule(level.rgba.len() == bytes, || format!("level {i} holds {} bytes, not the {bytes} of its texels", level.rgba.len()))?;
+        if want == (1, 1) && i + 1 < t.levels.len() {
+            return Err(format!("{} levels: the chain ends at 1x1, level {i}", t.levels.len()));
+        }
+    }
+    Ok(())
 }
 
 fn material(m: &Material) -> Result<(), (String, String)> {

@@ -3,8 +3,9 @@
 //!
 //! `vkshade sheet` writes them all; [`all`] lists them.
 
-use crate::error::Result;
-use crate::render::{Frame, Renderer};
+use crate::error::{Error, Result};
+use crate::frame::Frame;
+use crate::render::Renderer;
 use crate::scene::{self, Scene};
 
 mod teaching;
@@ -44,9 +45,19 @@ impl Sheet {
         self.cells.iter().map(|cell| renderer.render(&cell.scene)).collect()
     }
 
-    /// Lays rendered cells out in the grid, with labels and the title.
-    pub fn compose(&self, frames: &[Frame]) -> Frame {
-        let (cw, ch) = (frames[0].width as usize, frames[0].height as usize);
+    /// Lays rendered cells out in the grid, with labels and the title. Refused
+    /// (`Error::InvalidArgument`): no frames, frames of more than one size, or no columns.
+    pub fn compose(&self, frames: &[Frame]) -> Result<Frame> {
+        let refuse = |message: String| Err(Error::InvalidArgument { message });
+        let Some(first) = frames.first() else { return refuse(format!("sheet {}: no frames to lay out", self.name)) };
+        if let Some(other) = frames.iter().find(|f| (f.width, f.height) != (first.width, first.height)) {
+            let (a, b) = ((first.width, first.height), (other.width, other.height));
+            return refuse(format!("sheet {}: its frames are {}x{} and {}x{}; a sheet's cells are one size", self.name, a.0, a.1, b.0, b.1));
+        }
+        if self.columns == 0 {
+            return refuse(format!("sheet {}: 0 columns", self.name));
+        }
+        let (cw, ch) = (first.width as usize, first.height as usize);
         let label_h = 8 * LABEL_SCALE + 2 * GAP;
         let title_h = 8 * TITLE_SCALE + 2 * GAP;
         let rows = frames.len().div_ceil(self.columns);
@@ -64,7 +75,7 @@ impl Sheet {
             let (x, y) = (GAP + (i % self.columns) * (cw + GAP), title_h + (i / self.columns) * (ch + label_h));
             for row in 0..ch {
                 for col in 0..cw {
-                    let p = frame.pixel(col as u32, row as u32);
+                    let p = frame.pixel_at(col as u32, row as u32);
                     canvas.set(x + col, y + row, [p[0], p[1], p[2]]);
                 }
             }
@@ -74,12 +85,13 @@ impl Sheet {
             canvas.text(&label, x + cw.saturating_sub(text_w) / 2, text_y, scale);
         }
         let pixels = canvas.pixels.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect();
-        Frame { gpu_time: frames.iter().map(|f| f.gpu_time).sum(), ..Frame::from_rgba8(width as u32, height as u32, pixels) }
+        let sheet = Frame::from_rgba8(width as u32, height as u32, pixels)?;
+        Ok(Frame { gpu_time: frames.iter().map(|f| f.gpu_time).sum(), ..sheet })
     }
 
     /// Renders every cell and composes the sheet, captions and heading included.
     pub fn render(&self, renderer: &mut Renderer) -> Result<Frame> {
-        Ok(self.compose(&self.render_cells(renderer)?))
+        self.compose(&self.render_cells(renderer)?)
     }
 }
 

@@ -7,7 +7,9 @@
 //! the error is the largest of its three channel errors; RMSE runs over every channel value.
 
 use crate::reference::ExactImage;
-use crate::render::Frame;
+use crate::error::{Error, Result};
+use crate::frame::Frame;
+use crate::pixel::unorm8;
 
 /// The half-width of the interior's neighbourhood: 2 makes it 5 x 5.
 pub const INTERIOR_RADIUS: u32 = 2;
@@ -32,7 +34,7 @@ pub struct Errors {
 impl Errors {
     /// 20 log10(255 / RMSE); infinite for an exact match.
     pub fn psnr_db(&self) -> f64 {
-        20.0 * (255.0 / self.rmse).log10()
+        crate::compare::psnr_db(self.rmse)
     }
 
     fn of(mut per_pixel: Vec<f64>, sum_squares: f64) -> Errors {
@@ -60,65 +62,67 @@ impl Errors {
 pub struct Measured {
     /// Over every covered pixel.
     pub all: Errors,
-    /// Over the interior: pixels whose 3 x 3 neighbourhood is covered in both images (no edges).
+    /// Over the interior: pixels whose 5 x 5 neighbourhood of pixel centres lies on one smooth
+    /// piece of one object in the exact image ([`INTERIOR_RADIUS`]).
     pub interior: Errors,
 }
 
 /// The frame's error against the exact image. An 8-bit frame is compared as stored (encoded
 /// where the scene asks for sRGB); a float frame in linear values. A non-finite channel counts
-/// as the largest error there is (255 steps).
-pub fn measure(frame: &Frame, exact: &ExactImage) -> Measured {
-    assert_eq!((frame.width, frame.height), (exact.width, exact.height), "frame and exact image differ in size");
+/// as the largest error there is (255 steps). Images of two sizes are refused
+/// (`Error::Incomparable`).
+pub fn measure(frame: &Frame, exact: &ExactImage) -> Result<Measured> {
+    same_size(frame, exact)?;
     let (mut all, mut interior) = ((Vec::new(), 0.0), (Vec::new(), 0.0));
-    for y in 0..frame.height {
-        for x in 0..frame.width {
-            let pixel = exact.at(x, y);
-            if pixel.coverage == 0.0 && frame.coverage(x, y) <= 0.0 {
-                continue;
-            }
-            let want = if frame.is_float() { pixel.linear } else { exact.encoded(x, y) } * 255.0;
-            let got = frame.value(x, y);
-            let (mut worst, mut squares) = (0.0f64, 0.0);
-            for c in 0..3 {
-                let e = (got[c] as f64 * 255.0 - want[c]).abs();
-                let e = if e.is_finite() { e } else { 255.0 };
-                worst = worst.max(e);
-                squares += e * e;
-            }
-            all.0.push(worst);
-            all.1 += squares;
-            if exact.is_interior(x, y, INTERIOR_RADIUS) {
-                interior.0.push(worst);
-                interior.1 += squares;
-            }
+    for (i, got) in frame.values().enumerate() {
+        let (x, y) = ((i % frame.width as usize) as u32, (i / frame.width as usize) as u32);
+        let pixel = exact.pixel(x, y);
+        if pixel.coverage == 0.0 && got[3] <= 0.0 {
+            continue;
+        }
+        let want = if frame.is_float() { pixel.linear } else { exact.color.encode(pixel.linear) } * 255.0;
+        let (mut worst, mut squares) = (0.0f64, 0.0);
+        for c in 0..3 {
+            let e = (got[c] as f64 * 255.0 - want[c]).abs();
+            let e = if e.is_finite() { e } else { 255.0 };
+            worst = worst.max(e);
+            squares += e * e;
+        }
+        all.0.push(worst);
+        all.1 += squares;
+        if exact.is_interior(x, y, INTERIOR_RADIUS) {
+            interior.0.push(worst);
+            interior.1 += squares;
         }
     }
-    Measured { all: Errors::of(all.0, all.1), interior: Errors::of(interior.0, interior.1) }
+    Ok(Measured { all: Errors::of(all.0, all.1), interior: Errors::of(interior.0, interior.1) })
 }
 
-/// FLIP (NVIDIA's perceptual difference, LDR, at 67 pixels per degree) between the 8-bit frame
-/// and the exact image rounded to 8 bits, averaged over the pixels either covers. The images
-/// are taken as displayed: their 8-bit values as sRGB.
-pub fn flip_mean(frame: &Frame, exact: &ExactImage) -> f64 {
+fn same_size(frame: &Frame, exact: &ExactImage) -> Result<()> {
+    if (frame.width, frame.height) != (exact.width, exact.height) {
+        return Err(Error::Incomparable {
+            message: format!("the frame is {}x{} and the exact image {}x{}", frame.width, frame.height, exact.width, exact.height),
+        });
+    }
+    Ok(())
+}
+
+/// FLIP ([`crate::compare::flip_map`]) between the 8-bit frame and the exact image rounded to 8
+/// bits, averaged over the pixels either covers. Images of two sizes are refused.
+pub fn flip_mean(frame: &Frame, exact: &ExactImage) -> Result<f64> {
+    same_size(frame, exact)?;
     let (w, h) = (frame.width, frame.height);
     let reference: Vec<u8> = (0..h)
         .flat_map(|y| (0..w).map(move |x| (x, y)))
-        .flat_map(|(x, y)| exact.encoded(x, y).to_array().map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8))
+        .flat_map(|(x, y)| exact.color.encode(exact.pixel(x, y).linear).to_array().map(unorm8))
         .collect();
-    let map = nv_flip::flip(
-        nv_flip::FlipImageRgb8::with_data(w, h, &reference),
-        nv_flip::FlipImageRgb8::with_data(w, h, &frame.rgb()),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    )
-    .to_vec();
+    let map = crate::compare::flip_map(&reference, &frame.rgb(), (w, h));
     let (mut sum, mut n) = (0.0, 0usize);
-    for y in 0..h {
-        for x in 0..w {
-            if exact.at(x, y).coverage > 0.0 || frame.coverage(x, y) > 0.0 {
-                sum += map[(y * w + x) as usize] as f64;
-                n += 1;
-            }
+    for ((value, pixel), exact) in map.iter().zip(frame.values()).zip(&exact.pixels) {
+        if exact.coverage > 0.0 || pixel[3] > 0.0 {
+            sum += *value as f64;
+            n += 1;
         }
     }
-    if n == 0 { 0.0 } else { sum / n as f64 }
+    Ok(if n == 0 { 0.0 } else { sum / n as f64 })
 }

@@ -295,7 +295,7 @@ pub fn run(renderer: &mut Renderer, scenes: &[StudyScene], grid: &Grid, progress
         };
         if !exact.as_ref().is_some_and(|(c, _)| same_image(c)) {
             let positions = renderer.sample_positions(config.samples)?;
-            exact = Some((config.clone(), Exact::new(&config.apply(base, PixelFormat::Rgba8)).image(positions)));
+            exact = Some((config.clone(), Exact::new(&config.apply(base, PixelFormat::Rgba8))?.image(positions)));
         }
         let image = &exact.as_ref().expect("made above").1;
         rows.push(measure(renderer, base, config, grid, image)?);
@@ -306,8 +306,8 @@ pub fn run(renderer: &mut Renderer, scenes: &[StudyScene], grid: &Grid, progress
 fn measure(renderer: &mut Renderer, base: &Scene, config: &Config, grid: &Grid, exact: &ExactImage) -> Result<Row> {
     let prepared = renderer.prepare(&config.apply(base, PixelFormat::Rgba8))?;
     let (frame, timing) = timing::time_frames(&prepared, grid.warmup, grid.frames, false)?;
-    let triangles = prepared.plan.objects.iter().map(|o| o.triangles).sum();
-    let culled_lights = prepared.plan.objects.iter().map(|o| o.culled.len()).sum();
+    let triangles = prepared.plan().objects.iter().map(|o| o.triangles).sum();
+    let culled_lights = prepared.plan().objects.iter().map(|o| o.culled.len()).sum();
     drop(prepared);
     let float = renderer.prepare(&config.apply(base, PixelFormat::Rgba32F))?.draw()?;
     Ok(Row {
@@ -317,9 +317,9 @@ fn measure(renderer: &mut Renderer, base: &Scene, config: &Config, grid: &Grid, 
         gpu: timing.median(),
         compile: timing.compile,
         first: timing.warmup.first().map(|f| f.gpu).unwrap_or_default(),
-        errors: metrics::measure(&frame, exact),
-        errors_f32: metrics::measure(&float, exact),
-        flip: metrics::flip_mean(&frame, exact),
+        errors: metrics::measure(&frame, exact)?,
+        errors_f32: metrics::measure(&float, exact)?,
+        flip: metrics::flip_mean(&frame, exact)?,
         nonfinite: float.non_finite(),
         reference: if base.objects.iter().any(|o| matches!(o.mesh, crate::scene::MeshSource::Model(_))) { "triangles" } else { "exact" },
     })

@@ -54,12 +54,8 @@ pub fn plot(rows: &[&Row], title: &str, png: &Path, svg: &Path) -> Result<()> {
         draw(&root, rows, title).map_err(|e| failed("PNG", png, e))?;
         root.present().map_err(|e| failed("PNG", png, e.to_string()))?;
     }
-    let image = crate::render::Frame::from_rgba8(
-        SIZE.0,
-        SIZE.1,
-        pixels.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect(),
-    );
-    image.save_png(png)?;
+    let image = crate::frame::Frame::from_rgba8(SIZE.0, SIZE.1, pixels.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect())?;
+    image.save(png)?;
 
     let mut text = String::new();
     {

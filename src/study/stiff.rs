@@ -7,7 +7,8 @@ use std::fmt::Write as _;
 
 use crate::error::Result;
 use crate::reference::{Exact, ExactImage};
-use crate::render::{Frame, Renderer};
+use crate::frame::Frame;
+use crate::render::Renderer;
 use crate::scene::{PixelFormat, Scene};
 
 /// The bounds a case must keep: the largest mean error, in 8-bit steps.
@@ -65,7 +66,7 @@ pub fn check(renderer: &mut Renderer, name: &str, scene: &Scene) -> Result<Outco
     };
     let float = renderer.render(&with(PixelFormat::Rgba32F))?;
     let bytes = renderer.render(&with(PixelFormat::Rgba8))?;
-    let exact = Exact::new(scene).image(renderer.sample_positions(scene.output.samples)?);
+    let exact = Exact::new(scene)?.image(renderer.sample_positions(scene.output.samples)?);
     let (mean_f32, max_f32, _) = errors(&float, &exact);
     let (mean, max, over8) = errors(&bytes, &exact);
     let (speckles, holes) = speckles_and_holes(&float, &exact);
@@ -77,17 +78,18 @@ pub fn check(renderer: &mut Renderer, name: &str, scene: &Scene) -> Result<Outco
 }
 
 fn covered(frame: &Frame, exact: &ExactImage, x: u32, y: u32) -> bool {
-    exact.at(x, y).coverage > 0.0 || frame.coverage(x, y) > 0.0 || !frame.coverage(x, y).is_finite()
+    exact.pixel(x, y).coverage > 0.0 || frame.value_at(x, y)[3] > 0.0 || !frame.value_at(x, y)[3].is_finite()
 }
 
 /// The frame's value at (x, y) in steps, as the exact image's is compared with it.
 fn steps(frame: &Frame, x: u32, y: u32) -> [f64; 3] {
-    let v = frame.value(x, y);
+    let v = frame.value_at(x, y);
     [0, 1, 2].map(|c| v[c] as f64 * 255.0)
 }
 
 fn want(frame: &Frame, exact: &ExactImage, x: u32, y: u32) -> [f64; 3] {
-    let w = if frame.is_float() { exact.at(x, y).linear } else { exact.encoded(x, y) };
+    let linear = exact.pixel(x, y).linear;
+    let w = if frame.is_float() { linear } else { exact.color.encode(linear) };
     (w * 255.0).to_array()
 }
 
@@ -122,7 +124,7 @@ fn speckles_and_holes(frame: &Frame, exact: &ExactImage) -> (usize, usize) {
         for x in 0..w {
             let (px, py) = (x as u32, y as u32);
             let (got, wanted) = (steps(frame, px, py), want(frame, exact, px, py));
-            let full = frame.coverage(px, py) >= 1.0 && exact.at(px, py).coverage >= 1.0;
+            let full = frame.value_at(px, py)[3] >= 1.0 && exact.pixel(px, py).coverage >= 1.0;
             if full && got.iter().all(|&c| c < 1.0) && wanted.iter().any(|&c| c >= HOLE) {
                 holes += 1;
             }

@@ -107,7 +107,7 @@ impl Context<'_> {
             .iter()
             .map(|instance| {
                 let (material_name, material) =
-                    chosen.clone().unwrap_or_else(|| (instance.material_name.clone(), instance.material.clone()));
+                    chosen.clone().unwrap_or_else(|| (instance.material_name.clone(), materials::from_pbr(&instance.material)));
                 Object {
                     mesh: MeshSource::Model(Arc::clone(&instance.mesh)),
                     segments: 1,

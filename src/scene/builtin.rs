@@ -1,4 +1,4 @@
-//! Triangle meshes and the built-in ones: sphere, cube, plane, torus (object space).
+//! The built-in meshes: sphere, cube, plane, torus, tessellated in object space.
 //!
 //! Triangles wind counter-clockwise seen from the side their normals point to (glTF's and
 //! OpenGL's front face).
@@ -7,24 +7,14 @@ use std::f64::consts::{PI, TAU};
 
 use glam::DVec3;
 
-/// A triangle mesh in object space, as the GPU draws it (counter-clockwise from outside).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Mesh {
-    /// Per vertex, its position.
-    pub positions: Vec<[f32; 3]>,
-    /// Per vertex, its unit normal.
-    pub normals: Vec<[f32; 3]>,
-    /// Per vertex, a colour that multiplies Ka, Kd and the surface colour (glTF COLOR_0);
-    /// empty for none.
-    pub colours: Vec<[f32; 3]>,
-    /// Per vertex, the texture coordinates a base colour texture reads; empty for none.
-    pub uvs: Vec<[f32; 2]>,
-    /// Three per triangle.
-    pub indices: Vec<u32>,
-    /// Closed (watertight): back faces are never visible from outside, so they can be culled.
-    pub closed: bool,
-}
+use crate::mesh::Mesh;
 
+/// The torus's ring radius (about the Y axis) and tube radius, as [`Mesh::torus`] builds it.
+pub const TORUS_RING: f64 = 1.0;
+/// See [`TORUS_RING`].
+pub const TORUS_TUBE: f64 = 0.25;
+
+/// The built-in shapes, in the order the scene format names them.
 impl Mesh {
     /// Radius 1 about the origin: `segments` slices around Y, `segments / 2` stacks from the
     /// north pole (+Y) to the south pole, with the exact sphere normals.
@@ -40,7 +30,7 @@ impl Mesh {
     /// About the Y axis: ring radius 1, tube radius 0.25, `segments` around the ring and
     /// `segments / 2` around the tube.
     pub fn torus(segments: u32) -> Mesh {
-        let (ring, tube) = (1.0, 0.25);
+        let (ring, tube) = (TORUS_RING, TORUS_TUBE);
         Mesh::grid(segments, (segments / 2).max(3), true, |u, v| {
             let (a, b) = (u * TAU, v * TAU);
             let n = DVec3::new(b.cos() * a.cos(), b.sin(), b.cos() * a.sin());
@@ -122,20 +112,6 @@ impl Mesh {
         } else {
             self.indices.extend([a, c, b]);
         }
-    }
-
-    /// Triangles: a third of the indices.
-    pub fn triangle_count(&self) -> usize {
-        self.indices.len() / 3
-    }
-
-    /// Positions and normals interleaved, as the vertex buffer holds them.
-    pub fn interleaved(&self) -> Vec<[f32; 6]> {
-        self.positions
-            .iter()
-            .zip(&self.normals)
-            .map(|(p, n)| [p[0], p[1], p[2], n[0], n[1], n[2]])
-            .collect()
     }
 }
 
