@@ -17,17 +17,18 @@ use super::geometry::{Geometry, Textured};
 use super::{gpu, Plan, Target};
 use crate::error::{Error, Result};
 use crate::lighting;
-use crate::scene::{Mesh, Scene};
+use crate::mesh::Mesh;
+use crate::scene::Scene;
 use crate::vk::{Buffer, Commands, DescriptorPool, DescriptorSetLayout, Device, GraphicsPipeline, PipelineLayout};
 
 /// A scene prepared for the caller's [`Target`] by [`super::Renderer::prepare_for`]. Field order
 /// is drop order. Dropping it destroys its buffers, images and descriptor pools at once: the
 /// caller first makes sure the GPU has finished every command buffer it was recorded into.
 pub struct Drawable {
-    /// What was made, and what left out (its samples are the target's).
-    pub plan: Plan,
-    /// Wall time spent creating the pipelines this scene needed that were not cached yet.
-    pub compile_time: Duration,
+    /// What was made, and what left out (its samples are the target's): what `update` plans
+    /// the next frame against, so only `update` changes it.
+    plan: Plan,
+    compile_time: Duration,
     /// Per object, its base colour texture where the plan draws one.
     textures: Vec<Option<Textured>>,
     geometry: Vec<Arc<Geometry>>,
@@ -121,6 +122,27 @@ impl Drawable {
         &self.target
     }
 
+    /// What was made and what left out, as of the last [`Drawable::update`] (its samples are the
+    /// target's).
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// Wall time spent creating the pipelines this scene needed that were not cached yet.
+    pub fn compile_time(&self) -> Duration {
+        self.compile_time
+    }
+
+    /// Object `object`'s index in the uniform buffers of frame `frame` (modulo the frames in
+    /// flight), or why there is no such object.
+    fn slot(&self, frame: usize, object: usize) -> Result<(usize, usize)> {
+        if object >= self.uniforms.count {
+            let message = format!("object {object}: the prepared scene has {} objects, counted from 0", self.uniforms.count);
+            return Err(Error::InvalidArgument { message });
+        }
+        Ok((frame % self.target.frames_in_flight, object))
+    }
+
     /// Records the scene's draws into `cmd`, reading frame `frame`'s uniforms (`frame` modulo the
     /// frames in flight): per object, its pipeline, descriptor sets, vertex and index buffers,
     /// and one indexed draw; the viewport and scissor are set to `area` first. Nothing is
@@ -177,7 +199,10 @@ impl Drawable {
     /// Synchronisation: the GPU must have finished every command buffer that read frame
     /// `frame`'s uniforms (wait for that frame's fence first); other frames' are untouched.
     pub fn update(&mut self, frame: usize, scene: &Scene) -> Result<()> {
-        scene.validate()?;
+        self.device.check_not_lost()?;
+        // The meshes and textures drawn are those prepared (`replan` checks they are the
+        // scene's), so their contents need no second look.
+        scene.validate_with(crate::scene::rules::Contents::AsPrepared)?;
         let plan = self.replan(scene)?;
         self.uniforms.write(frame % self.target.frames_in_flight, scene, &plan);
         self.plan = plan;
@@ -219,10 +244,14 @@ impl Drawable {
 
     /// Writes object `object`'s uniform blocks of frame `frame` as given, for an engine that
     /// fills them itself (`gpu::SceneBlock`, `gpu::ObjectBlock`; their layout is documented in
-    /// `docs/engine.md`). The lights must stay those of the object's slots (`plan.objects`).
-    pub fn write_blocks(&mut self, frame: usize, object: usize, scene: Option<&gpu::SceneBlock>, block: Option<&gpu::ObjectBlock>) {
-        let frame = frame % self.target.frames_in_flight;
+    /// `docs/engine.md`). The lights must stay those of the object's slots (`plan().objects`).
+    /// An object past the scene's is `Error::InvalidArgument`, and nothing is written.
+    ///
+    /// Synchronisation: as [`Drawable::update`]'s, for this frame's blocks of this object.
+    pub fn write_blocks(&mut self, frame: usize, object: usize, scene: Option<&gpu::SceneBlock>, block: Option<&gpu::ObjectBlock>) -> Result<()> {
+        let (frame, object) = self.slot(frame, object)?;
         self.uniforms.write_blocks(frame, object, scene, block);
+        Ok(())
     }
 
     /// The Vulkan pipeline each object is drawn with, in scene order.
@@ -237,15 +266,18 @@ impl Drawable {
     }
 
     /// Object `object`'s descriptor set 0 for frame `frame`: binding 0 its `SceneBlock`, binding 1
-    /// its `ObjectBlock`.
-    pub fn descriptor_set(&self, frame: usize, object: usize) -> vk::DescriptorSet {
-        self.uniforms.set(frame % self.target.frames_in_flight, object)
+    /// its `ObjectBlock`. An object past the scene's is `Error::InvalidArgument`.
+    pub fn descriptor_set(&self, frame: usize, object: usize) -> Result<vk::DescriptorSet> {
+        let (frame, object) = self.slot(frame, object)?;
+        Ok(self.uniforms.set(frame, object))
     }
 
     /// Where object `object`'s blocks of frame `frame` are: (buffer, offset, size) of its
-    /// `SceneBlock` and of its `ObjectBlock`, in host-visible, coherent memory.
-    pub fn uniform_ranges(&self, frame: usize, object: usize) -> [(vk::Buffer, u64, u64); 2] {
-        self.uniforms.ranges(frame % self.target.frames_in_flight, object)
+    /// `SceneBlock` and of its `ObjectBlock`, in host-visible, coherent memory. An object past
+    /// the scene's is `Error::InvalidArgument`.
+    pub fn uniform_ranges(&self, frame: usize, object: usize) -> Result<[(vk::Buffer, u64, u64); 2]> {
+        let (frame, object) = self.slot(frame, object)?;
+        Ok(self.uniforms.ranges(frame, object))
     }
 }
 

@@ -9,7 +9,10 @@ use std::time::Duration;
 use ash::vk;
 
 use crate::error::{Error, Result};
-use crate::scene::{Interpolation, Mesh, Scene};
+use crate::frame::Frame;
+use crate::memory::MemoryEstimate;
+use crate::mesh::Mesh;
+use crate::scene::{Interpolation, Scene};
 use budget::MeshKey;
 use crate::vk::{
     DescriptorSetLayout, Device, GraphicsPipeline, PipelineCache, PipelineLayout, RenderPass, ValidationLog,
@@ -18,7 +21,6 @@ use crate::vk::{
 mod budget;
 mod cull;
 mod drawable;
-mod frame;
 mod geometry;
 pub mod gpu;
 mod options;
@@ -30,9 +32,6 @@ mod target;
 pub mod timing;
 mod variants;
 
-pub use budget::{budget_text, MemoryEstimate};
-pub use frame::{srgb_encode, unorm8, Frame, Pixels};
-pub use crate::output::FileFormat;
 pub use cull::{culled_lights, Bounds, Culled, Reason};
 pub use plan::{ObjectPlan, Plan, Slot, SPECIALIZATION_CONSTANTS};
 pub use drawable::Drawable;
@@ -74,8 +73,11 @@ pub struct Renderer {
     /// Where the pipeline cache is saved, and the cache.
     cache_file: Option<PathBuf>,
     pipelines: HashMap<PipelineKey, Arc<GraphicsPipeline>>,
+    /// Each stage's module, made the first time a pipeline needs it.
+    modules: HashMap<&'static str, Arc<crate::vk::ShaderModule>>,
     /// GLSL compiled at run time in place of the embedded SPIR-V ([`Renderer::set_shaders`]).
-    shaders: Option<crate::vk::shaders::Folder>,
+    #[cfg(feature = "runtime-glsl")]
+    shaders: Option<crate::vk::Folder>,
     cache: PipelineCache,
     passes: HashMap<PassKey, Arc<RenderPass>>,
     pipeline_layout: Arc<PipelineLayout>,
@@ -152,6 +154,8 @@ impl Renderer {
             notes,
             cache_file,
             pipelines: HashMap::new(),
+            modules: HashMap::new(),
+            #[cfg(feature = "runtime-glsl")]
             shaders: None,
             cache,
             passes: HashMap::new(),
@@ -168,9 +172,11 @@ impl Renderer {
     /// (`vkshade watch --shaders`). The pipelines made so far are dropped (what was prepared with
     /// them keeps its own); a GLSL error is `Error::Glsl` from the `prepare` or `render` that
     /// compiles it.
-    pub fn set_shaders(&mut self, folder: Option<crate::vk::shaders::Folder>) {
+    #[cfg(feature = "runtime-glsl")]
+    pub fn set_shaders(&mut self, folder: Option<crate::vk::Folder>) {
         self.shaders = folder;
         self.pipelines.clear();
+        self.modules.clear();
     }
 
     /// vkshade's device: its raw handles, allocator and queue (`Device::raw`, `Device::submit`).
@@ -224,7 +230,7 @@ impl Renderer {
     pub fn sample_positions(&self, requested: u32) -> Result<&'static [(f64, f64)]> {
         let samples = plan::usable_samples(requested, self.device.framebuffer_sample_counts());
         let standard = if samples == 1 || self.device.standard_sample_locations() {
-            crate::reference::standard_sample_positions(samples)
+            crate::pixel::standard_sample_positions(samples)
         } else {
             None
         };

@@ -12,7 +12,8 @@ use std::time::Duration;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use super::{Drawable, Frame, Plan, DEPTH_FORMAT};
+use super::{Drawable, Plan, DEPTH_FORMAT};
+use crate::frame::Frame;
 use crate::error::Result;
 use crate::scene::Scene;
 use crate::vk::{Buffer, Commands, Device, Framebuffer, Image, RenderPass, Timestamps};
@@ -22,11 +23,10 @@ use crate::vk::{Buffer, Commands, Device, Framebuffer, Image, RenderPass, Timest
 /// order; the GPU is idle whenever a `Prepared` can be dropped, since [`Prepared::draw`] waits
 /// for its frame.
 pub struct Prepared {
-    /// What was made, and what left out.
-    pub plan: Plan,
-    /// Wall time spent creating the pipelines this scene needed that were not cached yet: the
-    /// driver's shader compile, kept out of frame times.
-    pub compile_time: Duration,
+    /// What was made, and what left out: what `draw` reads the frame back by, so only `update`
+    /// changes it.
+    plan: Plan,
+    compile_time: Duration,
     /// A frame's commands: pool, buffer and fence, kept across frames.
     commands: Mutex<Commands>,
     timestamps: Option<Timestamps>,
@@ -44,7 +44,7 @@ impl Prepared {
     /// copy).
     pub(super) fn new(drawable: Drawable, pass: Arc<RenderPass>, host_read: bool, scene: &Scene, frame_timeout: Duration) -> Result<Self> {
         let device = &Arc::clone(drawable.device());
-        let plan = drawable.plan.clone();
+        let plan = drawable.plan().clone();
         let attachments = Attachments::new(device, &pass, &plan, host_read)?;
         let staging = if host_read {
             None
@@ -62,7 +62,7 @@ impl Prepared {
         let mut commands = Commands::new(device)?;
         commands.set_timeout(frame_timeout);
         Ok(Prepared {
-            compile_time: drawable.compile_time,
+            compile_time: drawable.compile_time(),
             plan,
             commands: Mutex::new(commands),
             timestamps: Timestamps::new(device)?,
@@ -88,8 +88,19 @@ impl Prepared {
             return Err(crate::Error::Changed { what: "the output (size, format, colour encoding, samples or background) is another".into() });
         }
         self.drawable.update(0, scene)?;
-        self.plan = self.drawable.plan.clone();
+        self.plan = self.drawable.plan().clone();
         Ok(())
+    }
+
+    /// What was made, and what left out.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// Wall time spent creating the pipelines this scene needed that were not cached yet: the
+    /// driver's shader compile, kept out of frame times.
+    pub fn compile_time(&self) -> Duration {
+        self.compile_time
     }
 
     /// The scene's draws, as recorded into this frame's pass.
@@ -107,7 +118,12 @@ impl Prepared {
 
     /// Records the render pass, begin to end, into `cmd` (outside any render pass). The target
     /// ends ready for a transfer read.
-    pub fn record(&self, cmd: vk::CommandBuffer) {
+    ///
+    /// # Safety
+    /// `cmd` is a command buffer of this renderer's device, recording, outside a render pass;
+    /// `self` outlives the GPU's use of it; and no [`Prepared::draw`] or [`Prepared::update`]
+    /// of `self` runs until that use has ended (they reuse the same attachments and uniforms).
+    pub unsafe fn record(&self, cmd: vk::CommandBuffer) {
         let extent = self.attachments.framebuffer.extent;
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
         let begin = vk::RenderPassBeginInfo::default()
@@ -115,9 +131,8 @@ impl Prepared {
             .framebuffer(self.attachments.framebuffer.raw)
             .render_area(area)
             .clear_values(&self.clear);
-        // SAFETY: `cmd` is recording (the caller's promise); every handle used is owned by self,
-        // which the caller keeps alive until the GPU has finished with the command buffer, and
-        // the drawable was prepared for this pass.
+        // SAFETY: the caller's promise above; every handle used is owned by self, and the
+        // drawable was prepared for this pass.
         unsafe {
             self.device.raw.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
             self.drawable.record(cmd, 0, area);
@@ -126,7 +141,7 @@ impl Prepared {
     }
     /// Renders one frame, waits for it and reads it back, with the GPU time of the render pass.
     pub fn draw(&self) -> Result<Frame> {
-        let mut frame = Frame::from_rgba8(0, 0, Vec::new());
+        let mut frame = Frame::empty();
         self.draw_into(&mut frame)?;
         Ok(frame)
     }
@@ -140,7 +155,9 @@ impl Prepared {
             t.reset(&commands);
             t.write(&commands, 0);
         }
-        self.record(commands.buffer);
+        // SAFETY: the frame's own command buffer, recording outside a pass; it is submitted and
+        // waited for below, while `self` is borrowed and its commands' lock held.
+        unsafe { self.record(commands.buffer) };
         if let Some(t) = &self.timestamps {
             t.write(&commands, 1);
         }

@@ -8,7 +8,7 @@ use gpu_allocator::MemoryLocation;
 
 use super::gpu::{SceneBlock, ObjectBlock};
 use crate::error::Result;
-use crate::vk::{shaders, Buffer, Commands, ComputePipeline, DescriptorPool, DescriptorSetLayout, Device, PipelineLayout};
+use crate::vk::{shaders, Buffer, Commands, ComputePipeline, DescriptorPool, DescriptorSetLayout, Device, PipelineLayout, ShaderModule};
 
 /// Floats the probe writes: 7 lights x 27 and the scene block's 16 more, then the object block:
 /// two mat4, a mat3, the viewpoint, the material's 4 + 4 + 3 + 3 + 3 and the folded ambient,
@@ -28,7 +28,9 @@ pub fn read_back(device: &Arc<Device>, lights: &SceneBlock, object: &ObjectBlock
         ],
     )?;
     let layout = PipelineLayout::new(device, &[&set_layout])?;
-    let pipeline = ComputePipeline::new(device, &layout, shaders::LAYOUT_PROBE_COMP)?;
+    // SAFETY: glslang's SPIR-V of glsl/layout_probe.comp, whose bindings the layout above declares.
+    let module = unsafe { ShaderModule::new(device, shaders::LAYOUT_PROBE_COMP) }?;
+    let pipeline = ComputePipeline::new(device, &layout, &module)?;
     let light_buffer = Buffer::with_data(device, "probe lights", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(lights))?;
     let object_buffer = Buffer::with_data(device, "probe object", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(object))?;
     let out = Buffer::new(device, "probe out", 4 * PROBE_LEN as u64, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?;

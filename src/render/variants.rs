@@ -9,8 +9,9 @@ use ash::vk;
 
 use super::{drawable, plan, Drawable, PassKey, PipelineKey, Plan, Renderer, Target, TargetPass, DEPTH_FORMAT};
 use crate::error::Result;
-use crate::scene::{Interpolation, Mesh, Scene};
-use crate::vk::{shaders, GraphicsPipeline, GraphicsPipelineDesc, RenderPass, Rendering};
+use crate::mesh::Mesh;
+use crate::scene::{Interpolation, Scene};
+use crate::vk::{shaders, GraphicsPipeline, GraphicsPipelineDesc, RenderPass, Rendering, ShaderModule};
 
 impl Renderer {
     /// The pipelines of `plan` for `target` (compiling those not cached), and the drawable.
@@ -63,12 +64,9 @@ impl Renderer {
         }
         let target = key.target;
         let (vertex, geometry, fragment) = plan::stage_files(key.interpolation, key.textured);
-        let (vertex, fragment) = (self.stage(vertex)?, self.stage(fragment)?);
-        let geometry = geometry.map(|g| self.stage(g)).transpose()?;
-        let position = (0, vk::Format::R32G32B32_SFLOAT, 0);
-        let normal = (1, vk::Format::R32G32B32_SFLOAT, 12);
-        let (vertex_stride, attributes): (u32, &[_]) =
-            if key.interpolation == Interpolation::Flat { (12, &[position]) } else { (24, &[position, normal]) };
+        let (vertex, fragment) = (self.module(vertex)?, self.module(fragment)?);
+        let geometry = geometry.map(|g| self.module(g)).transpose()?;
+        let (bindings, attributes) = vertex_layout(key.interpolation, key.vertex_colours, key.textured);
         let rendering = match target.pass {
             TargetPass::RenderPass { render_pass, subpass } => Rendering::Pass(render_pass, subpass),
             TargetPass::Dynamic => Rendering::Dynamic { color: target.color_format, depth: target.depth_format },
@@ -80,11 +78,8 @@ impl Renderer {
             geometry: geometry.as_deref(),
             fragment: &fragment,
             specialization: &key.specialization,
-            vertex_stride,
-            // With vertex colours, one per vertex; without, one white for all (stride 0).
-            colour_stride: if key.vertex_colours { 12 } else { 0 },
-            tex_coords: key.textured,
-            attributes,
+            bindings: &bindings,
+            attributes: &attributes,
             cull_back_faces: key.cull_back_faces,
             depth_compare: target.depth_format.is_some().then_some(vk::CompareOp::GREATER),
         };
@@ -94,11 +89,47 @@ impl Renderer {
         Ok((pipeline, true))
     }
 
-    /// The SPIR-V of stage `name`: from the shader folder where there is one, else built in.
-    fn stage(&mut self, name: &str) -> Result<std::borrow::Cow<'static, [u32]>> {
-        match &mut self.shaders {
-            Some(folder) => Ok(std::borrow::Cow::Owned(folder.stage(name)?.to_vec())),
-            None => Ok(std::borrow::Cow::Borrowed(shaders::embedded(name).expect("every stage is built in"))),
+    /// The module of stage `name`, made once: from the shader folder's GLSL where there is a
+    /// folder, else the SPIR-V built in.
+    fn module(&mut self, name: &'static str) -> Result<Arc<ShaderModule>> {
+        if let Some(module) = self.modules.get(name) {
+            return Ok(Arc::clone(module));
         }
+        #[cfg(feature = "runtime-glsl")]
+        let compiled = match &mut self.shaders {
+            Some(folder) => Some(folder.stage(name)?),
+            None => None,
+        };
+        #[cfg(not(feature = "runtime-glsl"))]
+        let compiled: Option<Arc<Vec<u32>>> = None;
+        let code = match &compiled {
+            Some(words) => words.as_slice(),
+            None => shaders::embedded(name).expect("every stage is built in"),
+        };
+        // SAFETY: glslang's SPIR-V of one of glsl/'s stages (built in, or the folder's GLSL
+        // compiled with build.rs's options), whose interface the pipelines below declare.
+        let module = Arc::new(unsafe { ShaderModule::new(&self.device, code) }?);
+        self.modules.insert(name, Arc::clone(&module));
+        Ok(module)
     }
+}
+
+/// The vertex buffers a pipeline reads, as `Drawable::record` binds them (docs/engine.md):
+/// binding 0 the positions (location 0) with, but for flat shading, the normals (location 1)
+/// interleaved; binding 1 the vertex colours (location 2), one per vertex, or one white for
+/// all (stride 0); binding 2, for a textured object, its texture coordinates (location 3).
+fn vertex_layout(interpolation: Interpolation, vertex_colours: bool, textured: bool) -> (Vec<(u32, u32)>, Vec<(u32, u32, vk::Format, u32)>) {
+    let vec3 = vk::Format::R32G32B32_SFLOAT;
+    let flat = interpolation == Interpolation::Flat;
+    let mut bindings = vec![(0, if flat { 12 } else { 24 }), (1, if vertex_colours { 12 } else { 0 })];
+    let mut attributes = vec![(0, 0, vec3, 0)];
+    if !flat {
+        attributes.push((1, 0, vec3, 12));
+    }
+    attributes.push((2, 1, vec3, 0));
+    if textured {
+        bindings.push((2, 8));
+        attributes.push((3, 2, vk::Format::R32G32_SFLOAT, 0));
+    }
+    (bindings, attributes)
 }

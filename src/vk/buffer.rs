@@ -19,11 +19,6 @@ pub struct Buffer {
 }
 
 impl Buffer {
-    /// The Vulkan handle.
-    pub fn raw(&self) -> vk::Buffer {
-        self.raw
-    }
-
     /// A buffer of `size` bytes for `usage` in memory at `location` (mapped where the host sees it).
     pub fn new(
         device: &Arc<Device>,
@@ -130,6 +125,9 @@ impl Buffer {
 
 impl Drop for Buffer {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: the GPU is done with the buffer: every submission that uses it is waited for
         // before its owner lets it go.
         unsafe { self.device.raw.destroy_buffer(self.raw, None) };

@@ -64,6 +64,9 @@ impl PipelineCache {
 
 impl Drop for PipelineCache {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: no pipeline creation using it is in progress (creation is synchronous).
         if self.owned {
             unsafe { self.device.raw.destroy_pipeline_cache(self.raw, None) };

@@ -9,7 +9,8 @@ use ash::vk;
 use super::{Buffer, Device, Image};
 use crate::error::{Error, Result, VkResultExt};
 
-/// How long a submission may run, unless its owner says otherwise ([`Commands::set_timeout`]).
+/// How long a submission may run, unless its owner says otherwise ([`Commands::set_timeout`]:
+/// a frame's timeout scales with its work, `Plan::frame_timeout`).
 pub const FENCE_TIMEOUT: Duration = Duration::from_secs(120);
 
 /// A command pool with one primary buffer and a fence, used again and again: [`Commands::new`]
@@ -26,6 +27,7 @@ pub struct Commands {
 impl Commands {
     /// A pool with one primary buffer and a fence, the buffer recording.
     pub fn new(device: &Arc<Device>) -> Result<Self> {
+        device.check_not_lost()?;
         let info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(device.queue_family)
             .flags(vk::CommandPoolCreateFlags::TRANSIENT);
@@ -58,16 +60,22 @@ impl Commands {
 
     /// Starts recording again, after a [`Commands::submit_and_wait`] has returned.
     pub fn restart(&mut self) -> Result<()> {
+        // A lost device may still run the last submission: its pool is not touched.
+        self.device.check_not_lost()?;
         // SAFETY: the last submission was waited for, so the pool's buffer is not in use.
         unsafe { self.device.raw.reset_command_pool(self.pool, vk::CommandPoolResetFlags::empty()) }.vk("vkResetCommandPool")?;
         self.begin()
     }
 
-    /// Ends recording, submits, and waits for the GPU with [`FENCE_TIMEOUT`].
+    /// Ends recording, submits, and waits for the GPU with the timeout ([`FENCE_TIMEOUT`] unless
+    /// [`Commands::set_timeout`] said otherwise). A submission still running when the time is up
+    /// is `Error::Timeout`, and leaves the device lost ([`Device::is_lost`]): nothing waits for it.
     pub fn submit_and_wait(&mut self) -> Result<()> {
+        self.device.check_not_lost()?;
         let device = &self.device.raw;
         // SAFETY: the buffer is recording; the fence is unsignalled (new, or reset below after
-        // its last wait); on any failure the device is waited idle, so nothing is left in use.
+        // its last wait); on a timeout the device is marked lost, so nothing in use is touched
+        // again; on any other failure it is waited idle (a lost or failed device answers at once).
         unsafe {
             device.end_command_buffer(self.buffer).vk("vkEndCommandBuffer")?;
             let buffers = [self.buffer];
@@ -78,9 +86,11 @@ impl Commands {
                 Err(vk::Result::TIMEOUT) => Err(Error::Timeout { seconds: self.timeout.as_secs_f64() }),
                 Err(result) => Err(Error::Vulkan { call: "vkWaitForFences", result }),
             });
-            if result.is_err() {
+            match &result {
+                Err(Error::Timeout { .. }) => self.device.mark_lost(),
                 // Nothing may be destroyed while the GPU might still use it.
-                self.device.wait_idle();
+                Err(_) => self.device.wait_idle(),
+                Ok(()) => {}
             }
             result?;
             device.reset_fences(&[self.fence]).vk("vkResetFences")
@@ -129,6 +139,9 @@ impl Commands {
 
 impl Drop for Commands {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: submit_and_wait waited for the GPU; an unsubmitted buffer was never in use.
         unsafe {
             self.device.raw.destroy_fence(self.fence, None);
@@ -183,6 +196,9 @@ impl Timestamps {
 
 impl Drop for Timestamps {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: the queries' submission has finished.
         unsafe { self.device.raw.destroy_query_pool(self.pool, None) };
     }

@@ -42,6 +42,9 @@ impl DescriptorSetLayout {
 
 impl Drop for DescriptorSetLayout {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: pipelines layouts and sets made with it are no longer in use.
         unsafe { self.device.raw.destroy_descriptor_set_layout(self.raw, None) };
     }
@@ -99,7 +102,7 @@ impl DescriptorPool {
     pub fn write_texture(&self, layout: &DescriptorSetLayout, set: usize, texture: &Texture) {
         let info = [vk::DescriptorImageInfo {
             sampler: texture.sampler,
-            image_view: texture.view,
+            image_view: texture.image.view,
             image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
         }];
         let write = vk::WriteDescriptorSet::default()
@@ -114,6 +117,9 @@ impl DescriptorPool {
 
 impl Drop for DescriptorPool {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: the GPU is done with the sets.
         unsafe { self.device.raw.destroy_descriptor_pool(self.raw, None) };
     }

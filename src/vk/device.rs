@@ -2,6 +2,7 @@
 //! queue and allocator: `external.rs`); which physical device is `physical.rs`.
 
 use std::mem::ManuallyDrop;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::vk;
@@ -10,12 +11,18 @@ use gpu_allocator::MemoryLocation;
 
 use super::instance::{Instance, Validation, ValidationLog};
 use super::physical::{choose_physical_device, DeviceKind};
-use crate::error::{Result, VkResultExt};
+use crate::error::{Error, Result, VkResultExt};
 
 /// The logical device: vkshade's own, or the caller's ([`Device::from_raw`]), with the memory
 /// allocator. Field order is drop order: the allocator goes (by hand, in Drop) before vkshade's
 /// own device is destroyed, and the instance is dropped last. A borrowed device, its instance
 /// and the caller's allocator are never destroyed here.
+///
+/// A submission that has not finished within its timeout leaves the device *lost* to vkshade
+/// ([`Device::is_lost`]): the GPU may still be running it, and Vulkan offers no way to stop it,
+/// so from then on nothing is submitted to the device, waited for, or destroyed on it (every
+/// vkshade object on it is leaked when dropped, the device and its instance too), and every
+/// call that would submit returns `Error::DeviceLost` at once.
 pub struct Device {
     allocator: ManuallyDrop<Arc<Mutex<Allocator>>>,
     pub(crate) raw: ash::Device,
@@ -30,9 +37,11 @@ pub struct Device {
     dynamic_rendering: bool,
     /// Whether vkshade created the device (and destroys it).
     owned: bool,
+    /// A submission outlived its timeout: see the type's note.
+    lost: AtomicBool,
     name: String,
     kind: DeviceKind,
-    pub(crate) instance: Instance,
+    pub(crate) instance: ManuallyDrop<Instance>,
 }
 
 /// What [`Device::assemble`] puts together.
@@ -119,9 +128,10 @@ impl Device {
             geometry_shader,
             dynamic_rendering,
             owned,
+            lost: AtomicBool::new(false),
             kind: DeviceKind::of(properties.device_type),
             name,
-            instance,
+            instance: ManuallyDrop::new(instance),
         })
     }
 
@@ -182,11 +192,37 @@ impl Device {
     /// Submits `submits` to the queue, signalling `fence`, holding the queue's lock (Vulkan's
     /// external synchronisation of the queue): how an application submits to vkshade's own
     /// device alongside it.
-    pub fn submit(&self, submits: &[vk::SubmitInfo<'_>], fence: vk::Fence) -> Result<()> {
+    ///
+    /// # Safety
+    /// `submits` and `fence` are valid for `vkQueueSubmit` on this device: command buffers of
+    /// it, fully recorded and not pending elsewhere, semaphores and the fence unsignalled as
+    /// Vulkan requires, and every object they use alive until the submission has finished.
+    pub unsafe fn submit(&self, submits: &[vk::SubmitInfo<'_>], fence: vk::Fence) -> Result<()> {
         let queue = self.queue.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        // SAFETY: the queue is this device's and externally synchronised by the lock; the caller
-        // passes valid submit infos.
+        // SAFETY: the queue is this device's and externally synchronised by the lock; the
+        // caller's promise covers the rest.
         unsafe { self.raw.queue_submit(*queue, submits, fence) }.vk("vkQueueSubmit")
+    }
+
+    /// Whether a submission did not finish within its timeout, so the device takes no more work
+    /// from vkshade (see the type's note).
+    pub fn is_lost(&self) -> bool {
+        self.lost.load(Ordering::Acquire)
+    }
+
+    /// Marks the device lost: a submission did not finish within its timeout.
+    pub(crate) fn mark_lost(&self) {
+        if !self.lost.swap(true, Ordering::AcqRel) {
+            log::error!("{}: a submission did not finish in time; the device takes no more work from vkshade, and what is on it is left as it is", self.name);
+        }
+    }
+
+    /// `Error::DeviceLost` where the device is lost, for every call about to submit.
+    pub(crate) fn check_not_lost(&self) -> Result<()> {
+        if self.is_lost() {
+            return Err(Error::DeviceLost { device: self.name.clone() });
+        }
+        Ok(())
     }
 
     /// Waits until the device is idle, holding the queue's lock (vkDeviceWaitIdle needs every
@@ -283,8 +319,14 @@ impl Drop for Device {
         // idle makes sure the GPU no longer uses any of them. A borrowed device is the caller's
         // to wait for and destroy; only this device's share of the allocator goes.
         unsafe {
+            if self.is_lost() {
+                // The GPU may still run the submission that timed out: its memory, the device
+                // and the instance stay as they are (leaked) rather than be freed under it.
+                return;
+            }
             let allocator = ManuallyDrop::take(&mut self.allocator);
             if !self.owned {
+                ManuallyDrop::drop(&mut self.instance);
                 return;
             }
             let _ = self.raw.device_wait_idle(); // no other owner is left: no lock needed
@@ -296,6 +338,7 @@ impl Drop for Device {
                 return;
             }
             self.raw.destroy_device(None);
+            ManuallyDrop::drop(&mut self.instance);
         }
     }
 }

@@ -1,5 +1,5 @@
 //! How vkshade compiles GLSL with shaderc: the same options at build time (build.rs, which
-//! includes this file) and at run time (`vk::shaders::Folder`), so a stage compiled from an
+//! includes this file) and at run time (`vk::Folder`), so a stage compiled from an
 //! unchanged file is the SPIR-V built into the binary.
 
 /// A stage's kind, from its file name's extension.

@@ -1,4 +1,5 @@
-//! 2D images (colour and depth attachments) with a view and their memory.
+//! 2D images (colour and depth attachments, and the textures of `texture.rs`) with a view and
+//! their memory.
 
 use std::sync::Arc;
 
@@ -14,19 +15,12 @@ pub struct Image {
     pub(crate) view: vk::ImageView,
     pub(crate) raw: vk::Image,
     allocation: Option<Allocation>,
-    /// Its format.
-    pub format: vk::Format,
     /// Its size.
     pub extent: vk::Extent2D,
     device: Arc<Device>,
 }
 
 impl Image {
-    /// The Vulkan image and its view.
-    pub fn raw(&self) -> (vk::Image, vk::ImageView) {
-        (self.raw, self.view)
-    }
-
     /// An optimally tiled, device-local image of `samples` samples for `usage`.
     pub fn new(
         device: &Arc<Device>,
@@ -36,60 +30,62 @@ impl Image {
         samples: vk::SampleCountFlags,
         usage: vk::ImageUsageFlags,
     ) -> Result<Self> {
-        Self::with_tiling(device, name, extent, format, samples, usage, vk::ImageTiling::OPTIMAL)
+        let info = image_info(extent, format, 1, samples, vk::ImageTiling::OPTIMAL, usage);
+        Image::with_memory(device, name, &info, MemoryLocation::GpuOnly)
     }
 
     /// A single-sample image in linear tiling and host-visible memory: rendered into, then read
     /// by the host where it lies (in `GENERAL` layout), with no copy.
     pub fn host_readable(device: &Arc<Device>, name: &str, extent: vk::Extent2D, format: vk::Format, usage: vk::ImageUsageFlags) -> Result<Self> {
-        Self::with_tiling(device, name, extent, format, vk::SampleCountFlags::TYPE_1, usage, vk::ImageTiling::LINEAR)
+        let info = image_info(extent, format, 1, vk::SampleCountFlags::TYPE_1, vk::ImageTiling::LINEAR, usage);
+        Image::with_memory(device, name, &info, MemoryLocation::GpuToCpu)
     }
 
-    fn with_tiling(
-        device: &Arc<Device>,
-        name: &str,
-        extent: vk::Extent2D,
-        format: vk::Format,
-        samples: vk::SampleCountFlags,
-        usage: vk::ImageUsageFlags,
-        tiling: vk::ImageTiling,
-    ) -> Result<Self> {
-        let info = vk::ImageCreateInfo::default()
-            .image_type(vk::ImageType::TYPE_2D)
-            .format(format)
-            .extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 })
-            .mip_levels(1)
-            .array_layers(1)
-            .samples(samples)
-            .tiling(tiling)
-            .usage(usage)
-            .sharing_mode(vk::SharingMode::EXCLUSIVE)
-            .initial_layout(vk::ImageLayout::UNDEFINED);
+    /// The image of `info`, bound to memory of its own at `location`, with a view of all its
+    /// mip levels. Where a step fails, what was made so far is destroyed again.
+    pub(crate) fn with_memory(device: &Arc<Device>, name: &str, info: &vk::ImageCreateInfo, location: MemoryLocation) -> Result<Self> {
         // SAFETY: a valid create info on a live device.
-        let raw = unsafe { device.raw.create_image(&info, None) }.vk("vkCreateImage")?;
-        let mut image =
-            Image { view: vk::ImageView::null(), raw, allocation: None, format, extent, device: Arc::clone(device) };
+        let raw = unsafe { device.raw.create_image(info, None) }.vk("vkCreateImage")?;
+        let extent = vk::Extent2D { width: info.extent.width, height: info.extent.height };
+        let mut image = Image { view: vk::ImageView::null(), raw, allocation: None, extent, device: Arc::clone(device) };
         // SAFETY: `raw` is a live image of this device.
         let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
-        let (location, linear) = match tiling {
-            vk::ImageTiling::LINEAR => (MemoryLocation::GpuToCpu, true),
-            _ => (MemoryLocation::GpuOnly, false),
-        };
-        let allocation = device.allocate(name, requirements, location, linear)?;
+        let allocation = device.allocate(name, requirements, location, info.tiling == vk::ImageTiling::LINEAR)?;
         // SAFETY: the allocation satisfies the image's requirements and is not bound elsewhere.
         let bound = unsafe { device.raw.bind_image_memory(raw, allocation.memory(), allocation.offset()) };
         image.allocation = Some(allocation);
         bound.vk("vkBindImageMemory")?;
-
         let view_info = vk::ImageViewCreateInfo::default()
             .image(raw)
             .view_type(vk::ImageViewType::TYPE_2D)
-            .format(format)
-            .subresource_range(subresource_range(aspect_of(format)));
-        // SAFETY: the image is bound to memory and the view matches its format.
+            .format(info.format)
+            .subresource_range(subresource_range(aspect_of(info.format), info.mip_levels));
+        // SAFETY: the image is bound to memory and the view matches its format and levels.
         image.view = unsafe { device.raw.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
         Ok(image)
     }
+}
+
+/// A 2D image of one layer, exclusive to one queue family, its contents undefined at first.
+pub(crate) fn image_info(
+    extent: vk::Extent2D,
+    format: vk::Format,
+    mip_levels: u32,
+    samples: vk::SampleCountFlags,
+    tiling: vk::ImageTiling,
+    usage: vk::ImageUsageFlags,
+) -> vk::ImageCreateInfo<'static> {
+    vk::ImageCreateInfo::default()
+        .image_type(vk::ImageType::TYPE_2D)
+        .format(format)
+        .extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 })
+        .mip_levels(mip_levels)
+        .array_layers(1)
+        .samples(samples)
+        .tiling(tiling)
+        .usage(usage)
+        .sharing_mode(vk::SharingMode::EXCLUSIVE)
+        .initial_layout(vk::ImageLayout::UNDEFINED)
 }
 
 impl Image {
@@ -110,6 +106,9 @@ impl Image {
 
 impl Drop for Image {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: the GPU is done with the image (see Buffer's Drop); a null view is ignored.
         unsafe {
             self.device.raw.destroy_image_view(self.view, None);
@@ -128,6 +127,7 @@ pub(crate) fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
     }
 }
 
-pub(crate) fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
-    vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 }
+/// `levels` mip levels from the first, of one layer.
+pub(crate) fn subresource_range(aspect: vk::ImageAspectFlags, levels: u32) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: 0, level_count: levels, base_array_layer: 0, layer_count: 1 }
 }

@@ -2,33 +2,44 @@
 //! instance (with validation) → device (with its queue and memory allocator) → buffers and
 //! images → render pass and framebuffer → descriptors → pipeline → commands → readback.
 //!
-//! This module knows nothing of scenes; `render` is the only place where a scene meets Vulkan.
+//! This module knows nothing of scenes, lighting or render's types; `render` is the only place
+//! where a scene meets Vulkan, and it passes in everything scene-shaped (vertex layouts,
+//! specialisation constants, formats).
 //! Every object frees itself in `Drop` and holds an `Arc<Device>`, so the device (and the
 //! instance it owns) outlive every resource made from them.
 
-pub mod buffer;
-pub mod cache;
-pub mod commands;
-pub mod descriptors;
-pub mod device;
-pub mod external;
-pub mod image;
-pub mod instance;
-pub mod pass;
+mod buffer;
+mod cache;
+mod commands;
+mod descriptors;
+mod device;
+mod external;
+#[cfg(feature = "runtime-glsl")]
+mod folder;
+mod image;
+mod instance;
+mod pass;
 mod physical;
-pub mod pipeline;
+mod pipeline;
 pub mod shaders;
-pub mod texture;
+mod texture;
 
-pub use buffer::Buffer;
-pub use cache::PipelineCache;
-pub use commands::{Commands, Timestamps};
-pub use descriptors::{DescriptorPool, DescriptorSetLayout};
+// What an engine that embeds vkshade uses: its own Vulkan handed in, vkshade's device handle,
+// the validation layer's log, and the shaders.
 pub use device::Device;
-pub use physical::DeviceKind;
 pub use external::RawVulkan;
-pub use image::Image;
-pub use instance::{Instance, Validation, ValidationLog};
-pub use pass::{Framebuffer, RenderPass};
-pub use texture::{SamplerDesc, Texture};
-pub use pipeline::{ComputePipeline, GraphicsPipeline, GraphicsPipelineDesc, PipelineLayout, Rendering};
+#[cfg(feature = "runtime-glsl")]
+pub use folder::Folder;
+pub use instance::{Validation, ValidationLog};
+pub use physical::DeviceKind;
+
+// The wrappers `render` builds with: unsafe to hand arbitrary handles or words to, so not public.
+pub(crate) use buffer::Buffer;
+pub(crate) use cache::PipelineCache;
+pub(crate) use commands::{Commands, Timestamps};
+pub(crate) use descriptors::{DescriptorPool, DescriptorSetLayout};
+pub(crate) use image::Image;
+pub(crate) use instance::Instance;
+pub(crate) use pass::{Framebuffer, RenderPass};
+pub(crate) use pipeline::{ComputePipeline, GraphicsPipeline, GraphicsPipelineDesc, PipelineLayout, Rendering, ShaderModule};
+pub(crate) use texture::{SamplerDesc, Texture};

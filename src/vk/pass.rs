@@ -11,22 +11,15 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::{Device, Image};
-use crate::error::{Result, VkResultExt};
+use crate::error::{Error, Result, VkResultExt};
 
 /// vkshade's offscreen render pass.
 pub struct RenderPass {
     pub(crate) raw: vk::RenderPass,
-    /// Its sample count.
-    pub samples: vk::SampleCountFlags,
     device: Arc<Device>,
 }
 
 impl RenderPass {
-    /// The Vulkan handle.
-    pub fn raw(&self) -> vk::RenderPass {
-        self.raw
-    }
-
     /// `host_read`: the image read back is a linear, host-visible one, left in `GENERAL` for the
     /// host to read in place; otherwise it ends in `TRANSFER_SRC_OPTIMAL` for a copy.
     pub fn offscreen(
@@ -112,12 +105,15 @@ impl RenderPass {
             .dependencies(&dependencies);
         // SAFETY: info points at locals that outlive the call.
         let raw = unsafe { device.raw.create_render_pass(&info, None) }.vk("vkCreateRenderPass")?;
-        Ok(RenderPass { raw, samples, device: Arc::clone(device) })
+        Ok(RenderPass { raw, device: Arc::clone(device) })
     }
 }
 
 impl Drop for RenderPass {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: framebuffers and pipelines made from it are dropped before (they are owned by
         // the same frame or cache, declared earlier) and the GPU is idle.
         unsafe { self.device.raw.destroy_render_pass(self.raw, None) };
@@ -133,15 +129,17 @@ pub struct Framebuffer {
 }
 
 impl Framebuffer {
-    /// The Vulkan handle.
-    pub fn raw(&self) -> vk::Framebuffer {
-        self.raw
-    }
-
     /// `attachments` in the render pass's order: colour, depth if any, then the resolve target
-    /// if any.
+    /// if any, all of one size; none, or two sizes, is `Error::InvalidArgument`.
     pub fn new(device: &Arc<Device>, pass: &RenderPass, attachments: &[&Image]) -> Result<Self> {
-        let extent = attachments[0].extent;
+        let Some(first) = attachments.first() else {
+            return Err(Error::InvalidArgument { message: "a framebuffer needs at least one attachment".into() });
+        };
+        let extent = first.extent;
+        if let Some(other) = attachments.iter().find(|a| a.extent != extent) {
+            let message = format!("framebuffer attachments of two sizes: {:?} and {:?}", extent, other.extent);
+            return Err(Error::InvalidArgument { message });
+        }
         let views: Vec<vk::ImageView> = attachments.iter().map(|a| a.view).collect();
         let info = vk::FramebufferCreateInfo::default()
             .render_pass(pass.raw)
@@ -157,6 +155,9 @@ impl Framebuffer {
 
 impl Drop for Framebuffer {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: the GPU is done with it.
         unsafe { self.device.raw.destroy_framebuffer(self.raw, None) };
     }

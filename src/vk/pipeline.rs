@@ -17,11 +17,6 @@ pub struct PipelineLayout {
 }
 
 impl PipelineLayout {
-    /// The Vulkan handle.
-    pub fn raw(&self) -> vk::PipelineLayout {
-        self.raw
-    }
-
     /// The layout of `set_layouts`, set 0 first.
     pub fn new(device: &Arc<Device>, set_layouts: &[&DescriptorSetLayout]) -> Result<Self> {
         let raw_layouts: Vec<_> = set_layouts.iter().map(|l| l.raw).collect();
@@ -34,28 +29,42 @@ impl PipelineLayout {
 
 impl Drop for PipelineLayout {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: no pipeline made with it is in use.
         unsafe { self.device.raw.destroy_pipeline_layout(self.raw, None) };
     }
 }
 
-/// A shader module that lives only while a pipeline is created.
-struct ShaderModule<'d> {
-    raw: vk::ShaderModule,
-    device: &'d Device,
+/// A shader module: one stage's SPIR-V, made once and used by every pipeline of that stage (the
+/// validation layer checks a module's SPIR-V when it is made, which costs as much as the
+/// pipeline's compile on lavapipe). Pipelines keep what they need: it may go once they are made.
+pub struct ShaderModule {
+    pub(crate) raw: vk::ShaderModule,
+    device: Arc<Device>,
 }
 
-impl<'d> ShaderModule<'d> {
-    fn new(device: &'d Device, code: &[u32]) -> Result<Self> {
+impl ShaderModule {
+    /// The module of `code`.
+    ///
+    /// # Safety
+    /// `code` is valid SPIR-V for Vulkan 1.1 (glslang's output: the stages built in, or GLSL
+    /// compiled at run time with the same options), whose interface is what the pipelines made
+    /// with it declare.
+    pub unsafe fn new(device: &Arc<Device>, code: &[u32]) -> Result<Self> {
         let info = vk::ShaderModuleCreateInfo::default().code(code);
-        // SAFETY: `code` is SPIR-V produced by build.rs.
+        // SAFETY: the caller's promise.
         let raw = unsafe { device.raw.create_shader_module(&info, None) }.vk("vkCreateShaderModule")?;
-        Ok(ShaderModule { raw, device })
+        Ok(ShaderModule { raw, device: Arc::clone(device) })
     }
 }
 
-impl Drop for ShaderModule<'_> {
+impl Drop for ShaderModule {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: pipelines keep what they need; the module may go once they are created.
         unsafe { self.device.raw.destroy_shader_module(self.raw, None) };
     }
@@ -100,22 +109,19 @@ pub struct GraphicsPipelineDesc<'a> {
     pub rendering: Rendering,
     /// Samples per pixel.
     pub samples: vk::SampleCountFlags,
-    /// The vertex stage's SPIR-V.
-    pub vertex: &'a [u32],
-    /// The geometry stage's, if any.
-    pub geometry: Option<&'a [u32]>,
-    /// The fragment stage's.
-    pub fragment: &'a [u32],
+    /// The vertex stage.
+    pub vertex: &'a ShaderModule,
+    /// The geometry stage, if any.
+    pub geometry: Option<&'a ShaderModule>,
+    /// The fragment stage.
+    pub fragment: &'a ShaderModule,
     /// Values of constant_id 0, 1, ... shared by all stages.
     pub specialization: &'a [u32],
-    /// The stride of binding 0.
-    pub vertex_stride: u32,
-    /// The stride of binding 1, the vertex colours at location 2 (0: one colour for all).
-    pub colour_stride: u32,
-    /// Texture coordinates at location 3, binding 2 (textured pipelines).
-    pub tex_coords: bool,
-    /// (location, format, offset) of each vertex attribute in binding 0.
-    pub attributes: &'a [(u32, vk::Format, u32)],
+    /// Each vertex buffer binding's number and stride (per vertex; a stride of 0 reads one
+    /// element for every vertex).
+    pub bindings: &'a [(u32, u32)],
+    /// Each vertex attribute: (location, binding, format, offset).
+    pub attributes: &'a [(u32, u32, vk::Format, u32)],
     /// Cull back faces (counter-clockwise is front).
     pub cull_back_faces: bool,
     /// The depth test, where the pass has a depth attachment. Reversed Z: depth 1 at the near
@@ -130,11 +136,6 @@ pub struct GraphicsPipeline {
 }
 
 impl GraphicsPipeline {
-    /// The Vulkan handle.
-    pub fn raw(&self) -> vk::Pipeline {
-        self.raw
-    }
-
     /// A graphics pipeline of `desc`, through `cache` where given.
     pub fn new(
         device: &Arc<Device>,
@@ -144,11 +145,11 @@ impl GraphicsPipeline {
     ) -> Result<Self> {
         let specialization = Specialization::new(desc.specialization);
         let spec_info = specialization.info();
-        let mut modules = vec![(vk::ShaderStageFlags::VERTEX, ShaderModule::new(device, desc.vertex)?)];
+        let mut modules = vec![(vk::ShaderStageFlags::VERTEX, desc.vertex)];
         if let Some(geometry) = desc.geometry {
-            modules.push((vk::ShaderStageFlags::GEOMETRY, ShaderModule::new(device, geometry)?));
+            modules.push((vk::ShaderStageFlags::GEOMETRY, geometry));
         }
-        modules.push((vk::ShaderStageFlags::FRAGMENT, ShaderModule::new(device, desc.fragment)?));
+        modules.push((vk::ShaderStageFlags::FRAGMENT, desc.fragment));
         let stages: Vec<_> = modules
             .iter()
             .map(|(stage, module)| {
@@ -159,21 +160,16 @@ impl GraphicsPipeline {
                     .specialization_info(&spec_info)
             })
             .collect();
-        let mut bindings = vec![
-            vk::VertexInputBindingDescription { binding: 0, stride: desc.vertex_stride, input_rate: vk::VertexInputRate::VERTEX },
-            vk::VertexInputBindingDescription { binding: 1, stride: desc.colour_stride, input_rate: vk::VertexInputRate::VERTEX },
-        ];
-        let colour = vk::VertexInputAttributeDescription { location: 2, binding: 1, format: vk::Format::R32G32B32_SFLOAT, offset: 0 };
-        let mut attributes: Vec<_> = desc
+        let bindings: Vec<_> = desc
+            .bindings
+            .iter()
+            .map(|&(binding, stride)| vk::VertexInputBindingDescription { binding, stride, input_rate: vk::VertexInputRate::VERTEX })
+            .collect();
+        let attributes: Vec<_> = desc
             .attributes
             .iter()
-            .map(|&(location, format, offset)| vk::VertexInputAttributeDescription { location, binding: 0, format, offset })
-            .chain([colour])
+            .map(|&(location, binding, format, offset)| vk::VertexInputAttributeDescription { location, binding, format, offset })
             .collect();
-        if desc.tex_coords {
-            bindings.push(vk::VertexInputBindingDescription { binding: 2, stride: 8, input_rate: vk::VertexInputRate::VERTEX });
-            attributes.push(vk::VertexInputAttributeDescription { location: 3, binding: 2, format: vk::Format::R32G32_SFLOAT, offset: 0 });
-        }
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&bindings)
             .vertex_attribute_descriptions(&attributes);
@@ -230,6 +226,9 @@ impl GraphicsPipeline {
 
 impl Drop for GraphicsPipeline {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: the GPU is done with it.
         unsafe { self.device.raw.destroy_pipeline(self.raw, None) };
     }
@@ -242,9 +241,8 @@ pub struct ComputePipeline {
 }
 
 impl ComputePipeline {
-    /// The compute pipeline of `code` (entry point `main`).
-    pub fn new(device: &Arc<Device>, layout: &PipelineLayout, code: &[u32]) -> Result<Self> {
-        let module = ShaderModule::new(device, code)?;
+    /// The compute pipeline of `module` (entry point `main`).
+    pub fn new(device: &Arc<Device>, layout: &PipelineLayout, module: &ShaderModule) -> Result<Self> {
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(module.raw)
@@ -260,6 +258,9 @@ impl ComputePipeline {
 
 impl Drop for ComputePipeline {
     fn drop(&mut self) {
+        if self.device.is_lost() {
+            return; // the GPU may still use it: left as it is (see `Device`)
+        }
         // SAFETY: the GPU is done with it.
         unsafe { self.device.raw.destroy_pipeline(self.raw, None) };
     }
