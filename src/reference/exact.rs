@@ -6,51 +6,23 @@
 //!
 //! With MSAA the GPU covers each pixel at a few sample positions and shades once per pixel; the
 //! exact image of that pixel is the mean of the exact colours at the same positions
-//! ([`standard_sample_positions`]), so silhouettes are measured against what MSAA can reach.
+//! ([`crate::pixel::standard_sample_positions`]), so silhouettes are measured against what MSAA can reach.
 
 use std::num::NonZeroUsize;
 
-use glam::{DMat3, DMat4, DVec3};
+use glam::{DMat4, DVec3};
 
 use super::shapes::{self, ShapeHit};
-use super::Rays;
-use crate::lighting::{self, Material, SceneUniforms, Shader};
-use crate::scene::{ColorEncoding, MeshSource, Scene};
-
-/// Vulkan's standard sample positions (in a pixel, y down), which a device uses when its
-/// `standardSampleLocations` limit is true.
-pub fn standard_sample_positions(samples: u32) -> Option<&'static [(f64, f64)]> {
-    const ONE: [(f64, f64); 1] = [(0.5, 0.5)];
-    const TWO: [(f64, f64); 2] = [(0.75, 0.75), (0.25, 0.25)];
-    const FOUR: [(f64, f64); 4] = [(0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875)];
-    const EIGHT: [(f64, f64); 8] = [
-        (0.5625, 0.3125),
-        (0.4375, 0.6875),
-        (0.8125, 0.5625),
-        (0.3125, 0.1875),
-        (0.1875, 0.8125),
-        (0.0625, 0.4375),
-        (0.6875, 0.9375),
-        (0.9375, 0.0625),
-    ];
-    match samples {
-        1 => Some(&ONE),
-        2 => Some(&TWO),
-        4 => Some(&FOUR),
-        8 => Some(&EIGHT),
-        _ => None,
-    }
-}
+use super::{Rays, Surface};
+use crate::error::Result;
+use crate::lighting::SceneUniforms;
+use crate::pixel::ColorEncoding;
+use crate::scene::{MeshSource, Scene};
 
 struct Shape {
     source: MeshSource,
     world_to_object: DMat4,
-    normal_matrix: DMat3,
-    cull_back_faces: bool,
-    material: Material,
-    /// The scene's uniforms with this object's model, and its two-sidedness.
-    uniforms: SceneUniforms,
-    two_sided: bool,
+    surface: Surface,
 }
 
 /// Where a ray meets the nearest visible surface.
@@ -84,8 +56,10 @@ pub struct Exact {
 }
 
 impl Exact {
-    /// The exact shapes of `scene`'s objects (a glTF mesh stays its triangles).
-    pub fn new(scene: &Scene) -> Exact {
+    /// The exact shapes of `scene`'s objects (a glTF mesh stays its triangles). The scene is
+    /// validated first ([`Scene::validate`]).
+    pub fn new(scene: &Scene) -> Result<Exact> {
+        scene.validate()?;
         let uniforms = SceneUniforms::from_scene(scene);
         let shapes = scene
             .objects
@@ -93,22 +67,17 @@ impl Exact {
             .map(|object| Shape {
                 source: object.mesh.clone(),
                 world_to_object: object.model_matrix().inverse(),
-                normal_matrix: object.normal_matrix(),
-                // As the GPU: closed meshes are back-face culled unless lit two-sided.
-                cull_back_faces: object.mesh.closed() && !object.lit_two_sided(&scene.shading),
-                material: Material::from_scene(&object.material),
-                uniforms: SceneUniforms { MODEL: object.model(&scene.shading), ..uniforms.clone() },
-                two_sided: object.lit_two_sided(&scene.shading),
+                surface: Surface::of(object, scene, &uniforms),
             })
             .collect();
-        Exact {
+        Ok(Exact {
             shapes,
             background: scene.output.background,
             color: scene.output.color,
             rays: Rays::new(scene),
             width: scene.output.width,
             height: scene.output.height,
-        }
+        })
     }
 
     /// The nearest visible surface through the image point (x, y), in pixels.
@@ -125,9 +94,9 @@ impl Exact {
                 if depth < self.rays.near || depth > self.rays.far || best.is_some_and(|b| b.depth <= depth) {
                     continue;
                 }
-                let normal = (shape.normal_matrix * hit.normal).normalize();
-                let front_facing = (shape.normal_matrix * hit.front.unwrap_or(hit.normal)).dot(dir) < 0.0;
-                if shape.cull_back_faces && !front_facing {
+                let normal = (shape.surface.normal_matrix * hit.normal).normalize();
+                let front_facing = (shape.surface.normal_matrix * hit.front.unwrap_or(hit.normal)).dot(dir) < 0.0;
+                if shape.surface.cull_back_faces && !front_facing {
                     continue;
                 }
                 let position = origin + dir * depth;
@@ -138,41 +107,27 @@ impl Exact {
     }
 
     /// The scene's model at the hit, linear and clamped to [0, 1] (back faces of a two-sided
-    /// scene with the normal turned, as the GPU does).
-    pub fn shade(&self, hit: &ExactHit) -> DVec3 {
-        let shape = &self.shapes[hit.object];
-        let coloured = hit.colour.map(|c| shape.material.with_vertex_colour(c));
-        let shader = Shader { u: &shape.uniforms, uMaterial: coloured.as_ref().unwrap_or(&shape.material) };
-        let n = if shape.two_sided && !hit.front_facing { -hit.normal } else { hit.normal };
-        shader.illuminate(hit.position, n, lighting::safe_normalize(self.rays.eye - hit.position))
+    /// scene with the normal turned, as the GPU does); None for a hit on an object this
+    /// reference does not have.
+    pub fn shade(&self, hit: &ExactHit) -> Option<DVec3> {
+        let shape = self.shapes.get(hit.object)?;
+        Some(shape.surface.lit(hit.position, hit.normal, hit.colour, hit.front_facing, self.rays.eye))
     }
 
     /// The exact image with the given sample positions per pixel, on all cores. Deterministic:
     /// each pixel is computed on its own.
     pub fn image(&self, samples: &[(f64, f64)]) -> ExactImage {
-        let (width, height) = (self.width as usize, self.height as usize);
-        let mut pixels = vec![ExactPixel::default(); width * height];
         let threads = std::thread::available_parallelism().map_or(1, NonZeroUsize::get);
-        let rows_per_chunk = height.div_ceil(threads).max(1);
-        std::thread::scope(|scope| {
-            for (chunk, rows) in pixels.chunks_mut(rows_per_chunk * width).enumerate() {
-                scope.spawn(move || {
-                    for (i, pixel) in rows.iter_mut().enumerate() {
-                        let (x, y) = ((i % width) as f64, (chunk * rows_per_chunk + i / width) as f64);
-                        *pixel = self.pixel(x, y, samples);
-                    }
-                });
-            }
-        });
+        let pixels = super::pixels_in_parallel(self.width, self.height, threads, |x, y| self.pixel(x as f64, y as f64, samples));
         ExactImage { width: self.width, height: self.height, color: self.color, pixels }
     }
 
     fn pixel(&self, x: f64, y: f64, samples: &[(f64, f64)]) -> ExactPixel {
         let (mut sum, mut covered) = (DVec3::ZERO, 0);
         for &(dx, dy) in samples {
-            match self.hit(x + dx, y + dy) {
-                Some(hit) => {
-                    sum += self.shade(&hit);
+            match self.hit(x + dx, y + dy).and_then(|hit| self.shade(&hit)) {
+                Some(colour) => {
+                    sum += colour;
                     covered += 1;
                 }
                 None => sum += self.background,
@@ -195,35 +150,58 @@ pub struct ExactPixel {
     pub surface: Option<(u32, u8)>,
 }
 
-/// The exact image of a scene.
+/// The exact image of a scene, made by [`Exact::image`]: one pixel for each of its width times
+/// height.
 pub struct ExactImage {
-    /// Pixels across.
-    pub width: u32,
-    /// Pixels down.
-    pub height: u32,
-    /// How the scene's 8-bit images are encoded.
-    pub color: ColorEncoding,
+    pub(crate) width: u32,
+    pub(crate) height: u32,
+    pub(crate) color: ColorEncoding,
     /// Row 0 at the top.
-    pub pixels: Vec<ExactPixel>,
+    pub(crate) pixels: Vec<ExactPixel>,
 }
 
 impl ExactImage {
-    /// The pixel at column `x`, row `y` (row 0 at the top).
-    pub fn at(&self, x: u32, y: u32) -> &ExactPixel {
+    /// Pixels across.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Pixels down.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// How the scene's 8-bit images are encoded.
+    pub fn color(&self) -> ColorEncoding {
+        self.color
+    }
+
+    /// Every pixel, row 0 at the top.
+    pub fn pixels(&self) -> &[ExactPixel] {
+        &self.pixels
+    }
+
+    /// The pixel at column `x`, row `y` (row 0 at the top); None outside the image.
+    pub fn at(&self, x: u32, y: u32) -> Option<&ExactPixel> {
+        (x < self.width && y < self.height).then(|| self.pixel(x, y))
+    }
+
+    /// The pixel at (x, y), which is inside the image.
+    pub(crate) fn pixel(&self, x: u32, y: u32) -> &ExactPixel {
         &self.pixels[y as usize * self.width as usize + x as usize]
     }
 
     /// The colour at (x, y) as an 8-bit image of the scene stores it, in [0, 1] (sRGB-encoded
-    /// where the scene asks for it).
-    pub fn encoded(&self, x: u32, y: u32) -> DVec3 {
-        super::encode(self.at(x, y).linear, self.color)
+    /// where the scene asks for it); None outside the image.
+    pub fn encoded(&self, x: u32, y: u32) -> Option<DVec3> {
+        self.at(x, y).map(|p| self.color.encode(p.linear))
     }
 
     /// True where the (2 radius + 1)^2 pixel centres around (x, y) all lie on one smooth piece
     /// of one object (a cube's face counts as a piece): away from silhouettes and creases, where
-    /// only shading is measured.
+    /// only shading is measured. False outside the image.
     pub fn is_interior(&self, x: u32, y: u32, radius: u32) -> bool {
-        let Some(centre) = self.at(x, y).surface else { return false };
+        let Some(centre) = self.at(x, y).and_then(|p| p.surface) else { return false };
         let r = radius as i64;
         (-r..=r).all(|dy| {
             (-r..=r).all(|dx| {
@@ -232,7 +210,7 @@ impl ExactImage {
                     && ny >= 0
                     && nx < self.width as i64
                     && ny < self.height as i64
-                    && self.at(nx as u32, ny as u32).surface == Some(centre)
+                    && self.pixel(nx as u32, ny as u32).surface == Some(centre)
             })
         })
     }

@@ -12,16 +12,19 @@ use std::sync::Arc;
 
 use glam::{DMat3, DVec2, DVec3};
 
+use crate::error::Result;
 use crate::lighting::{self, Material, SceneUniforms, Shader};
-use crate::render::Frame;
-use crate::scene::{ColorEncoding, Interpolation, PixelFormat, Scene};
+use crate::frame::Frame;
+use crate::pixel::{unorm8, ColorEncoding, PixelFormat};
+use crate::scene::{Interpolation, Object, Scene};
 
+mod bvh;
 pub mod exact;
 mod rays;
 mod shapes;
 mod texture;
 
-pub use exact::{standard_sample_positions, Exact, ExactImage};
+pub use exact::{Exact, ExactImage};
 use rays::Rays;
 
 struct WorldMesh {
@@ -36,17 +39,76 @@ struct WorldMesh {
     /// interpolation).
     texture: Option<(Arc<crate::model::texture::Texture>, Vec<DVec2>)>,
     indices: Vec<u32>,
-    cull_back_faces: bool,
     /// det M < 0: the indices were rewound, which turns the face normals' cross product around.
     mirrored: bool,
-    normal_matrix: DMat3,
+    surface: Surface,
+    /// Which triangles a ray may meet.
+    bvh: bvh::Bvh,
+}
+
+/// How one object is lit, as its shading stages light it (both references share it): its
+/// material, the scene's uniforms with the object's model (an unlit glTF material's own), its
+/// normal matrix, and its faces: back faces culled where the mesh is closed and not lit on both
+/// sides, lit with the turned normal where it is.
+struct Surface {
     material: Material,
-    /// The scene's uniforms with this object's model (an unlit glTF material's own), and
-    /// whether its back faces are lit with the turned normal.
     uniforms: SceneUniforms,
+    normal_matrix: DMat3,
     two_sided: bool,
-    centre: DVec3,
-    radius: f64,
+    cull_back_faces: bool,
+}
+
+impl Surface {
+    fn of(object: &Object, scene: &Scene, uniforms: &SceneUniforms) -> Surface {
+        let two_sided = object.lit_two_sided(&scene.shading);
+        Surface {
+            material: Material::from_scene(&object.material),
+            uniforms: SceneUniforms { MODEL: object.model(&scene.shading), ..uniforms.clone() },
+            normal_matrix: object.normal_matrix(),
+            two_sided,
+            cull_back_faces: object.mesh.closed() && !two_sided,
+        }
+    }
+
+    /// The colour at `p` with unit normal `n` (turned where a back face is lit), seen from
+    /// `eye`, with the vertex colour there if the mesh has one.
+    fn lit(&self, p: DVec3, n: DVec3, colour: Option<DVec3>, front_facing: bool, eye: DVec3) -> DVec3 {
+        let material = colour.map(|c| self.material.with_vertex_colour(c));
+        let shader = Shader { u: &self.uniforms, uMaterial: material.as_ref().unwrap_or(&self.material) };
+        let n = if self.two_sided && !front_facing { -n } else { n };
+        shader.illuminate(p, n, lighting::safe_normalize(eye - p))
+    }
+}
+
+/// `f` of every pixel of a `width` x `height` image, row by row from the top, the rows shared
+/// among `threads` threads (each pixel computed on its own, so the result does not depend on
+/// them).
+fn pixels_in_parallel<T: Send>(width: u32, height: u32, threads: usize, f: impl Fn(u32, u32) -> T + Sync) -> Vec<T> {
+    let next = std::sync::atomic::AtomicU32::new(0);
+    let mut rows: Vec<Vec<T>> = (0..height).map(|_| Vec::new()).collect();
+    std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads.max(1))
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut done = Vec::new();
+                    loop {
+                        let y = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        if y >= height {
+                            return done;
+                        }
+                        done.push((y, (0..width).map(|x| f(x, y)).collect::<Vec<T>>()));
+                    }
+                })
+            })
+            .collect();
+        for worker in workers {
+            // A worker's panic is a bug in the twin: passed on as it is.
+            for (y, row) in worker.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)) {
+                rows[y as usize] = row;
+            }
+        }
+    });
+    rows.into_iter().flatten().collect()
 }
 
 /// Where a pixel's ray meets the nearest surface.
@@ -78,11 +140,16 @@ pub struct Reference {
     background: DVec3,
     color: ColorEncoding,
     rays: Rays,
+    width: u32,
+    height: u32,
+    format: PixelFormat,
 }
 
 impl Reference {
-    /// The scene's meshes in world space, ready to be cast against.
-    pub fn new(scene: &Scene) -> Reference {
+    /// The scene's meshes in world space, ready to be cast against. The scene is validated first
+    /// ([`Scene::validate`]): its meshes are indexed as they say.
+    pub fn new(scene: &Scene) -> Result<Reference> {
+        scene.validate()?;
         let uniforms = SceneUniforms::from_scene(scene);
         let objects = scene
             .objects
@@ -90,17 +157,16 @@ impl Reference {
             .map(|object| {
                 let mesh = object.mesh();
                 let model = object.model_matrix();
-                let normal_matrix = object.normal_matrix();
+                let surface = Surface::of(object, scene, &uniforms);
                 let object_positions: Vec<DVec3> = mesh.positions.iter().map(|p| DVec3::from_array(p.map(f64::from))).collect();
                 let positions: Vec<DVec3> = object_positions.iter().map(|&p| model.transform_point3(p)).collect();
-                let normals = mesh.normals.iter().map(|n| normal_matrix * DVec3::from_array(n.map(f64::from))).collect();
+                let normals = mesh.normals.iter().map(|n| surface.normal_matrix * DVec3::from_array(n.map(f64::from))).collect();
                 let mut indices = mesh.indices.clone();
                 let mirrored = model.determinant() < 0.0;
                 if mirrored {
                     indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
                 }
-                let centre = positions.iter().sum::<DVec3>() / positions.len().max(1) as f64;
-                let radius = positions.iter().map(|p| p.distance(centre)).fold(0.0, f64::max);
+                let bvh = bvh::Bvh::new(&positions, &indices);
                 WorldMesh {
                     object_positions,
                     positions,
@@ -112,136 +178,104 @@ impl Reference {
                         .filter(|_| !mesh.uvs.is_empty() && scene.shading.interpolation == Interpolation::Phong)
                         .map(|t| (t, mesh.uvs.iter().map(|uv| DVec2::new(uv[0] as f64, uv[1] as f64)).collect())),
                     indices,
-                    cull_back_faces: mesh.closed && !object.lit_two_sided(&scene.shading),
                     mirrored,
-                    normal_matrix,
-                    material: Material::from_scene(&object.material),
-                    uniforms: SceneUniforms { MODEL: object.model(&scene.shading), ..uniforms.clone() },
-                    two_sided: object.lit_two_sided(&scene.shading),
-                    centre,
-                    radius,
+                    surface,
+                    bvh,
                 }
             })
             .collect();
-        Reference {
+        Ok(Reference {
             objects,
             interpolation: scene.shading.interpolation,
             background: scene.output.background,
             color: scene.output.color,
             rays: Rays::new(scene),
-        }
+            width: scene.output.width,
+            height: scene.output.height,
+            format: scene.output.format,
+        })
     }
 
-    /// The whole image of `scene` (the one this reference was made from), one ray through each
+    /// The whole image of the scene, one ray through each
     /// pixel centre, rows shared among `threads` threads: RGBA8 as the GPU stores it (encoded
     /// where the scene asks), or for a float scene linear RGBA32F; alpha 1 where a surface is
     /// hit, else 0. MSAA edges are the GPU's own: this is the 1-sample image.
-    pub fn image(&self, scene: &Scene, threads: usize) -> Frame {
-        let (w, h) = (scene.output.width, scene.output.height);
-        let float = scene.output.format == PixelFormat::Rgba32F;
-        let rows: Vec<Vec<f32>> = {
-            let next = std::sync::atomic::AtomicU32::new(0);
-            let mut rows = vec![Vec::new(); h as usize];
-            std::thread::scope(|scope| {
-                let workers: Vec<_> = (0..threads.max(1))
-                    .map(|_| {
-                        scope.spawn(|| {
-                            let mut done = Vec::new();
-                            loop {
-                                let y = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                                if y >= h {
-                                    return done;
-                                }
-                                let row: Vec<f32> = (0..w)
-                                    .flat_map(|x| {
-                                        let (linear, alpha) = match self.hit(x as f64 + 0.5, y as f64 + 0.5) {
-                                            Some(hit) => (self.shade(&hit), 1.0),
-                                            None => (self.background, 0.0),
-                                        };
-                                        let c = if float { linear } else { encode(linear, self.color) };
-                                        [c.x as f32, c.y as f32, c.z as f32, alpha]
-                                    })
-                                    .collect();
-                                done.push((y, row));
-                            }
-                        })
-                    })
-                    .collect();
-                for worker in workers {
-                    for (y, row) in worker.join().expect("a reference worker panicked") {
-                        rows[y as usize] = row;
-                    }
-                }
-            });
-            rows
-        };
-        let values: Vec<f32> = rows.into_iter().flatten().collect();
-        if float {
-            let mut frame = Frame::from_rgba32f(w, h, values);
-            frame.color = self.color;
-            frame
+    pub fn image(&self, threads: usize) -> Frame {
+        let (w, h, float) = (self.width, self.height, self.format == PixelFormat::Rgba32F);
+        let values: Vec<f32> = pixels_in_parallel(w, h, threads, |x, y| {
+            let (linear, alpha) = match self.hit(x as f64 + 0.5, y as f64 + 0.5).and_then(|hit| self.shade(&hit)) {
+                Some(colour) => (colour, 1.0),
+                None => (self.background, 0.0),
+            };
+            let c = if float { linear } else { self.color.encode(linear) };
+            [c.x as f32, c.y as f32, c.z as f32, alpha]
+        })
+        .into_iter()
+        .flatten()
+        .collect();
+        let frame = if float {
+            Frame::from_rgba32f(w, h, values).map(|f| f.with_color(self.color))
         } else {
-            Frame::from_rgba8(w, h, values.iter().map(|&v| crate::render::unorm8(v)).collect())
-        }
+            Frame::from_rgba8(w, h, values.iter().map(|&v| unorm8(v)).collect())
+        };
+        frame.expect("one value per channel of every pixel")
     }
 
     /// The nearest surface through the image point (x, y), in pixels.
     pub fn hit(&self, x: f64, y: f64) -> Option<Hit> {
-        let dir = self.rays.dir(x, y);
-        let origin = self.rays.origin(x, y);
-        let unit = dir.normalize();
-        let mut best: Option<Hit> = None;
+        let (origin, dir) = (self.rays.origin(x, y), self.rays.dir(x, y));
+        // The nearest hit; of hits at one depth, the first object's first triangle (what a walk
+        // through every triangle in order finds), whatever order the hierarchy offers them in.
+        let best = std::cell::Cell::new(None::<Hit>);
         for (index, object) in self.objects.iter().enumerate() {
-            // Skip objects whose bounding sphere the ray misses.
-            let to_centre = object.centre - origin;
-            let along = to_centre.dot(unit);
-            if to_centre.length_squared() - along * along > object.radius * object.radius * 1.0001 + 1e-12 {
-                continue;
-            }
-            for (triangle, t) in object.indices.chunks_exact(3).enumerate() {
-                let [a, b, c] = [t[0], t[1], t[2]].map(|i| i as usize);
-                let corners = [object.positions[a], object.positions[b], object.positions[c]];
-                let front_facing = (corners[1] - corners[0]).cross(corners[2] - corners[0]).dot(dir) < 0.0;
-                if object.cull_back_faces && !front_facing {
-                    continue;
+            let nearest = || best.get().map_or(f64::INFINITY, |h| h.depth);
+            object.bvh.walk(origin, dir, nearest, |triangle| {
+                let Some(hit) = self.triangle_hit(index, triangle, origin, dir, (x, y)) else { return };
+                if best.get().is_none_or(|b| hit.depth < b.depth || hit.depth == b.depth && (index, triangle) < (b.object, b.triangle)) {
+                    best.set(Some(hit));
                 }
-                let Some((depth, u, v)) = rays::triangle_plane(origin, dir, corners).filter(|&(_, u, v)| rays::inside(u, v)) else {
-                    continue;
-                };
-                if depth < self.rays.near || depth > self.rays.far || best.is_some_and(|h| h.depth <= depth) {
-                    continue;
-                }
-                let w = 1.0 - u - v;
-                best = Some(Hit {
-                    object: index,
-                    triangle,
-                    depth,
-                    position: origin + dir * depth,
-                    normal: object.normals[a] * w + object.normals[b] * u + object.normals[c] * v,
-                    barycentric: [w, u, v],
-                    front_facing,
-                    image_point: (x, y),
-                });
-            }
+            });
         }
-        best
+        best.get()
     }
 
-    /// The f64 colour of a hit, as the scene's shading stages compute it.
-    pub fn shade(&self, hit: &Hit) -> DVec3 {
-        let object = &self.objects[hit.object];
-        let back = object.two_sided && !hit.front_facing;
-        let corners = &object.indices[3 * hit.triangle..3 * hit.triangle + 3];
+    /// Where the ray meets triangle `triangle` of object `index` between the near and far
+    /// planes, facing a way that is drawn.
+    fn triangle_hit(&self, index: usize, triangle: usize, origin: DVec3, dir: DVec3, image_point: (f64, f64)) -> Option<Hit> {
+        let object = &self.objects[index];
+        let [a, b, c] = [0, 1, 2].map(|k| object.indices[3 * triangle + k] as usize);
+        let corners = [object.positions[a], object.positions[b], object.positions[c]];
+        let front_facing = (corners[1] - corners[0]).cross(corners[2] - corners[0]).dot(dir) < 0.0;
+        if object.surface.cull_back_faces && !front_facing {
+            return None;
+        }
+        let (depth, u, v) = rays::triangle_plane(origin, dir, corners).filter(|&(_, u, v)| rays::inside(u, v))?;
+        if depth < self.rays.near || depth > self.rays.far {
+            return None;
+        }
+        let w = 1.0 - u - v;
+        Some(Hit {
+            object: index,
+            triangle,
+            depth,
+            position: origin + dir * depth,
+            normal: object.normals[a] * w + object.normals[b] * u + object.normals[c] * v,
+            barycentric: [w, u, v],
+            front_facing,
+            image_point,
+        })
+    }
+
+    /// The f64 colour of a hit, as the scene's shading stages compute it; None for a hit on
+    /// an object or triangle this reference does not have.
+    pub fn shade(&self, hit: &Hit) -> Option<DVec3> {
+        let object = self.objects.get(hit.object)?;
+        let corners = object.indices.get(3 * hit.triangle..3 * hit.triangle + 3)?;
         // What the stages compute at a point: the model, with the vertex colour there, with the
         // normal turned for back faces.
-        let lit = |p: DVec3, n: DVec3, colour: Option<DVec3>| {
-            let material = colour.map(|c| object.material.with_vertex_colour(c));
-            let shader = Shader { u: &object.uniforms, uMaterial: material.as_ref().unwrap_or(&object.material) };
-            let n = if back { -n } else { n };
-            shader.illuminate(p, n, lighting::safe_normalize(self.rays.eye - p))
-        };
+        let lit = |p: DVec3, n: DVec3, colour: Option<DVec3>| object.surface.lit(p, n, colour, hit.front_facing, self.rays.eye);
         let colour = |i: usize| object.colours.get(i).copied();
-        match self.interpolation {
+        Some(match self.interpolation {
             Interpolation::Phong => {
                 let mut surface: Option<DVec3> = (!object.colours.is_empty())
                     .then(|| corners.iter().zip(hit.barycentric).map(|(&i, w)| w * object.colours[i as usize]).sum());
@@ -271,20 +305,17 @@ impl Reference {
                 if object.mirrored {
                     face = -face;
                 }
-                let n = lighting::safe_normalize(object.normal_matrix * face);
+                let n = lighting::safe_normalize(object.surface.normal_matrix * face);
                 lit(object.positions[corners[0] as usize], n, colour(corners[0] as usize))
             }
-        }
+        })
     }
 
     /// The colour at the centre of pixel (px, py) as the image stores it (in [0, 1], encoded
     /// to sRGB where the scene asks for it): the shaded hit, or the background.
     pub fn pixel(&self, px: u32, py: u32) -> DVec3 {
-        let linear = match self.hit(px as f64 + 0.5, py as f64 + 0.5) {
-            Some(hit) => self.shade(&hit),
-            None => self.background,
-        };
-        encode(linear, self.color).clamp(DVec3::ZERO, DVec3::ONE)
+        let linear = self.hit(px as f64 + 0.5, py as f64 + 0.5).and_then(|hit| self.shade(&hit)).unwrap_or(self.background);
+        self.color.encode(linear).clamp(DVec3::ZERO, DVec3::ONE)
     }
 
     /// True where the pixel is well inside one smooth surface: the rays through its centre and
@@ -309,36 +340,61 @@ impl Reference {
     /// any reference may put such an edge on either side of a pixel centre.
     pub fn is_continuous(&self, px: u32, py: u32, tolerance: f64) -> bool {
         let at = |dx: f64, dy: f64| {
-            self.hit(px as f64 + 0.5 + dx, py as f64 + 0.5 + dy).map(|h| (h.object, self.shade(&h)))
+            self.hit(px as f64 + 0.5 + dx, py as f64 + 0.5 + dy).and_then(|h| Some((h.object, self.shade(&h)?)))
         };
         let Some((object, centre)) = at(0.0, 0.0) else { return false };
         [(0.25, 0.0), (-0.25, 0.0), (0.0, 0.25), (0.0, -0.25)].iter().all(|&(dx, dy)| {
             at(dx, dy).is_some_and(|(o, c)| o == object && (c - centre).abs().max_element() <= tolerance)
         })
     }
+}
 
-    /// 8-bit UNORM of a colour, rounded to nearest as the GPU stores it.
-    pub fn to_unorm(c: DVec3) -> [u8; 3] {
-        c.to_array().map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    impl Reference {
+        /// [`Reference::hit`] by trying every triangle of every object in order.
+        fn hit_trying_all(&self, x: f64, y: f64) -> Option<Hit> {
+            let (origin, dir) = (self.rays.origin(x, y), self.rays.dir(x, y));
+            let mut best: Option<Hit> = None;
+            for (index, object) in self.objects.iter().enumerate() {
+                for triangle in 0..object.indices.len() / 3 {
+                    match self.triangle_hit(index, triangle, origin, dir, (x, y)) {
+                        Some(hit) if best.is_none_or(|b| hit.depth < b.depth) => best = Some(hit),
+                        _ => {}
+                    }
+                }
+            }
+            best
+        }
     }
-}
 
-/// A linear colour as an image with `color` encoding stores it.
-pub fn encode(linear: DVec3, color: ColorEncoding) -> DVec3 {
-    match color {
-        ColorEncoding::Linear => linear,
-        ColorEncoding::Srgb => DVec3::from_array(linear.to_array().map(srgb_encode)),
+    #[test]
+    fn the_hierarchy_finds_the_hit_trying_every_triangle_finds() {
+        // Objects that overlap, touch and hide each other, a mirror, two-sided faces, shared
+        // edges hit exactly (rays through vertices of the grid), and rays that miss.
+        let scene = crate::scene::from_str(
+            "format = 1\n[output]\nwidth = 64\nheight = 48\n[camera]\neye = [0.3, 1.5, 4.0]\ntarget = [0.0, 0.0, 0.0]\n\
+             [shading]\ntwo_sided = true\n[[lights]]\ntype = \"point\"\nposition = [1.0, 2.0, 3.0]\n\
+             [[objects]]\nmesh = \"sphere\"\nsegments = 24\nmaterial = \"gold\"\n\
+             [[objects]]\nmesh = \"torus\"\nsegments = 32\nmaterial = \"jade\"\nscale = [-1.2, 1.0, 1.2]\n\
+             [[objects]]\nmesh = \"plane\"\nsegments = 8\nmaterial = \"chrome\"\ntranslation = [0.0, -0.5, 0.0]\nscale = [3.0, 1.0, 3.0]\n\
+             [[objects]]\nmesh = \"cube\"\nmaterial = \"ruby\"\ntranslation = [0.5, 0.2, 0.5]\nscale = [0.3, 0.3, 0.3]\n",
+            "<test>",
+        )
+        .unwrap();
+        let reference = Reference::new(&scene).unwrap();
+        let mut hits = 0;
+        for j in 0..4 * 48 {
+            for i in 0..4 * 64 {
+                let (x, y) = (i as f64 / 4.0, j as f64 / 4.0);
+                let (fast, all) = (reference.hit(x, y), reference.hit_trying_all(x, y));
+                let key = |h: Option<Hit>| h.map(|h| (h.object, h.triangle, h.depth.to_bits()));
+                assert_eq!(key(fast), key(all), "({x}, {y})");
+                hits += fast.is_some() as usize;
+            }
+        }
+        assert!(hits > 20_000, "{hits} hits");
     }
-}
-
-/// The sRGB transfer function (IEC 61966-2-1), as an `_SRGB` attachment applies it on store.
-pub fn srgb_encode(linear: f64) -> f64 {
-    let c = linear.clamp(0.0, 1.0);
-    if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
-}
-
-/// Its inverse, as sampling an `_SRGB` texture applies it to each texel.
-pub fn srgb_decode(encoded: f64) -> f64 {
-    let c = encoded.clamp(0.0, 1.0);
-    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
 }

@@ -4,7 +4,8 @@
 
 use glam::DVec3;
 
-use crate::scene::{Mesh, MeshSource};
+use crate::mesh::Mesh;
+use crate::scene::MeshSource;
 
 /// The torus's ring and tube radii (as `Mesh::torus` builds it).
 const RING: f64 = 1.0;

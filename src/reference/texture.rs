@@ -90,7 +90,7 @@ fn wrapped(i: i64, size: i64, wrap: Wrap) -> i64 {
 }
 
 fn decode(code: u8) -> f64 {
-    super::srgb_decode(code as f64 / 255.0)
+    crate::pixel::srgb_decode(code as f64 / 255.0)
 }
 
 #[cfg(test)]
