@@ -137,7 +137,7 @@ fn main() -> Result<(), support::Error> {
         device.wait_for_fences(&[fence], true, u64::MAX)?;
     }
     support::save_png(&out, images.pixels(), extent)?;
-    println!("{out}: {width}x{height}, {} objects drawn by vkshade into the application's render pass", drawable.plan.objects.len());
+    println!("{out}: {width}x{height}, {} objects drawn by vkshade into the application's render pass", drawable.plan().objects.len());
 
     // --- vkshade's resources go first, then the application's ---
     drop(drawable);

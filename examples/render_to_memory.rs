@@ -22,16 +22,16 @@ fn main() -> Result<(), vkshade::Error> {
 
     let mut renderer = vkshade::Renderer::new(vkshade::Options::default())?;
     let frame = renderer.render(&scene)?;
-    let vkshade::render::Pixels::Rgba8(bytes) = &frame.pixels else { unreachable!("an 8-bit scene") };
+    let vkshade::frame::Pixels::Rgba8(bytes) = &frame.pixels() else { unreachable!("an 8-bit scene") };
     // Hand `bytes` (row 0 at the top, 4 bytes a pixel) to the next stage; here, a summary.
     let lit: Vec<&[u8]> = bytes.chunks_exact(4).filter(|p| p[3] > 0).collect();
     let mean = |c: usize| lit.iter().map(|p| p[c] as f64).sum::<f64>() / lit.len().max(1) as f64;
     println!(
         "{}x{} RGBA8, {} bytes, GPU {:?}; {} lit pixels, mean RGB {:.1} {:.1} {:.1}",
-        frame.width,
-        frame.height,
+        frame.width(),
+        frame.height(),
         bytes.len(),
-        frame.gpu_time.unwrap_or_default(),
+        frame.gpu_time().unwrap_or_default(),
         lit.len(),
         mean(0),
         mean(1),

@@ -75,7 +75,9 @@ fn main() -> Result<(), support::Error> {
             raw.end_command_buffer(cmd)?;
         }
         let buffers = [cmd];
-        device.submit(&[vk::SubmitInfo::default().command_buffers(&buffers)], fence)?;
+        // SAFETY: `cmd` is recorded, `fence` was reset above, and both (with the images and the
+        // drawable they use) live until the fence is waited for.
+        unsafe { device.submit(&[vk::SubmitInfo::default().command_buffers(&buffers)], fence) }?;
     }
     println!("{folder}/: {count} frames of {scene_path}, {width}x{height}, {FRAMES_IN_FLIGHT} in flight");
 

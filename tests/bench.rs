@@ -1,6 +1,6 @@
 //! `vkshade bench`: its table and its one JSON object.
 
-mod common;
+use crate::common;
 
 
 #[test]

@@ -2,7 +2,7 @@
 //! together write every frame once, one JSON line per frame, and a failed frame that stops the
 //! run with its name.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 use std::path::Path;

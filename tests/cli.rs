@@ -2,7 +2,7 @@
 //! file:line:col messages for every class of invalid scene, and output written whole or not
 //! at all.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

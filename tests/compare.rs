@@ -2,7 +2,7 @@
 //! comparison as a command): the twin's image against the GPU's, and compare's figures, exit
 //! codes and difference image on images whose differences are known.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
@@ -51,7 +51,7 @@ fn the_comparisons_figures_are_those_of_the_differences() {
     other[0] += 3; // pixel 0: red off by 3 steps
     other[4 * 7 + 1] += 1; // pixel 7: green off by 1
     other[4 * 42 + 2] -= 10; // pixel 42: blue off by 10
-    let (a, b) = (Frame::from_rgba8(w, h, base.clone()), Frame::from_rgba8(w, h, other));
+    let (a, b) = (Frame::from_rgba8(w, h, base.clone()).unwrap(), Frame::from_rgba8(w, h, other).unwrap());
     let c = Comparison::of(&a, &b, Tolerance::GOLDEN).unwrap();
     assert_eq!(c.max, 10.0);
     assert!((c.mean - 14.0 / 100.0).abs() < 1e-12, "{c}");
@@ -60,13 +60,13 @@ fn the_comparisons_figures_are_those_of_the_differences() {
     assert!(!c.matches(), "2 of 100 pixels is over 0.1 %");
     assert!(Comparison::of(&a, &b, Tolerance { steps: 2.0, differing: 0.02 }).unwrap().matches());
     let difference = c.difference_image();
-    assert_eq!(difference.pixel(0, 0), [48, 0, 0, 255]);
-    assert_eq!(difference.pixel(2, 4), [0, 0, 160, 255]);
-    assert_eq!(difference.pixel(5, 5), [0, 0, 0, 255]);
-    let same = Comparison::of(&a, &Frame::from_rgba8(w, h, base), Tolerance::GOLDEN).unwrap();
-    assert_eq!((same.max, same.differing, same.flip), (0.0, 0, 0.0));
+    assert_eq!(difference.pixel(0, 0).unwrap(), [48, 0, 0, 255]);
+    assert_eq!(difference.pixel(2, 4).unwrap(), [0, 0, 160, 255]);
+    assert_eq!(difference.pixel(5, 5).unwrap(), [0, 0, 0, 255]);
+    let same = Comparison::of(&a, &Frame::from_rgba8(w, h, base).unwrap(), Tolerance::GOLDEN).unwrap();
+    assert_eq!((same.max, same.differing, same.flip), (0.0, 0, Some(0.0)));
     assert!(same.psnr_db().is_infinite() && same.matches());
-    let small = Frame::from_rgba8(5, 5, vec![0; 100]);
+    let small = Frame::from_rgba8(5, 5, vec![0; 100]).unwrap();
     assert!(matches!(Comparison::of(&a, &small, Tolerance::GOLDEN), Err(vkshade::Error::Incomparable { .. })));
 }
 
@@ -74,7 +74,7 @@ fn the_comparisons_figures_are_those_of_the_differences() {
 fn compare_exits_0_on_a_match_1_on_a_difference_and_2_on_what_it_cannot_compare() {
     let dir = tempfile::tempdir().unwrap();
     let write = |name: &str, w: u32, h: u32, f: &dyn Fn(u32) -> [u8; 4]| {
-        Frame::from_rgba8(w, h, (0..w * h).flat_map(f).collect()).save_png(&dir.path().join(name)).unwrap();
+        Frame::from_rgba8(w, h, (0..w * h).flat_map(f).collect()).unwrap().save(&dir.path().join(name)).unwrap();
     };
     write("a.png", 64, 48, &|i| [(i % 256) as u8, 128, 7, 255]);
     write("a-copy.png", 64, 48, &|i| [(i % 256) as u8, 128, 7, 255]);

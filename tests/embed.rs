@@ -5,7 +5,7 @@
 
 #[path = "embed/app.rs"]
 mod app;
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -40,14 +40,14 @@ fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
 /// `skip` (x, y, width, height: where the application drew over them), and how many there are.
 fn lit_difference(frame: &Frame, pixels: &[u8], skip: [u32; 4]) -> (u8, usize) {
     let (mut worst, mut count) = (0u8, 0usize);
-    for y in 0..frame.height {
-        for x in 0..frame.width {
+    for y in 0..frame.height() {
+        for x in 0..frame.width() {
             let inside = x >= skip[0] && x < skip[0] + skip[2] && y >= skip[1] && y < skip[1] + skip[3];
-            let expected = frame.pixel(x, y);
+            let expected = frame.pixel(x, y).unwrap();
             if inside || expected[3] < 255 {
                 continue;
             }
-            let i = 4 * (y * frame.width + x) as usize;
+            let i = 4 * (y * frame.width() + x) as usize;
             count += 1;
             worst = worst.max((0..3).map(|c| expected[c].abs_diff(pixels[i + c])).max().unwrap());
         }
@@ -70,7 +70,7 @@ fn embed_ash_records_vkshade_into_its_own_pass_validation_clean_and_as_vkshade_r
     assert!(!stderr.contains("validation"), "{stderr}");
     let (width, height, pixels) = read_png(&png);
     let frame = renderer.render(&scene("scenes/attenuation.toml")).unwrap();
-    assert_eq!((width, height), (frame.width, frame.height));
+    assert_eq!((width, height), (frame.width(), frame.height()));
     // The application's own commands: a band along the top, a square in the corner.
     assert_eq!(&pixels[..4], &[51, 51, 51, 255], "the application's band");
     let corner = 4 * (20 * width + 20) as usize;
@@ -130,9 +130,9 @@ fn an_ash_program_records_two_frames_in_flight_into_dynamic_rendering() {
     let target = Target::dynamic(COLOUR).with_depth(DEPTH).with_frames_in_flight(2);
     let mut drawable = renderer.prepare_for(&scene, &target).unwrap();
     drawable.update(1, &moved).unwrap();
-    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width: first.width, height: first.height } };
+    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width: first.width(), height: first.height() } };
     // SAFETY: recording, inside dynamic rendering of the target's formats; the drawable outlives the frames.
-    let frames = app.draw_frames(&renderer, (first.width, first.height), 2, |cmd, frame| unsafe { drawable.record(cmd, frame, area) });
+    let frames = app.draw_frames(&renderer, (first.width(), first.height()), 2, |cmd, frame| unsafe { drawable.record(cmd, frame, area) });
     for (frame, (expected, pixels)) in [&first, &second].into_iter().zip(&frames).enumerate() {
         let (worst, lit) = lit_difference(expected, pixels, [0; 4]);
         assert!(lit > 10_000, "frame {frame}: {lit} lit pixels");
@@ -166,7 +166,7 @@ fn an_engines_own_shader_includes_lighting_glsl_and_shades_with_vkshades_uniform
     // The engine's pipeline: vkshade's vertex stage, its own fragment stage, vkshade's layout.
     let module = |code: &[u32]| unsafe { device.create_shader_module(&vk::ShaderModuleCreateInfo::default().code(code), None) }.unwrap();
     let (vertex, fragment) = (module(vkshade::vk::shaders::PHONG_VERT), module(shaders::STRIPES_FRAG));
-    let mut constants = drawable.plan.specialization(0);
+    let mut constants = drawable.plan().specialization(0);
     constants[11] = 1; // VERTEX_COLOUR: gSurface counts
     let entries: Vec<_> = (0..constants.len() as u32).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
     let data: Vec<u8> = constants.iter().flat_map(|c| c.to_ne_bytes()).collect();
@@ -230,9 +230,9 @@ fn an_engines_own_shader_includes_lighting_glsl_and_shades_with_vkshades_uniform
     let vertex_buffer = buffer(bytemuck::cast_slice(&vertices), vk::BufferUsageFlags::VERTEX_BUFFER);
     let white = buffer(bytemuck::cast_slice(&[[1.0f32; 3]]), vk::BufferUsageFlags::VERTEX_BUFFER);
     let index_buffer = buffer(bytemuck::cast_slice(&mesh.indices), vk::BufferUsageFlags::INDEX_BUFFER);
-    let set = drawable.descriptor_set(0, 0);
-    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width: expected.width, height: expected.height } };
-    let frames = app.draw_frames(&renderer, (expected.width, expected.height), 1, |cmd, _| unsafe {
+    let set = drawable.descriptor_set(0, 0).unwrap();
+    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width: expected.width(), height: expected.height() } };
+    let frames = app.draw_frames(&renderer, (expected.width(), expected.height()), 1, |cmd, _| unsafe {
         let viewport = vk::Viewport { x: 0.0, y: 0.0, width: area.extent.width as f32, height: area.extent.height as f32, min_depth: 0.0, max_depth: 1.0 };
         device.cmd_set_viewport(cmd, 0, &[viewport]);
         device.cmd_set_scissor(cmd, 0, &[area]);
@@ -274,7 +274,7 @@ fn an_engines_own_shader_includes_lighting_glsl_and_shades_with_vkshades_uniform
 }
 
 fn expected_pixels(frame: &Frame) -> Vec<u8> {
-    (0..frame.height).flat_map(|y| (0..frame.width).flat_map(move |x| frame.pixel(x, y))).collect()
+    (0..frame.height()).flat_map(|y| (0..frame.width()).flat_map(move |x| frame.pixel(x, y).unwrap())).collect()
 }
 
 #[test]
@@ -340,6 +340,35 @@ fn render_pass_with(device: &vkshade::ash::Device, samples: vk::SampleCountFlags
     unsafe { device.create_render_pass(&vk::RenderPassCreateInfo::default().attachments(&attachments).subpasses(&subpasses), None) }.unwrap()
 }
 
+/// A drawable's uniform blocks and descriptor sets are its objects' only: an index past them is
+/// refused (before, a write landed in another frame's blocks, possibly in flight), and nothing
+/// is written.
+#[test]
+fn a_drawables_blocks_and_sets_are_only_its_objects() {
+    if common::renderer().is_none() {
+        return;
+    }
+    let app = App::new();
+    let scene = scene("scenes/multiple_lights.toml");
+    let objects = scene.objects.len();
+    let pass = render_pass(&app.device);
+    let mut renderer = unsafe { Renderer::from_raw(app.raw(), Default::default()) }.unwrap();
+    let mut drawable = renderer.prepare_for(&scene, &Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH).with_frames_in_flight(2)).unwrap();
+    assert!(drawable.descriptor_set(1, objects - 1).is_ok());
+    let last = drawable.uniform_ranges(3, objects - 1).unwrap();
+    assert_eq!(last, drawable.uniform_ranges(1, objects - 1).unwrap(), "frames wrap around the frames in flight");
+    let refused = |result: vkshade::Result<()>| match result {
+        Err(Error::InvalidArgument { message }) => assert!(message.contains(&format!("the prepared scene has {objects} objects")), "{message}"),
+        other => panic!("expected Error::InvalidArgument, got {other:?}"),
+    };
+    refused(drawable.descriptor_set(0, objects).map(drop));
+    refused(drawable.uniform_ranges(0, usize::MAX).map(drop));
+    refused(drawable.write_blocks(1, objects, None, None));
+    drop((drawable, renderer));
+    unsafe { app.device.destroy_render_pass(pass, None) };
+    app.assert_validation_clean();
+}
+
 /// A multisampled pass of the caller's: the pipelines are made at the target's sample count
 /// (the validation layer checks it against the subpass's attachments), and a sample count the
 /// device does not offer is refused.
@@ -353,7 +382,7 @@ fn a_multisampled_target_gets_pipelines_of_its_sample_count() {
     let pass = render_pass_with(&app.device, vk::SampleCountFlags::TYPE_4);
     let mut renderer = unsafe { Renderer::from_raw(app.raw(), Default::default()) }.unwrap();
     let drawable = renderer.prepare_for(&scene, &Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH).with_samples(4)).unwrap();
-    assert_eq!(drawable.plan.samples, 4);
+    assert_eq!(drawable.plan().samples, 4);
     for (target, needle) in [
         (Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH).with_samples(3), "3 samples per pixel"),
         (Target::render_pass(pass, 0, DEPTH).with_depth(DEPTH).with_samples(4), "D32_SFLOAT as a colour attachment"),
@@ -381,7 +410,7 @@ fn an_update_the_prepared_pipelines_cannot_follow_is_refused_and_one_they_can_is
     changed.objects[1].material.shininess *= 2.0;
     changed.objects[2].translation.x += 0.25;
     prepared.update(&changed).unwrap();
-    assert_eq!(prepared.draw().unwrap().pixels, renderer.render(&changed).unwrap().pixels);
+    assert_eq!(prepared.draw().unwrap().pixels(), renderer.render(&changed).unwrap().pixels());
     // Another mesh, or a light that no longer reaches an object, is not what was prepared.
     let mut finer = scene.clone();
     finer.objects[1].segments *= 2;
@@ -398,7 +427,7 @@ fn an_update_the_prepared_pipelines_cannot_follow_is_refused_and_one_they_can_is
     });
     assert!(refused(prepared.update(&darker)).contains("lit by lights"));
     // After a refusal the last accepted scene is still the one drawn.
-    assert_eq!(prepared.draw().unwrap().pixels, renderer.render(&changed).unwrap().pixels);
+    assert_eq!(prepared.draw().unwrap().pixels(), renderer.render(&changed).unwrap().pixels());
 }
 
 #[test]

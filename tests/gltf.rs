@@ -3,7 +3,7 @@
 //! against the f64 twin's ray-cast of the same triangles; broken and hostile files are refused
 //! with the file and the JSON path, exit 2 and nothing written.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 
@@ -41,11 +41,11 @@ fn model_scene(file: &Path) -> Scene {
 /// Intersection over union of the pixels the GPU covered (alpha > 0) and those whose centre
 /// ray hits a triangle in the twin's ray-caster.
 fn silhouette_iou(scene: &Scene, frame: &vkshade::Frame) -> f64 {
-    let reference = Reference::new(scene);
+    let reference = Reference::new(scene).unwrap();
     let (mut both, mut either) = (0usize, 0usize);
-    for y in 0..frame.height {
-        for x in 0..frame.width {
-            let gpu = frame.coverage(x, y) > 0.0;
+    for y in 0..frame.height() {
+        for x in 0..frame.width() {
+            let gpu = frame.coverage(x, y).unwrap() > 0.0;
             let twin = reference.hit(x as f64 + 0.5, y as f64 + 0.5).is_some();
             both += (gpu && twin) as usize;
             either += (gpu || twin) as usize;
@@ -282,7 +282,7 @@ fn unlit_and_double_sided_materials_are_the_objects_own() {
     assert!(scene.objects[0].unlit && scene.objects[0].two_sided);
     let Some(renderer) = common::renderer() else { return };
     let frame = common::render_clean(renderer, &scene);
-    assert_eq!(&frame.pixel(32, 32)[..3], &[51, 102, 153]);
+    assert_eq!(&frame.pixel(32, 32).unwrap()[..3], &[51, 102, 153]);
     common::assert_agrees(&scene, &frame, 2, 1.0, 50);
     let plan = vkshade::Renderer::new(Default::default()).unwrap().plan(&scene).to_string();
     assert!(plan.contains("lights: none, Unlit (its material), two-sided (its material)"), "{plan}");
@@ -333,7 +333,7 @@ fn a_files_orthographic_camera_is_its_scenes() {
     let frame = common::render_clean(renderer, &scene);
     // The triangle's right angle at the origin, 0.3137 left of and 0.2911 below the camera: 80
     // pixels a unit (60 rows are 0.75), so at pixel (54.9, 83.3); its legs run right and up.
-    assert!(frame.coverage(57, 81) > 0.0 && frame.coverage(53, 81) == 0.0 && frame.coverage(57, 85) == 0.0);
+    assert!(frame.coverage(57, 81).unwrap() > 0.0 && frame.coverage(53, 81).unwrap() == 0.0 && frame.coverage(57, 85).unwrap() == 0.0);
     let iou = silhouette_iou(&scene, &frame);
     assert!(iou >= 0.98, "IoU {iou}");
 }
@@ -372,7 +372,7 @@ fn vertex_colours_multiply_the_material() {
     let frame = common::render_clean(renderer, &scene);
     // Unlit: the base colour times the vertex colour, (0.8 * 128/255, 0.6, 0.25) in 8 bits.
     let want = [(0.8f64 * 128.0 / 255.0 * 255.0).round() as u8, 153, 64];
-    assert_eq!(&frame.pixel(32, 32)[..3], &want);
+    assert_eq!(&frame.pixel(32, 32).unwrap()[..3], &want);
     common::assert_agrees(&scene, &frame, 2, 1.0, 50);
 }
 
@@ -434,10 +434,10 @@ fn a_texture_is_the_right_way_up_sampled_and_wrapped_as_its_sampler_says() {
     let scene = scene_of(&textured_quad(dir.path(), &png, 1.0, nearest));
     let Some(renderer) = common::renderer() else { return };
     let frame = common::render_clean(renderer, &scene);
-    assert_eq!(&frame.pixel(25, 25)[..3], &[255, 0, 0], "top left");
-    assert_eq!(&frame.pixel(75, 25)[..3], &[0, 255, 0], "top right");
-    assert_eq!(&frame.pixel(25, 75)[..3], &[0, 0, 255], "bottom left");
-    assert_eq!(&frame.pixel(75, 75)[..3], &[55, 55, 55], "bottom right");
+    assert_eq!(&frame.pixel(25, 25).unwrap()[..3], &[255, 0, 0], "top left");
+    assert_eq!(&frame.pixel(75, 25).unwrap()[..3], &[0, 255, 0], "top right");
+    assert_eq!(&frame.pixel(25, 75).unwrap()[..3], &[0, 0, 255], "bottom left");
+    assert_eq!(&frame.pixel(75, 75).unwrap()[..3], &[55, 55, 55], "bottom right");
     common::assert_agrees(&scene, &frame, 3, 1.0, 500);
     // Repeat twice across the quad: red again in the second column's top; mirrored: green.
     for (wrap, want) in [(10497, [255, 0, 0]), (33648, [0, 255, 0])] {
@@ -445,7 +445,7 @@ fn a_texture_is_the_right_way_up_sampled_and_wrapped_as_its_sampler_says() {
         let scene = scene_of(&textured_quad(dir.path(), &png, 2.0, &sampler));
         let Some(renderer) = common::renderer() else { return };
         let frame = common::render_clean(renderer, &scene);
-        assert_eq!(&frame.pixel(62, 12)[..3], &want, "wrap {wrap}");
+        assert_eq!(&frame.pixel(62, 12).unwrap()[..3], &want, "wrap {wrap}");
         common::assert_agrees(&scene, &frame, 3, 1.0, 500);
     }
     // Linear, the default sampler: the twin's bilinear blend, in linear light.

@@ -5,7 +5,7 @@
 //! only ever hold a picture the oracle agrees with), then compared with its golden
 //! (`common::golden`: 2/255 a channel, at most 0.1% of pixels differing).
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
@@ -30,7 +30,7 @@ fn check_sheet(name: &str) {
     for (cell, frame) in sheet.cells.iter().zip(&frames).filter(|(cell, _)| !cell.scene.shading.literal) {
         common::check_against_twin(&cell.scene, frame, 4);
     }
-    common::golden::compare(&format!("sheet-{name}"), &sheet.compose(&frames));
+    common::golden::compare(&format!("sheet-{name}"), &sheet.compose(&frames).unwrap());
 }
 
 macro_rules! golden {

@@ -2,7 +2,7 @@
 //! of `SceneBlock` (with its `uLight[MAX_LIGHTS]` array) and `ObjectBlock` and writes them out;
 //! each must equal what the host's #[repr(C)] struct put there.
 
-mod common;
+use crate::common;
 
 use vkshade::render::gpu::{SceneBlock, LightStd140, MaterialStd140, ObjectBlock};
 use vkshade::render::probe;

@@ -2,7 +2,7 @@
 //! it links to, and every command in its code blocks runs (validation on) in a folder with the
 //! example scenes.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -2,7 +2,7 @@
 //! before anything is built, identical meshes shared, images larger than the device makes, scene
 //! files too large or not UTF-8, and a frame that is not finished in its time.
 
-mod common;
+use crate::common;
 
 use std::time::{Duration, Instant};
 
@@ -47,10 +47,10 @@ fn a_scene_over_the_memory_budget_is_refused_with_its_figure_before_anything_is_
 fn the_estimate_is_the_meshes_sizes() {
     // 4096 segments: 4097^2 vertices of 4 x 24 bytes and 2 x 4096^2 triangles of 3 x 12.
     let scene = common::scene(&planes(1, |_| 4096));
-    let estimate = vkshade::render::MemoryEstimate::of(&scene);
+    let estimate = vkshade::memory::MemoryEstimate::of(&scene);
     assert_eq!(estimate.meshes, 4097 * 4097 * 96 + 2 * 4096 * 4096 * 36);
     // The same mesh six times is one mesh.
-    let six = vkshade::render::MemoryEstimate::of(&common::scene(&planes(6, |_| 4096)));
+    let six = vkshade::memory::MemoryEstimate::of(&common::scene(&planes(6, |_| 4096)));
     assert_eq!(six.meshes, estimate.meshes);
     let built = vkshade::scene::Mesh::plane(64);
     assert_eq!(vkshade::scene::MeshSource::Plane.size(64), (built.positions.len() as u64, built.triangle_count() as u64));

@@ -1,7 +1,7 @@
 //! `[shading] literal`: the slide's code as written, against vkshade's guarded code, on the
 //! hazards of `vkshade sheet robustness`.
 
-mod common;
+use crate::common;
 
 use vkshade::Frame;
 
@@ -33,10 +33,10 @@ fn the_slide_leaks_specular_where_vkshade_does_not() {
 fn the_slides_acos_loses_a_tiny_cone() {
     let Some((_, frames)) = cells() else { return };
     let (slide, guarded) = (&frames[2], &frames[6]);
-    let (w, h) = (slide.width, slide.height);
+    let (w, h) = (slide.width(), slide.height());
     // vkshade: lit at the cone's axis, dark in the corners; the slide: lit everywhere.
-    assert!(guarded.pixel(w / 2, h / 2)[0] > 200 && guarded.pixel(2, 2)[0] < 10, "{:?} {:?}", guarded.pixel(w / 2, h / 2), guarded.pixel(2, 2));
-    assert!(slide.pixel(2, 2)[0] > 200, "{:?}", slide.pixel(2, 2));
+    assert!(guarded.pixel(w / 2, h / 2).unwrap()[0] > 200 && guarded.pixel(2, 2).unwrap()[0] < 10, "{:?} {:?}", guarded.pixel(w / 2, h / 2).unwrap(), guarded.pixel(2, 2).unwrap());
+    assert!(slide.pixel(2, 2).unwrap()[0] > 200, "{:?}", slide.pixel(2, 2).unwrap());
 }
 
 #[test]

@@ -4,7 +4,7 @@
 //! are discontinuous by design (bands, outlines, polygon edges), pixels within a quarter pixel
 //! of a discontinuity are left out: there the GPU and the twin may fall on either side.
 
-mod common;
+use crate::common;
 
 use common::{agreement, agreement_away_from_edges, check_agreement, render_clean, renderer, scene};
 use vkshade::reference::Reference;
@@ -150,17 +150,17 @@ scale = [1.0, 0.8, 1.2]
 "#,
     );
     let frame = render_clean(r, &scene);
-    let reference = Reference::new(&scene);
+    let reference = Reference::new(&scene).unwrap();
     // Pixels whose centre and 4 neighbours lie on one face (2 triangles), grouped by face.
     let mut colours: std::collections::BTreeMap<usize, std::collections::BTreeSet<[u8; 4]>> = Default::default();
-    for y in 1..frame.height - 1 {
-        for x in 1..frame.width - 1 {
+    for y in 1..frame.height() - 1 {
+        for x in 1..frame.width() - 1 {
             let face = |dx: i32, dy: i32| {
                 reference.hit(x as f64 + 0.5 + dx as f64, y as f64 + 0.5 + dy as f64).map(|h| h.triangle / 2)
             };
             let Some(f) = face(0, 0) else { continue };
             if [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().all(|&(dx, dy)| face(dx, dy) == Some(f)) {
-                colours.entry(f).or_default().insert(frame.pixel(x, y));
+                colours.entry(f).or_default().insert(frame.pixel(x, y).unwrap());
             }
         }
     }
@@ -205,12 +205,12 @@ material = "polished_silver"
         common::assert_agrees(&scene, &frame, 3, TOLERANCE, 300);
         frames.push((scene, frame));
     }
-    let reference = Reference::new(&frames[0].0);
+    let reference = Reference::new(&frames[0].0).unwrap();
     let (mut n, mut sum, mut max) = (0usize, 0.0f64, 0u8);
     for y in 0..150 {
         for x in 0..200 {
             if reference.is_interior(x, y) {
-                let (a, b) = (frames[0].1.pixel(x, y), frames[1].1.pixel(x, y));
+                let (a, b) = (frames[0].1.pixel(x, y).unwrap(), frames[1].1.pixel(x, y).unwrap());
                 for c in 0..3 {
                     let d = a[c].abs_diff(b[c]);
                     sum += d as f64;
@@ -259,12 +259,12 @@ material = "matte"
 "#,
     );
     let frame = render_clean(r, &scene);
-    let reference = Reference::new(&scene);
+    let reference = Reference::new(&scene).unwrap();
     let mut levels = std::collections::BTreeSet::new();
     for y in 0..120 {
         for x in 0..120 {
             if reference.is_interior(x, y) {
-                levels.insert(frame.pixel(x, y));
+                levels.insert(frame.pixel(x, y).unwrap());
             }
         }
     }

@@ -1,6 +1,6 @@
 //! Output options: MSAA (with the device's fallback), sRGB encoding, sizes, and an empty scene.
 
-mod common;
+use crate::common;
 
 use common::{assert_agrees, render_clean, renderer, scene};
 
@@ -37,11 +37,11 @@ fn msaa_blends_silhouettes_and_keeps_interiors_exact() {
         frames.push(frame);
     }
     // MSAA changes edge pixels only: silhouettes and the cube's creases, none of them interior.
-    let reference = vkshade::reference::Reference::new(&scene(&text("width = 120\nheight = 90")));
+    let reference = vkshade::reference::Reference::new(&scene(&text("width = 120\nheight = 90"))).unwrap();
     let mut changed = 0;
     for y in 0..90 {
         for x in 0..120 {
-            if frames[0].pixel(x, y) != frames[1].pixel(x, y) {
+            if frames[0].pixel(x, y).unwrap() != frames[1].pixel(x, y).unwrap() {
                 changed += 1;
                 assert!(!reference.is_interior(x, y), "MSAA changed interior pixel ({x}, {y})");
             }
@@ -66,7 +66,7 @@ fn srgb_output_is_encoded_on_store() {
     let frame = render_clean(r, &srgb);
     // The twin encodes too, so interiors agree; the background 0.2 encodes to 124/255.
     assert_agrees(&srgb, &frame, 3, 2.0, 100);
-    assert_eq!(frame.pixel(0, 0)[..3], [124, 124, 124]);
+    assert_eq!(frame.pixel(0, 0).unwrap()[..3], [124, 124, 124]);
 }
 
 #[test]
@@ -74,10 +74,10 @@ fn odd_sizes_and_an_empty_scene() {
     let Some(r) = renderer() else { return };
     let empty = scene("format = 1\n[output]\nwidth = 1\nheight = 333\nbackground = [1.0, 0.5, 0.0]\n[camera]\neye = [0.0, 0.0, 1.0]\ntarget = [0.0, 0.0, 0.0]\n");
     let frame = render_clean(r, &empty);
-    assert_eq!((frame.width, frame.height), (1, 333));
+    assert_eq!((frame.width(), frame.height()), (1, 333));
     // Nothing covers it: the background, with alpha (the covered share) 0.
-    assert!(frame.rgb().chunks_exact(3).all(|p| p == [255, 128, 0]), "{:?}", frame.pixel(0, 0));
-    assert_eq!(frame.coverage(0, 0), 0.0);
+    assert!(frame.rgb().chunks_exact(3).all(|p| p == [255, 128, 0]), "{:?}", frame.pixel(0, 0).unwrap());
+    assert_eq!(frame.coverage(0, 0).unwrap(), 0.0);
 }
 
 #[test]
@@ -88,7 +88,7 @@ fn one_renderer_renders_many_frames_and_variants() {
     let b = scene(&text("width = 64\nheight = 48\nsamples = 4\ncolor = \"srgb\""));
     let first = r.render(&a).unwrap();
     r.render(&b).unwrap();
-    assert_eq!(r.render(&a).unwrap().pixels, first.pixels, "the same scene renders the same pixels");
+    assert_eq!(r.render(&a).unwrap().pixels(), first.pixels(), "the same scene renders the same pixels");
     drop(r);
     common::assert_validation_clean(&log);
 }
@@ -127,11 +127,10 @@ fn float_output_is_an_openexr_that_the_8_bit_frame_rounds() {
 
 #[test]
 fn a_non_finite_pixel_is_counted() {
-    let mut frame = vkshade::Frame::from_rgba8(2, 1, vec![0; 8]);
-    frame.pixels = vkshade::render::Pixels::Rgba32F(vec![0.5, f32::NAN, 0.0, 1.0, 0.1, 0.2, f32::INFINITY, 1.0]);
+    let frame = vkshade::Frame::from_rgba32f(2, 1, vec![0.5, f32::NAN, 0.0, 1.0, 0.1, 0.2, f32::INFINITY, 1.0]).unwrap();
     assert_eq!(frame.non_finite(), 2);
-    frame.pixels = vkshade::render::Pixels::Rgba32F(vec![0.5; 8]);
-    assert_eq!(frame.non_finite(), 0);
+    assert_eq!(vkshade::Frame::from_rgba32f(2, 1, vec![0.5; 8]).unwrap().non_finite(), 0);
+    assert_eq!(vkshade::Frame::from_rgba8(2, 1, vec![0; 8]).unwrap().non_finite(), 0);
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! folders refused before rendering, temporary files gone after a signal or a size limit, and
 //! closed or full standard streams that end a run without a panic.
 
-mod common;
+use crate::common;
 
 use std::os::unix::fs::{FileTypeExt, PermissionsExt};
 use std::path::Path;

@@ -1,7 +1,7 @@
 //! The pipeline cache file: written after a run, read by the next, and a corrupt or foreign one
 //! ignored with a note, never trusted.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Output;

@@ -3,7 +3,7 @@
 //! uber pipeline and the f64 twin, on every example scene; and culled lights changing no pixel
 //! by more than the bound they were culled within.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
@@ -32,9 +32,9 @@ fn float(scene: &Scene) -> Scene {
 /// `keep` admits.
 fn largest_difference_where(a: &Frame, b: &Frame, keep: impl Fn(u32, u32) -> bool) -> (f64, (u32, u32)) {
     let mut worst = (0.0, (0, 0));
-    for y in 0..a.height {
-        for x in (0..a.width).filter(|&x| keep(x, y)) {
-            let (p, q) = (a.value(x, y), b.value(x, y));
+    for y in 0..a.height() {
+        for x in (0..a.width()).filter(|&x| keep(x, y)) {
+            let (p, q) = (a.value(x, y).unwrap(), b.value(x, y).unwrap());
             for c in 0..3 {
                 let d = (p[c] as f64 - q[c] as f64).abs() * 255.0;
                 if d > worst.0 {
@@ -64,7 +64,7 @@ fn specialised_and_uber_pipelines_agree_with_each_other_and_the_twin_on_every_ex
         let (s, u) = (render(&mut specialised, &float(&scene)), render(&mut uber, &float(&scene)));
         // Where the image is continuous (a hard spot edge or a toon band may fall on either
         // side of a pixel centre when the angle is computed another way), on a grid of 3.
-        let reference = vkshade::reference::Reference::new(&scene);
+        let reference = vkshade::reference::Reference::new(&scene).unwrap();
         let keep = |x: u32, y: u32| x % 3 == 1 && y % 3 == 1 && reference.is_interior(x, y) && reference.is_continuous(x, y, 2.0 / 255.0);
         let (difference, at) = largest_difference_where(&s, &u, keep);
         // Culled lights may add up to the threshold; the rest is f32 rounding (ambient folded in

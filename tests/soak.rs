@@ -33,7 +33,7 @@ fn soak(frames: usize) {
     let mut alone = Vec::new();
     for k in 0..distinct {
         let Some(renderer) = common::renderer() else { return };
-        alone.push(common::render_clean(renderer, &frame_scene(k)).pixels);
+        alone.push(common::render_clean(renderer, &frame_scene(k)).into_pixels());
     }
     let Some(mut renderer) = common::renderer() else { return };
     let log = renderer.validation_log();
@@ -41,7 +41,7 @@ fn soak(frames: usize) {
     let mut peak = 0;
     for k in 0..frames {
         let frame = renderer.render(&frame_scene(k % distinct)).unwrap();
-        assert!(frame.pixels == alone[k % distinct], "frame {k} differs from the same scene rendered alone");
+        assert!(*frame.pixels() == alone[k % distinct], "frame {k} differs from the same scene rendered alone");
         if k == frames / 5 {
             after_warmup = Some(common::resident_kib());
         }

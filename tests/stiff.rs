@@ -4,7 +4,7 @@
 //! pixels off by more than 8/255. The ill-posed ones (tests/stiff/ill-posed/) are measured and
 //! printed, and must stay finite.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -3,13 +3,14 @@
 //! end to end (report.md, report.csv, plots), its rows reproduced by their printed commands, and
 //! the same figures from two runs.
 
-mod common;
+use crate::common;
 
 use std::collections::HashMap;
 use std::path::Path;
 
 use glam::DVec3;
-use vkshade::reference::{standard_sample_positions, Exact};
+use vkshade::pixel::standard_sample_positions;
+use vkshade::reference::Exact;
 use vkshade::scene::{Interpolation, Model, PixelFormat};
 use vkshade::study::{self, metrics, Grid, StudyScene};
 
@@ -38,8 +39,8 @@ fn exact_coverage_of_a_sphere_is_its_projected_disc() {
     // Seen from distance D, the unit sphere's silhouette is a cone of half-angle asin(1/D): a disc
     // of radius tan(asin(1/D)) / tan(fov/2) half-heights in the image.
     let scene = common::scene(SPHERE);
-    let image = Exact::new(&scene).image(standard_sample_positions(8).unwrap());
-    let covered: f64 = image.pixels.iter().map(|p| p.coverage).sum();
+    let image = Exact::new(&scene).unwrap().image(standard_sample_positions(8).unwrap());
+    let covered: f64 = image.pixels().iter().map(|p| p.coverage).sum();
     let radius = (1.0f64 / 4.0).asin().tan() / 20f64.to_radians().tan() * 75.0;
     let disc = std::f64::consts::PI * radius * radius;
     assert!((covered / disc - 1.0).abs() < 0.002, "covered {covered:.1} pixels, the disc has {disc:.1}");
@@ -48,7 +49,7 @@ fn exact_coverage_of_a_sphere_is_its_projected_disc() {
 #[test]
 fn exact_normals_of_an_ellipsoid_are_the_gradient_of_its_equation() {
     let scene = common::scene(&SPHERE.replace("material = \"brass\"", "material = \"brass\"\nscale = [1.6, 0.8, 0.5]\n"));
-    let exact = Exact::new(&scene);
+    let exact = Exact::new(&scene).unwrap();
     let mut hits = 0;
     for (x, y) in [(100.0, 75.0), (60.5, 80.2), (140.0, 70.0), (100.0, 55.0), (75.3, 91.7)] {
         let Some(hit) = exact.hit(x, y) else { continue };
@@ -73,13 +74,13 @@ fn the_gpu_converges_to_the_exact_image() {
     scene.objects[0].segments = 1024;
     scene.output.format = PixelFormat::Rgba32F;
     let frame = renderer.render(&scene).unwrap();
-    let measured = metrics::measure(&frame, &Exact::new(&scene).image(standard_sample_positions(1).unwrap()));
+    let measured = metrics::measure(&frame, &Exact::new(&scene).unwrap().image(standard_sample_positions(1).unwrap())).unwrap();
     assert!(measured.interior.pixels > 5000, "{measured:?}");
     assert!(measured.interior.rmse < 0.01 && measured.interior.max < 0.2, "{measured:?}");
     assert!(measured.all.rmse < 0.05, "{measured:?}");
     // At 16 segments the same comparison sees the tessellation.
     scene.objects[0].segments = 16;
-    let coarse = metrics::measure(&renderer.render(&scene).unwrap(), &Exact::new(&scene).image(standard_sample_positions(1).unwrap()));
+    let coarse = metrics::measure(&renderer.render(&scene).unwrap(), &Exact::new(&scene).unwrap().image(standard_sample_positions(1).unwrap())).unwrap();
     assert!(coarse.interior.rmse > 1.0 && coarse.all.rmse > 2.0, "{coarse:?}");
     drop(renderer);
     common::assert_validation_clean(&log);
@@ -213,15 +214,16 @@ fn quick_study_writes_a_report_whose_rows_are_reproduced_by_their_commands() {
             .unwrap();
         let configured = config.apply(&s.scene, PixelFormat::Rgba8);
         let positions = renderer.sample_positions(samples).unwrap();
-        let exact = Exact::new(&configured).image(positions);
+        let exact = Exact::new(&configured).unwrap().image(positions);
         let frame = vkshade::Frame::from_rgba8(
             rendered.width(),
             rendered.height(),
             rendered.pixels().flat_map(|p| [p[0], p[1], p[2], 255]).collect(),
-        );
+        )
+        .unwrap();
         // The PNG has no alpha: coverage comes from the exact image alone here, which is the
         // interior's definition anyway.
-        let interior = metrics::measure(&frame, &exact).interior;
+        let interior = metrics::measure(&frame, &exact).unwrap().interior;
         assert!(
             (interior.rmse - number(row, "rmse_interior")).abs() < 1e-3,
             "{command}: interior RMSE {} against the row's {}",

@@ -2,7 +2,7 @@
 //! five sums add up to the full image, every term agrees with the f64 twin's, and a term that
 //! does not fit the scene is refused with the reason.
 
-mod common;
+use crate::common;
 
 use vkshade::reference::Reference;
 use vkshade::scene::{Interpolation, Model, PixelFormat, Term, SUMMANDS, TERMS};
@@ -55,15 +55,15 @@ fn the_five_sums_add_up_to_the_full_float_image() {
         let full = render(&mut renderer, &float(scene.clone(), Term::Full));
         let terms: Vec<Frame> = SUMMANDS.iter().map(|&t| render(&mut renderer, &float(scene.clone(), t))).collect();
         let (mut compared, mut worst) = (0, 0.0f32);
-        for y in 0..full.height {
-            for x in 0..full.width {
-                let want = full.value(x, y);
+        for y in 0..full.height() {
+            for x in 0..full.width() {
+                let want = full.value(x, y).unwrap();
                 // Where the full image is clipped at 1 the sum goes on past it.
                 if want[3] < 1.0 || want[..3].iter().any(|&c| c >= 0.999) {
                     continue;
                 }
                 for (c, want) in want[..3].iter().enumerate() {
-                    let sum: f32 = terms.iter().map(|t| t.value(x, y)[c]).sum();
+                    let sum: f32 = terms.iter().map(|t| t.value(x, y).unwrap()[c]).sum();
                     worst = worst.max((sum - want).abs());
                 }
                 compared += 1;
@@ -73,7 +73,7 @@ fn the_five_sums_add_up_to_the_full_float_image() {
         assert!(worst < 2e-5, "{name}: the terms' sum is {worst} off the full image");
         // Every term of the terms scene is something: none is black everywhere.
         for (term, frame) in SUMMANDS.iter().zip(&terms).filter(|_| name == "terms") {
-            let most = (0..frame.height).flat_map(|y| (0..frame.width).map(move |x| (x, y))).map(|(x, y)| frame.value(x, y)[0]).fold(0.0, f32::max);
+            let most = (0..frame.height()).flat_map(|y| (0..frame.width()).map(move |x| (x, y))).map(|(x, y)| frame.value(x, y).unwrap()[0]).fold(0.0, f32::max);
             assert!(most > 0.01, "{name}: the {} term is black", term.name());
         }
     }
@@ -83,7 +83,7 @@ fn the_five_sums_add_up_to_the_full_float_image() {
 /// The pixels well inside one smooth surface, away from the image's discontinuities (toon
 /// bands), and where their rays hit: the same for every term of a scene.
 fn interior(scene: &Scene) -> Vec<(u32, u32, vkshade::reference::Hit)> {
-    let reference = Reference::new(scene);
+    let reference = Reference::new(scene).unwrap();
     let (w, h) = (scene.output.width, scene.output.height);
     (1..h - 1)
         .flat_map(|y| (1..w - 1).map(move |x| (x, y)))
@@ -94,10 +94,10 @@ fn interior(scene: &Scene) -> Vec<(u32, u32, vkshade::reference::Hit)> {
 
 /// The largest difference between the GPU's float frame and the twin's at `pixels`.
 fn against_twin(scene: &Scene, frame: &Frame, pixels: &[(u32, u32, vkshade::reference::Hit)]) -> f64 {
-    let reference = Reference::new(scene);
+    let reference = Reference::new(scene).unwrap();
     let mut worst = 0.0f64;
     for (x, y, hit) in pixels {
-        let (want, got) = (reference.shade(hit), frame.value(*x, *y));
+        let (want, got) = (reference.shade(hit).unwrap(), frame.value(*x, *y).unwrap());
         for c in 0..3 {
             worst = worst.max((got[c] as f64 - want[c]).abs());
         }
@@ -134,14 +134,14 @@ fn the_specular_term_of_light_2_is_the_lectures_formula() {
     scene.only_light(1).unwrap();
     let scene = float(scene, Term::Specular);
     let frame = render(&mut renderer, &scene);
-    let reference = Reference::new(&scene);
+    let reference = Reference::new(&scene).unwrap();
     let light = &scene.lights[0];
     let vkshade::scene::LightKind::Spot { position, direction, cone: vkshade::scene::Cone::InnerOuter { inner, outer } } = light.kind else {
         panic!("light 2 of terms.toml is an inner/outer spotlight")
     };
     let (mut checked, mut lit) = (0, 0);
-    for y in 1..frame.height - 1 {
-        for x in 1..frame.width - 1 {
+    for y in 1..frame.height() - 1 {
+        for x in 1..frame.width() - 1 {
             if !reference.is_interior(x, y) {
                 continue;
             }
@@ -157,7 +157,7 @@ fn the_specular_term_of_light_2_is_the_lectures_formula() {
             let k = light.attenuation;
             let att = 1.0 / (k.x + k.y * d + k.z * d * d);
             let want = if l.dot(n) > 0.0 { att * spot * material.specular * light.specular * r.dot(v).max(0.0).powf(material.shininess) } else { glam::DVec3::ZERO };
-            let got = frame.value(x, y);
+            let got = frame.value(x, y).unwrap();
             for c in 0..3 {
                 assert!((got[c] as f64 - want[c]).abs() < 1.0 / 255.0, "({x}, {y}): {} against {}", got[c], want[c]);
             }

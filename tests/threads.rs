@@ -2,7 +2,7 @@
 //! its lock), and two renderers on two threads, each frame identical to a render made alone,
 //! with the validation layer on and silent.
 
-mod common;
+use crate::common;
 
 fn scene(name: &str) -> vkshade::Scene {
     let mut scene = common::load_scene(name);
@@ -16,7 +16,7 @@ fn prepared_scenes_draw_from_many_threads_at_once() {
     let Some(mut renderer) = common::renderer() else { return };
     let log = renderer.validation_log();
     let scenes = [scene("multiple_lights.toml"), scene("spot_inner_outer.toml"), scene("materials.toml")];
-    let alone: Vec<_> = scenes.iter().map(|s| renderer.render(s).unwrap().pixels).collect();
+    let alone: Vec<_> = scenes.iter().map(|s| renderer.render(s).unwrap().into_pixels()).collect();
     let prepared: Vec<_> = scenes.iter().map(|s| renderer.prepare(s).unwrap()).collect();
     std::thread::scope(|threads| {
         for (i, p) in prepared.iter().enumerate() {
@@ -25,7 +25,7 @@ fn prepared_scenes_draw_from_many_threads_at_once() {
                 let want = &alone[i];
                 threads.spawn(move || {
                     for _ in 0..15 {
-                        assert_eq!(&p.draw().unwrap().pixels, want, "scene {i} drawn on a thread");
+                        assert_eq!(p.draw().unwrap().pixels(), want, "scene {i} drawn on a thread");
                     }
                 });
             }
@@ -46,7 +46,7 @@ fn two_renderers_on_two_threads() {
                 threads.spawn(move || {
                     let mut renderer = common::renderer()?;
                     let log = renderer.validation_log();
-                    let frames: Vec<_> = (0..10).map(|_| renderer.render(&scene(name)).unwrap().pixels).collect();
+                    let frames: Vec<_> = (0..10).map(|_| renderer.render(&scene(name)).unwrap().into_pixels()).collect();
                     drop(renderer);
                     common::assert_validation_clean(&log);
                     Some(frames)
@@ -59,6 +59,6 @@ fn two_renderers_on_two_threads() {
         let Some(frames) = frames else { return };
         assert!(frames.windows(2).all(|w| w[0] == w[1]), "{name}: every frame the same");
         let Some(renderer) = common::renderer() else { return };
-        assert_eq!(common::render_clean(renderer, &scene(name)).pixels, frames[0], "{name}: as rendered alone");
+        assert_eq!(*common::render_clean(renderer, &scene(name)).pixels(), frames[0], "{name}: as rendered alone");
     }
 }

@@ -1,7 +1,7 @@
 //! The GPU against the f64 twin of the lighting (src/lighting), at interior pixels: within
 //! 2/255 per channel, for each light type, for mixed lights, and under transforms.
 
-mod common;
+use crate::common;
 
 use common::{assert_agrees, render_clean, renderer, scene};
 
@@ -212,7 +212,7 @@ scale = [3.0, 1.0, 3.0]
         let scene = scene(&text(two_sided));
         let frame = render_clean(r, &scene);
         assert_agrees(&scene, &frame, 3, TOLERANCE, 200);
-        let centre = frame.pixel(48, 36);
+        let centre = frame.pixel(48, 36).unwrap();
         if two_sided {
             assert!(centre[0] > 100, "a lit back face, got {centre:?}");
         } else {
@@ -249,9 +249,9 @@ material = "chrome"
     );
     let Some(renderer) = renderer() else { return };
     let frame = render_clean(renderer, &scene);
-    let covered: f64 = (0..frame.height).flat_map(|y| (0..frame.width).map(move |x| (x, y))).map(|(x, y)| frame.coverage(x, y) as f64).sum();
+    let covered: f64 = (0..frame.height()).flat_map(|y| (0..frame.width()).map(move |x| (x, y))).map(|(x, y)| frame.coverage(x, y).unwrap() as f64).sum();
     let disc = std::f64::consts::PI * 50.0 * 50.0;
     assert!((covered - disc).abs() < 0.01 * disc, "covered {covered} pixels, the disc is {disc}");
-    assert!(frame.coverage(150 + 48, 100) > 0.0 && frame.coverage(150 + 52, 100) == 0.0);
+    assert!(frame.coverage(150 + 48, 100).unwrap() > 0.0 && frame.coverage(150 + 52, 100).unwrap() == 0.0);
     assert_agrees(&scene, &frame, 3, TOLERANCE, 500);
 }

@@ -2,7 +2,7 @@
 //! edit prints its `file:line:col` and leaves the last good frame; an edit saved by renaming a
 //! new file into place (as editors do) is seen too.
 
-mod common;
+use crate::common;
 
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Stdio};

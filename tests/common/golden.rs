@@ -18,19 +18,19 @@ fn golden_dir() -> PathBuf {
 pub fn compare(name: &str, frame: &Frame) {
     let golden_path = golden_dir().join(format!("{name}.png"));
     if std::env::var_os("VKSHADE_UPDATE_GOLDEN").is_some() {
-        frame.save_png(&golden_path).unwrap();
+        frame.save(&golden_path).unwrap();
         return;
     }
     let golden = vkshade::compare::open(&golden_path).unwrap_or_else(|e| panic!("{e} (VKSHADE_UPDATE_GOLDEN=1 writes it)"));
-    assert_eq!((golden.width, golden.height), (frame.width, frame.height), "golden size");
+    assert_eq!((golden.width(), golden.height()), (frame.width(), frame.height()), "golden size");
     // What the PNG holds: 8 bits, encoded; the golden's alpha is not compared.
-    let stored = Frame::from_rgba8(frame.width, frame.height, frame.rgb().chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect());
+    let stored = Frame::from_rgba8(frame.width(), frame.height(), frame.rgb().chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect()).unwrap();
     let comparison = Comparison::of(&stored, &golden, Tolerance::GOLDEN).unwrap();
     if !comparison.matches() {
         let actual_path = golden_dir().join(format!("{name}-actual.png"));
         let difference_path = golden_dir().join(format!("{name}-difference.png"));
-        frame.save_png(&actual_path).unwrap();
-        comparison.difference_image().save_png(&difference_path).unwrap();
+        frame.save(&actual_path).unwrap();
+        comparison.difference_image().save(&difference_path).unwrap();
         panic!(
             "{name} against {}: {comparison}; see {} and {}",
             golden_path.display(),

@@ -30,7 +30,7 @@ pub fn renderer_with_budget(bytes: u64) -> Option<Renderer> {
     renderer_with(Options::default().with_validation(Validation::Required).with_memory_budget(Some(bytes)))
 }
 
-fn renderer_with(options: Options) -> Option<Renderer> {
+pub fn renderer_with(options: Options) -> Option<Renderer> {
     static ICD: Once = Once::new();
     ICD.call_once(|| {
         // Only lavapipe answers, as in CI, unless the caller chose a driver.
@@ -132,15 +132,15 @@ pub fn agreement_away_from_edges(scene: &Scene, frame: &Frame, step: u32) -> Agr
 }
 
 fn agreement_where(scene: &Scene, frame: &Frame, step: u32, keep: impl Fn(&Reference, u32, u32) -> bool) -> Agreement {
-    let reference = Reference::new(scene);
+    let reference = Reference::new(scene).unwrap();
     let (mut pixels, mut max, mut sum, mut worst) = (0, 0.0f64, 0.0, (0, 0));
-    for y in (step / 2..frame.height).step_by(step as usize) {
-        for x in (step / 2..frame.width).step_by(step as usize) {
+    for y in (step / 2..frame.height()).step_by(step as usize) {
+        for x in (step / 2..frame.width()).step_by(step as usize) {
             if !reference.is_interior(x, y) || !keep(&reference, x, y) {
                 continue;
             }
             let want = reference.pixel(x, y) * 255.0;
-            let got = frame.pixel(x, y);
+            let got = frame.pixel(x, y).unwrap();
             for c in 0..3 {
                 let d = (got[c] as f64 - want[c]).abs();
                 sum += d;

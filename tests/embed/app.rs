@@ -187,7 +187,8 @@ impl App {
             }
         }
         let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }.unwrap();
-        renderer.device().submit(&[vk::SubmitInfo::default().command_buffers(&commands)], fence).unwrap();
+        // SAFETY: the command buffers are recorded and the fence is new; all live until the wait.
+        unsafe { renderer.device().submit(&[vk::SubmitInfo::default().command_buffers(&commands)], fence) }.unwrap();
         unsafe { device.wait_for_fences(&[fence], true, u64::MAX) }.unwrap();
         let pixels = (0..frames).map(|frame| allocations[2 * frames + frame].mapped_slice().unwrap().to_vec()).collect();
         unsafe {
