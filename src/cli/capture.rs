@@ -52,10 +52,10 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
         let (needed, budget) = (selected * per_frame, args.overrides.budget());
         if needed > budget {
             return fail(format!(
-                "{selected} frames to render take about {} MiB before the first is written, over the memory budget of {} MiB: \
+                "{selected} frames to render take about {} before the first is written, over the memory budget of {}: \
                  split the sequence with --shard I/N (or raise --memory-budget)",
-                needed >> 20,
-                budget >> 20
+                vkshade::memory::mib(needed),
+                vkshade::memory::mib(budget)
             ));
         }
         capture::sequence(&stem(&args.scenes[0]), &scene, args.frames, args.orbit, &pattern, args.shard.unwrap_or(Shard::ALL))

@@ -231,6 +231,21 @@ pub fn safe_length(x: DVec3) -> f64 {
     if m >= FLT_MIN { m * (x / m).length() } else { 0.0 }
 }
 
+/// The second half of `spot_falloff()`: the falloff at `angle` (radians) from the spot's axis,
+/// `cos_pow` giving cos(angle)^exponent for the exponent approach. Light culling takes the same
+/// rule at the smallest angle an object can be seen at (`render/cull.rs`).
+pub fn cone_falloff(light: &Light, angle: f64, cos_pow: impl FnOnce() -> f64) -> f64 {
+    if light.spotMode == SpotMode::Exponent {
+        return if angle <= light.cutoff { cos_pow() } else { 0.0 };
+    }
+    let (inner, outer) = (light.innerAngle, light.outerAngle);
+    // inner == outer divides zero by zero: the cone gets a hard edge.
+    if outer <= inner {
+        return if angle <= outer { 1.0 } else { 0.0 };
+    }
+    ((outer - angle) / (outer - inner)).clamp(0.0, 1.0)
+}
+
 /// `max(cos(theta), 0)^e` for the angle theta between `a` and `b` (any lengths, not zero), with
 /// `pow(0, 0) = 1`: the slide's `pow(max(dot(a, b), 0), e)`. Near theta = 0 the shader takes
 /// sin^2 from the cross product, where a dot product near 1 would step in rings, and
@@ -378,15 +393,7 @@ impl Shader<'_> {
         let axis = -light.dir; // a unit vector
         // l = 0 (the light at the point) has no angle: taken as on the axis.
         let angle = if l.length_squared() > 0.0 { l.cross(axis).length().atan2(l.dot(axis)) } else { 0.0 };
-        if light.spotMode == SpotMode::Exponent {
-            return if angle <= light.cutoff { pow_cos(l, axis, light.exponent) } else { 0.0 };
-        }
-        let (inner, outer) = (light.innerAngle, light.outerAngle);
-        // inner == outer divides zero by zero: the cone gets a hard edge.
-        if outer <= inner {
-            return if angle <= outer { 1.0 } else { 0.0 };
-        }
-        ((outer - angle) / (outer - inner)).clamp(0.0, 1.0)
+        cone_falloff(light, angle, || pow_cos(l, axis, light.exponent))
     }
 
     /// GLSL `spotlight(i, p, n, v)`: light `i`'s attenuated, cone-weighted terms at `p`.

@@ -1,15 +1,12 @@
 //! Rays against the built-in shapes themselves, in object space and in f64: the unit sphere, the
-//! square [-1, 1]^2 of the XZ plane, the cube [-1, 1]^3 and the torus about Y (ring radius 1,
-//! tube 0.25), the shapes `scene::Mesh` tessellates.
+//! square [-1, 1]^2 of the XZ plane, the cube [-1, 1]^3 and the torus about Y (its ring and
+//! tube radii `scene::builtin`'s), the shapes the built-in meshes tessellate.
 
 use glam::DVec3;
 
 use crate::mesh::Mesh;
 use crate::scene::MeshSource;
-
-/// The torus's ring and tube radii (as `Mesh::torus` builds it).
-const RING: f64 = 1.0;
-const TUBE: f64 = 0.25;
+use crate::scene::builtin::{TORUS_RING as RING, TORUS_TUBE as TUBE};
 
 /// Where the ray `o + t d` meets a shape.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -8,6 +8,7 @@
 use glam::DVec3;
 
 use crate::lighting::{self, Light, LightType, Material, SpotMode};
+use crate::scene::builtin::{TORUS_RING, TORUS_TUBE};
 use crate::scene::{MeshSource, Object, Scene};
 
 /// Where an object can be: a sphere around it, and for a plane its one normal.
@@ -25,13 +26,13 @@ impl Bounds {
     /// The object's bounds, from its mesh's known radius and its transform.
     pub fn of(object: &Object) -> Bounds {
         // The built-in meshes' radii about their origin: sphere 1, cube sqrt(3), plane sqrt(2),
-        // torus 1 + 0.25. Rotation keeps lengths; the largest scale bounds the rest.
+        // torus its ring and tube. Rotation keeps lengths; the largest scale bounds the rest.
         let model = object.model_matrix();
         let (radius, centre) = match &object.mesh {
             MeshSource::Sphere => (1.0, DVec3::ZERO),
             MeshSource::Cube => (3f64.sqrt(), DVec3::ZERO),
             MeshSource::Plane => (2f64.sqrt(), DVec3::ZERO),
-            MeshSource::Torus => (1.25, DVec3::ZERO),
+            MeshSource::Torus => (TORUS_RING + TORUS_TUBE, DVec3::ZERO),
             MeshSource::Model(data) => (data.radius, data.centre),
         };
         // A matrix stretches no length by more than its Frobenius norm (for the built-in
@@ -47,17 +48,9 @@ impl Bounds {
     }
 }
 
-/// The spot's falloff at `angle` from its axis (the twin's formula; it falls with the angle).
+/// The spot's falloff at `angle` from its axis (the twin's rule; it falls with the angle).
 fn falloff(light: &Light, angle: f64) -> f64 {
-    if light.spotMode == SpotMode::Exponent {
-        let cos_pow = if light.exponent == 0.0 { 1.0 } else { angle.cos().max(0.0).powf(light.exponent) };
-        return if angle <= light.cutoff { cos_pow } else { 0.0 };
-    }
-    let (inner, outer) = (light.innerAngle, light.outerAngle);
-    if outer <= inner {
-        return if angle <= outer { 1.0 } else { 0.0 };
-    }
-    ((outer - angle) / (outer - inner)).clamp(0.0, 1.0)
+    lighting::cone_falloff(light, angle, || if light.exponent == 0.0 { 1.0 } else { angle.cos().max(0.0).powf(light.exponent) })
 }
 
 /// Why a light adds little or nothing to an object.

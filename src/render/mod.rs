@@ -10,7 +10,7 @@ use ash::vk;
 
 use crate::error::{Error, Result};
 use crate::frame::Frame;
-use crate::memory::MemoryEstimate;
+use crate::memory::{mib, MemoryEstimate};
 use crate::mesh::Mesh;
 use crate::scene::{Interpolation, Scene};
 use budget::MeshKey;
@@ -294,17 +294,16 @@ impl Renderer {
         }
         let image_bytes = plan.width as u64 * plan.height as u64 * plan.bytes_per_pixel() * plan.samples as u64;
         if let Some(max) = self.device.max_image_bytes(plan.color_format()).filter(|&max| image_bytes > max) {
-            let mib = |b: u64| b.div_ceil(1 << 20);
             let fewer = if plan.samples > 1 { "use fewer samples (--samples 1) or a smaller image" } else { "use a smaller image" };
             return Err(Error::Unsupported {
                 device: self.device_description(),
                 what: format!(
-                    "a {}x{} image at {} sample(s) takes {} MiB, more than its largest image ({} MiB): {fewer}",
+                    "a {}x{} image at {} sample(s) takes {}, more than its largest image ({}): {fewer}",
                     plan.width,
                     plan.height,
                     plan.samples,
                     mib(image_bytes),
-                    max >> 20
+                    mib(max)
                 ),
             });
         }

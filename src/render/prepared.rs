@@ -116,8 +116,9 @@ impl Prepared {
         (self.pass.raw, self.attachments.framebuffer.raw, image.raw, image.view)
     }
 
-    /// Records the render pass, begin to end, into `cmd` (outside any render pass). The target
-    /// ends ready for a transfer read.
+    /// Records the render pass, begin to end, into `cmd` (outside any render pass). The image
+    /// read back ends in `TRANSFER_SRC_OPTIMAL`, or in `GENERAL` where the host reads it in place
+    /// (see [`Prepared::raw`]).
     ///
     /// # Safety
     /// `cmd` is a command buffer of this renderer's device, recording, outside a render pass;

@@ -256,9 +256,8 @@ impl Device {
         Arc::clone(&self.allocator)
     }
 
-    /// The raw handles: the `ash` device, the physical device and the queue (family, queue).
-    /// Submitting to the queue while vkshade does (prepare uploads, an offscreen frame) is the
-    /// caller's to keep apart.
+    /// The raw handles: the `ash` device, the physical device and the queue's family. The queue
+    /// itself is reached through [`Device::submit`], under its lock.
     pub fn raw(&self) -> (&ash::Device, vk::PhysicalDevice, u32) {
         (&self.raw, self.physical, self.queue_family)
     }

@@ -7,6 +7,46 @@
 //! specialisation constants, formats).
 //! Every object frees itself in `Drop` and holds an `Arc<Device>`, so the device (and the
 //! instance it owns) outlive every resource made from them.
+//!
+//! What could break Vulkan's rules from safe code is not public, or is `unsafe` with its
+//! contract (these examples do not compile):
+//!
+//! ```compile_fail,E0603
+//! // Pipelines and shader modules are made of SPIR-V words: vkshade's own.
+//! use vkshade::vk::GraphicsPipeline;
+//! ```
+//!
+//! ```compile_fail,E0603
+//! use vkshade::vk::ComputePipeline;
+//! ```
+//!
+//! ```compile_fail,E0133
+//! // A submission's command buffers and fence are the caller's to make valid.
+//! fn submit(renderer: &vkshade::Renderer) -> vkshade::Result<()> {
+//!     renderer.device().submit(&[], vkshade::ash::vk::Fence::null())
+//! }
+//! ```
+//!
+//! ```compile_fail,E0133
+//! // Recording vkshade's pass into a command buffer relies on the caller's promises about it.
+//! fn record(prepared: &vkshade::render::Prepared, cmd: vkshade::ash::vk::CommandBuffer) {
+//!     prepared.record(cmd);
+//! }
+//! ```
+//!
+//! ```compile_fail,E0616
+//! // What `update` plans with is changed only by `update`.
+//! fn replan(drawable: &mut vkshade::Drawable, plan: vkshade::Plan) {
+//!     drawable.plan = plan;
+//! }
+//! ```
+//!
+//! ```compile_fail,E0616
+//! // A frame's pixels always make its size.
+//! fn resize(frame: &mut vkshade::Frame) {
+//!     frame.width += 1;
+//! }
+//! ```
 
 mod buffer;
 mod cache;
