@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 
-use crate::lighting::{self, Light, LightType, Material, SpotMode};
+use crate::lighting::{self, Light, LightType, Material};
 use crate::scene::builtin::{TORUS_RING, TORUS_TUBE};
 use crate::scene::{MeshSource, Object, Scene};
 

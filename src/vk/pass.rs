@@ -162,3 +162,33 @@ impl Drop for Framebuffer {
         unsafe { self.device.raw.destroy_framebuffer(self.raw, None) };
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vk::{Validation, Device};
+
+    #[test]
+    fn a_framebuffer_needs_attachments_of_one_size() {
+        let device = match Device::new(Validation::Required, None) {
+            Ok(d) => Arc::new(d),
+            Err(Error::NoDevice(why)) if std::env::var_os("CI").is_none() => return eprintln!("SKIPPED: no Vulkan device ({why})"),
+            Err(e) => panic!("{e}"),
+        };
+        let log = device.validation_log();
+        let format = vk::Format::R8G8B8A8_UNORM;
+        let pass = RenderPass::offscreen(&device, format, None, vk::SampleCountFlags::TYPE_1, false).unwrap();
+        let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+        let image = |width| Image::new(&device, "test", vk::Extent2D { width, height: 4 }, format, vk::SampleCountFlags::TYPE_1, usage).unwrap();
+        let (small, large) = (image(4), image(8));
+        let refused = |attachments: &[&Image], needle: &str| match Framebuffer::new(&device, &pass, attachments) {
+            Err(Error::InvalidArgument { message }) => assert!(message.contains(needle), "{message}"),
+            other => panic!("{:?}", other.map(|f| f.extent)),
+        };
+        refused(&[], "at least one attachment");
+        refused(&[&small, &large], "attachments of two sizes");
+        assert_eq!(Framebuffer::new(&device, &pass, &[&small]).unwrap().extent, vk::Extent2D { width: 4, height: 4 });
+        drop((small, large, pass, device));
+        assert!(log.messages().is_empty(), "{:?}", log.messages());
+    }
+}

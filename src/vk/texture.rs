@@ -150,3 +150,22 @@ impl Drop for Texture {
         unsafe { self.device.raw.destroy_sampler(self.sampler, None) };
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_texture_needs_levels_that_halve_and_fill_themselves() {
+        let texels = [0u8; 64];
+        assert!(check_levels("t", &[(4, 2, &texels[..32]), (2, 1, &texels[..8]), (1, 1, &texels[..4])]).is_ok());
+        let refused = |levels: &[(u32, u32, &[u8])], needle: &str| match check_levels("t", levels) {
+            Err(Error::InvalidArgument { message }) => assert!(message.contains(needle), "{message}"),
+            other => panic!("{other:?}"),
+        };
+        refused(&[], "t: a texture needs at least one level");
+        refused(&[(0, 1, &[])], "a 0x1 texture has no texels");
+        refused(&[(4, 2, &texels[..31])], "level 0 is 4x2 with 31 bytes");
+        refused(&[(4, 2, &texels[..32]), (1, 1, &texels[..4])], "level 1 is 1x1 with 4 bytes; it should be 2x1");
+    }
+}
