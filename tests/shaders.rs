@@ -111,7 +111,8 @@ fn a_timeout_in_this_process() {
     let dir = tempfile::tempdir().unwrap();
     // The GPU is still at it when the frame's call returns, and goes on until the process ends.
     std::fs::write(dir.path().join("lighting.glsl"), slow_lighting(4_000_000_000)).unwrap();
-    renderer.set_shaders(Some(vkshade::vk::Folder::new(dir.path()).unwrap()));
+    // SAFETY: glsl/'s lighting.glsl with a loop added: the same interface.
+    unsafe { renderer.set_shaders(Some(vkshade::vk::Folder::new(dir.path()).unwrap())) };
     let scene = common::load_scene("directional.toml");
     let prepared = renderer.prepare(&scene).unwrap();
     let timed = |f: &mut dyn FnMut()| {

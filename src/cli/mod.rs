@@ -199,7 +199,10 @@ pub(crate) fn renderer(device: &DeviceArgs, memory_budget: u64) -> Result<Render
     }
     let mut renderer = renderer;
     if let Some(dir) = &device.shaders {
-        renderer.set_shaders(Some(vkshade::vk::Folder::new(dir).map_err(|e| bad_input(anyhow::anyhow!("--shaders: {e}")))?));
+        let folder = vkshade::vk::Folder::new(dir).map_err(|e| bad_input(anyhow::anyhow!("--shaders: {e}")))?;
+        // SAFETY: the folder is the user's own edit of glsl/ (`--shaders` says so); keeping its
+        // interface is theirs, and the validation layer (`--validation on`) reports a mismatch.
+        unsafe { renderer.set_shaders(Some(folder)) };
     }
     Ok(renderer)
 }

@@ -89,7 +89,8 @@ pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
         if let (true, Some(dir)) = (shaders_changed, &shaders) {
             // Compiled again when the frame needs them.
             match vkshade::vk::Folder::new(dir) {
-                Ok(folder) => renderer.set_shaders(Some(folder)),
+                // SAFETY: as for `--shaders` in `cli::renderer`: the user's edit of glsl/.
+                Ok(folder) => unsafe { renderer.set_shaders(Some(folder)) },
                 Err(e) => note!("vkshade: error: --shaders: {e}"),
             }
         }

@@ -98,7 +98,7 @@ impl Renderer {
 
     /// A renderer on the caller's Vulkan: their instance, device, queue, and (where `raw` has
     /// them) allocator and pipeline cache, checked for what vkshade needs
-    /// ([`crate::vk::external`]); vkshade destroys none of them. `options.validation` and
+    /// ([`crate::vk::RawVulkan`]); vkshade destroys none of them. `options.validation` and
     /// `options.device` do not apply: the instance and device are the caller's.
     ///
     /// # Safety
@@ -172,8 +172,15 @@ impl Renderer {
     /// (`vkshade watch --shaders`). The pipelines made so far are dropped (what was prepared with
     /// them keeps its own); a GLSL error is `Error::Glsl` from the `prepare` or `render` that
     /// compiles it.
+    ///
+    /// # Safety
+    /// glslang checks the GLSL, not that it still fits what vkshade binds: every stage the folder
+    /// changes keeps `glsl/`'s interface (its inputs and outputs at their locations, its uniform
+    /// blocks at their bindings with their layout, no new descriptor or push constant:
+    /// `docs/engine.md`). A stage that reads past what vkshade binds is undefined behaviour on
+    /// the GPU; the validation layer reports most such mismatches when the pipeline is made.
     #[cfg(feature = "runtime-glsl")]
-    pub fn set_shaders(&mut self, folder: Option<crate::vk::Folder>) {
+    pub unsafe fn set_shaders(&mut self, folder: Option<crate::vk::Folder>) {
         self.shaders = folder;
         self.pipelines.clear();
         self.modules.clear();

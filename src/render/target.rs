@@ -4,7 +4,7 @@
 use ash::vk;
 
 /// How the caller's pass is begun: a render pass and the subpass vkshade draws in, or dynamic
-/// rendering (`vkCmdBeginRendering`; the device must have it on, see [`crate::vk::external`]).
+/// rendering (`vkCmdBeginRendering`; the device must have it on, see [`crate::vk::RawVulkan`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum TargetPass {
     /// The caller's render pass, and the subpass in which [`super::Drawable::record`] is called.
