@@ -89,8 +89,8 @@ pub(crate) fn image_info(
 }
 
 impl Image {
-    /// The rows of a host-readable image, top first, each `width * bytes_per_pixel` bytes long,
-    /// packed into one vector (the image's own rows may be padded).
+    /// Copies the rows of an image made by [`Image::host_readable`] into `out`, top first, each
+    /// `width * bytes_per_pixel` bytes long and packed (the image's own rows may be padded).
     pub fn read_rows(&self, bytes_per_pixel: usize, out: &mut [u8]) {
         let subresource = vk::ImageSubresource { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, array_layer: 0 };
         // SAFETY: a live linear image of this device.
