@@ -56,18 +56,31 @@ enum Command {
     Compare(CompareArgs),
 }
 
-/// On SIGINT, SIGTERM or SIGHUP: remove the temporary files being written, then end as the
-/// signal would have. SIGXFSZ (a file size limit) is only caught: the write that passed the
-/// limit then fails with EFBIG, and is reported and cleaned up as any failed write.
+/// The signal that is ending the run, once one has arrived (0 until then).
+static STOPPING: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(0);
+
+/// On SIGINT, SIGTERM or SIGHUP: remove the temporary files being written, say what the run
+/// leaves (a capture: its last frame written and how many are missing), then end as the signal
+/// would have (the shell's status 128 + the signal's number). SIGXFSZ (a file size limit) is
+/// only caught: the write that passed the limit then fails with EFBIG, and is reported and
+/// cleaned up as any failed write.
 fn handle_signals() {
     use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM, SIGXFSZ};
     let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP, SIGXFSZ]) else { return };
     std::thread::spawn(move || {
         for signal in signals.forever() {
-            if signal != SIGXFSZ {
-                vkshade::output::remove_partial_files();
-                let _ = signal_hook::low_level::emulate_default_handler(signal);
+            if signal == SIGXFSZ || STOPPING.swap(signal, std::sync::atomic::Ordering::SeqCst) != 0 {
+                continue;
             }
+            vkshade::output::remove_partial_files();
+            let name = match signal {
+                SIGINT => "SIGINT",
+                SIGTERM => "SIGTERM",
+                _ => "SIGHUP",
+            };
+            let what = cli::capture::interrupted().unwrap_or_else(|| "no partial file is left".into());
+            note!("vkshade: stopped by {name}: {what}");
+            let _ = signal_hook::low_level::emulate_default_handler(signal);
         }
     });
 }
@@ -110,9 +123,12 @@ fn main() -> ExitCode {
         Some(Command::Compare(args)) => cli::compare::compare(args),
         Some(Command::Watch(args)) => cli::watch::watch(args),
     };
-    match result {
+    // A run that a signal is ending ends by it, whatever it made meanwhile.
+    while STOPPING.load(std::sync::atomic::Ordering::SeqCst) != 0 {
+        std::thread::sleep(std::time::Duration::from_secs(1));
+    }
+    match result.and_then(|()| cli::stdout_failure().map_or(Ok(()), Err)) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(failure) if failure.code == 0 => ExitCode::SUCCESS,
         Err(failure) => {
             use std::io::Write as _;
             let _ = writeln!(std::io::stderr(), "vkshade: error: {}", cli::message(&failure.error));

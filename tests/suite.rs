@@ -25,6 +25,8 @@ mod gltf;
 mod golden;
 #[path = "gpu_layout.rs"]
 mod gpu_layout;
+#[path = "hostile.rs"]
+mod hostile;
 #[path = "lecture.rs"]
 mod lecture;
 #[path = "limits.rs"]
@@ -41,6 +43,8 @@ mod output_paths;
 mod pipeline_cache;
 #[path = "pipelines.rs"]
 mod pipelines;
+#[path = "resume.rs"]
+mod resume;
 #[path = "shaders.rs"]
 mod shaders;
 #[path = "stiff.rs"]

@@ -19,8 +19,10 @@ use crate::render::{Prepared, Renderer};
 use crate::scene::{Camera, Scene};
 
 mod pattern;
+mod resume;
 
 pub use pattern::Pattern;
+pub use resume::{is_whole, whole};
 
 /// One frame to render and where to write it.
 #[derive(Clone, Debug, PartialEq)]

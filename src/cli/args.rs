@@ -7,8 +7,13 @@ use clap::builder::PossibleValuesParser;
 use clap::{Args, ValueEnum};
 use vkshade::scene::{INTERPOLATIONS, MAX_LIGHTS, MAX_SEGMENTS, MODELS, TERMS};
 
-#[derive(Args)]
+#[derive(Args, Default)]
 pub(crate) struct DeviceArgs {
+    /// The Vulkan device to render on: its index in the list the error for a wrong one prints,
+    /// or part of its name (any case) [default: $VKSHADE_DEVICE, else a discrete GPU before an
+    /// integrated one, a virtual one and a CPU].
+    #[arg(long, value_name = "INDEX|NAME", value_parser = parse_device)]
+    pub(crate) device: Option<String>,
     /// Khronos validation layer: off, required (on), or on when installed (auto) [default: off,
     /// or on where the environment has VKSHADE_VALIDATION=1]. It about doubles a small render's time.
     #[arg(long, value_enum)]
@@ -28,6 +33,13 @@ pub(crate) struct DeviceArgs {
     /// lacks is glsl/'s own): edit a copy of lighting.glsl and see it without a rebuild.
     #[arg(long, value_name = "DIR")]
     pub(crate) shaders: Option<PathBuf>,
+}
+
+fn parse_device(s: &str) -> Result<String, String> {
+    if s.trim().is_empty() {
+        return Err("must be a device's index or part of its name, got nothing".into());
+    }
+    Ok(s.to_string())
 }
 
 fn parse_timeout(s: &str) -> Result<f64, String> {
@@ -115,6 +127,14 @@ pub(crate) fn default_memory_budget() -> u64 {
     total.map_or(4 << 30, |kib| kib * 1024 / 4)
 }
 
+/// Degrees of a turn: finite and at most a million turns either way.
+fn parse_orbit(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x.abs() <= 3.6e8 => Ok(x),
+        _ => Err(format!("must be a number of degrees in [-360000000, 360000000], got {s}")),
+    }
+}
+
 pub(crate) fn parse_threshold(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(x) if (0.0..=255.0).contains(&x) => Ok(x),
@@ -144,12 +164,16 @@ pub(crate) struct RenderArgs {
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
     pub(crate) frames: u32,
     /// Turn the camera this many degrees about its target, around its up axis, over the sequence.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = parse_orbit)]
     pub(crate) orbit: f64,
     /// Render only every N-th frame of the sequence from frame I (I/N, 0 <= I < N): shards
     /// together write every frame once.
     #[arg(long, value_parser = vkshade::capture::Shard::parse)]
     pub(crate) shard: Option<vkshade::capture::Shard>,
+    /// Leave out the frames whose file is already there and whole (it decodes, at the frame's
+    /// size and format): a retried or resumed capture renders only what is missing.
+    #[arg(long)]
+    pub(crate) skip_existing: bool,
     /// Print one JSON line per written frame (instead of the progress bar and the summary).
     #[arg(long)]
     pub(crate) json: bool,

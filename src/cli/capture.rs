@@ -13,7 +13,7 @@ use super::{bad_input, load, renderer, runtime, Failure};
 
 /// Whether `args` asks for more than one frame to one file.
 pub(crate) fn is_capture(args: &RenderArgs) -> bool {
-    args.scenes.len() > 1 || args.frames > 1 || is_folder(&args.output) || args.shard.is_some()
+    args.scenes.len() > 1 || args.frames > 1 || is_folder(&args.output) || args.shard.is_some() || args.skip_existing
 }
 
 /// `-o DIR/`, or an existing folder.
@@ -59,6 +59,10 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
             ));
         }
         capture::sequence(&stem(&args.scenes[0]), &scene, args.frames, args.orbit, &pattern, args.shard.unwrap_or(Shard::ALL))
+    } else if args.scenes.len() == 1 && !is_folder(&args.output) {
+        // One frame to one file (--skip-existing).
+        let scene = load(&args.scenes[0], &args.overrides)?;
+        vec![Request { name: stem(&args.scenes[0]), frame: 0, scene, path: args.output.clone() }]
     } else {
         if !is_folder(&args.output) {
             return fail(format!("{output}: several scenes are written into a folder; name one with a trailing slash, e.g. -o frames/"));
@@ -89,13 +93,13 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
 }
 
 fn json_line(w: &Written) -> String {
-    let path = w.path.display().to_string().replace('\\', "\\\\").replace('"', "\\\"");
-    let name = w.name.replace('\\', "\\\\").replace('"', "\\\"");
     let gpu = w.gpu.map_or("null".into(), |g| format!("{:.3}", ms(g)));
     format!(
-        "{{\"frame\": {}, \"scene\": \"{name}\", \"path\": \"{path}\", \"width\": {}, \"height\": {}, \"gpu_ms\": {gpu}, \
+        "{{\"frame\": {}, \"scene\": \"{}\", \"path\": \"{}\", \"width\": {}, \"height\": {}, \"skipped\": false, \"gpu_ms\": {gpu}, \
          \"render_ms\": {:.3}, \"encode_ms\": {:.3}, \"done\": {}, \"total\": {}}}",
         w.frame,
+        escape(&w.name),
+        escape(&w.path.display().to_string()),
         w.width,
         w.height,
         ms(w.render),
@@ -105,12 +109,92 @@ fn json_line(w: &Written) -> String {
     )
 }
 
+/// The line of a frame left out because its file is already whole (`--skip-existing`).
+fn skipped_line(r: &Request, done: usize, total: usize) -> String {
+    format!(
+        "{{\"frame\": {}, \"scene\": \"{}\", \"path\": \"{}\", \"width\": {}, \"height\": {}, \"skipped\": true, \"gpu_ms\": null, \
+         \"render_ms\": null, \"encode_ms\": null, \"done\": {done}, \"total\": {total}}}",
+        r.frame,
+        escape(&r.name),
+        escape(&r.path.display().to_string()),
+        r.scene.output.width,
+        r.scene.output.height,
+    )
+}
+
+/// A JSON string's content: backslashes, quotes and control characters escaped.
+fn escape(text: &str) -> String {
+    let mut escaped = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '"' => escaped.push_str("\\\""),
+            '\\' => escaped.push_str("\\\\"),
+            c if (c as u32) < 0x20 => escaped.push_str(&format!("\\u{:04x}", c as u32)),
+            c => escaped.push(c),
+        }
+    }
+    escaped
+}
+
+/// Where a capture stands, for the line a signal that ends it prints.
+struct Standing {
+    /// The frame written last, and its file.
+    last: Option<(u32, PathBuf)>,
+    /// Files there: written, or whole already.
+    done: usize,
+    /// The capture's frames (this shard's).
+    total: usize,
+}
+
+static STANDING: std::sync::Mutex<Option<Standing>> = std::sync::Mutex::new(None);
+
+fn standing() -> std::sync::MutexGuard<'static, Option<Standing>> {
+    STANDING.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// What a capture that a signal ends says: the last frame written and how many are missing;
+/// None when no capture runs.
+pub(crate) fn interrupted() -> Option<String> {
+    let standing = standing();
+    let s = standing.as_ref()?;
+    let last = match &s.last {
+        Some((frame, path)) => format!("the last frame written was {frame} ({})", path.display()),
+        None => "no frame was written".into(),
+    };
+    Some(format!("{last}; {} of the {} frames are missing (rerun with --skip-existing to render only those)", s.total - s.done, s.total))
+}
+
 pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
     let requests = requests(&args)?;
-    let mut renderer = renderer(&args.device, args.overrides.budget())?;
     let workers = args.workers.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |w| w as usize);
+    let paths: Vec<PathBuf> = requests.iter().map(|r| r.path.clone()).collect();
+    let removed = vkshade::output::remove_stale_partial_files(&paths);
+    if removed > 0 {
+        note!("vkshade: note: removed {removed} temporary file(s) that runs which are gone left beside this capture's frames");
+    }
+    let total = requests.len();
+    let (skipped, requests): (Vec<Request>, Vec<Request>) = if args.skip_existing {
+        let whole = capture::whole(&requests, workers);
+        let (skipped, rest): (Vec<_>, Vec<_>) = requests.into_iter().zip(whole).partition(|(_, whole)| *whole);
+        (skipped.into_iter().map(|(r, _)| r).collect(), rest.into_iter().map(|(r, _)| r).collect())
+    } else {
+        (Vec::new(), requests)
+    };
+    if args.json {
+        for (k, r) in skipped.iter().enumerate() {
+            outln!("{}", skipped_line(r, k + 1, total));
+        }
+    }
+    if requests.is_empty() {
+        if !args.json {
+            outln!("nothing to render: all {total} frames are there already, whole (--skip-existing)");
+        }
+        return Ok(());
+    }
+    *standing() = Some(Standing { last: None, done: skipped.len(), total });
+    let mut renderer = renderer(&args.device, args.overrides.budget())?;
     let bar = (!args.json && std::io::stderr().is_terminal()).then(|| {
-        indicatif::ProgressBar::new(requests.len() as u64).with_style(
+        indicatif::ProgressBar::new(total as u64).with_position(skipped.len() as u64).with_style(
             indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} frames, {per_sec} ({eta} left) {msg}")
                 .expect("a valid template")
                 .progress_chars("=> "),
@@ -118,10 +202,13 @@ pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
     });
     let start = Instant::now();
     // The frames are the output: a standard output that fails stops the lines, not the frames.
-    let mut stdout_failure = None;
     let result = capture::run(&mut renderer, &requests, workers, &mut |w| {
-        if args.json && stdout_failure.is_none() {
-            stdout_failure = super::write_stdout(format_args!("{}\n", json_line(w))).err();
+        let w = Written { done: w.done + skipped.len(), total, ..w.clone() };
+        if let Some(s) = standing().as_mut() {
+            *s = Standing { last: Some((w.frame, w.path.clone())), done: w.done, total };
+        }
+        if args.json {
+            outln!("{}", json_line(&w));
         }
         if let Some(bar) = &bar {
             bar.set_position(w.done as u64);
@@ -133,14 +220,15 @@ pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
     }
     super::save_pipeline_cache(&renderer);
     result.map_err(runtime)?;
-    if let Some(failure) = stdout_failure {
-        return Err(failure);
-    }
     if !args.json {
         let seconds = start.elapsed().as_secs_f64();
-        let first = requests.first().map(|r| r.path.display().to_string()).unwrap_or_default();
+        let first = requests.first().map(|r| format!(" ({} ...)", r.path.display())).unwrap_or_default();
+        let skipped = match skipped.len() {
+            0 => String::new(),
+            n => format!("; {n} skipped, already whole"),
+        };
         outln!(
-            "{} frames ({first} ...) on {} in {seconds:.2} s: {:.1} frames/s",
+            "{} frames{first} on {} in {seconds:.2} s: {:.1} frames/s{skipped}",
             requests.len(),
             renderer.device_description(),
             requests.len() as f64 / seconds.max(1e-9)

@@ -3,18 +3,16 @@
 
 use std::path::Path;
 
-use anyhow::Context as _;
 use vkshade::{Options, Renderer, Scene, Validation};
 
-/// print!, for standard output: a failure to write returns from the calling function (see
-/// [`write_stdout`]).
+/// print!, for standard output (see [`write_stdout`]).
 macro_rules! out {
-    ($($arg:tt)*) => { $crate::cli::write_stdout(format_args!($($arg)*))? };
+    ($($arg:tt)*) => { $crate::cli::write_stdout(format_args!($($arg)*)) };
 }
 
 /// println!, as [`out!`].
 macro_rules! outln {
-    ($($arg:tt)*) => { $crate::cli::write_stdout(format_args!("{}\n", format_args!($($arg)*)))? };
+    ($($arg:tt)*) => { $crate::cli::write_stdout(format_args!("{}\n", format_args!($($arg)*))) };
 }
 
 /// eprintln!, but a standard error that cannot be written (closed, full) is not a panic: there
@@ -39,22 +37,32 @@ mod scene;
 pub(crate) use args::{default_memory_budget, DeviceArgs, Overrides, ValidationArg};
 pub(crate) use scene::{is_model, load, model_scene};
 
-/// A failure and the exit code it maps to; code 0 ends the run early and quietly.
+/// A failure and the exit code it maps to.
 pub(crate) struct Failure {
     pub(crate) code: u8,
     pub(crate) error: anyhow::Error,
 }
 
-/// Writes to standard output. A closed one (a pipe whose reader has gone: `plan | head -1`)
-/// ends the run quietly with exit 0, what was asked for having been made; any other failure to
-/// write it (a full disk) is exit 1.
-pub(crate) fn write_stdout(args: std::fmt::Arguments) -> Result<(), Failure> {
+/// Writes to standard output. The first failure to (a pipe whose reader has gone: `plan |
+/// head -1`; a full disk) stops what goes there and nothing else: the run goes on, and
+/// [`stdout_failure`] says at its end whether the failure costs the exit status.
+pub(crate) fn write_stdout(args: std::fmt::Arguments) {
     use std::io::Write as _;
-    let mut stdout = std::io::stdout().lock();
-    stdout.write_fmt(args).and_then(|()| stdout.flush()).map_err(|e| {
-        let code = if e.kind() == std::io::ErrorKind::BrokenPipe { 0 } else { 1 };
-        Failure { code, error: anyhow::anyhow!("cannot write to standard output: {e}") }
-    })
+    let mut failed = STDOUT_FAILED.lock().unwrap_or_else(|p| p.into_inner());
+    if failed.is_none() {
+        let mut stdout = std::io::stdout().lock();
+        *failed = stdout.write_fmt(args).and_then(|()| stdout.flush()).err();
+    }
+}
+
+static STDOUT_FAILED: std::sync::Mutex<Option<std::io::Error>> = std::sync::Mutex::new(None);
+
+/// How standard output ended: a reader that went away (a closed pipe) costs nothing, since
+/// what was asked for was made; any other failure to write it is exit 1.
+pub(crate) fn stdout_failure() -> Option<Failure> {
+    let failed = STDOUT_FAILED.lock().unwrap_or_else(|p| p.into_inner());
+    let error = failed.as_ref().filter(|e| e.kind() != std::io::ErrorKind::BrokenPipe)?;
+    Some(runtime(anyhow::anyhow!("cannot write to standard output: {error}")))
 }
 
 /// The error and its causes, each said once: an error that names its cause in its own message
@@ -171,29 +179,35 @@ pub(crate) fn renderer(device: &DeviceArgs, memory_budget: u64) -> Result<Render
     };
     let pipeline_cache_dir = if device.no_pipeline_cache { None } else { cache_dir() };
     let frame_timeout = device.timeout.map(std::time::Duration::from_secs_f64);
-    let chosen = std::env::var("VKSHADE_DEVICE").ok().filter(|d| !d.is_empty());
+    // --device, else VKSHADE_DEVICE: which one chose is what a wrong choice's message names.
+    let chosen = match &device.device {
+        Some(d) => Some(("--device", d.clone())),
+        None => std::env::var("VKSHADE_DEVICE").ok().filter(|d| !d.is_empty()).map(|d| ("VKSHADE_DEVICE", d)),
+    };
     let options = Options::default()
         .with_validation(validation)
         .with_uber(device.uber)
         .with_pipeline_cache_dir(pipeline_cache_dir)
         .with_memory_budget(Some(memory_budget))
         .with_frame_timeout(frame_timeout)
-        .with_device(chosen.clone());
+        .with_device(chosen.as_ref().map(|c| c.1.clone()));
+    let failed = |e: anyhow::Error| runtime(e.context("cannot start Vulkan"));
     let renderer = Renderer::new(options)
-        .map_err(|e| match (&e, std::env::var_os("VK_DRIVER_FILES")) {
-            (vkshade::Error::NoDevice(why), _) if chosen.is_some() && why.contains("matches none of") => {
-                anyhow::anyhow!("VKSHADE_DEVICE: {e}")
+        .map_err(|e| match (&e, &chosen, std::env::var_os("VK_DRIVER_FILES")) {
+            (vkshade::Error::NoDevice(why), Some(("--device", _)), _) if why.contains("matches none of") => {
+                bad_input(anyhow::anyhow!("--device: {e}"))
+            }
+            (vkshade::Error::NoDevice(why), Some((name, _)), _) if why.contains("matches none of") => {
+                failed(anyhow::anyhow!("{name}: {e}"))
             }
             // The variable limits the loader to the drivers it names: say so, it is often the cause.
-            (vkshade::Error::NoDevice(_), Some(files)) => anyhow::anyhow!(
+            (vkshade::Error::NoDevice(_), _, Some(files)) => failed(anyhow::anyhow!(
                 "{e} (VK_DRIVER_FILES={} limits the Vulkan loader to the drivers it names: unset it, or name an installed \
                  driver's file, such as /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)",
                 files.to_string_lossy()
-            ),
-            _ => anyhow::Error::new(e),
-        })
-        .context("cannot start Vulkan")
-        .map_err(runtime)?;
+            )),
+            _ => failed(anyhow::Error::new(e)),
+        })?;
     for note in renderer.notes() {
         note!("vkshade: note: {note}");
     }

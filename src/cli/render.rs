@@ -23,7 +23,7 @@ pub(crate) struct PlanArgs {
 pub(crate) fn render_default() -> Result<(), Failure> {
     let mut scene = Scene::default_scene();
     let destination = super::destination(Path::new("frame.png"), &mut scene, &[])?;
-    let renderer = renderer(&DeviceArgs { validation: None, uber: false, no_pipeline_cache: false, timeout: None, shaders: None }, super::default_memory_budget())?;
+    let renderer = renderer(&DeviceArgs::default(), super::default_memory_budget())?;
     draw(renderer, &scene, "the default scene", &destination, false)
 }
 
@@ -60,17 +60,16 @@ pub(crate) fn plan(args: PlanArgs) -> Result<(), Failure> {
 pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, destination: &Destination, show_plan: bool) -> Result<(), Failure> {
     let start = Instant::now();
     let plan = renderer.plan(scene);
-    let say = |text: std::fmt::Arguments| -> Result<(), Failure> {
+    let say = |text: std::fmt::Arguments| {
         if destination.is_stdout() {
             use std::io::Write as _;
             let _ = std::io::stderr().write_fmt(text);
-            Ok(())
         } else {
             super::write_stdout(text)
         }
     };
     if show_plan {
-        say(format_args!("{plan}"))?;
+        say(format_args!("{plan}"));
     }
     if plan.samples != plan.requested_samples {
         note!(
@@ -102,7 +101,7 @@ pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, destinatio
         if plan.samples == 1 { "" } else { "s" },
         renderer.device_description(),
         start.elapsed().as_secs_f64(),
-    ))?;
+    ));
     if non_finite > 0 && scene.shading.literal {
         note!("vkshade: note: {non_finite} pixels are not finite: the slide's code as written ([shading] literal) is undefined there");
     } else if non_finite > 0 {

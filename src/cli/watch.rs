@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use clap::Args;
 use notify::Watcher as _;
 
-use super::{renderer, runtime, DeviceArgs, Failure, Overrides};
+use super::{bad_input, renderer, runtime, DeviceArgs, Failure, Overrides};
 use vkshade::Renderer;
 
 #[derive(Args)]
@@ -30,8 +30,15 @@ const SETTLE: Duration = Duration::from_millis(50);
 
 /// Runs until interrupted. A scene that cannot be read or rendered is reported with its
 /// `file:line:col` on standard error, GLSL that does not compile with its `file:line`; the last
-/// good image stays.
+/// good image stays. What no edit can mend ends it at once, with exit 2: a scene that is not
+/// there to start from, an output that is the scene or cannot be written.
 pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
+    match std::fs::metadata(&args.scene) {
+        Ok(m) if m.is_file() => {}
+        Ok(_) => return Err(bad_input(anyhow::anyhow!("{}: is not a regular file; watch needs a scene file", args.scene.display()))),
+        Err(e) => return Err(bad_input(anyhow::anyhow!("{}: {e}; watch needs a scene file to start from", args.scene.display()))),
+    }
+    vkshade::output::Destination::resolve(&args.output, std::slice::from_ref(&args.scene)).map_err(bad_input)?;
     let mut renderer = renderer(&args.device, args.overrides.budget())?;
     let (events, changes) = mpsc::channel();
     let mut watcher = notify::recommended_watcher(move |event: notify::Result<notify::Event>| {
@@ -55,6 +62,7 @@ pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
         watcher.watch(dir, notify::RecursiveMode::NonRecursive).map_err(runtime)?;
         folders.insert(dir.clone());
     }
+    let mut written = false;
     loop {
         let start = Instant::now();
         let result = render_once(&args, &mut renderer);
@@ -67,11 +75,14 @@ pub(crate) fn watch(args: WatchArgs) -> Result<(), Failure> {
                 watcher.watch(folder, notify::RecursiveMode::NonRecursive).map_err(runtime)?;
             }
         }
+        let output = args.output.display();
         match result {
             Ok((_, size)) => {
-                outln!("{} -> {}: {}x{}, {:.2} s", args.scene.display(), args.output.display(), size.0, size.1, start.elapsed().as_secs_f64());
+                written = true;
+                outln!("{} -> {output}: {}x{}, {:.2} s", args.scene.display(), size.0, size.1, start.elapsed().as_secs_f64());
             }
-            Err(failure) => note!("vkshade: error: {}; {} keeps the last good frame", super::message(&failure.error), args.output.display()),
+            Err(failure) if written => note!("vkshade: error: {}; {output} keeps the last good frame", super::message(&failure.error)),
+            Err(failure) => note!("vkshade: error: {}; nothing is written to {output} until the scene renders", super::message(&failure.error)),
         }
         // The next change to one of the inputs or shaders, and whatever follows it closely.
         let in_shaders = |paths: &[PathBuf]| paths.iter().any(|p| shaders.as_ref().is_some_and(|dir| p.parent() == Some(dir.as_path())));

@@ -69,7 +69,7 @@ mod texture;
 pub use device::Device;
 pub use external::RawVulkan;
 #[cfg(feature = "runtime-glsl")]
-pub use folder::Folder;
+pub use folder::{Folder, MAX_GLSL_BYTES};
 pub use instance::{Validation, ValidationLog};
 pub use physical::DeviceKind;
 

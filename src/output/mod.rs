@@ -7,15 +7,18 @@
 //! Temporary files are registered while they exist, so that a program stopped by a signal can
 //! remove them first ([`remove_partial_files`]; the library installs no signal handler itself).
 
-use std::ffi::OsString;
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
-use std::os::unix::fs::{FileTypeExt, MetadataExt, OpenOptionsExt, PermissionsExt};
+use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use crate::error::{Error, Result};
+
+mod temporary;
+
+pub use temporary::{remove_partial_files, remove_stale_partial_files};
+use temporary::Temporary;
 
 /// The image formats, chosen by the output's extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -221,64 +224,4 @@ pub fn write(path: &Path, write: impl FnOnce(&mut BufWriter<&mut File>) -> Resul
 /// Writes `text` to `path`, atomically.
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
     write(path, |w| w.write_all(text.as_bytes()).map_err(|error| Error::Io { path: path.to_path_buf(), error }))
-}
-
-/// The temporary files that exist now, and whether new ones may still be made.
-struct Pending {
-    paths: Vec<PathBuf>,
-    closed: bool,
-}
-
-static PENDING: Mutex<Pending> = Mutex::new(Pending { paths: Vec::new(), closed: false });
-static COUNTER: AtomicU64 = AtomicU64::new(0);
-
-fn pending() -> std::sync::MutexGuard<'static, Pending> {
-    PENDING.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
-}
-
-/// Removes every temporary file this process is writing and lets no new one be made: for a
-/// signal handler's thread to call before the process ends. A write in progress then fails.
-pub fn remove_partial_files() {
-    let mut pending = pending();
-    for path in pending.paths.drain(..) {
-        let _ = std::fs::remove_file(path);
-    }
-    pending.closed = true;
-}
-
-/// A temporary file beside its target, removed unless it was renamed into place.
-struct Temporary {
-    path: PathBuf,
-    file: File,
-    persisted: bool,
-}
-
-impl Temporary {
-    /// Made while the registry is held, so that `remove_partial_files` either finds it or runs
-    /// before it exists (and then forbids it).
-    fn create(target: &Path) -> std::io::Result<Temporary> {
-        let mut name = OsString::from(".");
-        name.push(target.file_name().unwrap_or_default());
-        name.push(format!(".{}-{}.part", std::process::id(), COUNTER.fetch_add(1, Ordering::Relaxed)));
-        let path = folder_of(target).join(name);
-        let mut pending = pending();
-        if pending.closed {
-            return Err(std::io::Error::new(std::io::ErrorKind::Interrupted, "the program is stopping"));
-        }
-        let file = OpenOptions::new().write(true).create_new(true).mode(0o666).open(&path)?;
-        pending.paths.push(path.clone());
-        Ok(Temporary { path, file, persisted: false })
-    }
-}
-
-impl Drop for Temporary {
-    fn drop(&mut self) {
-        let mut pending = pending();
-        if let Some(i) = pending.paths.iter().position(|p| *p == self.path) {
-            pending.paths.swap_remove(i);
-            if !self.persisted {
-                let _ = std::fs::remove_file(&self.path);
-            }
-        }
-    }
 }
