@@ -62,7 +62,7 @@ fn main() -> Result<(), support::Error> {
         }
         let turn = DQuat::from_axis_angle(DVec3::Y, std::f64::consts::TAU * n as f64 / count as f64);
         scene.camera.eye = centre + turn * orbit;
-        drawable.update(slot, &scene)?;
+        drawable.update(slot, &scene, area.extent)?;
         unsafe {
             raw.reset_fences(&[fence])?;
             raw.reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())?;

@@ -56,7 +56,7 @@
 //! // Each frame, after waiting for the fence of the frame that last used `slot`:
 //! let slot = 0;
 //! scene.camera.eye.x += 0.1;
-//! drawable.update(slot, &scene)?;
+//! drawable.update(slot, &scene, area.extent)?; // the projection at the aspect of the area drawn into
 //! // SAFETY: `cmd` is recording inside subpass 0 of `render_pass`; `drawable` outlives it.
 //! unsafe { drawable.record(cmd, slot, area) };
 //! # Ok(()) }

@@ -5,6 +5,8 @@
 
 #[path = "embed/app.rs"]
 mod app;
+#[path = "embed/target.rs"]
+mod target;
 use crate::common;
 
 use std::path::{Path, PathBuf};
@@ -129,8 +131,8 @@ fn an_ash_program_records_two_frames_in_flight_into_dynamic_rendering() {
     let mut renderer = unsafe { Renderer::from_raw(app.raw().with_features(false, true), Default::default()) }.unwrap();
     let target = Target::dynamic(COLOUR).with_depth(DEPTH).with_frames_in_flight(2);
     let mut drawable = renderer.prepare_for(&scene, &target).unwrap();
-    drawable.update(1, &moved).unwrap();
     let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width: first.width(), height: first.height() } };
+    drawable.update(1, &moved, area.extent).unwrap();
     // SAFETY: recording, inside dynamic rendering of the target's formats; the drawable outlives the frames.
     let frames = app.draw_frames(&renderer, (first.width(), first.height()), 2, |cmd, frame| unsafe { drawable.record(cmd, frame, area) });
     for (frame, (expected, pixels)) in [&first, &second].into_iter().zip(&frames).enumerate() {

@@ -62,8 +62,10 @@ impl Drawable {
     pub(super) fn new(parts: Parts<'_>, scene: &Scene, meshes: Vec<Arc<Mesh>>, plan: Plan, target: Target) -> Result<Self> {
         let device = parts.device;
         let mut uniforms = Uniforms::new(device, parts.set_layout, scene.objects.len(), target.frames_in_flight)?;
+        // Until the first update, at the scene's own aspect ratio.
+        let aspect = scene.output.width as f64 / scene.output.height as f64;
         for frame in 0..target.frames_in_flight {
-            uniforms.write(frame, scene, &plan);
+            uniforms.write(frame, scene, &plan, aspect);
         }
         // Meshes go to device-local memory once, through staging buffers, in one submission;
         // objects drawing the same mesh the same way share its buffers.
@@ -191,20 +193,28 @@ impl Drawable {
     }
 
     /// Writes frame `frame`'s uniforms (modulo the frames in flight) from `scene` (validated
-    /// first, [`Scene::validate`]): the prepared scene with its camera, lights, materials or object transforms changed. A change the
-    /// prepared pipelines or meshes cannot follow (another mesh, a light culled or no longer
-    /// culled, a light's kind, a material's model) is refused with `Error::Changed`, and nothing
-    /// is written: prepare the scene again (`Options::uber` culls and specialises nothing).
+    /// first, [`Scene::validate`]), with the projection's aspect ratio that of `extent`, the
+    /// size of the area this frame is recorded into (the window's, say; the scene's `[output]`
+    /// width and height are not used): the prepared scene with its camera, lights, materials
+    /// or object transforms changed. A change the prepared pipelines or meshes cannot follow
+    /// (another mesh, a light culled or no longer culled, a light's kind, a material's model)
+    /// is refused with `Error::Changed`, an empty extent with `Error::InvalidArgument`, and
+    /// nothing is written: prepare the scene again (`Options::uber` culls and specialises
+    /// nothing). Until a frame's first update, its uniforms are the scene's at its own aspect.
     ///
     /// Synchronisation: the GPU must have finished every command buffer that read frame
     /// `frame`'s uniforms (wait for that frame's fence first); other frames' are untouched.
-    pub fn update(&mut self, frame: usize, scene: &Scene) -> Result<()> {
+    pub fn update(&mut self, frame: usize, scene: &Scene, extent: vk::Extent2D) -> Result<()> {
         self.device.check_not_lost()?;
+        if extent.width == 0 || extent.height == 0 {
+            let message = format!("an extent of {}x{} has no aspect ratio: give the area drawn into", extent.width, extent.height);
+            return Err(Error::InvalidArgument { message });
+        }
         // The meshes and textures drawn are those prepared (`replan` checks they are the
         // scene's), so their contents need no second look.
         scene.validate_with(crate::scene::rules::Contents::AsPrepared)?;
         let plan = self.replan(scene)?;
-        self.uniforms.write(frame % self.target.frames_in_flight, scene, &plan);
+        self.uniforms.write(frame % self.target.frames_in_flight, scene, &plan, extent.width as f64 / extent.height as f64);
         self.plan = plan;
         Ok(())
     }
@@ -219,11 +229,10 @@ impl Drawable {
             return changed(format!("object {i}'s mesh or texture is another one"));
         }
         let mut plan = Plan::new(scene, &self.meshes, self.device.framebuffer_sample_counts(), self.plan.uber);
-        plan.samples = self.plan.samples;
         if plan.depth && !self.plan.depth {
             return changed("its objects can now hide each other: a depth test is needed".into());
         }
-        plan.depth = self.plan.depth;
+        (plan.requested_samples, plan.samples, plan.depth, plan.target) = (self.plan.requested_samples, self.plan.samples, self.plan.depth, self.plan.target);
         for (i, (old, new)) in self.plan.objects.iter().zip(&plan.objects).enumerate() {
             let lights = |p: &super::ObjectPlan| p.slots.iter().map(|s| s.light).collect::<Vec<_>>();
             if lights(old) != lights(new) {
@@ -337,10 +346,10 @@ impl Uniforms {
         [(self.scenes.raw, set * self.scene_stride, SCENE_SIZE as u64), (self.objects.raw, set * self.object_stride, OBJECT_SIZE as u64)]
     }
 
-    /// Frame `frame`'s blocks of every object of `scene`, planned by `plan`.
-    fn write(&mut self, frame: usize, scene: &Scene, plan: &Plan) {
+    /// Frame `frame`'s blocks of every object of `scene`, planned by `plan`, projected at
+    /// `aspect` (width / height).
+    fn write(&mut self, frame: usize, scene: &Scene, plan: &Plan, aspect: f64) {
         let lights = lighting::SceneUniforms::from_scene(scene);
-        let aspect = scene.output.width as f64 / scene.output.height as f64;
         let view_projection = scene.camera.projection(aspect) * scene.camera.view();
         for (i, (object, object_plan)) in scene.objects.iter().zip(&plan.objects).enumerate() {
             let slots: Vec<usize> = object_plan.slots.iter().map(|s| s.light).collect();

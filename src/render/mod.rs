@@ -337,7 +337,7 @@ impl Renderer {
     /// sample count the device does not offer, formats that cannot be the attachments they are
     /// given as, no depth attachment for objects that can hide each other.
     pub fn prepare_for(&mut self, scene: &Scene, target: &Target) -> Result<Drawable> {
-        let (meshes, mut plan) = self.checked_plan(scene)?;
+        let (meshes, plan) = self.checked_plan(scene)?;
         let refuse = |what: String| Err(Error::Unsupported { device: self.device_description(), what });
         if target.pass == TargetPass::Dynamic && !self.device.has_dynamic_rendering() {
             return refuse("a dynamic-rendering target needs the dynamicRendering feature on".into());
@@ -358,9 +358,7 @@ impl Renderer {
         if plan.depth && target.depth_format.is_none() {
             return refuse("this scene's objects can hide each other: the target needs a depth attachment".into());
         }
-        plan.samples = target.samples;
-        plan.depth = target.depth_format.is_some();
-        self.drawable(scene, meshes, plan, *target)
+        self.drawable(scene, meshes, plan.for_target(target), *target)
     }
 
     /// Lets go of the pipelines cached for `target`'s render pass (before the caller destroys

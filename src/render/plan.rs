@@ -7,6 +7,7 @@ use ash::vk;
 use super::cull::{self, Culled};
 use super::gpu::LightingFrame;
 use crate::lighting::{self, LightType};
+use super::target::Target;
 use crate::mesh::Mesh;
 use crate::pixel::{ColorEncoding, PixelFormat};
 use crate::scene::{Interpolation, MeshSource, Model, Object, Scene, Term};
@@ -52,6 +53,11 @@ pub struct Plan {
     pub objects: Vec<ObjectPlan>,
     /// What loading the scene's models skipped or made up (`Scene::notes`).
     pub notes: Vec<String>,
+    /// The caller's target, for a plan of [`super::Renderer::prepare_for`]: then the samples,
+    /// the formats and the depth attachment are the target's, and `width` and `height` (the
+    /// scene's `[output]`) are not the size drawn at: that is the area given to
+    /// [`super::Drawable::update`] and [`super::Drawable::record`].
+    pub target: Option<Target>,
 }
 
 /// What one object is drawn with.
@@ -185,7 +191,13 @@ impl Plan {
             light_cull_threshold: scene.shading.light_cull_threshold,
             objects,
             notes: scene.notes.clone(),
+            target: None,
         }
+    }
+
+    /// This plan for the caller's `target`: its samples and its depth attachment.
+    pub(super) fn for_target(self, target: &Target) -> Plan {
+        Plan { requested_samples: target.samples, samples: target.samples, depth: target.depth_format.is_some(), target: Some(*target), ..self }
     }
 
     /// The MSAA sample count, as Vulkan's flag.

@@ -6,6 +6,7 @@ use std::fmt;
 
 use super::cull::Reason;
 use super::plan::{Plan, KIND_NO_SPECULAR, KIND_UNATTENUATED};
+use super::target::TargetPass;
 use crate::scene::{Interpolation, Model, Term};
 
 /// The names of a slot's light type (the low bits of its kind).
@@ -153,12 +154,28 @@ impl Plan {
 impl fmt::Display for Plan {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "plan:")?;
-        let depth = if self.depth { "depth D32_SFLOAT (reversed Z)" } else { "no depth" };
-        writeln!(f, "  target     {}x{} {:?}, {depth}", self.width, self.height, self.color_format())?;
-        if self.samples == self.requested_samples {
-            writeln!(f, "  samples    {}", self.samples)?;
+        if let Some(target) = &self.target {
+            let pass = match target.pass {
+                TargetPass::RenderPass { subpass, .. } => format!("render pass, subpass {subpass}"),
+                TargetPass::Dynamic => "dynamic rendering".to_string(),
+            };
+            let depth = target.depth_format.map_or("no depth".to_string(), |d| format!("depth {d:?} (reversed Z)"));
+            let frames = target.frames_in_flight;
+            writeln!(
+                f,
+                "  target     the caller's ({pass}): {:?}, {depth}, {frames} frame{} in flight, at the size of the area drawn into",
+                target.color_format,
+                if frames == 1 { "" } else { "s" }
+            )?;
+            writeln!(f, "  samples    {} (the target's)", self.samples)?;
         } else {
-            writeln!(f, "  samples    {} (asked for {}; the most this device offers up to that)", self.samples, self.requested_samples)?;
+            let depth = if self.depth { "depth D32_SFLOAT (reversed Z)" } else { "no depth" };
+            writeln!(f, "  target     {}x{} {:?}, {depth}", self.width, self.height, self.color_format())?;
+            if self.samples == self.requested_samples {
+                writeln!(f, "  samples    {}", self.samples)?;
+            } else {
+                writeln!(f, "  samples    {} (asked for {}; the most this device offers up to that)", self.samples, self.requested_samples)?;
+            }
         }
         let (vertex, geometry, fragment) = self.stages();
         let mut stages = [Some(vertex), geometry, Some(fragment)].into_iter().flatten().collect::<Vec<_>>().join(" + ");

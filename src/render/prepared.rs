@@ -87,7 +87,7 @@ impl Prepared {
         {
             return Err(crate::Error::Changed { what: "the output (size, format, colour encoding, samples or background) is another".into() });
         }
-        self.drawable.update(0, scene)?;
+        self.drawable.update(0, scene, vk::Extent2D { width: scene.output.width, height: scene.output.height })?;
         self.plan = self.drawable.plan().clone();
         Ok(())
     }
