@@ -2,8 +2,10 @@
 #version 450
 #include "lighting.glsl"
 
-layout(location = 0) in vec3 vColor;
-layout(location = 1) in vec3 vBackColor;
+// Centroid, as in phong_fragment.glsl: with MSAA the colours are never extrapolated past a
+// triangle's corners.
+layout(location = 0) centroid in vec3 vColor;
+layout(location = 1) centroid in vec3 vBackColor;
 
 layout(location = 0) out vec4 fColor;
 

@@ -4,10 +4,14 @@
 // phong.frag and phong_textured.frag are this.
 #include "lighting.glsl"
 
-layout(location = 0) in vec3 vPosition;
-layout(location = 1) in vec3 vNormal;
-layout(location = 2) in vec3 vColour;
+// Centroid: with MSAA, a triangle that covers some of a pixel's samples is shaded once, at a
+// point inside it; at the pixel centre, outside the triangle, the position and normal would be
+// extrapolated (past a light on the surface, say). With one sample it is the centre.
+layout(location = 0) centroid in vec3 vPosition;
+layout(location = 1) centroid in vec3 vNormal;
+layout(location = 2) centroid in vec3 vColour;
 #ifdef TEXTURED
+// Not centroid: the texture's level of detail comes from this coordinate's screen derivatives.
 layout(location = 3) in vec2 vTexCoord;
 layout(set = 1, binding = 0) uniform sampler2D uBaseColour;
 #endif

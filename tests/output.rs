@@ -25,7 +25,7 @@ rotation = [30.0, 40.0, 0.0]
 }
 
 #[test]
-fn msaa_blends_silhouettes_and_keeps_interiors_exact() {
+fn msaa_blends_silhouettes_and_changes_interiors_by_two_steps_at_most() {
     let mut frames = Vec::new();
     for samples in [1, 4] {
         let Some(r) = renderer() else { return };
@@ -36,17 +36,23 @@ fn msaa_blends_silhouettes_and_keeps_interiors_exact() {
         assert_agrees(&scene, &frame, 3, 2.0, 100);
         frames.push(frame);
     }
-    // MSAA changes edge pixels only: silhouettes and the cube's creases, none of them interior.
+    // MSAA blends edge pixels: silhouettes and the cube's creases. An interior pixel changes
+    // only where it straddles an edge between two triangles of one face, each shaded at its
+    // centroid (a point inside it) rather than at the pixel centre: by 2 steps at most here.
     let reference = vkshade::reference::Reference::new(&scene(&text("width = 120\nheight = 90"))).unwrap();
-    let mut changed = 0;
+    let (mut changed, mut interior_worst) = (0, 0);
     for y in 0..90 {
         for x in 0..120 {
-            if frames[0].pixel(x, y).unwrap() != frames[1].pixel(x, y).unwrap() {
+            let (a, b) = (frames[0].pixel(x, y).unwrap(), frames[1].pixel(x, y).unwrap());
+            if a != b {
                 changed += 1;
-                assert!(!reference.is_interior(x, y), "MSAA changed interior pixel ({x}, {y})");
+                if reference.is_interior(x, y) {
+                    interior_worst = interior_worst.max((0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap());
+                }
             }
         }
     }
+    assert!(interior_worst <= 2, "MSAA changed an interior pixel by {interior_worst} steps");
     assert!(changed > 100, "4x MSAA should blend the edges: {changed} pixels changed");
 }
 

@@ -2,7 +2,8 @@
 //! lighting meets) rendered in RGBA32F and in 8 bits and compared with the exact reference: no
 //! non-finite pixel, no speckle, no black hole, a mean error of at most 1/255 and at most 32
 //! pixels off by more than 8/255. The ill-posed ones (tests/stiff/ill-posed/) are measured and
-//! printed, and must stay finite.
+//! printed, and must stay finite. Every case again at each other sample count the device offers
+//! and with Gouraud and flat interpolation: no non-finite pixel, speckle or hole.
 
 use crate::common;
 
@@ -22,21 +23,18 @@ fn every_stiff_scene_keeps_the_bounds() {
     assert!(held >= 40, "only {held} stiff scenes");
     let Some(mut renderer) = common::renderer() else { return };
     let log = renderer.validation_log();
-    let mut outcomes = Vec::new();
-    for case in &cases {
-        let outcome = stiff::check(&mut renderer, &case.name, &case.scene).unwrap_or_else(|e| panic!("{}: {e}", case.name));
-        outcomes.push((outcome, case.ill_posed));
-    }
+    let outcomes = stiff::run(&mut renderer, &cases, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let offered = renderer.sample_counts().len();
     drop(renderer);
     common::assert_validation_clean(&log);
     let table = stiff::table(&outcomes);
     eprintln!("{table}");
-    let failed: Vec<&str> = outcomes.iter().filter(|(o, ill)| !ill && !o.passed()).map(|(o, _)| o.name.as_str()).collect();
-    assert!(failed.is_empty(), "stiff cases failed: {failed:?}\n{table}");
-    for (o, _) in outcomes.iter().filter(|(_, ill)| *ill) {
-        assert_eq!((o.nonfinite, o.speckles), (0, 0), "{}: ill-posed, but it must stay finite and free of speckles", o.name);
-    }
-    // The suite looks at what it claims to: every case shows something besides the background.
+    let failed: Vec<&str> = outcomes.iter().filter(|(o, held)| !o.holds(*held)).map(|(o, _)| o.name.as_str()).collect();
+    assert!(failed.is_empty(), "stiff rows failed: {failed:?}\n{table}");
+    // Every case at every sample count the device offers and with all three interpolations.
+    let variants = outcomes.iter().filter(|(_, held)| *held == stiff::Held::Stability).count();
+    assert_eq!(variants, cases.len() * (offered - 1 + 2), "{table}");
+    // The suite looks at what it claims to: every row shows something besides the background.
     for (o, _) in &outcomes {
         assert!(o.pixels > 0, "{}: nothing covered", o.name);
     }

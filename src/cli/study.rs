@@ -87,22 +87,22 @@ pub(crate) fn stiff(args: &StudyArgs) -> Result<(), Failure> {
         return Err(bad_input(anyhow::anyhow!("{}: no *.toml stiff scenes", dir.display())));
     }
     let mut renderer = renderer(&args.device, super::default_memory_budget())?;
-    let mut outcomes = Vec::new();
-    for case in &cases {
-        let outcome = stiff::check(&mut renderer, &case.name, &case.scene).with_context(|| format!("case {}", case.name)).map_err(runtime)?;
-        outcomes.push((outcome, case.ill_posed));
-    }
+    let mut current = String::new();
+    let outcomes = stiff::run(&mut renderer, &cases, &mut |name| current = name.to_string())
+        .map_err(|e| runtime(anyhow::anyhow!("case {current}: {e}")))?;
     super::save_pipeline_cache(&renderer);
     out!("{}", stiff::table(&outcomes));
-    let failed = outcomes.iter().filter(|(o, ill_posed)| !ill_posed && !o.passed()).count();
+    let failed = outcomes.iter().filter(|(o, held)| !o.holds(*held)).count();
+    let variants = outcomes.iter().filter(|(_, held)| *held == stiff::Held::Stability).count();
     outln!(
-        "{} cases, {failed} failed (bounds: mean <= {} steps, at most {} pixels over 8 steps, no non-finite pixel, speckle or hole)",
-        outcomes.len(),
+        "{} cases and {variants} variants (other sample counts and interpolations), {failed} failed (bounds: mean <= {} steps, \
+         at most {} pixels over 8 steps, no non-finite pixel, speckle or hole; variants: no non-finite pixel, speckle or hole)",
+        cases.len(),
         stiff::MEAN_LIMIT,
         stiff::OVER8_LIMIT
     );
     if failed > 0 {
-        return Err(runtime(anyhow::anyhow!("{failed} stiff case(s) failed")));
+        return Err(runtime(anyhow::anyhow!("{failed} stiff row(s) failed")));
     }
     Ok(())
 }

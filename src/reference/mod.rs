@@ -175,7 +175,7 @@ impl Reference {
                     texture: object
                         .texture
                         .clone()
-                        .filter(|_| !mesh.uvs.is_empty() && scene.shading.interpolation == Interpolation::Phong)
+                        .filter(|_| !mesh.uvs.is_empty())
                         .map(|t| (t, mesh.uvs.iter().map(|uv| DVec2::new(uv[0] as f64, uv[1] as f64)).collect())),
                     indices,
                     mirrored,
@@ -194,6 +194,12 @@ impl Reference {
             height: scene.output.height,
             format: scene.output.format,
         })
+    }
+
+    /// Shades the same triangles with `interpolation` from now on, instead of the scene's (a
+    /// texture is drawn with Phong interpolation only, as on the GPU).
+    pub fn set_interpolation(&mut self, interpolation: Interpolation) {
+        self.interpolation = interpolation;
     }
 
     /// The whole image of the scene, one ray through each

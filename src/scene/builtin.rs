@@ -72,7 +72,11 @@ impl Mesh {
 
     /// A (columns + 1) x (rows + 1) vertex grid over u, v in [0, 1], with two triangles per cell,
     /// each wound so that its geometric normal agrees with its vertex normals. Cells that collapse
-    /// to a point on one side (a sphere's poles) give one triangle, not a degenerate pair.
+    /// to a point on one side (a sphere's poles) give one triangle, not a degenerate pair. Both
+    /// triangles of a cell start at the same corner: the cells of the sphere, the torus and the
+    /// plane are planar (isosceles trapezoids), each one polygon, so flat shading (evaluated at a
+    /// triangle's first vertex) gives a cell one colour, as the cube's faces get, and never the
+    /// colour of a far corner to a sliver beside its neighbour (a sphere scaled [1e-4, 1, 1e4]).
     fn grid(columns: u32, rows: u32, closed: bool, f: impl Fn(f64, f64) -> (DVec3, DVec3)) -> Mesh {
         let columns = columns.max(1);
         let rows = rows.max(1);
@@ -88,7 +92,7 @@ impl Mesh {
             for column in 0..columns {
                 let (a, b) = (at(column, row), at(column + 1, row));
                 let (c, d) = (at(column, row + 1), at(column + 1, row + 1));
-                mesh.push_oriented_triangle([a, c, b]);
+                mesh.push_oriented_triangle([b, a, c]);
                 mesh.push_oriented_triangle([b, c, d]);
             }
         }

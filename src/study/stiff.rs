@@ -1,15 +1,18 @@
 //! The stability suite: stiff and extreme scenes rendered in RGBA32F and in 8 bits, each compared
 //! with the exact reference. A case passes when its float frame has no non-finite pixel, no
 //! speckle and no black hole, and its 8-bit frame is off by at most 1 step (1/255) on average
-//! with at most 32 pixels off by more than 8 steps.
+//! with at most 32 pixels off by more than 8 steps. Each case is rendered again at every other
+//! sample count the device offers and with every other interpolation ([`variants`]): those are
+//! held to the stability criteria only (MSAA and Gouraud or flat shading are not the exact
+//! picture, but must never be garbage).
 
 use std::fmt::Write as _;
 
 use crate::error::Result;
-use crate::reference::{Exact, ExactImage};
+use crate::reference::{Exact, ExactImage, Reference};
 use crate::frame::Frame;
 use crate::render::Renderer;
-use crate::scene::{PixelFormat, Scene};
+use crate::scene::{Interpolation, PixelFormat, Scene};
 
 /// The bounds a case must keep: the largest mean error, in 8-bit steps.
 pub const MEAN_LIMIT: f64 = 1.0;
@@ -57,28 +60,152 @@ impl Outcome {
     }
 }
 
+/// What a row of the suite is held to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Held {
+    /// Every bound: stability and accuracy.
+    Bounds,
+    /// Ill-posed by nature: measured and shown, held to nothing but staying finite.
+    IllPosed,
+    /// A variant of a case (another sample count or interpolation): the stability criteria
+    /// (no non-finite pixel, speckle or hole), not the accuracy bounds.
+    Stability,
+}
+
+impl Outcome {
+    /// Whether the row keeps what it is held to.
+    pub fn holds(&self, held: Held) -> bool {
+        match held {
+            Held::Bounds => self.passed(),
+            Held::IllPosed => self.nonfinite == 0 && self.speckles == 0,
+            Held::Stability => self.nonfinite == 0 && self.speckles == 0 && self.holes == 0,
+        }
+    }
+}
+
 /// Renders `scene` in both formats and measures it against the exact reference.
 pub fn check(renderer: &mut Renderer, name: &str, scene: &Scene) -> Result<Outcome> {
+    let exact = Exact::new(scene)?.image(renderer.sample_positions(scene.output.samples)?);
+    check_against(renderer, name, scene, &exact, true)
+}
+
+/// `scene` rendered in float (and in 8 bits where `bytes`: else the 8-bit figures are the
+/// float frame's) and measured against `exact`.
+fn check_against(renderer: &mut Renderer, name: &str, scene: &Scene, exact: &dyn Expected, bytes: bool) -> Result<Outcome> {
     let with = |format| {
         let mut s = scene.clone();
         s.output.format = format;
         s
     };
     let float = renderer.render(&with(PixelFormat::Rgba32F))?;
-    let bytes = renderer.render(&with(PixelFormat::Rgba8))?;
-    let exact = Exact::new(scene)?.image(renderer.sample_positions(scene.output.samples)?);
-    let (mean_f32, max_f32, _) = errors(&float, &exact);
-    let (mean, max, over8) = errors(&bytes, &exact);
-    let (speckles, holes) = speckles_and_holes(&float, &exact);
+    let (mean_f32, max_f32, over8_f32) = errors(&float, exact);
+    let (mean, max, over8) = if bytes { errors(&renderer.render(&with(PixelFormat::Rgba8))?, exact) } else { (mean_f32, max_f32, over8_f32) };
+    let (speckles, holes) = speckles_and_holes(&float, exact);
     let pixels = (0..scene.output.height)
         .flat_map(|y| (0..scene.output.width).map(move |x| (x, y)))
-        .filter(|&(x, y)| covered(&float, &exact, x, y))
+        .filter(|&(x, y)| covered(&float, exact, x, y))
         .count();
     Ok(Outcome { name: name.to_string(), pixels, nonfinite: float.non_finite(), speckles, holes, mean, max, over8, mean_f32, max_f32 })
 }
 
-fn covered(frame: &Frame, exact: &ExactImage, x: u32, y: u32) -> bool {
-    exact.pixel(x, y).coverage > 0.0 || frame.value_at(x, y)[3] > 0.0 || !frame.value_at(x, y)[3].is_finite()
+/// The variants of `scene` the suite also renders: at each of `sample_counts` other than its
+/// own, and with each interpolation other than its own. Each is named by what changed.
+pub fn variants(scene: &Scene, sample_counts: &[u32]) -> Vec<(String, Scene)> {
+    let mut out = Vec::new();
+    for &samples in sample_counts.iter().filter(|&&n| n != scene.output.samples) {
+        let mut s = scene.clone();
+        s.output.samples = samples;
+        out.push((format!("{samples} samples"), s));
+    }
+    for (interpolation, name) in INTERPOLATIONS {
+        if interpolation != scene.shading.interpolation {
+            let mut s = scene.clone();
+            s.shading.interpolation = interpolation;
+            out.push((name.to_string(), s));
+        }
+    }
+    out
+}
+
+const INTERPOLATIONS: [(Interpolation, &str); 3] = [(Interpolation::Phong, "phong"), (Interpolation::Gouraud, "gouraud"), (Interpolation::Flat, "flat")];
+
+/// Every case, and each of its [`variants`] at the sample counts `renderer` offers: a row per
+/// rendering, with what it is held to. A variant at another sample count is measured against
+/// the exact image; one with another interpolation against the f64 twin of the same triangles
+/// so interpolated (flat shading of a sliver shows the colour of its far corner: that is flat
+/// shading, not an error, and the twin shows it too), both at one sample per pixel (the
+/// stability criteria look at smoothness and coverage, which MSAA's edges leave alone).
+/// `progress` is told each row's name before it renders. A variant the device cannot draw
+/// (flat shading without `geometryShader`) is left out.
+pub fn run(renderer: &mut Renderer, cases: &[Case], progress: &mut dyn FnMut(&str)) -> Result<Vec<(Outcome, Held)>> {
+    let sample_counts = renderer.sample_counts();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut rows = Vec::new();
+    for case in cases {
+        progress(&case.name);
+        let exact = Exact::new(&case.scene)?.image(renderer.sample_positions(case.scene.output.samples)?);
+        let held = if case.ill_posed { Held::IllPosed } else { Held::Bounds };
+        rows.push((check_against(renderer, &case.name, &case.scene, &exact, true)?, held));
+        let mut float = case.scene.clone();
+        (float.output.format, float.output.samples) = (PixelFormat::Rgba32F, 1);
+        let mut twin = None;
+        for (what, scene) in variants(&case.scene, &sample_counts) {
+            let name = format!("{} @ {what}", case.name);
+            progress(&name);
+            let outcome = if scene.shading.interpolation == case.scene.shading.interpolation {
+                check_against(renderer, &name, &scene, &exact, false)
+            } else {
+                if twin.is_none() {
+                    twin = Some(Reference::new(&float)?);
+                }
+                let triangles = twin.as_mut().expect("made above");
+                triangles.set_interpolation(scene.shading.interpolation);
+                check_against(renderer, &name, &scene, &Twin(triangles.image(threads)), false)
+            };
+            match outcome {
+                Err(crate::Error::Unsupported { .. }) => continue,
+                outcome => rows.push((outcome?, Held::Stability)),
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// What a frame is measured against: per pixel, the value it should store, in steps, and how
+/// much of the pixel a surface covers.
+trait Expected {
+    fn value(&self, float: bool, x: u32, y: u32) -> [f64; 3];
+    fn coverage(&self, x: u32, y: u32) -> f64;
+}
+
+impl Expected for ExactImage {
+    fn value(&self, float: bool, x: u32, y: u32) -> [f64; 3] {
+        let linear = self.pixel(x, y).linear;
+        (if float { linear } else { self.color.encode(linear) } * 255.0).to_array()
+    }
+
+    fn coverage(&self, x: u32, y: u32) -> f64 {
+        self.pixel(x, y).coverage
+    }
+}
+
+/// The f64 twin's float image: the same triangles, interpolated as the frame's, at the pixel
+/// centres. Only float frames are measured against it.
+struct Twin(Frame);
+
+impl Expected for Twin {
+    fn value(&self, _: bool, x: u32, y: u32) -> [f64; 3] {
+        let v = self.0.value_at(x, y);
+        [0, 1, 2].map(|c| v[c] as f64 * 255.0)
+    }
+
+    fn coverage(&self, x: u32, y: u32) -> f64 {
+        self.0.value_at(x, y)[3] as f64
+    }
+}
+
+fn covered(frame: &Frame, exact: &dyn Expected, x: u32, y: u32) -> bool {
+    exact.coverage(x, y) > 0.0 || frame.value_at(x, y)[3] > 0.0 || !frame.value_at(x, y)[3].is_finite()
 }
 
 /// The frame's value at (x, y) in steps, as the exact image's is compared with it.
@@ -87,15 +214,13 @@ fn steps(frame: &Frame, x: u32, y: u32) -> [f64; 3] {
     [0, 1, 2].map(|c| v[c] as f64 * 255.0)
 }
 
-fn want(frame: &Frame, exact: &ExactImage, x: u32, y: u32) -> [f64; 3] {
-    let linear = exact.pixel(x, y).linear;
-    let w = if frame.is_float() { linear } else { exact.color.encode(linear) };
-    (w * 255.0).to_array()
+fn want(frame: &Frame, exact: &dyn Expected, x: u32, y: u32) -> [f64; 3] {
+    exact.value(frame.is_float(), x, y)
 }
 
 /// Mean and largest per-pixel error (largest channel; non-finite counts as 255) and the count of
 /// pixels over 8 steps, over the covered pixels.
-fn errors(frame: &Frame, exact: &ExactImage) -> (f64, f64, usize) {
+fn errors(frame: &Frame, exact: &dyn Expected) -> (f64, f64, usize) {
     let (mut sum, mut max, mut over8, mut n) = (0.0, 0.0f64, 0, 0);
     for y in 0..frame.height {
         for x in 0..frame.width {
@@ -117,14 +242,14 @@ fn largest_difference(a: [f64; 3], b: [f64; 3]) -> f64 {
     (0..3).map(|c| (a[c] - b[c]).abs()).fold(0.0, f64::max)
 }
 
-fn speckles_and_holes(frame: &Frame, exact: &ExactImage) -> (usize, usize) {
+fn speckles_and_holes(frame: &Frame, exact: &dyn Expected) -> (usize, usize) {
     let (w, h) = (frame.width as i64, frame.height as i64);
     let (mut speckles, mut holes) = (0, 0);
     for y in 0..h {
         for x in 0..w {
             let (px, py) = (x as u32, y as u32);
             let (got, wanted) = (steps(frame, px, py), want(frame, exact, px, py));
-            let full = frame.value_at(px, py)[3] >= 1.0 && exact.pixel(px, py).coverage >= 1.0;
+            let full = frame.value_at(px, py)[3] >= 1.0 && exact.coverage(px, py) >= 1.0;
             if full && got.iter().all(|&c| c < 1.0) && wanted.iter().any(|&c| c >= HOLE) {
                 holes += 1;
             }
@@ -148,16 +273,24 @@ fn speckles_and_holes(frame: &Frame, exact: &ExactImage) -> (usize, usize) {
     (speckles, holes)
 }
 
-/// The suite's table, one line per case, with PASS or FAIL (or `ill-posed`, measured only).
-pub fn table(outcomes: &[(Outcome, bool)]) -> String {
+/// The suite's table, one line per row, with PASS or FAIL (`ill-posed`: measured only; a
+/// variant's `stable` or `UNSTABLE`, its error columns the float frame's).
+pub fn table(outcomes: &[(Outcome, Held)]) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
         "{:<40} {:>7} {:>9} {:>8} {:>5} {:>8} {:>8} {:>6} {:>9} {:>9}  result",
         "case", "pixels", "nonfinite", "speckles", "holes", "mean", "max", ">8", "mean f32", "max f32"
     );
-    for (o, ill_posed) in outcomes {
-        let result = if *ill_posed { "ill-posed (measured)" } else if o.passed() { "PASS" } else { "FAIL" };
+    for (o, held) in outcomes {
+        let result = match (held, o.holds(*held)) {
+            (Held::IllPosed, true) => "ill-posed (measured)",
+            (Held::IllPosed, false) => "ill-posed: NOT FINITE",
+            (Held::Stability, true) => "stable",
+            (Held::Stability, false) => "UNSTABLE",
+            (Held::Bounds, true) => "PASS",
+            (Held::Bounds, false) => "FAIL",
+        };
         let _ = writeln!(
             out,
             "{:<40} {:>7} {:>9} {:>8} {:>5} {:>8.3} {:>8.2} {:>6} {:>9.4} {:>9.3}  {result}",
