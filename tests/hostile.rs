@@ -12,25 +12,10 @@ use std::time::{Duration, Instant};
 
 use common::{stderr, vkshade};
 
-const SCENE: &str = r#"format = 1
-[output]
-width = 48
-height = 32
-[camera]
-eye = [0.0, 0.5, 3.2]
-target = [0.0, 0.0, 0.0]
-[[lights]]
-type = "point"
-position = [3.0, 3.0, 3.0]
-[[objects]]
-mesh = "sphere"
-material = "brass"
-"#;
+use common::SPHERE_SCENE as SCENE;
 
 fn setup() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("scene.toml"), SCENE).unwrap();
-    dir
+    common::folder_with_scene()
 }
 
 /// vkshade `args` in `dir` with its standard output's reader gone after `keep` lines.
@@ -54,7 +39,7 @@ fn a_closed_standard_output_costs_no_file_asked_for() {
     let dir = setup();
     let out = with_reader_gone_after(dir.path(), &["render", "scene.toml", "--plan", "-o", "out.png"], 0);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    assert_eq!(image::image_dimensions(dir.path().join("out.png")).unwrap(), (48, 32));
+    assert_eq!(image::image_dimensions(dir.path().join("out.png")).unwrap(), (64, 48));
     let out = with_reader_gone_after(dir.path(), &["sheet", "toon", "gooch", "-o", "sheets"], 0);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     for name in ["toon", "gooch"] {

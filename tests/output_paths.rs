@@ -12,27 +12,11 @@ use std::time::{Duration, Instant};
 
 use common::{stderr, vkshade};
 
-const SCENE: &str = r#"format = 1
-[output]
-width = 64
-height = 48
-[camera]
-eye = [0.0, 0.5, 3.2]
-target = [0.0, 0.0, 0.0]
-[[lights]]
-type = "point"
-position = [3.0, 3.0, 3.0]
-[[objects]]
-mesh = "sphere"
-material = "brass"
-"#;
+use common::SPHERE_SCENE as SCENE;
 
 fn setup() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("scene.toml"), SCENE).unwrap();
-    dir
+    common::folder_with_scene()
 }
-
 
 /// No file of `dir` is a temporary one.
 fn assert_no_partial_files(dir: &Path) {

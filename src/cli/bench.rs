@@ -46,21 +46,6 @@ fn text_stats(s: Option<Stats>) -> String {
     }
 }
 
-/// A JSON string (the scene's path and the device's name are the only free text).
-fn json_string(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
 /// The process's peak resident memory (Linux: VmHWM), in MB.
 fn peak_rss_mb() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -90,8 +75,8 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
             "{{\"scene\": {}, \"device\": {}, \"width\": {}, \"height\": {}, \"samples\": {}, \"frames\": {}, \"warmup\": {}, \
              \"gpu_ms\": {}, \"frame_ms\": {}, \"encode_ms\": {}, \"pipeline_ms\": {:.3}, \"prepare_ms\": {:.3}, \
              \"load_ms\": {:.3}, \"triangles\": {}, \"gpu_timestamps\": {}, \"variant\": \"{variant}\", \"peak_rss_mb\": {}}}",
-            json_string(&scene_name),
-            json_string(&renderer.device_description()),
+            super::json_string(&scene_name),
+            super::json_string(&renderer.device_description()),
             plan.width,
             plan.height,
             plan.samples,

@@ -95,11 +95,11 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
 fn json_line(w: &Written) -> String {
     let gpu = w.gpu.map_or("null".into(), |g| format!("{:.3}", ms(g)));
     format!(
-        "{{\"frame\": {}, \"scene\": \"{}\", \"path\": \"{}\", \"width\": {}, \"height\": {}, \"skipped\": false, \"gpu_ms\": {gpu}, \
+        "{{\"frame\": {}, \"scene\": {}, \"path\": {}, \"width\": {}, \"height\": {}, \"skipped\": false, \"gpu_ms\": {gpu}, \
          \"render_ms\": {:.3}, \"encode_ms\": {:.3}, \"done\": {}, \"total\": {}}}",
         w.frame,
-        escape(&w.name),
-        escape(&w.path.display().to_string()),
+        super::json_string(&w.name),
+        super::json_string(&w.path.display().to_string()),
         w.width,
         w.height,
         ms(w.render),
@@ -112,29 +112,16 @@ fn json_line(w: &Written) -> String {
 /// The line of a frame left out because its file is already whole (`--skip-existing`).
 fn skipped_line(r: &Request, done: usize, total: usize) -> String {
     format!(
-        "{{\"frame\": {}, \"scene\": \"{}\", \"path\": \"{}\", \"width\": {}, \"height\": {}, \"skipped\": true, \"gpu_ms\": null, \
+        "{{\"frame\": {}, \"scene\": {}, \"path\": {}, \"width\": {}, \"height\": {}, \"skipped\": true, \"gpu_ms\": null, \
          \"render_ms\": null, \"encode_ms\": null, \"done\": {done}, \"total\": {total}}}",
         r.frame,
-        escape(&r.name),
-        escape(&r.path.display().to_string()),
+        super::json_string(&r.name),
+        super::json_string(&r.path.display().to_string()),
         r.scene.output.width,
         r.scene.output.height,
     )
 }
 
-/// A JSON string's content: backslashes, quotes and control characters escaped.
-fn escape(text: &str) -> String {
-    let mut escaped = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '"' => escaped.push_str("\\\""),
-            '\\' => escaped.push_str("\\\\"),
-            c if (c as u32) < 0x20 => escaped.push_str(&format!("\\u{:04x}", c as u32)),
-            c => escaped.push(c),
-        }
-    }
-    escaped
-}
 
 /// Where a capture stands, for the line a signal that ends it prints.
 struct Standing {

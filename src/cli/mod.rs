@@ -238,3 +238,18 @@ pub(crate) fn save_pipeline_cache(renderer: &Renderer) {
     }
 }
 
+/// A JSON string, quoted, with backslashes, quotes and control characters escaped (for the
+/// `--json` lines of bench and capture).
+pub(crate) fn json_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}

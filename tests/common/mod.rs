@@ -189,3 +189,26 @@ pub fn check_against_twin(scene: &Scene, frame: &Frame, step: u32) -> Agreement 
         assert_agrees(scene, frame, step, 2.0, 100)
     }
 }
+
+/// A small scene (64 x 48, a brass sphere under a point light) for the command line's tests.
+pub const SPHERE_SCENE: &str = r#"format = 1
+[output]
+width = 64
+height = 48
+[camera]
+eye = [0.0, 0.5, 3.2]
+target = [0.0, 0.0, 0.0]
+[[lights]]
+type = "point"
+position = [3.0, 3.0, 3.0]
+[[objects]]
+mesh = "sphere"
+material = "brass"
+"#;
+
+/// A temporary folder holding [`SPHERE_SCENE`] as `scene.toml`.
+pub fn folder_with_scene() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), SPHERE_SCENE).unwrap();
+    dir
+}
