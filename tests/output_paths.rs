@@ -139,27 +139,32 @@ fn unknown_formats_and_missing_folders_are_refused_before_rendering() {
 
 #[test]
 fn a_signal_while_the_file_is_written_leaves_neither_it_nor_a_temporary_file() {
-    let dir = setup();
-    // Big enough that encoding into the temporary file takes a while.
-    let mut child = common::command()
-        .args(["render", "scene.toml", "--width", "8192", "--height", "8192", "-o", "big.png"])
-        .current_dir(dir.path())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    let partial = |dir: &Path| std::fs::read_dir(dir).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".part"));
-    while !partial(dir.path()) {
-        assert!(start.elapsed() < Duration::from_secs(60), "no temporary file appeared");
-        assert!(child.try_wait().unwrap().is_none(), "vkshade ended before its temporary file was seen");
-        std::thread::sleep(Duration::from_millis(2));
+    use std::os::unix::process::ExitStatusExt;
+    for (signal, number, name) in [("-TERM", 15, "SIGTERM"), ("-INT", 2, "SIGINT")] {
+        let dir = setup();
+        // Big enough that encoding into the temporary file takes a while.
+        let mut child = common::command()
+            .args(["render", "scene.toml", "--width", "8192", "--height", "8192", "-o", "big.png"])
+            .current_dir(dir.path())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let start = Instant::now();
+        let partial = |dir: &Path| std::fs::read_dir(dir).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".part"));
+        while !partial(dir.path()) {
+            assert!(start.elapsed() < Duration::from_secs(60), "no temporary file appeared");
+            assert!(child.try_wait().unwrap().is_none(), "vkshade ended before its temporary file was seen");
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        assert!(std::process::Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap().success());
+        let out = child.wait_with_output().unwrap();
+        // Ended by the signal (the shell's 128 + its number), never exit 0 with the file gone.
+        assert_eq!(out.status.signal(), Some(number), "{:?}: {}", out.status, stderr(&out));
+        assert!(stderr(&out).contains(&format!("vkshade: stopped by {name}: no partial file is left")), "{}", stderr(&out));
+        assert_no_partial_files(dir.path());
+        assert!(!dir.path().join("big.png").exists());
     }
-    assert!(std::process::Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap().success());
-    let status = child.wait().unwrap();
-    assert!(!status.success());
-    assert_no_partial_files(dir.path());
-    assert!(!dir.path().join("big.png").exists());
 }
 
 #[test]
