@@ -65,6 +65,12 @@ fn skip_existing_renders_exactly_the_missing_and_broken_frames() {
     let out = vkshade(dir.path(), &[&["render", &scene(), "--skip-existing"][..], &SEQUENCE].concat());
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "nothing to render: all 12 frames are there already, whole (--skip-existing)");
+    // One frame to one file: the same.
+    let one = ["render", &scene(), "-o", "one.png", "--width", "48", "--height", "32", "--skip-existing"];
+    let first = vkshade(dir.path(), &one);
+    assert!(String::from_utf8_lossy(&first.stdout).starts_with("1 frame (one.png) on "), "{}", String::from_utf8_lossy(&first.stdout));
+    let again = vkshade(dir.path(), &one);
+    assert_eq!(String::from_utf8_lossy(&again.stdout).trim(), "nothing to render: the frame is there already, whole (--skip-existing)");
 }
 
 #[test]
@@ -145,8 +151,9 @@ fn sigterm_and_sigint_end_a_capture_saying_where_it_stands() {
         let prefix = format!("vkshade: stopped by {name}: the last frame written was ");
         assert!(lines[0].starts_with(&prefix), "{}", lines[0]);
         let missing: usize = lines[0].split("; ").nth(1).and_then(|r| r.split(' ').next()).and_then(|n| n.parse().ok()).expect(lines[0]);
-        // A frame may be renamed into place while the signal is said: at most one more is there.
-        assert!(missing == 2000 - written || missing == 2000 - written + 1, "{missing} missing, {written} written: {}", lines[0]);
+        assert_eq!(missing, 2000 - written, "{}", lines[0]);
+        let last = format!("the last frame written was {} (long/f_{:04}.png)", written - 1, written - 1);
+        assert!(lines[0].contains(&last), "{last:?} in {}", lines[0]);
         assert!(lines[0].ends_with(" of the 2000 frames are missing (rerun with --skip-existing to render only those)"), "{}", lines[0]);
     }
 }

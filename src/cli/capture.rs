@@ -11,9 +11,11 @@ use vkshade::capture::{self, Pattern, Request, Shard, Written};
 use super::args::RenderArgs;
 use super::{bad_input, load, renderer, runtime, Failure};
 
-/// Whether `args` asks for more than one frame to one file.
+/// Whether `args` asks for a capture: more than one frame, a folder, a shard, or
+/// `--skip-existing` of a frame to a file.
 pub(crate) fn is_capture(args: &RenderArgs) -> bool {
-    args.scenes.len() > 1 || args.frames > 1 || is_folder(&args.output) || args.shard.is_some() || args.skip_existing
+    let stdout = || vkshade::output::Destination::resolve(&args.output, &[]).is_ok_and(|d| d.is_stdout());
+    args.scenes.len() > 1 || args.frames > 1 || is_folder(&args.output) || args.shard.is_some() || (args.skip_existing && !stdout())
 }
 
 /// `-o DIR/`, or an existing folder.
@@ -123,32 +125,40 @@ fn skipped_line(r: &Request, done: usize, total: usize) -> String {
 }
 
 
-/// Where a capture stands, for the line a signal that ends it prints.
+/// What a capture renders, for the line a signal that ends it prints: read from the files
+/// themselves then, since a frame is renamed into place on an encode worker before the
+/// rendering thread hears of it.
 struct Standing {
-    /// The frame written last, and its file.
-    last: Option<(u32, PathBuf)>,
-    /// Files there: written, or whole already.
-    done: usize,
-    /// The capture's frames (this shard's).
+    /// The frames to render, and their files.
+    frames: Vec<(u32, PathBuf)>,
+    /// The capture's frames (this shard's), those skipped as whole included.
     total: usize,
+    /// When rendering began: a file changed since was written by this run.
+    start: std::time::SystemTime,
 }
 
 static STANDING: std::sync::Mutex<Option<Standing>> = std::sync::Mutex::new(None);
 
-fn standing() -> std::sync::MutexGuard<'static, Option<Standing>> {
-    STANDING.lock().unwrap_or_else(|p| p.into_inner())
-}
-
-/// What a capture that a signal ends says: the last frame written and how many are missing;
-/// None when no capture runs.
+/// What a capture that a signal ends says: the last frame it wrote and how many frames have no
+/// file; None when no capture runs.
 pub(crate) fn interrupted() -> Option<String> {
-    let standing = standing();
+    let standing = STANDING.lock().unwrap_or_else(|p| p.into_inner());
     let s = standing.as_ref()?;
-    let last = match &s.last {
-        Some((frame, path)) => format!("the last frame written was {frame} ({})", path.display()),
+    let modified = |path: &Path| std::fs::metadata(path).and_then(|m| m.modified()).ok();
+    let mut missing = 0;
+    let mut last: Option<(std::time::SystemTime, u32, &Path)> = None;
+    for (frame, path) in &s.frames {
+        match modified(path) {
+            None => missing += 1,
+            Some(time) if time >= s.start && last.is_none_or(|(t, ..)| time > t) => last = Some((time, *frame, path)),
+            Some(_) => {}
+        }
+    }
+    let last = match last {
+        Some((_, frame, path)) => format!("the last frame written was {frame} ({})", path.display()),
         None => "no frame was written".into(),
     };
-    Some(format!("{last}; {} of the {} frames are missing (rerun with --skip-existing to render only those)", s.total - s.done, s.total))
+    Some(format!("{last}; {missing} of the {} frames are missing (rerun with --skip-existing to render only those)", s.total))
 }
 
 pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
@@ -174,11 +184,13 @@ pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
     }
     if requests.is_empty() {
         if !args.json {
-            outln!("nothing to render: all {total} frames are there already, whole (--skip-existing)");
+            let all = if total == 1 { "the frame is".to_string() } else { format!("all {total} frames are") };
+            outln!("nothing to render: {all} there already, whole (--skip-existing)");
         }
         return Ok(());
     }
-    *standing() = Some(Standing { last: None, done: skipped.len(), total });
+    let frames = requests.iter().map(|r| (r.frame, r.path.clone())).collect();
+    *STANDING.lock().unwrap_or_else(|p| p.into_inner()) = Some(Standing { frames, total, start: std::time::SystemTime::now() });
     let mut renderer = renderer(&args.device, args.overrides.budget())?;
     let bar = (!args.json && std::io::stderr().is_terminal()).then(|| {
         indicatif::ProgressBar::new(total as u64).with_position(skipped.len() as u64).with_style(
@@ -191,9 +203,6 @@ pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
     // The frames are the output: a standard output that fails stops the lines, not the frames.
     let result = capture::run(&mut renderer, &requests, workers, &mut |w| {
         let w = Written { done: w.done + skipped.len(), total, ..w.clone() };
-        if let Some(s) = standing().as_mut() {
-            *s = Standing { last: Some((w.frame, w.path.clone())), done: w.done, total };
-        }
         if args.json {
             outln!("{}", json_line(&w));
         }
@@ -209,14 +218,16 @@ pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
     result.map_err(runtime)?;
     if !args.json {
         let seconds = start.elapsed().as_secs_f64();
-        let first = requests.first().map(|r| format!(" ({} ...)", r.path.display())).unwrap_or_default();
+        let frames = match requests.as_slice() {
+            [one] => format!("1 frame ({})", one.path.display()),
+            all => format!("{} frames ({} ...)", all.len(), all[0].path.display()),
+        };
         let skipped = match skipped.len() {
             0 => String::new(),
             n => format!("; {n} skipped, already whole"),
         };
         outln!(
-            "{} frames{first} on {} in {seconds:.2} s: {:.1} frames/s{skipped}",
-            requests.len(),
+            "{frames} on {} in {seconds:.2} s: {:.1} frames/s{skipped}",
             renderer.device_description(),
             requests.len() as f64 / seconds.max(1e-9)
         );
