@@ -56,9 +56,6 @@ enum Command {
     Compare(CompareArgs),
 }
 
-/// The signal that is ending the run, once one has arrived (0 until then).
-static STOPPING: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(0);
-
 /// On SIGINT, SIGTERM or SIGHUP: remove the temporary files being written, say what the run
 /// leaves (a capture: its last frame written and how many are missing), then end as the signal
 /// would have (the shell's status 128 + the signal's number). SIGXFSZ (a file size limit) is
@@ -69,7 +66,7 @@ fn handle_signals() {
     let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP, SIGXFSZ]) else { return };
     std::thread::spawn(move || {
         for signal in signals.forever() {
-            if signal == SIGXFSZ || STOPPING.swap(signal, std::sync::atomic::Ordering::SeqCst) != 0 {
+            if signal == SIGXFSZ || cli::STOPPING.swap(signal, std::sync::atomic::Ordering::SeqCst) != 0 {
                 continue;
             }
             vkshade::output::remove_partial_files();
@@ -79,7 +76,10 @@ fn handle_signals() {
                 _ => "SIGHUP",
             };
             let what = cli::capture::interrupted().unwrap_or_else(|| "no partial file is left".into());
-            note!("vkshade: stopped by {name}: {what}");
+            {
+                use std::io::Write as _;
+                let _ = writeln!(std::io::stderr(), "vkshade: stopped by {name}: {what}");
+            }
             let _ = signal_hook::low_level::emulate_default_handler(signal);
         }
     });
@@ -124,7 +124,7 @@ fn main() -> ExitCode {
         Some(Command::Watch(args)) => cli::watch::watch(args),
     };
     // A run that a signal is ending ends by it, whatever it made meanwhile.
-    while STOPPING.load(std::sync::atomic::Ordering::SeqCst) != 0 {
+    while cli::STOPPING.load(std::sync::atomic::Ordering::SeqCst) != 0 {
         std::thread::sleep(std::time::Duration::from_secs(1));
     }
     match result.and_then(|()| cli::stdout_failure().map_or(Ok(()), Err)) {

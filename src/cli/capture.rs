@@ -94,36 +94,27 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
     Ok(requests)
 }
 
-fn json_line(w: &Written) -> String {
+/// One `--json` line: a frame written (with its times), or skipped as whole (`times` None).
+fn json_line(frame: u32, name: &str, path: &Path, (width, height): (u32, u32), times: Option<[String; 3]>, done: usize, total: usize) -> String {
+    let skipped = times.is_none();
+    let [gpu, render, encode] = times.unwrap_or_else(|| ["null".into(), "null".into(), "null".into()]);
+    format!(
+        "{{\"frame\": {frame}, \"scene\": {}, \"path\": {}, \"width\": {width}, \"height\": {height}, \"skipped\": {skipped}, \
+         \"gpu_ms\": {gpu}, \"render_ms\": {render}, \"encode_ms\": {encode}, \"done\": {done}, \"total\": {total}}}",
+        super::json_string(name),
+        super::json_string(&path.display().to_string()),
+    )
+}
+
+fn written_line(w: &Written) -> String {
     let gpu = w.gpu.map_or("null".into(), |g| format!("{:.3}", ms(g)));
-    format!(
-        "{{\"frame\": {}, \"scene\": {}, \"path\": {}, \"width\": {}, \"height\": {}, \"skipped\": false, \"gpu_ms\": {gpu}, \
-         \"render_ms\": {:.3}, \"encode_ms\": {:.3}, \"done\": {}, \"total\": {}}}",
-        w.frame,
-        super::json_string(&w.name),
-        super::json_string(&w.path.display().to_string()),
-        w.width,
-        w.height,
-        ms(w.render),
-        ms(w.encode),
-        w.done,
-        w.total
-    )
+    let times = [gpu, format!("{:.3}", ms(w.render)), format!("{:.3}", ms(w.encode))];
+    json_line(w.frame, &w.name, &w.path, (w.width, w.height), Some(times), w.done, w.total)
 }
 
-/// The line of a frame left out because its file is already whole (`--skip-existing`).
 fn skipped_line(r: &Request, done: usize, total: usize) -> String {
-    format!(
-        "{{\"frame\": {}, \"scene\": {}, \"path\": {}, \"width\": {}, \"height\": {}, \"skipped\": true, \"gpu_ms\": null, \
-         \"render_ms\": null, \"encode_ms\": null, \"done\": {done}, \"total\": {total}}}",
-        r.frame,
-        super::json_string(&r.name),
-        super::json_string(&r.path.display().to_string()),
-        r.scene.output.width,
-        r.scene.output.height,
-    )
+    json_line(r.frame, &r.name, &r.path, (r.scene.output.width, r.scene.output.height), None, done, total)
 }
-
 
 /// What a capture renders, for the line a signal that ends it prints: read from the files
 /// themselves then, since a frame is renamed into place on an encode worker before the
@@ -164,8 +155,7 @@ pub(crate) fn interrupted() -> Option<String> {
 pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
     let requests = requests(&args)?;
     let workers = args.workers.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |w| w as usize);
-    let paths: Vec<PathBuf> = requests.iter().map(|r| r.path.clone()).collect();
-    let removed = vkshade::output::remove_stale_partial_files(&paths);
+    let removed = vkshade::output::remove_stale_partial_files(&requests.iter().map(|r| r.path.clone()).collect::<Vec<_>>());
     if removed > 0 {
         note!("vkshade: note: removed {removed} temporary file(s) that runs which are gone left beside this capture's frames");
     }
@@ -204,7 +194,7 @@ pub(crate) fn capture(args: RenderArgs) -> Result<(), Failure> {
     let result = capture::run(&mut renderer, &requests, workers, &mut |w| {
         let w = Written { done: w.done + skipped.len(), total, ..w.clone() };
         if args.json {
-            outln!("{}", json_line(&w));
+            outln!("{}", written_line(&w));
         }
         if let Some(bar) = &bar {
             bar.set_position(w.done as u64);

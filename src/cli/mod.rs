@@ -16,13 +16,19 @@ macro_rules! outln {
 }
 
 /// eprintln!, but a standard error that cannot be written (closed, full) is not a panic: there
-/// is nowhere left to say anything.
+/// is nowhere left to say anything. Nothing is said once a signal is ending the run: its own
+/// line says what the run leaves, and what fails meanwhile fails because of it.
 macro_rules! note {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
-        let _ = writeln!(std::io::stderr(), $($arg)*);
+        if $crate::cli::STOPPING.load(std::sync::atomic::Ordering::SeqCst) == 0 {
+            let _ = writeln!(std::io::stderr(), $($arg)*);
+        }
     }};
 }
+
+/// The signal that is ending the run, once one has arrived (0 until then).
+pub(crate) static STOPPING: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(0);
 
 pub mod bench;
 pub mod capture;

@@ -195,8 +195,7 @@ struct Twin(Frame);
 
 impl Expected for Twin {
     fn value(&self, _: bool, x: u32, y: u32) -> [f64; 3] {
-        let v = self.0.value_at(x, y);
-        [0, 1, 2].map(|c| v[c] as f64 * 255.0)
+        steps(&self.0, x, y)
     }
 
     fn coverage(&self, x: u32, y: u32) -> f64 {
