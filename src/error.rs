@@ -156,6 +156,11 @@ pub enum Error {
         message: String,
     },
 
+    /// The window (`vkshade::view`, feature `viewer`) cannot be opened or drawn: no display, a
+    /// surface the device cannot present to, the panel's renderer failing.
+    #[error("window: {0}")]
+    Window(String),
+
     /// Encoding an image failed (other than in writing it: that is `Io`).
     #[error("{}: cannot encode the image: {error}", path.display())]
     Image {

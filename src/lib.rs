@@ -107,6 +107,8 @@ pub mod compare;
 pub mod sheet;
 #[cfg(feature = "study")]
 pub mod study;
+#[cfg(feature = "viewer")]
+pub mod view;
 
 pub use error::{Error, Result};
 /// The `ash` and `gpu-allocator` versions vkshade's raw handles and allocator belong to, and

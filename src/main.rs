@@ -51,6 +51,11 @@ enum Command {
     /// Render a scene again whenever its file (or a file it reads) changes; a broken edit is
     /// reported and the last good frame stays.
     Watch(WatchArgs),
+    /// Show a scene in a window: orbit with the mouse, the lecture's switches on keys and in a
+    /// panel of sliders, the scene's files read again as they change; S saves the scene, P the
+    /// frame (docs/viewer.md).
+    #[cfg(feature = "viewer")]
+    View(cli::view::ViewArgs),
     /// Compare two images as the golden tests do: mean, max, RMSE, PSNR and FLIP, and the share
     /// of pixels over the tolerance; exit 1 where they differ.
     Compare(CompareArgs),
@@ -122,6 +127,8 @@ fn main() -> ExitCode {
         Some(Command::Reference(args)) => cli::compare::reference(args),
         Some(Command::Compare(args)) => cli::compare::compare(args),
         Some(Command::Watch(args)) => cli::watch::watch(args),
+        #[cfg(feature = "viewer")]
+        Some(Command::View(args)) => cli::view::view(args),
     };
     // A run that a signal is ending ends by it, whatever it made meanwhile.
     while cli::STOPPING.load(std::sync::atomic::Ordering::SeqCst) != 0 {

@@ -37,6 +37,8 @@ pub mod render;
 pub mod sheet;
 pub mod study;
 pub mod watch;
+#[cfg(feature = "viewer")]
+pub mod view;
 pub mod args;
 mod scene;
 

@@ -32,6 +32,15 @@ pub fn from_str(text: &str, path: &str) -> Result<Scene> {
 /// [`from_path`], reading the glTF meshes it names with `models` (their URI rules and memory
 /// budget; `node` and `scene` come from each object).
 pub fn from_path_with(path: &Path, models: &LoadOptions) -> Result<Scene> {
+    let text = read_text(path)?;
+    let mut scene = from_str_with(&text, &path.display().to_string(), models)?;
+    scene.inputs.insert(0, path.to_path_buf());
+    Ok(scene)
+}
+
+/// A scene file's text: at most [`MAX_SCENE_BYTES`], UTF-8 (else the line and column where it
+/// stops being text).
+pub(crate) fn read_text(path: &Path) -> Result<String> {
     let io = |error| Error::Io { path: path.to_path_buf(), error };
     // Read through a limit, not by the size the file claims: a device (/dev/zero) or a pipe
     // claims none.
@@ -44,16 +53,13 @@ pub fn from_path_with(path: &Path, models: &LoadOptions) -> Result<Scene> {
             "a scene file is at most {MAX_SCENE_BYTES} bytes (16 MiB; put large geometry in a glTF file), this one is {size}"
         ) });
     }
-    let text = String::from_utf8(bytes).map_err(|e| {
+    String::from_utf8(bytes).map_err(|e| {
         let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let text = std::str::from_utf8(valid).expect("the valid prefix");
         let line = text.matches('\n').count() + 1;
         let col = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
         Error::Scene { path: path.display().to_string(), line, col, message: "the file is not UTF-8 text here".into() }
-    })?;
-    let mut scene = from_str_with(&text, &path.display().to_string(), models)?;
-    scene.inputs.insert(0, path.to_path_buf());
-    Ok(scene)
+    })
 }
 
 /// [`from_str`] with `models` as in [`from_path_with`].
@@ -175,8 +181,8 @@ impl Context<'_> {
         }
         let mut objects = Vec::new();
         let mut notes = Vec::new();
-        for object in &raw.objects {
-            objects.extend(self.objects(object, &materials, &mut notes)?);
+        for (entry, object) in raw.objects.iter().enumerate() {
+            objects.extend(self.objects(object, &materials, &mut notes)?.into_iter().map(|o| Object { entry: Some(entry), ..o }));
         }
         let inputs = self.loaded.borrow().values().flat_map(|m| m.files.clone()).collect();
         let mut scene = Scene { output, camera, shading, lights, objects, notes, inputs };

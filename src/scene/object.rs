@@ -140,6 +140,9 @@ pub struct Object {
     pub unlit: bool,
     /// A base colour texture (a glTF material's): it multiplies Ka, Kd and the surface colour.
     pub texture: Option<Arc<crate::model::texture::Texture>>,
+    /// The scene file's `[[objects]]` entry it came from, counted from 0 (a glTF entry makes one
+    /// object per primitive); None for an object made in code.
+    pub entry: Option<usize>,
 }
 
 
@@ -158,6 +161,7 @@ impl Object {
             two_sided: false,
             unlit: false,
             texture: None,
+            entry: None,
         }
     }
 

@@ -58,6 +58,12 @@ pub struct Instance {
 impl Instance {
     /// vkshade's own instance (Vulkan 1.1), with the validation layer as `validation` says.
     pub fn new(validation: Validation) -> Result<Self> {
+        Self::with_extensions(validation, vk::API_VERSION_1_1, &[])
+    }
+
+    /// vkshade's own instance of `api_version`, with `extensions` enabled too (a window's
+    /// surface extensions).
+    pub(crate) fn with_extensions(validation: Validation, api_version: u32, extensions: &[*const std::ffi::c_char]) -> Result<Self> {
         // SAFETY: loading the system's Vulkan loader runs its initialisers; nothing else holds it.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| {
             Error::NoDevice(format!(
@@ -80,19 +86,22 @@ impl Instance {
         let app_info = vk::ApplicationInfo::default()
             .application_name(c"vkshade")
             .engine_name(c"vkshade")
-            .api_version(vk::API_VERSION_1_1);
+            .api_version(api_version);
         let layer_names = [VALIDATION_LAYER.as_ptr()];
-        let extension_names = [debug_utils::NAME.as_ptr()];
+        let mut extension_names = extensions.to_vec();
+        let with_debug: Vec<_> = extensions.iter().copied().chain([debug_utils::NAME.as_ptr()]).collect();
         let mut messenger_info = messenger_create_info(&log);
         // Synchronization validation too: hazards between commands and with the host.
         let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
         let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
-        let mut create_info = vk::InstanceCreateInfo::default().application_info(&app_info);
+        if validated {
+            extension_names = with_debug;
+        }
+        let mut create_info = vk::InstanceCreateInfo::default().application_info(&app_info).enabled_extension_names(&extension_names);
         if validated {
             // Chaining the messenger also reports problems of vkCreateInstance itself.
             create_info = create_info
                 .enabled_layer_names(&layer_names)
-                .enabled_extension_names(&extension_names)
                 .push_next(&mut messenger_info)
                 .push_next(&mut features);
         }
@@ -121,6 +130,16 @@ impl Instance {
     /// reports to the caller's own messenger, not to this instance's log.
     pub(crate) fn borrowed(raw: ash::Instance) -> Self {
         Instance { debug: None, raw, entry: None, log: Arc::default(), validated: false }
+    }
+
+    /// The loader (vkshade's own instance only).
+    pub(crate) fn entry(&self) -> Option<&ash::Entry> {
+        self.entry.as_ref()
+    }
+
+    /// The instance's handles.
+    pub(crate) fn raw(&self) -> &ash::Instance {
+        &self.raw
     }
 
     /// Whether the validation layer is on.

@@ -68,6 +68,7 @@ impl Context<'_> {
             two_sided: false,
             unlit: false,
             texture: None,
+            entry: None,
         }])
     }
 
@@ -120,6 +121,7 @@ impl Context<'_> {
                     two_sided: instance.double_sided,
                     unlit: instance.unlit && chosen.is_none(),
                     texture: instance.texture.clone(),
+                    entry: None,
                 }
             })
             .collect())

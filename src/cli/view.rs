@@ -1,0 +1,95 @@
+//! `vkshade view`: the scene in a window (`vkshade::view`), the window's news on standard error
+//! and what it saves on standard output.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::{bad_input, runtime, validation_choice, DeviceArgs, Failure, ValidationArg};
+
+#[derive(Args)]
+pub(crate) struct ViewArgs {
+    /// The scene file (TOML) or glTF file to show.
+    pub(crate) scene: PathBuf,
+    /// The window's size [default: the scene's [output] size].
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub(crate) size: Option<(u32, u32)>,
+    /// Present this many frames, then close (scripted runs: tests, screenshots for the docs).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub(crate) exit_after: Option<u64>,
+    /// With --exit-after: write the last frame (the scene, without the panel) as this PNG.
+    #[arg(long, value_name = "FILE", requires = "exit_after")]
+    pub(crate) screenshot: Option<PathBuf>,
+    /// Start with the panel hidden (H shows it).
+    #[arg(long)]
+    pub(crate) hide_panel: bool,
+    /// Where S and P write the scene file and PNG [default: the current folder].
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    pub(crate) save_dir: PathBuf,
+    /// Let glTF files read external URIs outside their own folder (absolute paths, `..`).
+    #[arg(long)]
+    pub(crate) allow_outside_uris: bool,
+    #[command(flatten)]
+    pub(crate) device: DeviceArgs,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("expected WIDTHxHEIGHT, got \"{s}\""))?;
+    let side = |v: &str| v.trim().parse::<u32>().ok().filter(|v| (1..=16384).contains(v)).ok_or_else(|| format!("each side is 1 to 16384 pixels, got \"{v}\""));
+    Ok((side(w)?, side(h)?))
+}
+
+pub(crate) fn view(args: ViewArgs) -> Result<(), Failure> {
+    if args.device.device.is_some() {
+        return Err(bad_input(anyhow::anyhow!("--device: the window draws on the device that presents to it; leave --device out")));
+    }
+    if !args.save_dir.is_dir() {
+        return Err(bad_input(anyhow::anyhow!("--save-dir {}: is not a folder", args.save_dir.display())));
+    }
+    if let Some(shot) = &args.screenshot {
+        vkshade::output::Destination::resolve(shot, std::slice::from_ref(&args.scene)).map_err(bad_input)?;
+    }
+    let validation = match validation_choice(&args.device)? {
+        ValidationArg::Auto => vkshade::Validation::IfInstalled,
+        ValidationArg::On => vkshade::Validation::Required,
+        ValidationArg::Off => vkshade::Validation::Off,
+    };
+    let budget = super::args::default_memory_budget();
+    let renderer = vkshade::Options::default()
+        .with_uber(args.device.uber)
+        .with_pipeline_cache_dir(if args.device.no_pipeline_cache { None } else { super::cache_dir() })
+        .with_memory_budget(Some(budget))
+        .with_frame_timeout(args.device.timeout.map(std::time::Duration::from_secs_f64));
+    let mut options = vkshade::view::ViewOptions::new(args.scene.clone());
+    options.size = args.size;
+    options.exit_after = args.exit_after;
+    options.screenshot = args.screenshot.clone();
+    options.shaders = args.device.shaders.clone();
+    options.hide_panel = args.hide_panel;
+    options.save_dir = args.save_dir.clone();
+    options.models = vkshade::model::LoadOptions { allow_outside_uris: args.allow_outside_uris, memory_budget: budget, ..Default::default() };
+    options.renderer = renderer;
+    options.validation = validation;
+    let mut events = |event: vkshade::view::Event| {
+        use vkshade::view::Event;
+        match event {
+            Event::Opened { window, width, height } => note!("vkshade view: window {window:#x}, {width}x{height}"),
+            Event::Showing(what) => note!("vkshade view: showing {what}"),
+            Event::Note(what) => note!("vkshade view: {what}"),
+            Event::Error(what) => note!("vkshade view: error: {what}; the window keeps the last good frame"),
+            Event::Saved { scene, image: Some(image), command } => outln!("wrote {} and {}: `{command}` renders it again", scene.display(), image.display()),
+            Event::Saved { scene, image: None, command } => outln!("wrote {}: `{command}` renders this view", scene.display()),
+            Event::Screenshot(path) => outln!("wrote {}", path.display()),
+            _ => {}
+        }
+    };
+    let summary = vkshade::view::run(options, &mut events).map_err(|e| match e {
+        vkshade::Error::Scene { .. } | vkshade::Error::Model { .. } | vkshade::Error::Invalid { .. } | vkshade::Error::Io { .. } | vkshade::Error::Glsl { .. } | vkshade::Error::Output { .. } => bad_input(e),
+        other => runtime(anyhow::Error::new(other).context("the window")),
+    })?;
+    if !summary.validation_messages.is_empty() {
+        note!("vkshade: warning: the validation layer reported {} message(s)", summary.validation_messages.len());
+    }
+    note!("vkshade view: {} frames presented", summary.frames);
+    Ok(())
+}

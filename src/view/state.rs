@@ -1,0 +1,343 @@
+//! What the window draws and why: the scene as its file says, the panel's edits and the camera
+//! on it, the switches on top; the renderer and the drawable prepared for it, updated every
+//! frame and prepared again when the pipelines cannot follow a change; the files read again
+//! when they change; and the saves.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use ash::vk;
+use glam::DVec3;
+
+use super::controls::{Action, Switches};
+use super::frames::{GpuTimes, Shot, IN_FLIGHT};
+use super::gpu::Gpu;
+use super::live::{self, Watched};
+use super::save::{self, Edited};
+use super::swapchain::DEPTH;
+use super::{camera, panel, Event, ViewOptions};
+use crate::error::{Error, Result};
+use crate::pixel::ColorEncoding;
+use crate::scene::{Camera, Light, Material, Scene};
+use crate::{Drawable, Frame, Renderer, Target};
+
+pub(crate) struct State {
+    path: PathBuf,
+    save_dir: PathBuf,
+    models: crate::model::LoadOptions,
+    shaders: Option<PathBuf>,
+    /// The text the scene was read from, and the scene as read.
+    text: String,
+    original: Scene,
+    /// The scene as read, with the panel's edits and the camera moved.
+    base: Scene,
+    /// The file's camera (`R` goes back to it).
+    home: Camera,
+    switches: Switches,
+    /// The scene the drawable draws: the last good one.
+    drawn: Scene,
+    /// A change to adopt at the next update.
+    pending: Option<Scene>,
+    dirty: bool,
+    renderer: Option<Renderer>,
+    drawable: Option<Drawable>,
+    extent: vk::Extent2D,
+    actions: Vec<Action>,
+    toggle_panel: bool,
+    pub(crate) quit: bool,
+    error: Option<String>,
+    note: Option<String>,
+    pub(crate) gpu_times: Option<GpuTimes>,
+    left_out: Vec<String>,
+    camera_lines: String,
+    samples: Vec<u32>,
+    watched: Watched,
+}
+
+pub(crate) type Edits = (Vec<Light>, DVec3, Vec<Material>, Camera);
+
+fn edits(scene: &Scene) -> Edits {
+    (scene.lights.clone(), scene.shading.global_ambient, scene.objects.iter().map(|o| o.material.clone()).collect(), scene.camera.clone())
+}
+
+impl State {
+    pub(crate) fn new(options: &ViewOptions, scene: Scene, text: String) -> Self {
+        State {
+            path: options.scene.clone(),
+            save_dir: options.save_dir.clone(),
+            models: options.models.clone(),
+            shaders: options.shaders.clone(),
+            text,
+            home: scene.camera.clone(),
+            base: scene.clone(),
+            drawn: scene.clone(),
+            original: scene,
+            switches: Switches::default(),
+            pending: None,
+            dirty: false,
+            renderer: None,
+            drawable: None,
+            extent: vk::Extent2D::default(),
+            actions: Vec::new(),
+            toggle_panel: false,
+            quit: false,
+            error: None,
+            note: None,
+            gpu_times: None,
+            left_out: Vec::new(),
+            camera_lines: String::new(),
+            samples: vec![1],
+            watched: Watched::default(),
+        }
+    }
+
+    /// The renderer on the window's device, and the scene prepared for it.
+    pub(crate) fn start(&mut self, gpu: &Gpu, options: &ViewOptions) -> Result<()> {
+        // SAFETY: the handles are the Gpu's, which outlives the renderer (State::release drops it
+        // first); the only submissions to the queue are this thread's.
+        let mut renderer = unsafe { Renderer::from_raw(gpu.raw(), options.renderer.clone())? };
+        if let Some(dir) = &self.shaders {
+            // SAFETY: the user's own edit of glsl/ (`--shaders`); the validation layer reports a
+            // broken interface.
+            unsafe { renderer.set_shaders(Some(crate::vk::Folder::new(dir)?)) };
+            self.watched.set_shaders(dir);
+        }
+        self.samples = renderer.sample_counts();
+        self.renderer = Some(renderer);
+        self.watched.set_files(&self.base.inputs);
+        let shown = self.switches.applied(&self.base);
+        self.prepare(gpu, shown, "the scene")
+    }
+
+    /// Prepares `scene` for the window (its format and samples), replacing what was drawn.
+    fn prepare(&mut self, gpu: &Gpu, scene: Scene, why: &str) -> Result<()> {
+        let format = gpu.surface_format(scene.output.color == ColorEncoding::Srgb)?.format;
+        let target = Target::dynamic(format).with_depth(DEPTH).with_samples(scene.output.samples).with_frames_in_flight(IN_FLIGHT);
+        let renderer = self.renderer.as_mut().expect("started");
+        let start = Instant::now();
+        let drawable = renderer.prepare_for(&scene, &target)?;
+        // The old drawable's buffers may still be read by frames in flight.
+        // SAFETY: waiting on the window's own device.
+        unsafe {
+            let _ = gpu.device.device_wait_idle();
+        }
+        self.left_out = drawable.plan().left_out();
+        self.drawable = Some(drawable);
+        self.drawn = scene;
+        self.note = Some(format!("prepared {why} in {:.2} s", start.elapsed().as_secs_f64()));
+        Ok(())
+    }
+
+    pub(crate) fn queue(&mut self, action: Action) {
+        self.actions.push(action);
+    }
+
+    pub(crate) fn take_panel_toggle(&mut self) -> bool {
+        std::mem::take(&mut self.toggle_panel)
+    }
+
+    pub(crate) fn move_camera(&mut self, change: impl FnOnce(&mut Camera)) {
+        change(&mut self.base.camera);
+        self.dirty = true;
+    }
+
+    pub(crate) fn srgb(&self) -> bool {
+        self.drawn.output.color == ColorEncoding::Srgb
+    }
+
+    pub(crate) fn samples(&self) -> u32 {
+        self.drawable.as_ref().map_or(1, |d| d.target().samples)
+    }
+
+    pub(crate) fn background(&self) -> [f32; 3] {
+        self.drawn.output.background.as_vec3().to_array()
+    }
+
+    pub(crate) fn drawable(&self) -> &Drawable {
+        self.drawable.as_ref().expect("prepared at the start")
+    }
+
+    pub(crate) fn panel_parts(&mut self, fps: f64, visible: bool) -> (panel::Info<'_>, &mut Scene, &mut Switches) {
+        self.camera_lines = camera::lines(&self.base.camera);
+        let info = panel::Info {
+            shown: &self.drawn,
+            left_out: &self.left_out,
+            gpu: self.gpu_times,
+            fps,
+            camera: &self.camera_lines,
+            error: self.error.as_deref(),
+            note: self.note.as_deref(),
+            samples: &self.samples,
+            visible,
+        };
+        (info, &mut self.base, &mut self.switches)
+    }
+
+    /// Reads the scene (or the shaders) again where a file changed since the last look.
+    pub(crate) fn look_at_files(&mut self, gpu: &Gpu, options: &ViewOptions, events: &mut dyn FnMut(Event)) {
+        let changed = self.watched.poll();
+        if changed.shaders {
+            if let (Some(dir), Some(renderer)) = (&self.shaders, self.renderer.as_mut()) {
+                match crate::vk::Folder::new(dir) {
+                    // SAFETY: as in `start`.
+                    Ok(folder) => unsafe { renderer.set_shaders(Some(folder)) },
+                    Err(e) => return self.fail(e, events),
+                }
+                let shown = self.switches.applied(&self.base);
+                match self.prepare(gpu, shown, "the edited shaders") {
+                    Ok(()) => self.error = None,
+                    Err(e) => self.fail(e, events),
+                }
+            }
+        }
+        if !changed.scene {
+            return;
+        }
+        match live::load(&options.scene, &self.models) {
+            Ok((scene, text)) => {
+                // The orbit stays unless the file moved the camera.
+                let camera = if scene.camera != self.home { scene.camera.clone() } else { self.base.camera.clone() };
+                self.home = scene.camera.clone();
+                self.watched.set_files(&scene.inputs);
+                self.base = Scene { camera, ..scene.clone() };
+                self.original = scene;
+                self.text = text;
+                self.error = None;
+                self.dirty = true;
+                events(Event::Note(format!("{} read again", self.path.display())));
+            }
+            Err(e) => self.fail(e, events),
+        }
+    }
+
+    fn fail(&mut self, error: Error, events: &mut dyn FnMut(Event)) {
+        let message = error.to_string();
+        events(Event::Error(message.clone()));
+        self.error = Some(message);
+    }
+
+    /// Carries out the queued keys and buttons, and takes up the panel's and the camera's
+    /// changes; true where the frame's image is wanted (`P`).
+    pub(crate) fn apply(&mut self, gpu: &Gpu, before: &Edits, events: &mut dyn FnMut(Event)) -> bool {
+        let mut image = false;
+        let lights = self.base.lights.len();
+        for action in std::mem::take(&mut self.actions) {
+            let shown = self.switches.applied(&self.base);
+            if self.switches.apply_action(action, &shown, lights, &self.samples) {
+                self.dirty = true;
+                continue;
+            }
+            match action {
+                Action::ResetCamera => {
+                    self.base.camera = self.home.clone();
+                    self.dirty = true;
+                }
+                Action::SaveScene => self.save(None, events),
+                Action::SaveImage => image = true,
+                Action::TogglePanel => self.toggle_panel = true,
+                Action::Quit => self.quit = true,
+                _ => {}
+            }
+        }
+        self.dirty |= edits(&self.base) != *before;
+        if std::mem::take(&mut self.dirty) {
+            let candidate = self.switches.applied(&self.base);
+            match candidate.validate() {
+                Err(e) => self.fail(e, events),
+                // Another format or sample count: prepared now, before the swapchain follows.
+                Ok(()) if candidate.output.samples != self.samples() || candidate.output.color != self.drawn.output.color => {
+                    let what = Switches::describe(&candidate, self.switches.light.flatten());
+                    match self.prepare(gpu, candidate, "for the new sample count") {
+                        Ok(()) => events(Event::Showing(what)),
+                        Err(e) => self.fail(e, events),
+                    }
+                }
+                Ok(()) => self.pending = Some(candidate),
+            }
+        }
+        image
+    }
+
+    pub(crate) fn snapshot(&self) -> Edits {
+        edits(&self.base)
+    }
+
+    /// Writes frame `slot`'s uniforms for the scene drawn (a pending change first, prepared
+    /// again where the pipelines cannot follow it).
+    pub(crate) fn update(&mut self, gpu: &Gpu, slot: usize, extent: vk::Extent2D, events: &mut dyn FnMut(Event)) -> Result<()> {
+        self.extent = extent;
+        if let Some(candidate) = self.pending.take() {
+            let what = Switches::describe(&candidate, self.switches.light.flatten());
+            let announce = what != Switches::describe(&self.drawn, self.switches.light.flatten());
+            let drawable = self.drawable.as_mut().expect("prepared at the start");
+            match drawable.update(slot, &candidate, extent) {
+                Ok(()) => self.drawn = candidate,
+                Err(Error::Changed { what: why }) => match self.prepare(gpu, candidate, &why) {
+                    Ok(()) => self.error = None,
+                    Err(e) => self.fail(e, events),
+                },
+                Err(e) => self.fail(e, events),
+            }
+            if announce {
+                events(Event::Showing(what));
+            }
+        }
+        let drawn = &self.drawn;
+        self.drawable.as_mut().expect("prepared at the start").update(slot, drawn, extent)
+    }
+
+    /// The scene as shown, as a scene file's text to be read from `folder`.
+    fn scene_text(&self, folder: &Path) -> Result<String> {
+        let from = self.path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let e = Edited { text: &self.text, folder: from, original: &self.original, edited: &self.base, switches: &self.switches, size: (self.extent.width, self.extent.height) };
+        save::scene_text(&e, folder)
+    }
+
+    /// `S` (no shot) and `P`: the scene file, and the PNG beside it.
+    fn save(&mut self, shot: Option<Frame>, events: &mut dyn FnMut(Event)) {
+        let stem = self.path.file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+        let result = save::free_name(&self.save_dir, &stem).and_then(|base| {
+            let (toml, png) = (base.with_extension("toml"), base.with_extension("png"));
+            crate::output::write_text(&toml, &self.scene_text(&self.save_dir)?)?;
+            if let Some(frame) = &shot {
+                frame.save(&png)?;
+            }
+            Ok((toml, png))
+        });
+        match result {
+            Ok((toml, png)) => {
+                let command = format!("vkshade render {} -o {}", toml.display(), png.display());
+                events(Event::Saved { scene: toml, image: shot.is_some().then_some(png), command });
+            }
+            Err(e) => self.fail(e, events),
+        }
+    }
+
+    /// A screenshot read back: to `path` (`--screenshot`: failing to is the run's failure), else
+    /// saved with its scene (`P`).
+    pub(crate) fn write_shot(&mut self, shot: Shot, format: vk::Format, path: Option<&Path>, events: &mut dyn FnMut(Event)) -> Result<()> {
+        let mut rgba = shot.rgba;
+        if matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM) {
+            for pixel in rgba.chunks_exact_mut(4) {
+                pixel.swap(0, 2);
+            }
+        }
+        let frame = Frame::from_rgba8(shot.width, shot.height, rgba)?.with_color(self.drawn.output.color);
+        match path {
+            Some(path) => {
+                frame.save_to(&crate::output::Destination::resolve(path, &self.base.inputs)?)?;
+                events(Event::Screenshot(path.to_path_buf()));
+            }
+            None => self.save(Some(frame), events),
+        }
+        Ok(())
+    }
+
+    /// Drops the drawable, then the renderer (saving its pipeline cache), before the device goes.
+    pub(crate) fn release(&mut self) {
+        self.drawable = None;
+        if let Some(renderer) = self.renderer.take() {
+            let _ = renderer.save_pipeline_cache();
+        }
+    }
+}

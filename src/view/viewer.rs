@@ -1,0 +1,394 @@
+//! The window's life: winit's events in, one frame per redraw out. [`App`] is winit's
+//! application; the window and everything on its device is made when winit says the
+//! application may draw ([`Viewer::open`]), and destroyed in order when it closes.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use ash::vk;
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::ActiveEventLoop;
+use winit::keyboard::{Key, NamedKey};
+use winit::window::{Window, WindowId};
+
+use super::controls::Action;
+use super::frames::{SceneDraw, Slot, IN_FLIGHT};
+use super::gpu::Gpu;
+use super::state::State;
+use super::swapchain::Swapchain;
+use super::{camera, panel, Event, Summary, ViewOptions};
+use crate::error::{Error, Result, VkResultExt};
+use crate::scene::Scene;
+
+type PanelRenderer = egui_ash_renderer::Renderer<egui_ash_renderer::allocator::GpuAllocator>;
+
+/// winit's application: the options and the scene until the window opens, then the [`Viewer`].
+pub(crate) struct App<'e> {
+    options: ViewOptions,
+    loaded: Option<(Scene, String)>,
+    events: &'e mut dyn FnMut(Event),
+    viewer: Option<Viewer>,
+    failure: Option<Error>,
+    frames: u64,
+    validation: Vec<String>,
+}
+
+impl<'e> App<'e> {
+    pub(crate) fn new(options: ViewOptions, loaded: (Scene, String), events: &'e mut dyn FnMut(Event)) -> Self {
+        App { options, loaded: Some(loaded), events, viewer: None, failure: None, frames: 0, validation: Vec::new() }
+    }
+
+    /// The run's end: its first failure, or how many frames it presented.
+    pub(crate) fn finish(mut self) -> Result<Summary> {
+        self.close();
+        match self.failure.take() {
+            Some(e) => Err(e),
+            None => Ok(Summary { frames: self.frames, validation_messages: std::mem::take(&mut self.validation) }),
+        }
+    }
+
+    fn close(&mut self) {
+        if let Some(viewer) = self.viewer.take() {
+            let log = viewer.gpu.validation_log();
+            drop(viewer);
+            // Read after everything is destroyed: the layer reports leaks at destruction.
+            self.validation = log.messages();
+        }
+    }
+
+    fn fail(&mut self, event_loop: &ActiveEventLoop, error: Error) {
+        self.failure.get_or_insert(error);
+        self.close();
+        event_loop.exit();
+    }
+}
+
+impl ApplicationHandler for App<'_> {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(loaded) = self.loaded.take() else { return };
+        match Viewer::open(event_loop, &self.options, loaded) {
+            Ok(viewer) => {
+                (self.events)(Event::Opened { window: viewer.x11_window(), width: viewer.size.0, height: viewer.size.1 });
+                self.viewer = Some(viewer);
+            }
+            Err(e) => self.fail(event_loop, e),
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
+        let Some(viewer) = self.viewer.as_mut() else { return };
+        let consumed = viewer.egui_state.on_window_event(&viewer.window, &event).consumed;
+        let result = match event {
+            WindowEvent::CloseRequested => {
+                self.close();
+                event_loop.exit();
+                return;
+            }
+            WindowEvent::Resized(size) => {
+                viewer.size = (size.width, size.height);
+                viewer.stale_swapchain = true;
+                viewer.window.request_redraw();
+                Ok(())
+            }
+            WindowEvent::RedrawRequested => viewer.redraw(&self.options, &mut *self.events).map(|presented| {
+                if presented {
+                    self.frames += 1;
+                }
+            }),
+            WindowEvent::KeyboardInput { event, .. } if !consumed && event.state == ElementState::Pressed => {
+                let action = match &event.logical_key {
+                    Key::Named(NamedKey::Escape) => Some(Action::Quit),
+                    Key::Character(text) => super::controls::action(text),
+                    _ => None,
+                };
+                match action {
+                    Some(Action::Quit) => {
+                        self.close();
+                        event_loop.exit();
+                        return;
+                    }
+                    Some(action) => {
+                        viewer.state.queue(action);
+                        Ok(())
+                    }
+                    None => Ok(()),
+                }
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                let down = state == ElementState::Pressed && !viewer.egui_ctx.egui_wants_pointer_input();
+                match button {
+                    MouseButton::Left => viewer.drag.0 = down,
+                    MouseButton::Right | MouseButton::Middle => viewer.drag.1 = down,
+                    _ => {}
+                }
+                Ok(())
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let (x, y) = (position.x, position.y);
+                if let Some((px, py)) = viewer.cursor {
+                    let (dx, dy) = (x - px, y - py);
+                    if viewer.drag.0 {
+                        viewer.state.move_camera(|c| camera::orbit(c, dx, dy));
+                    } else if viewer.drag.1 {
+                        let height = viewer.size.1;
+                        viewer.state.move_camera(|c| camera::pan(c, dx, dy, height));
+                    }
+                }
+                viewer.cursor = Some((x, y));
+                Ok(())
+            }
+            WindowEvent::MouseWheel { delta, .. } if !consumed && !viewer.egui_ctx.egui_wants_pointer_input() => {
+                let lines = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => f64::from(y),
+                    MouseScrollDelta::PixelDelta(p) => p.y / 40.0,
+                };
+                viewer.state.move_camera(|c| camera::dolly(c, lines));
+                Ok(())
+            }
+            _ => Ok(()),
+        };
+        if let Err(e) = result {
+            self.fail(event_loop, e);
+            return;
+        }
+        let done = self.options.exit_after.is_some_and(|n| self.frames >= n);
+        if done || self.viewer.as_ref().is_some_and(|v| v.state.quit) {
+            self.close();
+            event_loop.exit();
+        }
+    }
+
+    fn about_to_wait(&mut self, _: &ActiveEventLoop) {
+        // A window of no size (minimised) waits for its next resize instead of drawing.
+        if let Some(viewer) = &self.viewer {
+            if viewer.size.0 > 0 && viewer.size.1 > 0 {
+                viewer.window.request_redraw();
+            }
+        }
+    }
+}
+
+/// Everything on the window's device. Dropped in order: the panel's renderer, the scene's
+/// drawable and the renderer, the swapchain and the frames, then the device, then the window.
+pub(crate) struct Viewer {
+    panel: Option<PanelRenderer>,
+    state: State,
+    chain: Option<Swapchain>,
+    slots: Vec<Slot>,
+    upload_pool: vk::CommandPool,
+    gpu: Gpu,
+    egui_state: egui_winit::State,
+    egui_ctx: egui::Context,
+    window: Arc<Window>,
+    size: (u32, u32),
+    stale_swapchain: bool,
+    drag: (bool, bool),
+    cursor: Option<(f64, f64)>,
+    next_slot: usize,
+    shown_frames: u64,
+    panel_visible: bool,
+    last_frame: Option<Instant>,
+    fps: f64,
+}
+
+impl Viewer {
+    fn open(event_loop: &ActiveEventLoop, options: &ViewOptions, (scene, text): (Scene, String)) -> Result<Self> {
+        let size = options.size.unwrap_or((scene.output.width, scene.output.height));
+        let attributes = Window::default_attributes()
+            .with_title(format!("vkshade: {}", options.scene.display()))
+            .with_inner_size(winit::dpi::PhysicalSize::new(size.0, size.1));
+        let window = Arc::new(event_loop.create_window(attributes).map_err(|e| Error::Window(format!("cannot open a window: {e}")))?);
+        let gpu = Gpu::new(&window, options.validation)?;
+        let upload_info = vk::CommandPoolCreateInfo::default().queue_family_index(gpu.family).flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY: a plain create, destroyed in Drop.
+        let upload_pool = unsafe { gpu.device.create_command_pool(&upload_info, None) }.vk("vkCreateCommandPool")?;
+        let egui_ctx = egui::Context::default();
+        let egui_state = egui_winit::State::new(egui_ctx.clone(), egui::ViewportId::ROOT, &window, Some(window.scale_factor() as f32), None, None);
+        let mut viewer = Viewer {
+            panel: None,
+            state: State::new(options, scene, text),
+            chain: None,
+            slots: Vec::new(),
+            upload_pool,
+            gpu,
+            egui_state,
+            egui_ctx,
+            window,
+            size,
+            stale_swapchain: true,
+            drag: (false, false),
+            cursor: None,
+            next_slot: 0,
+            shown_frames: 0,
+            panel_visible: !options.hide_panel,
+            last_frame: None,
+            fps: 0.0,
+        };
+        for _ in 0..IN_FLIGHT {
+            viewer.slots.push(Slot::new(&viewer.gpu)?);
+        }
+        viewer.state.start(&viewer.gpu, options)?;
+        Ok(viewer)
+    }
+
+    fn x11_window(&self) -> u64 {
+        use winit::raw_window_handle::{HasWindowHandle, RawWindowHandle};
+        match self.window.window_handle().map(|h| h.as_raw()) {
+            Ok(RawWindowHandle::Xlib(h)) => h.window as u64,
+            Ok(RawWindowHandle::Xcb(h)) => u64::from(h.window.get()),
+            _ => 0,
+        }
+    }
+
+    /// The swapchain (and the panel's renderer, for its format) as the window and scene need.
+    fn ensure_swapchain(&mut self) -> Result<()> {
+        let srgb = self.state.srgb();
+        let format = self.gpu.surface_format(srgb)?;
+        let samples = self.state.samples();
+        let fits = self.chain.as_ref().is_some_and(|c| c.format == format.format && c.samples == samples);
+        if fits && !self.stale_swapchain {
+            return Ok(());
+        }
+        let extent = vk::Extent2D { width: self.size.0, height: self.size.1 };
+        let old_format = self.chain.as_ref().map(|c| c.format);
+        self.chain = Some(Swapchain::new(&self.gpu, format, extent, samples, self.chain.take())?);
+        self.stale_swapchain = false;
+        if old_format != Some(format.format) || self.panel.is_none() {
+            self.panel = None;
+            let mode = egui_ash_renderer::RenderMode::DynamicRendering(egui_ash_renderer::DynamicRendering {
+                color_attachment_format: format.format,
+                depth_attachment_format: None,
+                stencil_attachment_format: None,
+            });
+            let options = egui_ash_renderer::Options { in_flight_frames: IN_FLIGHT, srgb_framebuffer: srgb, ..Default::default() };
+            let renderer = PanelRenderer::with_gpu_allocator(Arc::clone(&self.gpu.allocator), self.gpu.device.clone(), mode, options)
+                .map_err(|e| Error::Window(format!("the panel's renderer: {e}")))?;
+            self.panel = Some(renderer);
+        }
+        Ok(())
+    }
+
+    /// One frame: the files looked at, the panel run, the scene updated (or prepared again),
+    /// drawn and presented; true if a frame was presented.
+    fn redraw(&mut self, options: &ViewOptions, events: &mut dyn FnMut(Event)) -> Result<bool> {
+        if self.size.0 == 0 || self.size.1 == 0 {
+            return Ok(false);
+        }
+        let now = Instant::now();
+        if let Some(last) = self.last_frame.replace(now) {
+            let seconds = now.duration_since(last).as_secs_f64();
+            self.fps = if self.fps == 0.0 { 1.0 / seconds } else { 0.9 * self.fps + 0.1 / seconds.max(1e-6) };
+        }
+        self.state.look_at_files(&self.gpu, options, events);
+
+        // The panel: its edits go to the scene before it is drawn.
+        let input = self.egui_state.take_egui_input(&self.window);
+        let mut actions = Vec::new();
+        let visible = self.panel_visible;
+        let before = self.state.snapshot();
+        let (state, fps) = (&mut self.state, self.fps);
+        let output = self.egui_ctx.run_ui(input, |ui| {
+            let (info, scene, switches) = state.panel_parts(fps, visible);
+            actions = panel::show(ui, &info, scene, switches);
+        });
+        self.egui_state.handle_platform_output(&self.window, output.platform_output);
+        for action in actions {
+            self.state.queue(action);
+        }
+        if self.state.take_panel_toggle() {
+            self.panel_visible = !self.panel_visible;
+        }
+        let last = options.exit_after.is_some_and(|n| self.shown_frames + 1 >= n);
+        let shot_path = if last { options.screenshot.clone() } else { None };
+        let wants_image = self.state.apply(&self.gpu, &before, events) || shot_path.is_some();
+
+        self.ensure_swapchain()?;
+        let primitives = self.egui_ctx.tessellate(output.shapes, output.pixels_per_point);
+        let slot_index = self.next_slot;
+        let (times, _) = self.slots[slot_index].wait(&self.gpu)?;
+        if let Some(times) = times {
+            self.state.gpu_times = Some(times);
+        }
+        if !output.textures_delta.set.is_empty() || !output.textures_delta.free.is_empty() {
+            // Rare (the font atlas, at the start): the frames still drawing with them finish first.
+            // SAFETY: waiting on the device this viewer owns.
+            unsafe { self.gpu.device.device_wait_idle() }.vk("vkDeviceWaitIdle")?;
+            let panel = self.panel.as_mut().expect("made with the swapchain");
+            for (id, deltas) in &output.textures_delta.set {
+                for delta in deltas {
+                    panel.set_texture(self.gpu.queue, self.upload_pool, *id, delta).map_err(|e| Error::Window(format!("the panel's font: {e}")))?;
+                }
+            }
+            for id in &output.textures_delta.free {
+                panel.free_texture(*id).map_err(|e| Error::Window(format!("the panel's font: {e}")))?;
+            }
+        }
+
+        let chain = self.chain.as_ref().expect("made above");
+        let slot = &mut self.slots[slot_index];
+        // SAFETY: the swapchain and semaphore are live; the semaphore is unsignalled (its last
+        // wait was the slot's previous submission, which has finished).
+        let acquired = unsafe { self.gpu.swapchain_loader.acquire_next_image(chain.handle, u64::MAX, slot.acquired, vk::Fence::null()) };
+        let index = match acquired {
+            Ok((index, suboptimal)) => {
+                self.stale_swapchain |= suboptimal;
+                index as usize
+            }
+            Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => {
+                self.stale_swapchain = true;
+                return Ok(false);
+            }
+            Err(result) => return Err(Error::Vulkan { call: "vkAcquireNextImageKHR", result }),
+        };
+        self.state.update(&self.gpu, slot_index, chain.extent, events)?;
+        let drawable = self.state.drawable();
+        let scene = SceneDraw { drawable, background: self.state.background() };
+        let panel = self.panel.as_mut().expect("made with the swapchain");
+        let (ppp, extent) = (output.pixels_per_point, chain.extent);
+        let mut draw_panel = |cmd: vk::CommandBuffer| {
+            panel.cmd_draw(cmd, extent, ppp, &primitives).map_err(|e| Error::Window(format!("the panel: {e}")))
+        };
+        slot.record(&self.gpu, chain, index, slot_index, &scene, wants_image, &mut draw_panel)?;
+        slot.submit(&self.gpu, chain.drawn[index])?;
+        let waits = [chain.drawn[index]];
+        let swapchains = [chain.handle];
+        let indices = [index as u32];
+        let present = vk::PresentInfoKHR::default().wait_semaphores(&waits).swapchains(&swapchains).image_indices(&indices);
+        // SAFETY: the image was acquired above and its frame submitted, signalling `drawn`.
+        match unsafe { self.gpu.swapchain_loader.queue_present(self.gpu.queue, &present) } {
+            Ok(suboptimal) => self.stale_swapchain |= suboptimal,
+            Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.stale_swapchain = true,
+            Err(result) => return Err(Error::Vulkan { call: "vkQueuePresentKHR", result }),
+        }
+        self.next_slot = (slot_index + 1) % IN_FLIGHT;
+        self.shown_frames += 1;
+        if wants_image {
+            // The frame's own pixels: waited for now (a key press, or the last frame).
+            let (_, shot) = self.slots[slot_index].wait(&self.gpu)?;
+            if let Some(shot) = shot {
+                self.state.write_shot(shot, chain.format, shot_path.as_deref(), events)?;
+            }
+        }
+        Ok(true)
+    }
+}
+
+impl Drop for Viewer {
+    fn drop(&mut self) {
+        // SAFETY: everything below was made on this device; the GPU is finished with it first.
+        unsafe {
+            let _ = self.gpu.device.device_wait_idle();
+        }
+        self.panel = None;
+        self.state.release();
+        if let Some(chain) = self.chain.take() {
+            chain.destroy(&self.gpu);
+        }
+        for slot in &mut self.slots {
+            slot.destroy(&self.gpu);
+        }
+        // SAFETY: the device is idle; the pool's command buffers are done.
+        unsafe { self.gpu.device.destroy_command_pool(self.upload_pool, None) };
+    }
+}
