@@ -57,5 +57,8 @@ mod terms;
 mod threads;
 #[path = "twin.rs"]
 mod twin;
+#[cfg(feature = "viewer")]
+#[path = "view.rs"]
+mod view;
 #[path = "watch.rs"]
 mod watch;

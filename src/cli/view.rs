@@ -9,8 +9,9 @@ use super::{bad_input, runtime, validation_choice, DeviceArgs, Failure, Validati
 
 #[derive(Args)]
 pub(crate) struct ViewArgs {
-    /// The scene file (TOML) or glTF file to show.
-    pub(crate) scene: PathBuf,
+    /// The scene file (TOML) or glTF file to show [default: the default scene, a brass sphere
+    /// under three lights].
+    pub(crate) scene: Option<PathBuf>,
     /// The window's size [default: the scene's [output] size].
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub(crate) size: Option<(u32, u32)>,
@@ -47,7 +48,8 @@ pub(crate) fn view(args: ViewArgs) -> Result<(), Failure> {
         return Err(bad_input(anyhow::anyhow!("--save-dir {}: is not a folder", args.save_dir.display())));
     }
     if let Some(shot) = &args.screenshot {
-        vkshade::output::Destination::resolve(shot, std::slice::from_ref(&args.scene)).map_err(bad_input)?;
+        let inputs: Vec<PathBuf> = args.scene.iter().cloned().collect();
+        vkshade::output::Destination::resolve(shot, &inputs).map_err(bad_input)?;
     }
     let validation = match validation_choice(&args.device)? {
         ValidationArg::Auto => vkshade::Validation::IfInstalled,
@@ -85,11 +87,13 @@ pub(crate) fn view(args: ViewArgs) -> Result<(), Failure> {
     };
     let summary = vkshade::view::run(options, &mut events).map_err(|e| match e {
         vkshade::Error::Scene { .. } | vkshade::Error::Model { .. } | vkshade::Error::Invalid { .. } | vkshade::Error::Io { .. } | vkshade::Error::Glsl { .. } | vkshade::Error::Output { .. } => bad_input(e),
-        other => runtime(anyhow::Error::new(other).context("the window")),
+        other => runtime(other),
     })?;
     if !summary.validation_messages.is_empty() {
         note!("vkshade: warning: the validation layer reported {} message(s)", summary.validation_messages.len());
     }
-    note!("vkshade view: {} frames presented", summary.frames);
+    let rate = if summary.seconds > 0.0 { format!(", {:.1} frames/s", (summary.frames.max(1) - 1) as f64 / summary.seconds) } else { String::new() };
+    let gpu = summary.gpu_ms.map_or(String::new(), |(scene, panel)| format!("; GPU per frame: scene {scene:.2} ms, panel {panel:.2} ms"));
+    note!("vkshade view: {} frames presented{rate}{gpu}; the panel's host time {:.2} ms per frame", summary.frames, summary.panel_host_ms);
     Ok(())
 }

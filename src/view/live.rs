@@ -17,8 +17,10 @@ pub(crate) fn is_model(path: &Path) -> bool {
     path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
 }
 
-/// The scene at `path`, and the scene file's text it was read from (a glTF file's made-up text).
-pub(crate) fn load(path: &Path, options: &LoadOptions) -> Result<(Scene, String)> {
+/// The scene at `path` (None: the default scene), and the scene file's text it was read from
+/// (a glTF file's made-up text).
+pub(crate) fn load(path: Option<&Path>, options: &LoadOptions) -> Result<(Scene, String)> {
+    let Some(path) = path else { return Ok((Scene::default_scene(), scene::DEFAULT_SCENE.to_string())) };
     let name = path.display().to_string();
     if is_model(path) {
         let text = scene::model_scene_text(path, None, options)?;

@@ -21,6 +21,7 @@ mod save;
 mod state;
 mod swapchain;
 mod viewer;
+mod visible;
 
 use crate::error::{Error, Result};
 use crate::model::LoadOptions;
@@ -36,8 +37,9 @@ pub fn keys() -> impl Iterator<Item = (&'static str, &'static str)> {
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct ViewOptions {
-    /// The scene file, or a glTF file.
-    pub scene: PathBuf,
+    /// The scene file, or a glTF file; None: the default scene (the brass sphere of
+    /// `vkshade render` without arguments).
+    pub scene: Option<PathBuf>,
     /// The window's inner size in pixels; None: the scene's `[output]` size.
     pub size: Option<(u32, u32)>,
     /// Present this many frames, then close (with `screenshot`, the last one is written).
@@ -60,7 +62,7 @@ pub struct ViewOptions {
 
 impl ViewOptions {
     /// `scene` in a window of its own size, saving into the current folder.
-    pub fn new(scene: PathBuf) -> Self {
+    pub fn new(scene: Option<PathBuf>) -> Self {
         ViewOptions {
             scene,
             size: None,
@@ -116,6 +118,13 @@ pub enum Event {
 pub struct Summary {
     /// Frames presented.
     pub frames: u64,
+    /// Seconds from the first frame presented to the last.
+    pub seconds: f64,
+    /// The mean GPU time of a frame's scene and of its panel, milliseconds (where the queue
+    /// has timestamps).
+    pub gpu_ms: Option<(f64, f64)>,
+    /// The mean host time of a frame's panel (egui's layout and tessellation), milliseconds.
+    pub panel_host_ms: f64,
     /// What the validation layer reported (where it was on).
     pub validation_messages: Vec<String>,
 }
@@ -127,12 +136,12 @@ pub struct Summary {
 pub fn run(options: ViewOptions, events: &mut dyn FnMut(Event)) -> Result<Summary> {
     use winit::platform::x11::EventLoopBuilderExtX11;
     // Read first: a scene that is not there or is broken needs no window to say so.
-    let loaded = live::load(&options.scene, &options.models)?;
+    let loaded = live::load(options.scene.as_deref(), &options.models)?;
     let event_loop = winit::event_loop::EventLoop::builder()
         .with_x11()
         .with_any_thread(true)
         .build()
-        .map_err(|e| Error::Window(format!("cannot reach the X server ({e}); is DISPLAY set, and the X server running?")))?;
+        .map_err(|e| Error::Window(format!("no X server answers (is DISPLAY set, and the X server running?): {e}")))?;
     let mut app = viewer::App::new(options, loaded, events);
     event_loop.run_app(&mut app).map_err(|e| Error::Window(format!("the event loop ended: {e}")))?;
     app.finish()

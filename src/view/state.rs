@@ -22,7 +22,8 @@ use crate::scene::{Camera, Light, Material, Scene};
 use crate::{Drawable, Frame, Renderer, Target};
 
 pub(crate) struct State {
-    path: PathBuf,
+    /// The scene file; None: the default scene.
+    path: Option<PathBuf>,
     save_dir: PathBuf,
     models: crate::model::LoadOptions,
     shaders: Option<PathBuf>,
@@ -92,7 +93,7 @@ impl State {
     }
 
     /// The renderer on the window's device, and the scene prepared for it.
-    pub(crate) fn start(&mut self, gpu: &Gpu, options: &ViewOptions) -> Result<()> {
+    pub(crate) fn start(&mut self, gpu: &Gpu, options: &ViewOptions, events: &mut dyn FnMut(Event)) -> Result<()> {
         // SAFETY: the handles are the Gpu's, which outlives the renderer (State::release drops it
         // first); the only submissions to the queue are this thread's.
         let mut renderer = unsafe { Renderer::from_raw(gpu.raw(), options.renderer.clone())? };
@@ -106,11 +107,12 @@ impl State {
         self.renderer = Some(renderer);
         self.watched.set_files(&self.base.inputs);
         let shown = self.switches.applied(&self.base);
-        self.prepare(gpu, shown, "the scene")
+        self.prepare(gpu, shown, "the scene", events)
     }
 
-    /// Prepares `scene` for the window (its format and samples), replacing what was drawn.
-    fn prepare(&mut self, gpu: &Gpu, scene: Scene, why: &str) -> Result<()> {
+    /// Prepares `scene` for the window (its format and samples), replacing what was drawn, and
+    /// says why and how long it took.
+    fn prepare(&mut self, gpu: &Gpu, scene: Scene, why: &str, events: &mut dyn FnMut(Event)) -> Result<()> {
         let format = gpu.surface_format(scene.output.color == ColorEncoding::Srgb)?.format;
         let target = Target::dynamic(format).with_depth(DEPTH).with_samples(scene.output.samples).with_frames_in_flight(IN_FLIGHT);
         let renderer = self.renderer.as_mut().expect("started");
@@ -124,8 +126,15 @@ impl State {
         self.left_out = drawable.plan().left_out();
         self.drawable = Some(drawable);
         self.drawn = scene;
-        self.note = Some(format!("prepared {why} in {:.2} s", start.elapsed().as_secs_f64()));
+        let note = format!("{why}: prepared in {:.2} s", start.elapsed().as_secs_f64());
+        events(Event::Note(note.clone()));
+        self.note = Some(note);
         Ok(())
+    }
+
+    /// The scene's name: its file, or "the default scene".
+    pub(crate) fn name(&self) -> String {
+        self.path.as_ref().map_or("the default scene".into(), |p| p.display().to_string())
     }
 
     pub(crate) fn queue(&mut self, action: Action) {
@@ -184,7 +193,7 @@ impl State {
                     Err(e) => return self.fail(e, events),
                 }
                 let shown = self.switches.applied(&self.base);
-                match self.prepare(gpu, shown, "the edited shaders") {
+                match self.prepare(gpu, shown, "the shaders read again", events) {
                     Ok(()) => self.error = None,
                     Err(e) => self.fail(e, events),
                 }
@@ -193,7 +202,7 @@ impl State {
         if !changed.scene {
             return;
         }
-        match live::load(&options.scene, &self.models) {
+        match live::load(options.scene.as_deref(), &self.models) {
             Ok((scene, text)) => {
                 // The orbit stays unless the file moved the camera.
                 let camera = if scene.camera != self.home { scene.camera.clone() } else { self.base.camera.clone() };
@@ -204,7 +213,7 @@ impl State {
                 self.text = text;
                 self.error = None;
                 self.dirty = true;
-                events(Event::Note(format!("{} read again", self.path.display())));
+                events(Event::Note(format!("{} read again", self.name())));
             }
             Err(e) => self.fail(e, events),
         }
@@ -247,7 +256,8 @@ impl State {
                 // Another format or sample count: prepared now, before the swapchain follows.
                 Ok(()) if candidate.output.samples != self.samples() || candidate.output.color != self.drawn.output.color => {
                     let what = Switches::describe(&candidate, self.switches.light.flatten());
-                    match self.prepare(gpu, candidate, "for the new sample count") {
+                    let why = format!("{} sample(s), {}", candidate.output.samples, if candidate.output.color == ColorEncoding::Srgb { "srgb" } else { "linear" });
+                    match self.prepare(gpu, candidate, &why, events) {
                         Ok(()) => events(Event::Showing(what)),
                         Err(e) => self.fail(e, events),
                     }
@@ -272,7 +282,7 @@ impl State {
             let drawable = self.drawable.as_mut().expect("prepared at the start");
             match drawable.update(slot, &candidate, extent) {
                 Ok(()) => self.drawn = candidate,
-                Err(Error::Changed { what: why }) => match self.prepare(gpu, candidate, &why) {
+                Err(Error::Changed { what: why }) => match self.prepare(gpu, candidate, &why, events) {
                     Ok(()) => self.error = None,
                     Err(e) => self.fail(e, events),
                 },
@@ -288,14 +298,14 @@ impl State {
 
     /// The scene as shown, as a scene file's text to be read from `folder`.
     fn scene_text(&self, folder: &Path) -> Result<String> {
-        let from = self.path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let from = self.path.as_deref().and_then(Path::parent).filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
         let e = Edited { text: &self.text, folder: from, original: &self.original, edited: &self.base, switches: &self.switches, size: (self.extent.width, self.extent.height) };
         save::scene_text(&e, folder)
     }
 
     /// `S` (no shot) and `P`: the scene file, and the PNG beside it.
     fn save(&mut self, shot: Option<Frame>, events: &mut dyn FnMut(Event)) {
-        let stem = self.path.file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+        let stem = self.path.as_deref().and_then(Path::file_stem).map_or("default".into(), |s| s.to_string_lossy().into_owned());
         let result = save::free_name(&self.save_dir, &stem).and_then(|base| {
             let (toml, png) = (base.with_extension("toml"), base.with_extension("png"));
             crate::output::write_text(&toml, &self.scene_text(&self.save_dir)?)?;

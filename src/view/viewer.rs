@@ -17,6 +17,7 @@ use super::frames::{SceneDraw, Slot, IN_FLIGHT};
 use super::gpu::Gpu;
 use super::state::State;
 use super::swapchain::Swapchain;
+use super::visible::Visibility;
 use super::{camera, panel, Event, Summary, ViewOptions};
 use crate::error::{Error, Result, VkResultExt};
 use crate::scene::Scene;
@@ -32,11 +33,21 @@ pub(crate) struct App<'e> {
     failure: Option<Error>,
     frames: u64,
     validation: Vec<String>,
+    stats: Stats,
+}
+
+/// What the frames cost, summed.
+#[derive(Default, Clone, Copy)]
+struct Stats {
+    first: Option<Instant>,
+    last: Option<Instant>,
+    gpu: (f64, f64, u64),
+    panel_host: (f64, u64),
 }
 
 impl<'e> App<'e> {
     pub(crate) fn new(options: ViewOptions, loaded: (Scene, String), events: &'e mut dyn FnMut(Event)) -> Self {
-        App { options, loaded: Some(loaded), events, viewer: None, failure: None, frames: 0, validation: Vec::new() }
+        App { options, loaded: Some(loaded), events, viewer: None, failure: None, frames: 0, validation: Vec::new(), stats: Stats::default() }
     }
 
     /// The run's end: its first failure, or how many frames it presented.
@@ -44,12 +55,19 @@ impl<'e> App<'e> {
         self.close();
         match self.failure.take() {
             Some(e) => Err(e),
-            None => Ok(Summary { frames: self.frames, validation_messages: std::mem::take(&mut self.validation) }),
+            None => {
+                let s = self.stats;
+                let seconds = s.first.zip(s.last).map_or(0.0, |(a, b)| b.duration_since(a).as_secs_f64());
+                let gpu_ms = (s.gpu.2 > 0).then(|| (s.gpu.0 / s.gpu.2 as f64, s.gpu.1 / s.gpu.2 as f64));
+                let panel_host_ms = if s.panel_host.1 > 0 { s.panel_host.0 / s.panel_host.1 as f64 } else { 0.0 };
+                Ok(Summary { frames: self.frames, seconds, gpu_ms, panel_host_ms, validation_messages: std::mem::take(&mut self.validation) })
+            }
         }
     }
 
     fn close(&mut self) {
         if let Some(viewer) = self.viewer.take() {
+            self.stats = viewer.stats;
             let log = viewer.gpu.validation_log();
             drop(viewer);
             // Read after everything is destroyed: the layer reports leaks at destruction.
@@ -67,11 +85,13 @@ impl<'e> App<'e> {
 impl ApplicationHandler for App<'_> {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         let Some(loaded) = self.loaded.take() else { return };
-        match Viewer::open(event_loop, &self.options, loaded) {
-            Ok(viewer) => {
-                (self.events)(Event::Opened { window: viewer.x11_window(), width: viewer.size.0, height: viewer.size.1 });
-                self.viewer = Some(viewer);
-            }
+        let opened = Viewer::open(event_loop, &self.options, loaded).and_then(|mut viewer| {
+            (self.events)(Event::Opened { window: viewer.x11_window(), width: viewer.size.0, height: viewer.size.1 });
+            viewer.state.start(&viewer.gpu, &self.options, &mut *self.events)?;
+            Ok(viewer)
+        });
+        match opened {
+            Ok(viewer) => self.viewer = Some(viewer),
             Err(e) => self.fail(event_loop, e),
         }
     }
@@ -84,6 +104,10 @@ impl ApplicationHandler for App<'_> {
                 self.close();
                 event_loop.exit();
                 return;
+            }
+            WindowEvent::Occluded(occluded) => {
+                viewer.visibility.occluded = occluded;
+                Ok(())
             }
             WindowEvent::Resized(size) => {
                 viewer.size = (size.width, size.height);
@@ -159,11 +183,16 @@ impl ApplicationHandler for App<'_> {
         }
     }
 
-    fn about_to_wait(&mut self, _: &ActiveEventLoop) {
-        // A window of no size (minimised) waits for its next resize instead of drawing.
-        if let Some(viewer) = &self.viewer {
-            if viewer.size.0 > 0 && viewer.size.1 > 0 {
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        use winit::event_loop::ControlFlow;
+        // A window that cannot be seen (minimised, unmapped, covered, of no size) draws nothing
+        // and looks again a little later.
+        if let Some(viewer) = &mut self.viewer {
+            if viewer.seen() {
+                event_loop.set_control_flow(ControlFlow::Wait);
                 viewer.window.request_redraw();
+            } else {
+                event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + Visibility::wait()));
             }
         }
     }
@@ -181,6 +210,7 @@ pub(crate) struct Viewer {
     egui_state: egui_winit::State,
     egui_ctx: egui::Context,
     window: Arc<Window>,
+    visibility: Visibility,
     size: (u32, u32),
     stale_swapchain: bool,
     drag: (bool, bool),
@@ -190,13 +220,16 @@ pub(crate) struct Viewer {
     panel_visible: bool,
     last_frame: Option<Instant>,
     fps: f64,
+    stats: Stats,
 }
 
 impl Viewer {
+    /// The window and its Vulkan; the scene is prepared by `State::start` once the window is
+    /// announced.
     fn open(event_loop: &ActiveEventLoop, options: &ViewOptions, (scene, text): (Scene, String)) -> Result<Self> {
         let size = options.size.unwrap_or((scene.output.width, scene.output.height));
         let attributes = Window::default_attributes()
-            .with_title(format!("vkshade: {}", options.scene.display()))
+            .with_title(format!("vkshade: {}", options.scene.as_ref().map_or("the default scene".into(), |p| p.display().to_string())))
             .with_inner_size(winit::dpi::PhysicalSize::new(size.0, size.1));
         let window = Arc::new(event_loop.create_window(attributes).map_err(|e| Error::Window(format!("cannot open a window: {e}")))?);
         let gpu = Gpu::new(&window, options.validation)?;
@@ -215,6 +248,7 @@ impl Viewer {
             egui_state,
             egui_ctx,
             window,
+            visibility: Visibility::new(0),
             size,
             stale_swapchain: true,
             drag: (false, false),
@@ -224,12 +258,17 @@ impl Viewer {
             panel_visible: !options.hide_panel,
             last_frame: None,
             fps: 0.0,
+            stats: Stats::default(),
         };
         for _ in 0..IN_FLIGHT {
             viewer.slots.push(Slot::new(&viewer.gpu)?);
         }
-        viewer.state.start(&viewer.gpu, options)?;
+        viewer.visibility = Visibility::new(viewer.x11_window());
         Ok(viewer)
+    }
+
+    fn seen(&mut self) -> bool {
+        self.size.0 > 0 && self.size.1 > 0 && self.visibility.seen()
     }
 
     fn x11_window(&self) -> u64 {
@@ -272,7 +311,7 @@ impl Viewer {
     /// One frame: the files looked at, the panel run, the scene updated (or prepared again),
     /// drawn and presented; true if a frame was presented.
     fn redraw(&mut self, options: &ViewOptions, events: &mut dyn FnMut(Event)) -> Result<bool> {
-        if self.size.0 == 0 || self.size.1 == 0 {
+        if !self.seen() {
             return Ok(false);
         }
         let now = Instant::now();
@@ -283,6 +322,7 @@ impl Viewer {
         self.state.look_at_files(&self.gpu, options, events);
 
         // The panel: its edits go to the scene before it is drawn.
+        let panel_start = Instant::now();
         let input = self.egui_state.take_egui_input(&self.window);
         let mut actions = Vec::new();
         let visible = self.panel_visible;
@@ -305,10 +345,15 @@ impl Viewer {
 
         self.ensure_swapchain()?;
         let primitives = self.egui_ctx.tessellate(output.shapes, output.pixels_per_point);
+        self.stats.panel_host.0 += panel_start.elapsed().as_secs_f64() * 1e3;
+        self.stats.panel_host.1 += 1;
         let slot_index = self.next_slot;
         let (times, _) = self.slots[slot_index].wait(&self.gpu)?;
         if let Some(times) = times {
             self.state.gpu_times = Some(times);
+            self.stats.gpu.0 += times.scene_ms;
+            self.stats.gpu.1 += times.panel_ms;
+            self.stats.gpu.2 += 1;
         }
         if !output.textures_delta.set.is_empty() || !output.textures_delta.free.is_empty() {
             // Rare (the font atlas, at the start): the frames still drawing with them finish first.
@@ -363,6 +408,9 @@ impl Viewer {
         }
         self.next_slot = (slot_index + 1) % IN_FLIGHT;
         self.shown_frames += 1;
+        let now = Instant::now();
+        self.stats.first.get_or_insert(now);
+        self.stats.last = Some(now);
         if wants_image {
             // The frame's own pixels: waited for now (a key press, or the last frame).
             let (_, shot) = self.slots[slot_index].wait(&self.gpu)?;
