@@ -54,7 +54,7 @@ fn the_scripted_screenshot_of_every_example_scene_is_what_render_writes() {
     for scene in &scenes {
         let name = scene.file_stem().unwrap().to_str().unwrap();
         let shot = format!("{name}-view.png");
-        let viewer = Viewer::start(&display, dir.path(), &[scene.to_str().unwrap(), "--exit-after", "3", "--screenshot", &shot]);
+        let viewer = Viewer::start(&display, dir.path(), &[scene.to_str().unwrap(), "--exit-after", "3", "--screenshot", &shot, "--hide-panel"]);
         let (status, text) = viewer.finish();
         assert!(status.success() && text.contains(&format!("wrote {shot}")), "{name}: {text}");
         let rendered = render(dir.path(), scene, &format!("{name}-render.png"));

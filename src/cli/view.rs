@@ -18,7 +18,8 @@ pub(crate) struct ViewArgs {
     /// Present this many frames, then close (scripted runs: tests, screenshots for the docs).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub(crate) exit_after: Option<u64>,
-    /// With --exit-after: write the last frame (the scene, without the panel) as this PNG.
+    /// With --exit-after: write the last frame as this PNG, the window as shown (with
+    /// --hide-panel, the scene alone: what vkshade render writes).
     #[arg(long, value_name = "FILE", requires = "exit_after")]
     pub(crate) screenshot: Option<PathBuf>,
     /// Start with the panel hidden (H shows it).
@@ -94,6 +95,11 @@ pub(crate) fn view(args: ViewArgs) -> Result<(), Failure> {
     }
     let rate = if summary.seconds > 0.0 { format!(", {:.1} frames/s", (summary.frames.max(1) - 1) as f64 / summary.seconds) } else { String::new() };
     let gpu = summary.gpu_ms.map_or(String::new(), |(scene, panel)| format!("; GPU per frame: scene {scene:.2} ms, panel {panel:.2} ms"));
-    note!("vkshade view: {} frames presented{rate}{gpu}; the panel's host time {:.2} ms per frame", summary.frames, summary.panel_host_ms);
+    note!(
+        "vkshade view: {} frames presented{rate}, the longest {:.0} ms{gpu}; the panel's host time {:.2} ms per frame",
+        summary.frames,
+        summary.longest_frame_ms,
+        summary.panel_host_ms
+    );
     Ok(())
 }

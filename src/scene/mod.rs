@@ -20,6 +20,7 @@ pub use from_model::model_scene_text;
 pub use light::{Cone, Light, LightKind};
 pub use object::{Material, MeshSource, Object, MAX_SEGMENTS};
 pub use load::{from_path, from_path_with, from_str, from_str_with};
+#[cfg(feature = "viewer")]
 pub(crate) use load::read_text;
 pub use crate::mesh::Mesh;
 pub use crate::model::MeshData;

@@ -1,7 +1,7 @@
 //! The frames in flight and what one frame records: the scene drawn by vkshade into the
-//! swapchain image (through the multisampled image where the scene asks for samples), the image
-//! copied out when a screenshot is wanted (before the panel, so the screenshot is the scene's
-//! frame alone), the panel drawn over it, and the image handed to the presentation engine.
+//! swapchain image (through the multisampled image where the scene asks for samples), the panel
+//! drawn over it, and the image handed to the presentation engine. A screenshot copies the
+//! image out before the panel (the scene's frame alone) or after it (the window as shown).
 //! Timestamps around the scene and the panel give their GPU times.
 
 use ash::vk;
@@ -47,6 +47,15 @@ pub(crate) struct Slot {
     timed: bool,
     readback: Option<Readback>,
     shot_pending: bool,
+}
+
+/// Which pixels a screenshot takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Capture {
+    /// The scene's frame alone, before the panel: what `vkshade render` writes.
+    Scene,
+    /// The window as shown, the panel included.
+    Window,
 }
 
 /// What the scene pass draws and over what.
@@ -118,8 +127,8 @@ impl Slot {
         Ok((times, shot))
     }
 
-    /// Records the frame into swapchain image `index`: the scene, the copy out where `shot`,
-    /// then `panel` (the panel's own draws, recorded inside a pass on the swapchain image).
+    /// Records the frame into swapchain image `index`: the scene, then `panel` (the panel's own
+    /// draws, recorded inside a pass on the swapchain image), with the copy out that `shot` asks.
     pub(crate) fn record(
         &mut self,
         gpu: &Gpu,
@@ -127,12 +136,12 @@ impl Slot {
         index: usize,
         slot: usize,
         scene: &SceneDraw<'_>,
-        shot: bool,
+        shot: Option<Capture>,
         panel: &mut dyn FnMut(vk::CommandBuffer) -> Result<()>,
     ) -> Result<()> {
         let d = &gpu.device;
         let (cmd, image, extent) = (self.cmd, chain.images[index], chain.extent);
-        if shot {
+        if shot.is_some() {
             self.ensure_readback(gpu, extent)?;
         }
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
@@ -193,7 +202,7 @@ impl Slot {
                 d.cmd_write_timestamp(cmd, vk::PipelineStageFlags::BOTTOM_OF_PIPE, self.queries, 1);
             }
 
-            if shot {
+            if shot == Some(Capture::Scene) {
                 self.record_copy(gpu, image, extent);
             }
 
@@ -212,12 +221,15 @@ impl Slot {
             if self.timed {
                 d.cmd_write_timestamp(cmd, vk::PipelineStageFlags::BOTTOM_OF_PIPE, self.queries, 2);
             }
+            if shot == Some(Capture::Window) {
+                self.record_copy(gpu, image, extent);
+            }
 
             let present = barrier(image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::ImageLayout::PRESENT_SRC_KHR, vk::AccessFlags::COLOR_ATTACHMENT_WRITE, vk::AccessFlags::NONE);
             d.cmd_pipeline_barrier(cmd, colour_out, vk::PipelineStageFlags::BOTTOM_OF_PIPE, vk::DependencyFlags::empty(), &[], &[], &[present]);
             d.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
         }
-        self.shot_pending = shot;
+        self.shot_pending = shot.is_some();
         Ok(())
     }
 
@@ -228,11 +240,11 @@ impl Slot {
         let cmds = [self.cmd];
         let signals = [drawn];
         let submit = vk::SubmitInfo::default().wait_semaphores(&waits).wait_dst_stage_mask(&stages).command_buffers(&cmds).signal_semaphores(&signals);
-        // SAFETY: the fence is unsignalled only by this call's reset; the queue is used from this
-        // thread only (vkshade's own uploads included).
+        // SAFETY: the fence is unsignalled only by this call's reset; the submission is held
+        // to the queue lock.
         unsafe {
             gpu.device.reset_fences(&[self.fence]).vk("vkResetFences")?;
-            gpu.device.queue_submit(gpu.queue, &[submit], self.fence).vk("vkQueueSubmit")
+            gpu.with_queue(|queue| gpu.device.queue_submit(queue, &[submit], self.fence)).vk("vkQueueSubmit")
         }
     }
 

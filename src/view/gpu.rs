@@ -30,6 +30,9 @@ pub(crate) struct Gpu {
     /// Nanoseconds per timestamp tick; None where the queue has no timestamps.
     pub(crate) timestamp_period: Option<f64>,
     pub(crate) name: String,
+    /// The renderer's device (vkshade's view of this one), once there is a renderer: its queue
+    /// lock is the one every use of the queue holds, the renderer's preparing thread's included.
+    pub(crate) shared: Option<Arc<crate::vk::Device>>,
     instance: ManuallyDrop<Instance>,
 }
 
@@ -103,6 +106,7 @@ impl Gpu {
             geometry_shader,
             timestamp_period: (timestamps && period > 0.0).then_some(period),
             name,
+            shared: None,
             instance: ManuallyDrop::new(instance),
         })
     }
@@ -112,6 +116,22 @@ impl Gpu {
         RawVulkan::new(self.instance.raw().clone(), vk::API_VERSION_1_3, self.physical, self.device.clone(), self.family, self.queue)
             .with_allocator(Arc::clone(&self.allocator))
             .with_features(self.geometry_shader, true)
+    }
+
+    /// Runs `f` with the queue, under the renderer's queue lock where there is a renderer.
+    pub(crate) fn with_queue<R>(&self, f: impl FnOnce(vk::Queue) -> R) -> R {
+        match &self.shared {
+            Some(device) => device.with_queue(f),
+            None => f(self.queue),
+        }
+    }
+
+    /// Waits until the device is idle (every queue use is held off meanwhile).
+    pub(crate) fn wait_idle(&self) {
+        // SAFETY: the device is live; the queue lock keeps submissions out while it waits.
+        self.with_queue(|_| unsafe {
+            let _ = self.device.device_wait_idle();
+        });
     }
 
     /// What the validation layer reported on this instance.
@@ -153,6 +173,7 @@ impl Drop for Gpu {
         // the GPU may still be finishing: waited for. The allocator's last clone is this one.
         unsafe {
             let _ = self.device.device_wait_idle();
+            self.shared = None;
             ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);
             self.surface_loader.destroy_surface(self.surface, None);

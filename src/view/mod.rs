@@ -44,7 +44,8 @@ pub struct ViewOptions {
     pub size: Option<(u32, u32)>,
     /// Present this many frames, then close (with `screenshot`, the last one is written).
     pub exit_after: Option<u64>,
-    /// Where the last frame is written as a PNG when `exit_after` closes the window.
+    /// Where the last frame is written as a PNG when `exit_after` closes the window: the window
+    /// as shown (the panel too, unless `hide_panel`).
     pub screenshot: Option<PathBuf>,
     /// GLSL compiled at run time instead of the shaders built in, read again on every save.
     pub shaders: Option<PathBuf>,
@@ -120,6 +121,9 @@ pub struct Summary {
     pub frames: u64,
     /// Seconds from the first frame presented to the last.
     pub seconds: f64,
+    /// The longest time between two frames presented, milliseconds (a scene prepared again
+    /// is prepared beside the frames, not between them).
+    pub longest_frame_ms: f64,
     /// The mean GPU time of a frame's scene and of its panel, milliseconds (where the queue
     /// has timestamps).
     pub gpu_ms: Option<(f64, f64)>,

@@ -38,8 +38,9 @@ pub(crate) fn show(ui: &mut Ui, info: &Info<'_>, scene: &mut Scene, switches: &m
     if !info.visible {
         return actions;
     }
-    egui::Window::new("vkshade").default_pos([8.0, 8.0]).default_width(300.0).show(&ctx, |ui| {
-        egui::ScrollArea::vertical().max_height(ctx.content_rect().height() - 60.0).show(ui, |ui| {
+    let height = (ctx.content_rect().height() - 24.0).max(100.0);
+    egui::Window::new("vkshade").default_pos([8.0, 8.0]).default_width(290.0).default_height(height).max_height(height).vscroll(true).show(&ctx, |ui| {
+        {
             status(ui, info);
             switches_ui(ui, info, switches);
             ui.horizontal(|ui| {
@@ -49,7 +50,7 @@ pub(crate) fn show(ui: &mut Ui, info: &Info<'_>, scene: &mut Scene, switches: &m
                     }
                 }
             });
-            ui.collapsing("Lights", |ui| lights_ui(ui, scene));
+            egui::CollapsingHeader::new("Lights").default_open(true).show(ui, |ui| lights_ui(ui, scene));
             ui.collapsing("Materials", |ui| materials_ui(ui, scene));
             ui.collapsing("Camera", |ui| {
                 ui.monospace(info.camera);
@@ -59,7 +60,7 @@ pub(crate) fn show(ui: &mut Ui, info: &Info<'_>, scene: &mut Scene, switches: &m
                     ui.label(line);
                 }
             });
-        });
+        }
     });
     actions
 }

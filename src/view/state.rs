@@ -4,6 +4,7 @@
 //! when they change; and the saves.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 use ash::vk;
@@ -20,6 +21,21 @@ use crate::error::{Error, Result};
 use crate::pixel::ColorEncoding;
 use crate::scene::{Camera, Light, Material, Scene};
 use crate::{Drawable, Frame, Renderer, Target};
+
+/// A scene being prepared on a thread of its own, with the renderer.
+struct Preparing {
+    thread: std::thread::JoinHandle<(Renderer, Result<Drawable>)>,
+    scene: Scene,
+    why: String,
+    start: Instant,
+}
+
+/// The target a scene is prepared for on this window: its colour encoding's surface format,
+/// its samples, the window's depth and frames in flight.
+fn target_for(gpu: &Gpu, scene: &Scene) -> Result<Target> {
+    let format = gpu.surface_format(scene.output.color == ColorEncoding::Srgb)?.format;
+    Ok(Target::dynamic(format).with_depth(DEPTH).with_samples(scene.output.samples).with_frames_in_flight(IN_FLIGHT))
+}
 
 pub(crate) struct State {
     /// The scene file; None: the default scene.
@@ -42,6 +58,15 @@ pub(crate) struct State {
     dirty: bool,
     renderer: Option<Renderer>,
     drawable: Option<Drawable>,
+    preparing: Option<Preparing>,
+    /// The change to prepare once the one being prepared is done.
+    next: Option<(Scene, String)>,
+    /// The shaders' folder changed while a scene was being prepared.
+    shaders_changed: bool,
+    /// `S` and `P` asked for and not yet done.
+    saves: (bool, bool),
+    /// What was last said to be drawn (`Event::Showing`).
+    announced: String,
     extent: vk::Extent2D,
     actions: Vec<Action>,
     toggle_panel: bool,
@@ -78,6 +103,11 @@ impl State {
             dirty: false,
             renderer: None,
             drawable: None,
+            preparing: None,
+            next: None,
+            shaders_changed: false,
+            saves: (false, false),
+            announced: String::new(),
             extent: vk::Extent2D::default(),
             actions: Vec::new(),
             toggle_panel: false,
@@ -93,10 +123,11 @@ impl State {
     }
 
     /// The renderer on the window's device, and the scene prepared for it.
-    pub(crate) fn start(&mut self, gpu: &Gpu, options: &ViewOptions, events: &mut dyn FnMut(Event)) -> Result<()> {
+    pub(crate) fn start(&mut self, gpu: &mut Gpu, options: &ViewOptions, events: &mut dyn FnMut(Event)) -> Result<()> {
         // SAFETY: the handles are the Gpu's, which outlives the renderer (State::release drops it
-        // first); the only submissions to the queue are this thread's.
+        // first); every use of the queue holds the renderer's queue lock (`Gpu::with_queue`).
         let mut renderer = unsafe { Renderer::from_raw(gpu.raw(), options.renderer.clone())? };
+        gpu.shared = Some(Arc::clone(renderer.device()));
         if let Some(dir) = &self.shaders {
             // SAFETY: the user's own edit of glsl/ (`--shaders`); the validation layer reports a
             // broken interface.
@@ -107,29 +138,80 @@ impl State {
         self.renderer = Some(renderer);
         self.watched.set_files(&self.base.inputs);
         let shown = self.switches.applied(&self.base);
-        self.prepare(gpu, shown, "the scene", events)
+        let target = target_for(gpu, &shown)?;
+        let start = Instant::now();
+        let drawable = self.renderer.as_mut().expect("made above").prepare_for(&shown, &target)?;
+        self.adopt(drawable, shown, "the scene", start, events);
+        Ok(())
     }
 
-    /// Prepares `scene` for the window (its format and samples), replacing what was drawn, and
-    /// says why and how long it took.
-    fn prepare(&mut self, gpu: &Gpu, scene: Scene, why: &str, events: &mut dyn FnMut(Event)) -> Result<()> {
-        let format = gpu.surface_format(scene.output.color == ColorEncoding::Srgb)?.format;
-        let target = Target::dynamic(format).with_depth(DEPTH).with_samples(scene.output.samples).with_frames_in_flight(IN_FLIGHT);
-        let renderer = self.renderer.as_mut().expect("started");
-        let start = Instant::now();
-        let drawable = renderer.prepare_for(&scene, &target)?;
-        // The old drawable's buffers may still be read by frames in flight.
-        // SAFETY: waiting on the window's own device.
-        unsafe {
-            let _ = gpu.device.device_wait_idle();
+    /// Prepares `scene` on a thread of its own (pipelines compile for a while, and the window
+    /// keeps drawing the last scene meanwhile); `poll_prepared` takes the result. While one is
+    /// being prepared, the next waits its turn (the latest change only).
+    fn prepare(&mut self, gpu: &Gpu, scene: Scene, why: &str, _events: &mut dyn FnMut(Event)) -> Result<()> {
+        if self.preparing.is_some() {
+            self.next = Some((scene, why.to_string()));
+            return Ok(());
         }
+        let target = target_for(gpu, &scene)?;
+        let Some(mut renderer) = self.renderer.take() else {
+            return Err(Error::Window("the renderer was lost with a thread that panicked; close the window and open it again".into()));
+        };
+        let wanted = scene.clone();
+        let thread = std::thread::Builder::new()
+            .name("vkshade prepare".into())
+            .spawn(move || {
+                let drawable = renderer.prepare_for(&wanted, &target);
+                (renderer, drawable)
+            })
+            .map_err(|e| Error::Window(format!("cannot start a thread to prepare the scene: {e}")))?;
+        self.preparing = Some(Preparing { thread, scene, why: why.to_string(), start: Instant::now() });
+        self.note = Some(format!("{why}: preparing"));
+        Ok(())
+    }
+
+    /// Where the thread preparing a scene has finished: its drawable is drawn from now on, and
+    /// the one it replaces is handed back (to drop once the frames in flight have finished).
+    pub(crate) fn poll_prepared(&mut self, events: &mut dyn FnMut(Event)) -> Option<Drawable> {
+        if !self.preparing.as_ref().is_some_and(|p| p.thread.is_finished()) {
+            return None;
+        }
+        let done = self.preparing.take().expect("checked above");
+        let mut old = None;
+        match done.thread.join() {
+            Ok((renderer, result)) => {
+                self.renderer = Some(renderer);
+                match result {
+                    Ok(drawable) => old = self.adopt(drawable, done.scene, &done.why, done.start, events),
+                    Err(e) => self.fail(e, events),
+                }
+            }
+            Err(_) => self.fail(Error::Window("the thread preparing the scene panicked".into()), events),
+        }
+        // What changed meanwhile: the new drawable may follow it without preparing again.
+        if let Some((scene, _)) = self.next.take() {
+            self.pending = Some(scene);
+        }
+        old
+    }
+
+    /// `drawable` is drawn from now on; the one it replaces is returned.
+    fn adopt(&mut self, drawable: Drawable, scene: Scene, why: &str, start: Instant, events: &mut dyn FnMut(Event)) -> Option<Drawable> {
         self.left_out = drawable.plan().left_out();
-        self.drawable = Some(drawable);
-        self.drawn = scene;
+        let old = self.drawable.replace(drawable);
+        // The camera may have moved while it was prepared.
+        let camera = if old.is_some() { self.drawn.camera.clone() } else { scene.camera.clone() };
+        self.drawn = Scene { camera, ..scene };
+        self.error = None;
+        if old.is_some() {
+            self.announce(events);
+        } else {
+            self.announced = Switches::describe(&self.drawn, self.switches.light.flatten());
+        }
         let note = format!("{why}: prepared in {:.2} s", start.elapsed().as_secs_f64());
         events(Event::Note(note.clone()));
         self.note = Some(note);
-        Ok(())
+        old
     }
 
     /// The scene's name: its file, or "the default scene".
@@ -185,17 +267,19 @@ impl State {
     /// Reads the scene (or the shaders) again where a file changed since the last look.
     pub(crate) fn look_at_files(&mut self, gpu: &Gpu, options: &ViewOptions, events: &mut dyn FnMut(Event)) {
         let changed = self.watched.poll();
-        if changed.shaders {
+        // Taken up once the renderer is back from a scene being prepared.
+        self.shaders_changed |= changed.shaders;
+        if self.shaders_changed {
             if let (Some(dir), Some(renderer)) = (&self.shaders, self.renderer.as_mut()) {
+                self.shaders_changed = false;
                 match crate::vk::Folder::new(dir) {
                     // SAFETY: as in `start`.
                     Ok(folder) => unsafe { renderer.set_shaders(Some(folder)) },
                     Err(e) => return self.fail(e, events),
                 }
                 let shown = self.switches.applied(&self.base);
-                match self.prepare(gpu, shown, "the shaders read again", events) {
-                    Ok(()) => self.error = None,
-                    Err(e) => self.fail(e, events),
+                if let Err(e) = self.prepare(gpu, shown, "the shaders read again", events) {
+                    self.fail(e, events);
                 }
             }
         }
@@ -226,9 +310,8 @@ impl State {
     }
 
     /// Carries out the queued keys and buttons, and takes up the panel's and the camera's
-    /// changes; true where the frame's image is wanted (`P`).
-    pub(crate) fn apply(&mut self, gpu: &Gpu, before: &Edits, events: &mut dyn FnMut(Event)) -> bool {
-        let mut image = false;
+    /// changes (a save waits until what it saves is what is drawn: `take_saves`).
+    pub(crate) fn apply(&mut self, gpu: &Gpu, before: &Edits, events: &mut dyn FnMut(Event)) {
         let lights = self.base.lights.len();
         for action in std::mem::take(&mut self.actions) {
             let shown = self.switches.applied(&self.base);
@@ -241,8 +324,8 @@ impl State {
                     self.base.camera = self.home.clone();
                     self.dirty = true;
                 }
-                Action::SaveScene => self.save(None, events),
-                Action::SaveImage => image = true,
+                Action::SaveScene => self.saves.0 = true,
+                Action::SaveImage => self.saves.1 = true,
                 Action::TogglePanel => self.toggle_panel = true,
                 Action::Quit => self.quit = true,
                 _ => {}
@@ -255,17 +338,32 @@ impl State {
                 Err(e) => self.fail(e, events),
                 // Another format or sample count: prepared now, before the swapchain follows.
                 Ok(()) if candidate.output.samples != self.samples() || candidate.output.color != self.drawn.output.color => {
-                    let what = Switches::describe(&candidate, self.switches.light.flatten());
                     let why = format!("{} sample(s), {}", candidate.output.samples, if candidate.output.color == ColorEncoding::Srgb { "srgb" } else { "linear" });
-                    match self.prepare(gpu, candidate, &why, events) {
-                        Ok(()) => events(Event::Showing(what)),
-                        Err(e) => self.fail(e, events),
+                    if let Err(e) = self.prepare(gpu, candidate, &why, events) {
+                        self.fail(e, events);
                     }
                 }
                 Ok(()) => self.pending = Some(candidate),
             }
         }
-        image
+    }
+
+    /// The saves asked for (the scene file, the frame's PNG), once the scene drawn is the scene
+    /// as changed: nothing is being prepared or waits to be drawn.
+    pub(crate) fn take_saves(&mut self) -> (bool, bool) {
+        if self.preparing.is_some() || self.pending.is_some() || self.next.is_some() {
+            return (false, false);
+        }
+        std::mem::take(&mut self.saves)
+    }
+
+    /// Says what is drawn where it is another than last said.
+    fn announce(&mut self, events: &mut dyn FnMut(Event)) {
+        let what = Switches::describe(&self.drawn, self.switches.light.flatten());
+        if what != self.announced {
+            events(Event::Showing(what.clone()));
+            self.announced = what;
+        }
     }
 
     pub(crate) fn snapshot(&self) -> Edits {
@@ -277,19 +375,20 @@ impl State {
     pub(crate) fn update(&mut self, gpu: &Gpu, slot: usize, extent: vk::Extent2D, events: &mut dyn FnMut(Event)) -> Result<()> {
         self.extent = extent;
         if let Some(candidate) = self.pending.take() {
-            let what = Switches::describe(&candidate, self.switches.light.flatten());
-            let announce = what != Switches::describe(&self.drawn, self.switches.light.flatten());
             let drawable = self.drawable.as_mut().expect("prepared at the start");
             match drawable.update(slot, &candidate, extent) {
-                Ok(()) => self.drawn = candidate,
-                Err(Error::Changed { what: why }) => match self.prepare(gpu, candidate, &why, events) {
-                    Ok(()) => self.error = None,
-                    Err(e) => self.fail(e, events),
-                },
+                Ok(()) => {
+                    self.drawn = candidate;
+                    self.announce(events);
+                }
+                Err(Error::Changed { what: why }) => {
+                    // Drawn as it was meanwhile, but seen from where the camera is now.
+                    self.drawn.camera = candidate.camera.clone();
+                    if let Err(e) = self.prepare(gpu, candidate, &why, events) {
+                        self.fail(e, events);
+                    }
+                }
                 Err(e) => self.fail(e, events),
-            }
-            if announce {
-                events(Event::Showing(what));
             }
         }
         let drawn = &self.drawn;
@@ -304,7 +403,7 @@ impl State {
     }
 
     /// `S` (no shot) and `P`: the scene file, and the PNG beside it.
-    fn save(&mut self, shot: Option<Frame>, events: &mut dyn FnMut(Event)) {
+    pub(crate) fn save(&mut self, shot: Option<Frame>, events: &mut dyn FnMut(Event)) {
         let stem = self.path.as_deref().and_then(Path::file_stem).map_or("default".into(), |s| s.to_string_lossy().into_owned());
         let result = save::free_name(&self.save_dir, &stem).and_then(|base| {
             let (toml, png) = (base.with_extension("toml"), base.with_extension("png"));
@@ -327,9 +426,15 @@ impl State {
     /// saved with its scene (`P`).
     pub(crate) fn write_shot(&mut self, shot: Shot, format: vk::Format, path: Option<&Path>, events: &mut dyn FnMut(Event)) -> Result<()> {
         let mut rgba = shot.rgba;
-        if matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM) {
-            for pixel in rgba.chunks_exact_mut(4) {
+        let bgra = matches!(format, vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM);
+        for pixel in rgba.chunks_exact_mut(4) {
+            if bgra {
                 pixel.swap(0, 2);
+            }
+            // The window is opaque (its alpha is not composited); the scene's frame keeps its
+            // coverage, as vkshade render writes it.
+            if path.is_some() {
+                pixel[3] = 255;
             }
         }
         let frame = Frame::from_rgba8(shot.width, shot.height, rgba)?.with_color(self.drawn.output.color);
@@ -343,8 +448,15 @@ impl State {
         Ok(())
     }
 
-    /// Drops the drawable, then the renderer (saving its pipeline cache), before the device goes.
-    pub(crate) fn release(&mut self) {
+    /// Drops the drawable, then the renderer (saving its pipeline cache), before the device goes:
+    /// after a scene being prepared is done and the device is idle.
+    pub(crate) fn release(&mut self, gpu: &Gpu) {
+        if let Some(p) = self.preparing.take() {
+            if let Ok((renderer, _)) = p.thread.join() {
+                self.renderer = Some(renderer);
+            }
+        }
+        gpu.wait_idle();
         self.drawable = None;
         if let Some(renderer) = self.renderer.take() {
             let _ = renderer.save_pipeline_cache();

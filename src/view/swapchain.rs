@@ -170,9 +170,10 @@ impl Swapchain {
 
     /// Destroys it all, after the device has finished with it.
     pub(crate) fn destroy(mut self, gpu: &Gpu) {
-        // SAFETY: waiting first: the GPU may still read the images or wait on the semaphores.
+        // Waiting first: the GPU may still read the images or wait on the semaphores.
+        gpu.wait_idle();
+        // SAFETY: the device is idle.
         unsafe {
-            let _ = gpu.device.device_wait_idle();
             for &semaphore in &self.drawn {
                 gpu.device.destroy_semaphore(semaphore, None);
             }

@@ -13,7 +13,7 @@ use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
 use super::controls::Action;
-use super::frames::{SceneDraw, Slot, IN_FLIGHT};
+use super::frames::{Capture, SceneDraw, Slot, IN_FLIGHT};
 use super::gpu::Gpu;
 use super::state::State;
 use super::swapchain::Swapchain;
@@ -41,6 +41,7 @@ pub(crate) struct App<'e> {
 struct Stats {
     first: Option<Instant>,
     last: Option<Instant>,
+    longest: f64,
     gpu: (f64, f64, u64),
     panel_host: (f64, u64),
 }
@@ -60,7 +61,7 @@ impl<'e> App<'e> {
                 let seconds = s.first.zip(s.last).map_or(0.0, |(a, b)| b.duration_since(a).as_secs_f64());
                 let gpu_ms = (s.gpu.2 > 0).then(|| (s.gpu.0 / s.gpu.2 as f64, s.gpu.1 / s.gpu.2 as f64));
                 let panel_host_ms = if s.panel_host.1 > 0 { s.panel_host.0 / s.panel_host.1 as f64 } else { 0.0 };
-                Ok(Summary { frames: self.frames, seconds, gpu_ms, panel_host_ms, validation_messages: std::mem::take(&mut self.validation) })
+                Ok(Summary { frames: self.frames, seconds, longest_frame_ms: s.longest * 1e3, gpu_ms, panel_host_ms, validation_messages: std::mem::take(&mut self.validation) })
             }
         }
     }
@@ -87,7 +88,7 @@ impl ApplicationHandler for App<'_> {
         let Some(loaded) = self.loaded.take() else { return };
         let opened = Viewer::open(event_loop, &self.options, loaded).and_then(|mut viewer| {
             (self.events)(Event::Opened { window: viewer.x11_window(), width: viewer.size.0, height: viewer.size.1 });
-            viewer.state.start(&viewer.gpu, &self.options, &mut *self.events)?;
+            viewer.state.start(&mut viewer.gpu, &self.options, &mut *self.events)?;
             Ok(viewer)
         });
         match opened {
@@ -341,8 +342,13 @@ impl Viewer {
         }
         let last = options.exit_after.is_some_and(|n| self.shown_frames + 1 >= n);
         let shot_path = if last { options.screenshot.clone() } else { None };
-        let wants_image = self.state.apply(&self.gpu, &before, events) || shot_path.is_some();
+        self.state.apply(&self.gpu, &before, events);
 
+        if let Some(old) = self.state.poll_prepared(events) {
+            // Its buffers may still be read by the frames in flight.
+            self.gpu.wait_idle();
+            drop(old);
+        }
         self.ensure_swapchain()?;
         let primitives = self.egui_ctx.tessellate(output.shapes, output.pixels_per_point);
         self.stats.panel_host.0 += panel_start.elapsed().as_secs_f64() * 1e3;
@@ -357,12 +363,14 @@ impl Viewer {
         }
         if !output.textures_delta.set.is_empty() || !output.textures_delta.free.is_empty() {
             // Rare (the font atlas, at the start): the frames still drawing with them finish first.
-            // SAFETY: waiting on the device this viewer owns.
-            unsafe { self.gpu.device.device_wait_idle() }.vk("vkDeviceWaitIdle")?;
+            self.gpu.wait_idle();
             let panel = self.panel.as_mut().expect("made with the swapchain");
             for (id, deltas) in &output.textures_delta.set {
                 for delta in deltas {
-                    panel.set_texture(self.gpu.queue, self.upload_pool, *id, delta).map_err(|e| Error::Window(format!("the panel's font: {e}")))?;
+                    // It submits its upload and waits: under the queue lock.
+                    self.gpu
+                        .with_queue(|queue| panel.set_texture(queue, self.upload_pool, *id, delta))
+                        .map_err(|e| Error::Window(format!("the panel's font: {e}")))?;
                 }
             }
             for id in &output.textures_delta.free {
@@ -387,6 +395,17 @@ impl Viewer {
             Err(result) => return Err(Error::Vulkan { call: "vkAcquireNextImageKHR", result }),
         };
         self.state.update(&self.gpu, slot_index, chain.extent, events)?;
+        // S writes the scene file now; P takes this frame's scene (a scene file renders it), and
+        // --screenshot the window as shown.
+        let (save_scene, save_image) = self.state.take_saves();
+        if save_scene {
+            self.state.save(None, events);
+        }
+        let capture = match (&shot_path, save_image) {
+            (Some(_), _) => Some(Capture::Window),
+            (None, true) => Some(Capture::Scene),
+            (None, false) => None,
+        };
         let drawable = self.state.drawable();
         let scene = SceneDraw { drawable, background: self.state.background() };
         let panel = self.panel.as_mut().expect("made with the swapchain");
@@ -394,14 +413,14 @@ impl Viewer {
         let mut draw_panel = |cmd: vk::CommandBuffer| {
             panel.cmd_draw(cmd, extent, ppp, &primitives).map_err(|e| Error::Window(format!("the panel: {e}")))
         };
-        slot.record(&self.gpu, chain, index, slot_index, &scene, wants_image, &mut draw_panel)?;
+        slot.record(&self.gpu, chain, index, slot_index, &scene, capture, &mut draw_panel)?;
         slot.submit(&self.gpu, chain.drawn[index])?;
         let waits = [chain.drawn[index]];
         let swapchains = [chain.handle];
         let indices = [index as u32];
         let present = vk::PresentInfoKHR::default().wait_semaphores(&waits).swapchains(&swapchains).image_indices(&indices);
         // SAFETY: the image was acquired above and its frame submitted, signalling `drawn`.
-        match unsafe { self.gpu.swapchain_loader.queue_present(self.gpu.queue, &present) } {
+        match self.gpu.with_queue(|queue| unsafe { self.gpu.swapchain_loader.queue_present(queue, &present) }) {
             Ok(suboptimal) => self.stale_swapchain |= suboptimal,
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.stale_swapchain = true,
             Err(result) => return Err(Error::Vulkan { call: "vkQueuePresentKHR", result }),
@@ -410,8 +429,10 @@ impl Viewer {
         self.shown_frames += 1;
         let now = Instant::now();
         self.stats.first.get_or_insert(now);
-        self.stats.last = Some(now);
-        if wants_image {
+        if let Some(last) = self.stats.last.replace(now) {
+            self.stats.longest = self.stats.longest.max(now.duration_since(last).as_secs_f64());
+        }
+        if capture.is_some() {
             // The frame's own pixels: waited for now (a key press, or the last frame).
             let (_, shot) = self.slots[slot_index].wait(&self.gpu)?;
             if let Some(shot) = shot {
@@ -424,12 +445,9 @@ impl Viewer {
 
 impl Drop for Viewer {
     fn drop(&mut self) {
-        // SAFETY: everything below was made on this device; the GPU is finished with it first.
-        unsafe {
-            let _ = self.gpu.device.device_wait_idle();
-        }
+        // Everything below was made on this device; the GPU is finished with it first.
+        self.state.release(&self.gpu);
         self.panel = None;
-        self.state.release();
         if let Some(chain) = self.chain.take() {
             chain.destroy(&self.gpu);
         }

@@ -204,6 +204,15 @@ impl Device {
         unsafe { self.raw.queue_submit(*queue, submits, fence) }.vk("vkQueueSubmit")
     }
 
+    /// Runs `f` with the queue, holding the lock vkshade's own submissions hold (Vulkan's
+    /// external synchronisation of the queue): for what an application does with a queue it
+    /// shares with vkshade besides submitting (presenting, waiting for it or for the device),
+    /// while another thread may be preparing a scene.
+    pub fn with_queue<R>(&self, f: impl FnOnce(vk::Queue) -> R) -> R {
+        let queue = self.queue.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        f(*queue)
+    }
+
     /// Whether a submission did not finish within its timeout, so the device takes no more work
     /// from vkshade (see the type's note).
     pub fn is_lost(&self) -> bool {

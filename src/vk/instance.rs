@@ -133,11 +133,13 @@ impl Instance {
     }
 
     /// The loader (vkshade's own instance only).
+    #[cfg(feature = "viewer")]
     pub(crate) fn entry(&self) -> Option<&ash::Entry> {
         self.entry.as_ref()
     }
 
     /// The instance's handles.
+    #[cfg(feature = "viewer")]
     pub(crate) fn raw(&self) -> &ash::Instance {
         &self.raw
     }
