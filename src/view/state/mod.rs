@@ -7,35 +7,23 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
+mod prepare;
+
+use prepare::{target_for, Preparing};
+
 use ash::vk;
 use glam::DVec3;
 
 use super::controls::{Action, Switches};
-use super::frames::{GpuTimes, Shot, IN_FLIGHT};
+use super::frames::{GpuTimes, Shot};
 use super::gpu::Gpu;
 use super::live::{self, Watched};
 use super::save::{self, Edited};
-use super::swapchain::DEPTH;
 use super::{camera, panel, Event, ViewOptions};
 use crate::error::{Error, Result};
 use crate::pixel::ColorEncoding;
 use crate::scene::{Camera, Light, Material, Scene};
-use crate::{Drawable, Frame, Renderer, Target};
-
-/// A scene being prepared on a thread of its own, with the renderer.
-struct Preparing {
-    thread: std::thread::JoinHandle<(Renderer, Result<Drawable>)>,
-    scene: Scene,
-    why: String,
-    start: Instant,
-}
-
-/// The target a scene is prepared for on this window: its colour encoding's surface format,
-/// its samples, the window's depth and frames in flight.
-fn target_for(gpu: &Gpu, scene: &Scene) -> Result<Target> {
-    let format = gpu.surface_format(scene.output.color == ColorEncoding::Srgb)?.format;
-    Ok(Target::dynamic(format).with_depth(DEPTH).with_samples(scene.output.samples).with_frames_in_flight(IN_FLIGHT))
-}
+use crate::{Drawable, Frame, Renderer};
 
 pub(crate) struct State {
     /// The scene file; None: the default scene.
@@ -145,75 +133,6 @@ impl State {
         Ok(())
     }
 
-    /// Prepares `scene` on a thread of its own (pipelines compile for a while, and the window
-    /// keeps drawing the last scene meanwhile); `poll_prepared` takes the result. While one is
-    /// being prepared, the next waits its turn (the latest change only).
-    fn prepare(&mut self, gpu: &Gpu, scene: Scene, why: &str, _events: &mut dyn FnMut(Event)) -> Result<()> {
-        if self.preparing.is_some() {
-            self.next = Some((scene, why.to_string()));
-            return Ok(());
-        }
-        let target = target_for(gpu, &scene)?;
-        let Some(mut renderer) = self.renderer.take() else {
-            return Err(Error::Window("the renderer was lost with a thread that panicked; close the window and open it again".into()));
-        };
-        let wanted = scene.clone();
-        let thread = std::thread::Builder::new()
-            .name("vkshade prepare".into())
-            .spawn(move || {
-                let drawable = renderer.prepare_for(&wanted, &target);
-                (renderer, drawable)
-            })
-            .map_err(|e| Error::Window(format!("cannot start a thread to prepare the scene: {e}")))?;
-        self.preparing = Some(Preparing { thread, scene, why: why.to_string(), start: Instant::now() });
-        self.note = Some(format!("{why}: preparing"));
-        Ok(())
-    }
-
-    /// Where the thread preparing a scene has finished: its drawable is drawn from now on, and
-    /// the one it replaces is handed back (to drop once the frames in flight have finished).
-    pub(crate) fn poll_prepared(&mut self, events: &mut dyn FnMut(Event)) -> Option<Drawable> {
-        if !self.preparing.as_ref().is_some_and(|p| p.thread.is_finished()) {
-            return None;
-        }
-        let done = self.preparing.take().expect("checked above");
-        let mut old = None;
-        match done.thread.join() {
-            Ok((renderer, result)) => {
-                self.renderer = Some(renderer);
-                match result {
-                    Ok(drawable) => old = self.adopt(drawable, done.scene, &done.why, done.start, events),
-                    Err(e) => self.fail(e, events),
-                }
-            }
-            Err(_) => self.fail(Error::Window("the thread preparing the scene panicked".into()), events),
-        }
-        // What changed meanwhile: the new drawable may follow it without preparing again.
-        if let Some((scene, _)) = self.next.take() {
-            self.pending = Some(scene);
-        }
-        old
-    }
-
-    /// `drawable` is drawn from now on; the one it replaces is returned.
-    fn adopt(&mut self, drawable: Drawable, scene: Scene, why: &str, start: Instant, events: &mut dyn FnMut(Event)) -> Option<Drawable> {
-        self.left_out = drawable.plan().left_out();
-        let old = self.drawable.replace(drawable);
-        // The camera may have moved while it was prepared.
-        let camera = if old.is_some() { self.drawn.camera.clone() } else { scene.camera.clone() };
-        self.drawn = Scene { camera, ..scene };
-        self.error = None;
-        if old.is_some() {
-            self.announce(events);
-        } else {
-            self.announced = Switches::describe(&self.drawn, self.switches.light.flatten());
-        }
-        let note = format!("{why}: prepared in {:.2} s", start.elapsed().as_secs_f64());
-        events(Event::Note(note.clone()));
-        self.note = Some(note);
-        old
-    }
-
     /// The scene's name: its file, or "the default scene".
     pub(crate) fn name(&self) -> String {
         self.path.as_ref().map_or("the default scene".into(), |p| p.display().to_string())
@@ -278,7 +197,7 @@ impl State {
                     Err(e) => return self.fail(e, events),
                 }
                 let shown = self.switches.applied(&self.base);
-                if let Err(e) = self.prepare(gpu, shown, "the shaders read again", events) {
+                if let Err(e) = self.prepare(gpu, shown, "the shaders read again") {
                     self.fail(e, events);
                 }
             }
@@ -339,7 +258,7 @@ impl State {
                 // Another format or sample count: prepared now, before the swapchain follows.
                 Ok(()) if candidate.output.samples != self.samples() || candidate.output.color != self.drawn.output.color => {
                     let why = format!("{} sample(s), {}", candidate.output.samples, if candidate.output.color == ColorEncoding::Srgb { "srgb" } else { "linear" });
-                    if let Err(e) = self.prepare(gpu, candidate, &why, events) {
+                    if let Err(e) = self.prepare(gpu, candidate, &why) {
                         self.fail(e, events);
                     }
                 }
@@ -384,7 +303,7 @@ impl State {
                 Err(Error::Changed { what: why }) => {
                     // Drawn as it was meanwhile, but seen from where the camera is now.
                     self.drawn.camera = candidate.camera.clone();
-                    if let Err(e) = self.prepare(gpu, candidate, &why, events) {
+                    if let Err(e) = self.prepare(gpu, candidate, &why) {
                         self.fail(e, events);
                     }
                 }
@@ -451,11 +370,7 @@ impl State {
     /// Drops the drawable, then the renderer (saving its pipeline cache), before the device goes:
     /// after a scene being prepared is done and the device is idle.
     pub(crate) fn release(&mut self, gpu: &Gpu) {
-        if let Some(p) = self.preparing.take() {
-            if let Ok((renderer, _)) = p.thread.join() {
-                self.renderer = Some(renderer);
-            }
-        }
+        self.wait_for_preparing();
         gpu.wait_idle();
         self.drawable = None;
         if let Some(renderer) = self.renderer.take() {

@@ -1,0 +1,176 @@
+//! One frame of the window: the files looked at, the panel run, the scene updated (or a
+//! prepared one taken up), drawn, presented, and what was asked saved.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use ash::vk;
+
+use super::{PanelRenderer, Viewer};
+use crate::error::{Error, Result};
+use crate::view::frames::{Capture, SceneDraw, IN_FLIGHT};
+use crate::view::swapchain::Swapchain;
+use crate::view::{panel, Event, ViewOptions};
+
+impl Viewer {
+    /// The swapchain (and the panel's renderer, for its format) as the window and scene need.
+    pub(super) fn ensure_swapchain(&mut self) -> Result<()> {
+        let srgb = self.state.srgb();
+        let format = self.gpu.surface_format(srgb)?;
+        let samples = self.state.samples();
+        let fits = self.chain.as_ref().is_some_and(|c| c.format == format.format && c.samples == samples);
+        if fits && !self.stale_swapchain {
+            return Ok(());
+        }
+        let extent = vk::Extent2D { width: self.size.0, height: self.size.1 };
+        let old_format = self.chain.as_ref().map(|c| c.format);
+        self.chain = Some(Swapchain::new(&self.gpu, format, extent, samples, self.chain.take())?);
+        self.stale_swapchain = false;
+        if old_format != Some(format.format) || self.panel.is_none() {
+            self.panel = None;
+            let mode = egui_ash_renderer::RenderMode::DynamicRendering(egui_ash_renderer::DynamicRendering {
+                color_attachment_format: format.format,
+                depth_attachment_format: None,
+                stencil_attachment_format: None,
+            });
+            let options = egui_ash_renderer::Options { in_flight_frames: IN_FLIGHT, srgb_framebuffer: srgb, ..Default::default() };
+            let renderer = PanelRenderer::with_gpu_allocator(Arc::clone(&self.gpu.allocator), self.gpu.device.clone(), mode, options)
+                .map_err(|e| Error::Window(format!("the panel's renderer: {e}")))?;
+            self.panel = Some(renderer);
+        }
+        Ok(())
+    }
+
+    /// One frame: the files looked at, the panel run, the scene updated (or prepared again),
+    /// drawn and presented; true if a frame was presented.
+    pub(super) fn redraw(&mut self, options: &ViewOptions, events: &mut dyn FnMut(Event)) -> Result<bool> {
+        if !self.seen() {
+            return Ok(false);
+        }
+        let now = Instant::now();
+        if let Some(last) = self.last_frame.replace(now) {
+            let seconds = now.duration_since(last).as_secs_f64();
+            self.fps = if self.fps == 0.0 { 1.0 / seconds } else { 0.9 * self.fps + 0.1 / seconds.max(1e-6) };
+        }
+        self.state.look_at_files(&self.gpu, options, events);
+
+        // The panel: its edits go to the scene before it is drawn.
+        let panel_start = Instant::now();
+        let input = self.egui_state.take_egui_input(&self.window);
+        let mut actions = Vec::new();
+        let visible = self.panel_visible;
+        let before = self.state.snapshot();
+        let (state, fps) = (&mut self.state, self.fps);
+        let output = self.egui_ctx.run_ui(input, |ui| {
+            let (info, scene, switches) = state.panel_parts(fps, visible);
+            actions = panel::show(ui, &info, scene, switches);
+        });
+        self.egui_state.handle_platform_output(&self.window, output.platform_output);
+        for action in actions {
+            self.state.queue(action);
+        }
+        if self.state.take_panel_toggle() {
+            self.panel_visible = !self.panel_visible;
+        }
+        let last = options.exit_after.is_some_and(|n| self.shown_frames + 1 >= n);
+        let shot_path = if last { options.screenshot.clone() } else { None };
+        self.state.apply(&self.gpu, &before, events);
+
+        if let Some(old) = self.state.poll_prepared(events) {
+            // Its buffers may still be read by the frames in flight.
+            self.gpu.wait_idle();
+            drop(old);
+        }
+        self.ensure_swapchain()?;
+        let primitives = self.egui_ctx.tessellate(output.shapes, output.pixels_per_point);
+        self.stats.panel_host.0 += panel_start.elapsed().as_secs_f64() * 1e3;
+        self.stats.panel_host.1 += 1;
+        let slot_index = self.next_slot;
+        let (times, _) = self.slots[slot_index].wait(&self.gpu)?;
+        if let Some(times) = times {
+            self.state.gpu_times = Some(times);
+            self.stats.gpu.0 += times.scene_ms;
+            self.stats.gpu.1 += times.panel_ms;
+            self.stats.gpu.2 += 1;
+        }
+        if !output.textures_delta.set.is_empty() || !output.textures_delta.free.is_empty() {
+            // Rare (the font atlas, at the start): the frames still drawing with them finish first.
+            self.gpu.wait_idle();
+            let panel = self.panel.as_mut().expect("made with the swapchain");
+            for (id, deltas) in &output.textures_delta.set {
+                for delta in deltas {
+                    // It submits its upload and waits: under the queue lock.
+                    self.gpu
+                        .with_queue(|queue| panel.set_texture(queue, self.upload_pool, *id, delta))
+                        .map_err(|e| Error::Window(format!("the panel's font: {e}")))?;
+                }
+            }
+            for id in &output.textures_delta.free {
+                panel.free_texture(*id).map_err(|e| Error::Window(format!("the panel's font: {e}")))?;
+            }
+        }
+
+        let chain = self.chain.as_ref().expect("made above");
+        let slot = &mut self.slots[slot_index];
+        // SAFETY: the swapchain and semaphore are live; the semaphore is unsignalled (its last
+        // wait was the slot's previous submission, which has finished).
+        let acquired = unsafe { self.gpu.swapchain_loader.acquire_next_image(chain.handle, u64::MAX, slot.acquired, vk::Fence::null()) };
+        let index = match acquired {
+            Ok((index, suboptimal)) => {
+                self.stale_swapchain |= suboptimal;
+                index as usize
+            }
+            Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => {
+                self.stale_swapchain = true;
+                return Ok(false);
+            }
+            Err(result) => return Err(Error::Vulkan { call: "vkAcquireNextImageKHR", result }),
+        };
+        self.state.update(&self.gpu, slot_index, chain.extent, events)?;
+        // S writes the scene file now; P takes this frame's scene (a scene file renders it), and
+        // --screenshot the window as shown.
+        let (save_scene, save_image) = self.state.take_saves();
+        if save_scene {
+            self.state.save(None, events);
+        }
+        let capture = match (&shot_path, save_image) {
+            (Some(_), _) => Some(Capture::Window),
+            (None, true) => Some(Capture::Scene),
+            (None, false) => None,
+        };
+        let drawable = self.state.drawable();
+        let scene = SceneDraw { drawable, background: self.state.background() };
+        let panel = self.panel.as_mut().expect("made with the swapchain");
+        let (ppp, extent) = (output.pixels_per_point, chain.extent);
+        let mut draw_panel = |cmd: vk::CommandBuffer| {
+            panel.cmd_draw(cmd, extent, ppp, &primitives).map_err(|e| Error::Window(format!("the panel: {e}")))
+        };
+        slot.record(&self.gpu, chain, index, slot_index, &scene, capture, &mut draw_panel)?;
+        slot.submit(&self.gpu, chain.drawn[index])?;
+        let waits = [chain.drawn[index]];
+        let swapchains = [chain.handle];
+        let indices = [index as u32];
+        let present = vk::PresentInfoKHR::default().wait_semaphores(&waits).swapchains(&swapchains).image_indices(&indices);
+        // SAFETY: the image was acquired above and its frame submitted, signalling `drawn`.
+        match self.gpu.with_queue(|queue| unsafe { self.gpu.swapchain_loader.queue_present(queue, &present) }) {
+            Ok(suboptimal) => self.stale_swapchain |= suboptimal,
+            Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.stale_swapchain = true,
+            Err(result) => return Err(Error::Vulkan { call: "vkQueuePresentKHR", result }),
+        }
+        self.next_slot = (slot_index + 1) % IN_FLIGHT;
+        self.shown_frames += 1;
+        let now = Instant::now();
+        self.stats.first.get_or_insert(now);
+        if let Some(last) = self.stats.last.replace(now) {
+            self.stats.longest = self.stats.longest.max(now.duration_since(last).as_secs_f64());
+        }
+        if capture.is_some() {
+            // The frame's own pixels: waited for now (a key press, or the last frame).
+            let (_, shot) = self.slots[slot_index].wait(&self.gpu)?;
+            if let Some(shot) = shot {
+                self.state.write_shot(shot, chain.format, shot_path.as_deref(), events)?;
+            }
+        }
+        Ok(true)
+    }
+}
