@@ -199,3 +199,19 @@ fn broken_edits_of_the_scene_and_of_the_glsl_are_shown_and_the_last_frame_stays(
     let (status, _) = viewer.finish();
     assert!(status.success());
 }
+
+#[test]
+fn docs_viewer_md_lists_the_window_s_keys_as_they_are() {
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/viewer.md")).unwrap();
+    let table = doc.split("| key | what it does |").nth(1).expect("the keys' table").split("\n\n").next().unwrap();
+    let rows: Vec<(String, String)> = table
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .map(|l| {
+            let (key, rest) = l.split_once("` | ").unwrap();
+            (key.to_string(), rest.trim_end_matches(" |").to_string())
+        })
+        .collect();
+    let keys: Vec<(String, String)> = vkshade::view::keys().map(|(k, what)| (k.to_string(), what.to_string())).collect();
+    assert_eq!(rows, keys);
+}
