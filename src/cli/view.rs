@@ -25,7 +25,7 @@ pub(crate) struct ViewArgs {
     /// Start with the panel hidden (H shows it).
     #[arg(long)]
     pub(crate) hide_panel: bool,
-    /// Where S and P write the scene file and PNG [default: the current folder].
+    /// Where S and P write the scene file and PNG (the current folder by default).
     #[arg(long, value_name = "DIR", default_value = ".")]
     pub(crate) save_dir: PathBuf,
     /// Let glTF files read external URIs outside their own folder (absolute paths, `..`).
@@ -42,9 +42,6 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 }
 
 pub(crate) fn view(args: ViewArgs) -> Result<(), Failure> {
-    if args.device.device.is_some() {
-        return Err(bad_input(anyhow::anyhow!("--device: the window draws on the device that presents to it; leave --device out")));
-    }
     if !args.save_dir.is_dir() {
         return Err(bad_input(anyhow::anyhow!("--save-dir {}: is not a folder", args.save_dir.display())));
     }
@@ -62,7 +59,9 @@ pub(crate) fn view(args: ViewArgs) -> Result<(), Failure> {
         .with_uber(args.device.uber)
         .with_pipeline_cache_dir(if args.device.no_pipeline_cache { None } else { super::cache_dir() })
         .with_memory_budget(Some(budget))
-        .with_frame_timeout(args.device.timeout.map(std::time::Duration::from_secs_f64));
+        .with_frame_timeout(args.device.timeout.map(std::time::Duration::from_secs_f64))
+        // --device, else VKSHADE_DEVICE, as for every command.
+        .with_device(args.device.device.clone().or_else(|| std::env::var("VKSHADE_DEVICE").ok().filter(|d| !d.is_empty())));
     let mut options = vkshade::view::ViewOptions::new(args.scene.clone());
     options.size = args.size;
     options.exit_after = args.exit_after;
@@ -87,6 +86,7 @@ pub(crate) fn view(args: ViewArgs) -> Result<(), Failure> {
         }
     };
     let summary = vkshade::view::run(options, &mut events).map_err(|e| match e {
+        vkshade::Error::NoDevice(why) if why.contains("matches none of") && args.device.device.is_some() => bad_input(anyhow::anyhow!("--device: {}", vkshade::Error::NoDevice(why))),
         vkshade::Error::Scene { .. } | vkshade::Error::Model { .. } | vkshade::Error::Invalid { .. } | vkshade::Error::Io { .. } | vkshade::Error::Glsl { .. } | vkshade::Error::Output { .. } => bad_input(e),
         other => runtime(other),
     })?;

@@ -38,8 +38,9 @@ pub(crate) struct Gpu {
 
 impl Gpu {
     /// The Vulkan of `window`: Vulkan 1.3 (dynamic rendering) on the first device whose graphics
-    /// queue can present to the window's surface.
-    pub(crate) fn new(window: &winit::window::Window, validation: Validation) -> Result<Self> {
+    /// queue can present to the window's surface (of those `wanted` names, by index in
+    /// enumeration order or part of its name, where it names some).
+    pub(crate) fn new(window: &winit::window::Window, validation: Validation, wanted: Option<&str>) -> Result<Self> {
         let display = window.display_handle().map_err(|e| Error::Window(format!("no display handle: {e}")))?.as_raw();
         let handle = window.window_handle().map_err(|e| Error::Window(format!("no window handle: {e}")))?.as_raw();
         let extensions = ash_window::enumerate_required_extensions(display).vk("vkEnumerateInstanceExtensionProperties")?;
@@ -54,7 +55,7 @@ impl Gpu {
             unsafe { surface_loader.destroy_surface(surface, None) };
             error
         };
-        let (physical, family, properties) = choose(&instance, &surface_loader, surface).map_err(destroy_surface)?;
+        let (physical, family, properties) = choose(&instance, &surface_loader, surface, wanted).map_err(destroy_surface)?;
         // SAFETY: `physical` belongs to this instance.
         let supported = unsafe { instance.raw().get_physical_device_features(physical) };
         let geometry_shader = supported.geometry_shader == vk::TRUE;
@@ -182,17 +183,24 @@ impl Drop for Gpu {
     }
 }
 
-/// The first device with Vulkan 1.3 whose graphics queue family can present to `surface`.
-fn choose(instance: &Instance, loader: &khr::surface::Instance, surface: vk::SurfaceKHR) -> Result<(vk::PhysicalDevice, u32, vk::PhysicalDeviceProperties)> {
+/// The first device with Vulkan 1.3 whose graphics queue family can present to `surface`, of
+/// those `wanted` names.
+fn choose(instance: &Instance, loader: &khr::surface::Instance, surface: vk::SurfaceKHR, wanted: Option<&str>) -> Result<(vk::PhysicalDevice, u32, vk::PhysicalDeviceProperties)> {
     // SAFETY: plain queries on a live instance.
     let physicals = unsafe { instance.raw().enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
-    let mut seen = Vec::new();
-    for physical in physicals {
+    let (mut seen, mut others) = (Vec::new(), Vec::new());
+    for (index, physical) in physicals.into_iter().enumerate() {
         // SAFETY: as above.
         let (properties, families) = unsafe {
             (instance.raw().get_physical_device_properties(physical), instance.raw().get_physical_device_queue_family_properties(physical))
         };
         let name = properties.device_name_as_c_str().unwrap_or(c"unnamed device").to_string_lossy().into_owned();
+        if let Some(wanted) = wanted.filter(|w| !w.is_empty()) {
+            if wanted.parse::<usize>() != Ok(index) && !name.to_lowercase().contains(&wanted.to_lowercase()) {
+                others.push(format!("{index}: {name}"));
+                continue;
+            }
+        }
         if vk::api_version_minor(properties.api_version) < 3 && vk::api_version_major(properties.api_version) == 1 {
             seen.push(format!("{name}: Vulkan 1.{} (the window needs 1.3)", vk::api_version_minor(properties.api_version)));
             continue;
@@ -206,7 +214,10 @@ fn choose(instance: &Instance, loader: &khr::surface::Instance, surface: vk::Sur
         }
         seen.push(format!("{name}: cannot present to this window"));
     }
-    Err(Error::NoDevice(if seen.is_empty() { "no Vulkan device".into() } else { seen.join("; ") }))
+    match wanted {
+        Some(wanted) if seen.is_empty() && !others.is_empty() => Err(Error::NoDevice(format!("the device \"{wanted}\" matches none of: {}", others.join(", ")))),
+        _ => Err(Error::NoDevice(if seen.is_empty() { "no Vulkan device".into() } else { seen.join("; ") })),
+    }
 }
 
 fn has_swapchain(instance: &Instance, physical: vk::PhysicalDevice) -> bool {

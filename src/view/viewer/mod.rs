@@ -235,7 +235,7 @@ impl Viewer {
             .with_title(format!("vkshade: {}", options.scene.as_ref().map_or("the default scene".into(), |p| p.display().to_string())))
             .with_inner_size(winit::dpi::PhysicalSize::new(size.0, size.1));
         let window = Arc::new(event_loop.create_window(attributes).map_err(|e| Error::Window(format!("cannot open a window: {e}")))?);
-        let gpu = Gpu::new(&window, options.validation)?;
+        let gpu = Gpu::new(&window, options.validation, options.renderer.device.as_deref())?;
         let upload_info = vk::CommandPoolCreateInfo::default().queue_family_index(gpu.family).flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
         // SAFETY: a plain create, destroyed in Drop.
         let upload_pool = unsafe { gpu.device.create_command_pool(&upload_info, None) }.vk("vkCreateCommandPool")?;
