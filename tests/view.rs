@@ -51,6 +51,12 @@ fn the_scripted_screenshot_of_every_example_scene_is_what_render_writes() {
     let mut scenes: Vec<_> = std::fs::read_dir(common::scene_path("")).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect();
     scenes.sort();
     assert!(scenes.len() >= 20, "{scenes:?}");
+    // No example scene asks for MSAA or sRGB: one that asks for both (the multisampled image
+    // resolved into an sRGB swapchain image).
+    let text = std::fs::read_to_string(common::scene_path("multiple_lights.toml")).unwrap();
+    let msaa = dir.path().join("msaa_srgb.toml");
+    std::fs::write(&msaa, text.replace("[output]", "[output]\nsamples = 4\ncolor = \"srgb\"")).unwrap();
+    scenes.push(msaa);
     for scene in &scenes {
         let name = scene.file_stem().unwrap().to_str().unwrap();
         let shot = format!("{name}-view.png");

@@ -97,14 +97,32 @@ pub(crate) fn scene_text(e: &Edited<'_>, to_folder: &Path) -> Result<String> {
     Ok(doc.to_string())
 }
 
-/// The `[output]`-like table `name`, made where the file has none.
+/// The `[output]`-like table `name`: the file's (an inline one made a table), or a new one.
 fn table<'d>(doc: &'d mut DocumentMut, name: &str) -> &'d mut Table {
-    if !doc.contains_table(name) {
-        let mut t = Table::new();
-        t.decor_mut().set_prefix("\n");
-        doc[name] = Item::Table(t);
+    let item = doc.as_table_mut().entry(name).or_insert(Item::None);
+    *item = match std::mem::take(item) {
+        Item::Table(t) => Item::Table(t),
+        Item::Value(toml_edit::Value::InlineTable(t)) => Item::Table(t.into_table()),
+        _ => {
+            let mut t = Table::new();
+            t.decor_mut().set_prefix("\n");
+            Item::Table(t)
+        }
+    };
+    item.as_table_mut().expect("made a table above")
+}
+
+/// The `[[objects]]` entries, an inline array of inline tables made an array of tables.
+fn entries<'d>(doc: &'d mut DocumentMut, name: &str) -> Option<&'d mut ArrayOfTables> {
+    let item = doc.get_mut(name)?;
+    if let Some(array) = item.as_array() {
+        let mut tables = ArrayOfTables::new();
+        for value in array.iter() {
+            tables.push(value.as_inline_table()?.clone().into_table());
+        }
+        *item = Item::ArrayOfTables(tables);
     }
-    doc[name].as_table_mut().expect("made a table above")
+    item.as_array_of_tables_mut()
 }
 
 fn light_table(light: &crate::scene::Light) -> Table {
@@ -147,7 +165,7 @@ fn light_table(light: &crate::scene::Light) -> Table {
 /// chose, and its material where the panel changed it (as a new `[materials]` entry).
 fn objects(doc: &mut DocumentMut, e: &Edited<'_>, to_folder: &Path) -> Result<()> {
     let mut new_materials = Vec::new();
-    if let Some(entries) = doc.get_mut("objects").and_then(Item::as_array_of_tables_mut) {
+    if let Some(entries) = entries(doc, "objects") {
         for (index, entry) in entries.iter_mut().enumerate() {
             let made: Vec<usize> = (0..e.edited.objects.len()).filter(|&o| e.edited.objects[o].entry == Some(index)).collect();
             let Some(&first) = made.first() else { continue };
@@ -249,6 +267,23 @@ mod tests {
     fn relative_paths_climb_out_of_the_folder_and_back_in() {
         assert_eq!(relative_to(Path::new("/a/b/m.glb"), Path::new("/a/c")), PathBuf::from("../b/m.glb"));
         assert_eq!(relative_to(Path::new("/a/b/../m.glb"), Path::new("/a")), PathBuf::from("m.glb"));
+    }
+
+    #[test]
+    fn inline_tables_are_written_into_too() {
+        let text = "format = 1\noutput = { width = 64, height = 48, background = [0.5, 0.0, 0.0] }\n\
+                    camera = { eye = [0.0, 0.0, 4.0], target = [0.0, 0.0, 0.0] }\nlights = [{ type = \"directional\", direction = [0.0, -1.0, 0.0] }]\n\
+                    objects = [{ mesh = \"sphere\", material = \"gold\" }]\n";
+        let original = crate::scene::from_str(text, "inline.toml").unwrap();
+        let mut edited = original.clone();
+        edited.objects[0].material.shininess = 3.0;
+        edited.lights[0].diffuse = DVec3::splat(0.5);
+        let switches = Switches::default();
+        let e = Edited { text, folder: Path::new("."), original: &original, edited: &edited, switches: &switches, size: (64, 48) };
+        let saved = crate::scene::from_str(&scene_text(&e, Path::new(".")).unwrap(), "saved.toml").unwrap();
+        assert_eq!(saved.output.background, original.output.background);
+        assert_eq!(saved.objects[0].material.shininess, 3.0);
+        assert_eq!(saved.lights, edited.lights);
     }
 
     #[test]
