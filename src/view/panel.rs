@@ -3,7 +3,7 @@
 //! the camera as a scene file's `[camera]` lines. A broken edit's message is shown over the
 //! scene whether or not the panel is.
 
-use egui::{Color32, ComboBox, DragValue, RichText, Slider, Ui};
+use egui::{Color32, ComboBox, Context, DragValue, RichText, Slider, Ui};
 use glam::DVec3;
 
 use super::controls::{Action, Switches};
@@ -22,13 +22,12 @@ pub(crate) struct Info<'a> {
     pub(crate) visible: bool,
 }
 
-/// Draws the panel into `ui`; edits `scene` (the scene as read, with the panel's edits) and
-/// `switches`; returns the buttons pressed.
-pub(crate) fn show(ui: &mut Ui, info: &Info<'_>, scene: &mut Scene, switches: &mut Switches) -> Vec<Action> {
+/// Draws the panel; edits `scene` (the scene as read, with the panel's edits) and `switches`;
+/// returns the buttons pressed.
+pub(crate) fn show(ctx: &Context, info: &Info<'_>, scene: &mut Scene, switches: &mut Switches) -> Vec<Action> {
     let mut actions = Vec::new();
-    let ctx = ui.ctx().clone();
     if let Some(error) = info.error {
-        egui::Area::new(egui::Id::new("error")).anchor(egui::Align2::LEFT_BOTTOM, [8.0, -8.0]).show(&ctx, |ui| {
+        egui::Area::new(egui::Id::new("error")).anchor(egui::Align2::LEFT_BOTTOM, [8.0, -8.0]).show(ctx, |ui| {
             egui::Frame::popup(ui.style()).fill(Color32::from_rgb(90, 0, 0)).show(ui, |ui| {
                 ui.label(RichText::new(error).color(Color32::WHITE).monospace());
                 ui.label(RichText::new("the last good frame stays; save the file again to retry").color(Color32::LIGHT_GRAY));
@@ -39,7 +38,7 @@ pub(crate) fn show(ui: &mut Ui, info: &Info<'_>, scene: &mut Scene, switches: &m
         return actions;
     }
     let height = (ctx.content_rect().height() - 24.0).max(100.0);
-    egui::Window::new("vkshade").default_pos([8.0, 8.0]).default_width(290.0).default_height(height).max_height(height).vscroll(true).show(&ctx, |ui| {
+    egui::Window::new("vkshade").default_pos([8.0, 8.0]).default_width(290.0).default_height(height).max_height(height).vscroll(true).show(ctx, |ui| {
         {
             status(ui, info);
             switches_ui(ui, info, switches);

@@ -24,7 +24,7 @@ use crate::scene::Scene;
 
 mod redraw;
 
-type PanelRenderer = egui_ash_renderer::Renderer<egui_ash_renderer::allocator::GpuAllocator>;
+type PanelRenderer = egui_ash_renderer::Renderer;
 
 /// winit's application: the options and the scene until the window opens, then the [`Viewer`].
 pub(crate) struct App<'e> {
@@ -143,7 +143,7 @@ impl ApplicationHandler for App<'_> {
                 }
             }
             WindowEvent::MouseInput { state, button, .. } => {
-                let down = state == ElementState::Pressed && !viewer.egui_ctx.egui_wants_pointer_input();
+                let down = state == ElementState::Pressed && !viewer.egui_ctx.wants_pointer_input();
                 match button {
                     MouseButton::Left => viewer.drag.0 = down,
                     MouseButton::Right | MouseButton::Middle => viewer.drag.1 = down,
@@ -165,7 +165,7 @@ impl ApplicationHandler for App<'_> {
                 viewer.cursor = Some((x, y));
                 Ok(())
             }
-            WindowEvent::MouseWheel { delta, .. } if !consumed && !viewer.egui_ctx.egui_wants_pointer_input() => {
+            WindowEvent::MouseWheel { delta, .. } if !consumed && !viewer.egui_ctx.wants_pointer_input() => {
                 let lines = match delta {
                     MouseScrollDelta::LineDelta(_, y) => f64::from(y),
                     MouseScrollDelta::PixelDelta(p) => p.y / 40.0,

@@ -28,11 +28,7 @@ impl Viewer {
         self.stale_swapchain = false;
         if old_format != Some(format.format) || self.panel.is_none() {
             self.panel = None;
-            let mode = egui_ash_renderer::RenderMode::DynamicRendering(egui_ash_renderer::DynamicRendering {
-                color_attachment_format: format.format,
-                depth_attachment_format: None,
-                stencil_attachment_format: None,
-            });
+            let mode = egui_ash_renderer::DynamicRendering { color_attachment_format: format.format, depth_attachment_format: None };
             let options = egui_ash_renderer::Options { in_flight_frames: IN_FLIGHT, srgb_framebuffer: srgb, ..Default::default() };
             let renderer = PanelRenderer::with_gpu_allocator(Arc::clone(&self.gpu.allocator), self.gpu.device.clone(), mode, options)
                 .map_err(|e| Error::Window(format!("the panel's renderer: {e}")))?;
@@ -61,9 +57,9 @@ impl Viewer {
         let visible = self.panel_visible;
         let before = self.state.snapshot();
         let (state, fps) = (&mut self.state, self.fps);
-        let output = self.egui_ctx.run_ui(input, |ui| {
+        let output = self.egui_ctx.run(input, |ctx| {
             let (info, scene, switches) = state.panel_parts(fps, visible);
-            actions = panel::show(ui, &info, scene, switches);
+            actions = panel::show(ctx, &info, scene, switches);
         });
         self.egui_state.handle_platform_output(&self.window, output.platform_output);
         for action in actions {
@@ -97,17 +93,11 @@ impl Viewer {
             // Rare (the font atlas, at the start): the frames still drawing with them finish first.
             self.gpu.wait_idle();
             let panel = self.panel.as_mut().expect("made with the swapchain");
-            for (id, deltas) in &output.textures_delta.set {
-                for delta in deltas {
-                    // It submits its upload and waits: under the queue lock.
-                    self.gpu
-                        .with_queue(|queue| panel.set_texture(queue, self.upload_pool, *id, delta))
-                        .map_err(|e| Error::Window(format!("the panel's font: {e}")))?;
-                }
-            }
-            for id in &output.textures_delta.free {
-                panel.free_texture(*id).map_err(|e| Error::Window(format!("the panel's font: {e}")))?;
-            }
+            // It submits its upload and waits: under the queue lock.
+            self.gpu
+                .with_queue(|queue| panel.set_textures(queue, self.upload_pool, &output.textures_delta.set))
+                .map_err(|e| Error::Window(format!("the panel's font: {e}")))?;
+            panel.free_textures(&output.textures_delta.free).map_err(|e| Error::Window(format!("the panel's font: {e}")))?;
         }
 
         let chain = self.chain.as_ref().expect("made above");
