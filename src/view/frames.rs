@@ -283,20 +283,11 @@ impl Slot {
         let transfer = vk::PipelineStageFlags::TRANSFER;
         let to_copy = barrier(image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, vk::AccessFlags::COLOR_ATTACHMENT_WRITE, vk::AccessFlags::TRANSFER_READ);
         let back = barrier(image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::AccessFlags::TRANSFER_READ, vk::AccessFlags::COLOR_ATTACHMENT_READ | vk::AccessFlags::COLOR_ATTACHMENT_WRITE);
-        let layers = vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 };
-        let region = vk::BufferImageCopy::default().image_subresource(layers).image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
-        let to_host = vk::BufferMemoryBarrier::default()
-            .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
-            .dst_access_mask(vk::AccessFlags::HOST_READ)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .buffer(readback.buffer)
-            .size(vk::WHOLE_SIZE);
-        // SAFETY: recording; the image is the frame's, the buffer large enough (ensure_readback).
+        // SAFETY: recording, outside a pass; the image is the frame's, moved to TRANSFER_SRC
+        // first; the buffer is large enough (ensure_readback).
         unsafe {
             d.cmd_pipeline_barrier(self.cmd, colour_out, transfer, vk::DependencyFlags::empty(), &[], &[], &[to_copy]);
-            d.cmd_copy_image_to_buffer(self.cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback.buffer, &[region]);
-            d.cmd_pipeline_barrier(self.cmd, transfer, vk::PipelineStageFlags::HOST, vk::DependencyFlags::empty(), &[], &[to_host], &[]);
+            crate::vk::record_copy_to_host(d, self.cmd, image, extent, readback.buffer);
             d.cmd_pipeline_barrier(self.cmd, transfer, colour_out, vk::DependencyFlags::empty(), &[], &[], &[back]);
         }
     }

@@ -100,40 +100,33 @@ impl Commands {
     /// Copies a colour image in `TRANSFER_SRC_OPTIMAL` into a host-visible buffer and makes the
     /// copy visible to the host.
     pub fn copy_image_to_buffer(&self, image: &Image, buffer: &Buffer) {
-        let region = vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers {
-                aspect_mask: vk::ImageAspectFlags::COLOR,
-                mip_level: 0,
-                base_array_layer: 0,
-                layer_count: 1,
-            })
-            .image_extent(vk::Extent3D { width: image.extent.width, height: image.extent.height, depth: 1 });
-        let to_host = vk::BufferMemoryBarrier::default()
-            .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
-            .dst_access_mask(vk::AccessFlags::HOST_READ)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .buffer(buffer.raw)
-            .size(vk::WHOLE_SIZE);
-        // SAFETY: recording; the render pass left the image in TRANSFER_SRC_OPTIMAL.
-        unsafe {
-            self.device.raw.cmd_copy_image_to_buffer(
-                self.buffer,
-                image.raw,
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                buffer.raw,
-                &[region],
-            );
-            self.device.raw.cmd_pipeline_barrier(
-                self.buffer,
-                vk::PipelineStageFlags::TRANSFER,
-                vk::PipelineStageFlags::HOST,
-                vk::DependencyFlags::empty(),
-                &[],
-                &[to_host],
-                &[],
-            );
-        }
+        // SAFETY: recording; the render pass left the image in TRANSFER_SRC_OPTIMAL, and the
+        // buffer holds its pixels.
+        unsafe { record_copy_to_host(&self.device.raw, self.buffer, image.raw, image.extent, buffer.raw) }
+    }
+}
+
+/// Records the copy of mip 0, layer 0 of colour image `image` (`extent` in size, in
+/// `TRANSFER_SRC_OPTIMAL`) into `buffer`, and the barrier that makes it visible to the host.
+///
+/// # Safety
+/// `cmd` is recording on `device`, outside a render pass; the image is in
+/// `TRANSFER_SRC_OPTIMAL` when the copy runs, and the buffer is a transfer destination that
+/// holds its pixels.
+pub(crate) unsafe fn record_copy_to_host(device: &ash::Device, cmd: vk::CommandBuffer, image: vk::Image, extent: vk::Extent2D, buffer: vk::Buffer) {
+    let layers = vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 };
+    let region = vk::BufferImageCopy::default().image_subresource(layers).image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+    let to_host = vk::BufferMemoryBarrier::default()
+        .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
+        .dst_access_mask(vk::AccessFlags::HOST_READ)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .buffer(buffer)
+        .size(vk::WHOLE_SIZE);
+    // SAFETY: the caller's promise.
+    unsafe {
+        device.cmd_copy_image_to_buffer(cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer, &[region]);
+        device.cmd_pipeline_barrier(cmd, vk::PipelineStageFlags::TRANSFER, vk::PipelineStageFlags::HOST, vk::DependencyFlags::empty(), &[], &[to_host], &[]);
     }
 }
 
