@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use vkshade::scene::{INTERPOLATIONS, MODELS, TERMS};
+use vkshade::scene::{Choices, INTERPOLATIONS, MODELS, TERMS};
 use vkshade::Scene;
 
 use super::args::Overrides;
@@ -36,34 +36,27 @@ pub(crate) fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure>
     if let Some(h) = overrides.height {
         scene.output.height = h;
     }
-    if let Some(s) = overrides.samples {
-        scene.output.samples = s;
-    }
-    if let Some(name) = &overrides.model {
-        scene.shading.model = MODELS.iter().find(|m| m.0 == name).expect("clap checked the name").1;
-    }
-    if let Some(name) = &overrides.interpolation {
-        scene.shading.interpolation = INTERPOLATIONS.iter().find(|m| m.0 == name).expect("clap checked the name").1;
-    }
     if let Some(threshold) = overrides.light_cull_threshold {
         scene.shading.light_cull_threshold = threshold;
     }
-    if let Some(name) = &overrides.term {
-        scene.output.term = TERMS.iter().find(|t| t.0 == name).expect("clap checked the name").1;
-    }
-    if let Some(k) = overrides.light {
-        scene.only_light(k as usize - 1).map_err(|e| bad_input(anyhow::anyhow!("--light {k}: {}", invalid_message(e))))?;
-    }
-    scene.shading.literal |= overrides.literal;
-    if let Some(segments) = overrides.segments {
-        for object in &mut scene.objects {
-            let min = object.mesh.min_segments();
-            if segments < min {
-                return Err(bad_input(anyhow::anyhow!("--segments {segments}: a {} needs at least {min}", object.mesh.name())));
-            }
-            object.segments = segments;
+    // The switches, as the window's keys apply them too.
+    let mut choices = Choices::default();
+    choices.samples = overrides.samples;
+    choices.model = overrides.model.as_ref().map(|name| MODELS.iter().find(|m| &m.0 == name).expect("clap checked the name").1);
+    choices.interpolation = overrides.interpolation.as_ref().map(|name| INTERPOLATIONS.iter().find(|m| &m.0 == name).expect("clap checked the name").1);
+    choices.term = overrides.term.as_ref().map(|name| TERMS.iter().find(|t| &t.0 == name).expect("clap checked the name").1);
+    choices.light = overrides.light.map(|k| k as usize - 1);
+    choices.literal = overrides.literal.then_some(true);
+    choices.segments = overrides.segments;
+    let scene = choices.apply(&scene).map_err(|e| match e {
+        vkshade::Error::Invalid { field, message } if field == "output.light" => {
+            bad_input(anyhow::anyhow!("--light {}: {message}", overrides.light.unwrap_or_default()))
         }
-    }
+        vkshade::Error::Invalid { field, message } if field.ends_with(".segments") => {
+            bad_input(anyhow::anyhow!("--segments {}: {message}", overrides.segments.unwrap_or_default()))
+        }
+        other => bad_input(other),
+    })?;
     let narrowest = vkshade::scene::Camera::narrowest_fov_y(scene.output.height);
     if scene.camera.projection == vkshade::scene::Projection::Perspective && scene.camera.fov_y < narrowest {
         return Err(bad_input(anyhow::anyhow!(

@@ -6,6 +6,7 @@
 use glam::DVec3;
 
 mod camera;
+mod choices;
 mod from_model;
 mod light;
 mod object;
@@ -16,6 +17,7 @@ pub(crate) mod rules;
 mod term;
 
 pub use camera::{Camera, Projection};
+pub use choices::Choices;
 pub use from_model::model_scene_text;
 pub use light::{Cone, Light, LightKind};
 pub use object::{Material, MeshSource, Object, MAX_SEGMENTS};

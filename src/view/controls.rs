@@ -3,20 +3,10 @@
 //! The window draws the scene it was given (its file, with the panel's edits) with the
 //! switches applied on top, so a reload of the file keeps what the keys chose.
 
-use crate::scene::{Interpolation, Model, Scene, Term, INTERPOLATIONS, MAX_SEGMENTS, MODELS, TERMS};
+use crate::scene::{Choices, Scene, INTERPOLATIONS, MAX_SEGMENTS, MODELS, TERMS};
 
-/// What the keys chose; `None`: as the scene says.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub(crate) struct Switches {
-    pub(crate) model: Option<Model>,
-    pub(crate) interpolation: Option<Interpolation>,
-    pub(crate) term: Option<Term>,
-    /// Only this light (0-based), as `--light K` (K = this + 1).
-    pub(crate) light: Option<Option<usize>>,
-    pub(crate) segments: Option<u32>,
-    pub(crate) samples: Option<u32>,
-    pub(crate) literal: Option<bool>,
-}
+/// What the keys chose: `vkshade render`'s switches ([`Choices`]); None: as the scene says.
+pub(crate) type Switches = Choices;
 
 /// What a key does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -67,87 +57,61 @@ fn next<T: Copy + PartialEq>(list: &[(&str, T)], now: T) -> T {
     list[(at + 1) % list.len()].1
 }
 
-impl Switches {
-    /// Changes the switch `action` is for, given the scene as the switches show it; false for
-    /// an action that is not a switch.
-    pub(crate) fn apply_action(&mut self, action: Action, shown: &Scene, lights: usize, samples: &[u32]) -> bool {
-        match action {
-            Action::NextModel => self.model = Some(next(MODELS, shown.shading.model)),
-            Action::NextInterpolation => self.interpolation = Some(next(INTERPOLATIONS, shown.shading.interpolation)),
-            Action::NextTerm => self.term = Some(next(TERMS, shown.output.term)),
-            Action::NextLight => {
-                let now = self.light.flatten();
-                self.light = Some(match now {
-                    None if lights > 0 => Some(0),
-                    Some(k) if k + 1 < lights => Some(k + 1),
-                    _ => None,
-                });
-            }
-            Action::MoreSegments | Action::FewerSegments => {
-                let now = self.segments.unwrap_or_else(|| shown.objects.iter().map(|o| o.segments).max().unwrap_or(64));
-                let wanted = if action == Action::MoreSegments { now.saturating_mul(2) } else { now / 2 };
-                self.segments = Some(wanted.clamp(6, MAX_SEGMENTS.min(1024)));
-            }
-            Action::NextSamples => {
-                let now = shown.output.samples;
-                let at = samples.iter().position(|&s| s == now);
-                self.samples = Some(at.map_or(1, |i| samples[(i + 1) % samples.len()]));
-            }
-            Action::ToggleLiteral => self.literal = Some(!shown.shading.literal),
-            _ => return false,
+/// Changes the switch `action` is for, given the scene as the switches show it; false for an
+/// action that is not a switch.
+pub(crate) fn apply_action(switches: &mut Switches, action: Action, shown: &Scene, lights: usize, samples: &[u32]) -> bool {
+    match action {
+        Action::NextModel => switches.model = Some(next(MODELS, shown.shading.model)),
+        Action::NextInterpolation => switches.interpolation = Some(next(INTERPOLATIONS, shown.shading.interpolation)),
+        Action::NextTerm => switches.term = Some(next(TERMS, shown.output.term)),
+        Action::NextLight => {
+            switches.light = match switches.light {
+                None if lights > 0 => Some(0),
+                Some(k) if k + 1 < lights => Some(k + 1),
+                _ => None,
+            };
         }
-        true
+        Action::MoreSegments | Action::FewerSegments => {
+            let now = switches.segments.unwrap_or_else(|| shown.objects.iter().map(|o| o.segments).max().unwrap_or(64));
+            let wanted = if action == Action::MoreSegments { now.saturating_mul(2) } else { now / 2 };
+            // At least what every built-in mesh needs (a torus 6).
+            switches.segments = Some(wanted.clamp(6, MAX_SEGMENTS.min(1024)));
+        }
+        Action::NextSamples => {
+            let now = shown.output.samples;
+            let at = samples.iter().position(|&s| s == now);
+            switches.samples = Some(at.map_or(1, |i| samples[(i + 1) % samples.len()]));
+        }
+        Action::ToggleLiteral => switches.literal = Some(!shown.shading.literal),
+        _ => return false,
     }
+    true
+}
 
-    /// `scene` with the switches applied: what the window draws.
-    pub(crate) fn applied(&self, scene: &Scene) -> Scene {
-        let mut shown = scene.clone();
-        if let Some(m) = self.model {
-            shown.shading.model = m;
-        }
-        if let Some(i) = self.interpolation {
-            shown.shading.interpolation = i;
-        }
-        if let Some(t) = self.term {
-            shown.output.term = t;
-        }
-        if let Some(s) = self.samples {
-            shown.output.samples = s;
-        }
-        if let Some(l) = self.literal {
-            shown.shading.literal = l;
-        }
-        if let Some(segments) = self.segments {
-            for object in &mut shown.objects {
-                if !matches!(object.mesh, crate::scene::MeshSource::Model(_)) {
-                    object.segments = segments.max(object.mesh.min_segments());
-                }
-            }
-        }
-        if let Some(Some(k)) = self.light {
-            if k < shown.lights.len() {
-                // In range: only_light cannot fail.
-                let _ = shown.only_light(k);
-            }
-        }
-        shown
+/// `scene` with the switches applied: what the window draws. A light chosen past the scene's
+/// last (the file lost lights since) is dropped from the choice.
+pub(crate) fn applied(switches: &mut Switches, scene: &Scene) -> Scene {
+    if switches.light.is_some_and(|k| k >= scene.lights.len()) {
+        switches.light = None;
     }
+    // The keys keep the segments at 6 or more, which every mesh takes, and the light in range.
+    switches.apply(scene).unwrap_or_else(|_| scene.clone())
+}
 
-    /// One line saying what the switches show, as `vkshade render`'s options would.
-    pub(crate) fn describe(shown: &Scene, light: Option<usize>) -> String {
-        let term = TERMS.iter().find(|t| t.1 == shown.output.term).map_or("full", |t| t.0);
-        let light = light.map_or("all lights".to_string(), |k| format!("light {}", k + 1));
-        let segments = shown.objects.iter().filter(|o| !matches!(o.mesh, crate::scene::MeshSource::Model(_))).map(|o| o.segments).max();
-        let segments = segments.map_or(String::new(), |s| format!(", {s} segments"));
-        format!(
-            "{}, {}, term {term}, {light}{segments}, {} sample{}{}",
-            shown.shading.model.name(),
-            shown.shading.interpolation.name(),
-            shown.output.samples,
-            if shown.output.samples == 1 { "" } else { "s" },
-            if shown.shading.literal { ", literal" } else { "" }
-        )
-    }
+/// One line saying what the switches show, as `vkshade render`'s options would.
+pub(crate) fn describe(shown: &Scene, light: Option<usize>) -> String {
+    let term = TERMS.iter().find(|t| t.1 == shown.output.term).map_or("full", |t| t.0);
+    let light = light.map_or("all lights".to_string(), |k| format!("light {}", k + 1));
+    let segments = shown.objects.iter().filter(|o| !matches!(o.mesh, crate::scene::MeshSource::Model(_))).map(|o| o.segments).max();
+    let segments = segments.map_or(String::new(), |s| format!(", {s} segments"));
+    format!(
+        "{}, {}, term {term}, {light}{segments}, {} sample{}{}",
+        shown.shading.model.name(),
+        shown.shading.interpolation.name(),
+        shown.output.samples,
+        if shown.output.samples == 1 { "" } else { "s" },
+        if shown.shading.literal { ", literal" } else { "" }
+    )
 }
 
 #[cfg(test)]
@@ -160,12 +124,12 @@ mod tests {
         let mut switches = Switches::default();
         let mut seen = vec![scene.shading.model];
         for _ in 0..MODELS.len() {
-            let shown = switches.applied(&scene);
-            switches.apply_action(Action::NextModel, &shown, scene.lights.len(), &[1, 2, 4, 8]);
-            seen.push(switches.applied(&scene).shading.model);
+            let shown = applied(&mut switches, &scene);
+            apply_action(&mut switches, Action::NextModel, &shown, scene.lights.len(), &[1, 2, 4, 8]);
+            seen.push(applied(&mut switches, &scene).shading.model);
         }
         assert_eq!(seen.first(), seen.last());
-        assert_eq!(seen[1], Model::BlinnPhong);
+        assert_eq!(seen[1], crate::scene::Model::BlinnPhong);
     }
 
     #[test]
@@ -174,9 +138,9 @@ mod tests {
         let mut switches = Switches::default();
         let mut counts = Vec::new();
         for _ in 0..=scene.lights.len() {
-            let shown = switches.applied(&scene);
-            switches.apply_action(Action::NextLight, &shown, scene.lights.len(), &[1]);
-            counts.push(switches.applied(&scene).lights.len());
+            let shown = applied(&mut switches, &scene);
+            apply_action(&mut switches, Action::NextLight, &shown, scene.lights.len(), &[1]);
+            counts.push(applied(&mut switches, &scene).lights.len());
         }
         assert_eq!(counts, [1, 1, 1, scene.lights.len()]);
     }

@@ -6,7 +6,7 @@
 use egui::{Color32, ComboBox, Context, DragValue, RichText, Slider, Ui};
 use glam::DVec3;
 
-use super::controls::{Action, Switches};
+use super::controls::{self, Action, Switches};
 use crate::scene::{materials, Cone, Light, LightKind, MeshSource, Scene, INTERPOLATIONS, MODELS, TERMS};
 
 /// What the panel shows besides what it edits.
@@ -65,7 +65,7 @@ pub(crate) fn show(ctx: &Context, info: &Info<'_>, scene: &mut Scene, switches: 
 }
 
 fn status(ui: &mut Ui, info: &Info<'_>) {
-    ui.label(Switches::describe(info.shown, None));
+    ui.label(controls::describe(info.shown, None));
     match info.gpu {
         Some(t) => ui.label(format!("GPU: scene {:.2} ms, panel {:.2} ms; {:.0} frames/s", t.scene_ms, t.panel_ms, info.fps)),
         None => ui.label(format!("{:.0} frames/s", info.fps)),

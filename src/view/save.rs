@@ -50,7 +50,7 @@ pub(crate) fn scene_text(e: &Edited<'_>, to_folder: &Path) -> Result<String> {
     }
     // The lights written are those the scene has now: a file's `light` chose among them already.
     output.remove("light");
-    if let Some(Some(k)) = e.switches.light {
+    if let Some(k) = e.switches.light {
         output["light"] = value(k as i64 + 1);
     }
 
@@ -297,7 +297,7 @@ mod tests {
         let switches = Switches { model: Some(crate::scene::Model::Toon), segments: Some(32), ..Default::default() };
         let e = Edited { text, folder: Path::new("."), original: &original, edited: &edited, switches: &switches, size: (320, 200) };
         let saved = crate::scene::from_str(&scene_text(&e, Path::new(".")).unwrap(), "saved.toml").unwrap();
-        let mut wanted = switches.applied(&edited);
+        let mut wanted = switches.apply(&edited).unwrap();
         wanted.output.width = 320;
         wanted.output.height = 200;
         assert_eq!(saved.camera, wanted.camera);

@@ -14,7 +14,7 @@ use prepare::{target_for, Preparing};
 use ash::vk;
 use glam::DVec3;
 
-use super::controls::{Action, Switches};
+use super::controls::{self, Action, Switches};
 use super::frames::{GpuTimes, Shot};
 use super::gpu::Gpu;
 use super::live::{self, Watched};
@@ -125,7 +125,7 @@ impl State {
         self.samples = renderer.sample_counts();
         self.renderer = Some(renderer);
         self.watched.set_files(&self.base.inputs);
-        let shown = self.switches.applied(&self.base);
+        let shown = controls::applied(&mut self.switches, &self.base);
         let target = target_for(gpu, &shown)?;
         let start = Instant::now();
         let drawable = self.renderer.as_mut().expect("made above").prepare_for(&shown, &target)?;
@@ -196,7 +196,7 @@ impl State {
                     Ok(folder) => unsafe { renderer.set_shaders(Some(folder)) },
                     Err(e) => return self.fail(e, events),
                 }
-                let shown = self.switches.applied(&self.base);
+                let shown = controls::applied(&mut self.switches, &self.base);
                 if let Err(e) = self.prepare(gpu, shown, "the shaders read again") {
                     self.fail(e, events);
                 }
@@ -233,8 +233,8 @@ impl State {
     pub(crate) fn apply(&mut self, gpu: &Gpu, before: &Edits, events: &mut dyn FnMut(Event)) {
         let lights = self.base.lights.len();
         for action in std::mem::take(&mut self.actions) {
-            let shown = self.switches.applied(&self.base);
-            if self.switches.apply_action(action, &shown, lights, &self.samples) {
+            let shown = controls::applied(&mut self.switches, &self.base);
+            if controls::apply_action(&mut self.switches, action, &shown, lights, &self.samples) {
                 self.dirty = true;
                 continue;
             }
@@ -252,7 +252,7 @@ impl State {
         }
         self.dirty |= edits(&self.base) != *before;
         if std::mem::take(&mut self.dirty) {
-            let candidate = self.switches.applied(&self.base);
+            let candidate = controls::applied(&mut self.switches, &self.base);
             match candidate.validate() {
                 Err(e) => self.fail(e, events),
                 // Another format or sample count: prepared now, before the swapchain follows.
@@ -278,7 +278,7 @@ impl State {
 
     /// Says what is drawn where it is another than last said.
     fn announce(&mut self, events: &mut dyn FnMut(Event)) {
-        let what = Switches::describe(&self.drawn, self.switches.light.flatten());
+        let what = controls::describe(&self.drawn, self.switches.light);
         if what != self.announced {
             events(Event::Showing(what.clone()));
             self.announced = what;

@@ -3,7 +3,8 @@
 
 use std::time::Instant;
 
-use super::{Event, Gpu, State, Switches};
+use super::{Event, Gpu, State};
+use crate::view::controls;
 use crate::error::{Error, Result};
 use crate::pixel::ColorEncoding;
 use crate::scene::Scene;
@@ -97,7 +98,7 @@ impl State {
         if old.is_some() {
             self.announce(events);
         } else {
-            self.announced = Switches::describe(&self.drawn, self.switches.light.flatten());
+            self.announced = controls::describe(&self.drawn, self.switches.light);
         }
         let note = format!("{why}: prepared in {:.2} s", start.elapsed().as_secs_f64());
         events(Event::Note(note.clone()));
