@@ -129,6 +129,10 @@ impl ApplicationHandler for App<'_> {
                     Key::Character(text) => super::controls::action(text),
                     _ => None,
                 };
+                // A key held down repeats: only the segments follow it (each step is a new
+                // mesh); a switch or a save is one press, one step.
+                let repeats = matches!(action, Some(Action::MoreSegments | Action::FewerSegments));
+                let action = action.filter(|_| !event.repeat || repeats);
                 match action {
                     Some(Action::Quit) => {
                         self.close();
