@@ -221,3 +221,35 @@ fn docs_viewer_md_lists_the_window_s_keys_as_they_are() {
     let keys: Vec<(String, String)> = vkshade::view::keys().map(|(k, what)| (k.to_string(), what.to_string())).collect();
     assert_eq!(rows, keys);
 }
+
+#[test]
+fn a_switch_the_scene_format_refuses_is_said_and_nothing_is_saved_of_it() {
+    let Some(display) = display() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let scene = common::scene_path("terms.toml");
+    let mut viewer = Viewer::start(&display, dir.path(), &[scene.to_str().unwrap(), "--hide-panel", "--size", "320x240"]);
+    viewer.wait_for("prepared in");
+    // full, emission, global-ambient, ambient, diffuse, specular, then attenuation: a factor of
+    // one light, and the scene has two.
+    for term in ["emission", "global-ambient", "ambient", "diffuse", "specular"] {
+        viewer.key("t");
+        viewer.wait_for(&format!("term {term},"));
+    }
+    viewer.key("t");
+    let error = viewer.wait_for("error:");
+    assert!(error.contains("attenuation") && error.contains("one light"), "{error}");
+    viewer.key("s");
+    let refused = viewer.wait_for("nothing saved");
+    assert!(refused.contains("does not read back"), "{refused}");
+    // L draws one light: the factor is that light's, and the scene saves.
+    viewer.key("l");
+    viewer.wait_for("term attenuation, light 1");
+    viewer.key("s");
+    viewer.wait_for("wrote terms-view-1.toml");
+    viewer.key("q");
+    let (status, _) = viewer.finish();
+    assert!(status.success());
+    let saved = vkshade::scene::from_path(&dir.path().join("terms-view-1.toml")).unwrap();
+    assert_eq!((saved.output.term, saved.lights.len()), (vkshade::scene::Term::Attenuation, 1));
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "only the one good save");
+}

@@ -326,7 +326,12 @@ impl State {
         let stem = self.path.as_deref().and_then(Path::file_stem).map_or("default".into(), |s| s.to_string_lossy().into_owned());
         let result = save::free_name(&self.save_dir, &stem).and_then(|base| {
             let (toml, png) = (base.with_extension("toml"), base.with_extension("png"));
-            crate::output::write_text(&toml, &self.scene_text(&self.save_dir)?)?;
+            let text = self.scene_text(&self.save_dir)?;
+            // What is written must read back (a switch can make a scene the format refuses: a
+            // factor term with several lights), else nothing is written.
+            crate::scene::from_str_with(&text, &toml.display().to_string(), &self.models)
+                .map_err(|e| Error::InvalidArgument { message: format!("nothing saved: the scene as switched does not read back ({e})") })?;
+            crate::output::write_text(&toml, &text)?;
             if let Some(frame) = &shot {
                 frame.save(&png)?;
             }
