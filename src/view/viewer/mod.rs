@@ -33,7 +33,6 @@ pub(crate) struct App<'e> {
     events: &'e mut dyn FnMut(Event),
     viewer: Option<Viewer>,
     failure: Option<Error>,
-    frames: u64,
     validation: Vec<String>,
     stats: Stats,
 }
@@ -41,6 +40,8 @@ pub(crate) struct App<'e> {
 /// What the frames cost, summed.
 #[derive(Default, Clone, Copy)]
 struct Stats {
+    /// Frames presented.
+    frames: u64,
     first: Option<Instant>,
     last: Option<Instant>,
     longest: f64,
@@ -50,7 +51,7 @@ struct Stats {
 
 impl<'e> App<'e> {
     pub(crate) fn new(options: ViewOptions, loaded: (Scene, String), events: &'e mut dyn FnMut(Event)) -> Self {
-        App { options, loaded: Some(loaded), events, viewer: None, failure: None, frames: 0, validation: Vec::new(), stats: Stats::default() }
+        App { options, loaded: Some(loaded), events, viewer: None, failure: None, validation: Vec::new(), stats: Stats::default() }
     }
 
     /// The run's end: its first failure, or how many frames it presented.
@@ -63,7 +64,7 @@ impl<'e> App<'e> {
                 let seconds = s.first.zip(s.last).map_or(0.0, |(a, b)| b.duration_since(a).as_secs_f64());
                 let gpu_ms = (s.gpu.2 > 0).then(|| (s.gpu.0 / s.gpu.2 as f64, s.gpu.1 / s.gpu.2 as f64));
                 let panel_host_ms = if s.panel_host.1 > 0 { s.panel_host.0 / s.panel_host.1 as f64 } else { 0.0 };
-                Ok(Summary { frames: self.frames, seconds, longest_frame_ms: s.longest * 1e3, gpu_ms, panel_host_ms, validation_messages: std::mem::take(&mut self.validation) })
+                Ok(Summary { frames: s.frames, seconds, longest_frame_ms: s.longest * 1e3, gpu_ms, panel_host_ms, validation_messages: std::mem::take(&mut self.validation) })
             }
         }
     }
@@ -118,11 +119,7 @@ impl ApplicationHandler for App<'_> {
                 viewer.window.request_redraw();
                 Ok(())
             }
-            WindowEvent::RedrawRequested => viewer.redraw(&self.options, &mut *self.events).map(|presented| {
-                if presented {
-                    self.frames += 1;
-                }
-            }),
+            WindowEvent::RedrawRequested => viewer.redraw(&self.options, &mut *self.events),
             WindowEvent::KeyboardInput { event, .. } if !consumed && event.state == ElementState::Pressed => {
                 let action = match &event.logical_key {
                     Key::Named(NamedKey::Escape) => Some(Action::Quit),
@@ -183,8 +180,8 @@ impl ApplicationHandler for App<'_> {
             self.fail(event_loop, e);
             return;
         }
-        let done = self.options.exit_after.is_some_and(|n| self.frames >= n);
-        if done || self.viewer.as_ref().is_some_and(|v| v.state.quit) {
+        let done = |v: &Viewer| v.state.quit || self.options.exit_after.is_some_and(|n| v.stats.frames >= n);
+        if self.viewer.as_ref().is_some_and(done) {
             self.close();
             event_loop.exit();
         }
@@ -223,7 +220,6 @@ pub(crate) struct Viewer {
     drag: (bool, bool),
     cursor: Option<(f64, f64)>,
     next_slot: usize,
-    shown_frames: u64,
     panel_visible: bool,
     last_frame: Option<Instant>,
     fps: f64,
@@ -261,7 +257,6 @@ impl Viewer {
             drag: (false, false),
             cursor: None,
             next_slot: 0,
-            shown_frames: 0,
             panel_visible: !options.hide_panel,
             last_frame: None,
             fps: 0.0,

@@ -38,10 +38,10 @@ impl Viewer {
     }
 
     /// One frame: the files looked at, the panel run, the scene updated (or prepared again),
-    /// drawn and presented; true if a frame was presented.
-    pub(super) fn redraw(&mut self, options: &ViewOptions, events: &mut dyn FnMut(Event)) -> Result<bool> {
+    /// drawn and presented (counted in the stats).
+    pub(super) fn redraw(&mut self, options: &ViewOptions, events: &mut dyn FnMut(Event)) -> Result<()> {
         if !self.seen() {
-            return Ok(false);
+            return Ok(());
         }
         let now = Instant::now();
         if let Some(last) = self.last_frame.replace(now) {
@@ -68,7 +68,7 @@ impl Viewer {
         if self.state.take_panel_toggle() {
             self.panel_visible = !self.panel_visible;
         }
-        let last = options.exit_after.is_some_and(|n| self.shown_frames + 1 >= n);
+        let last = options.exit_after.is_some_and(|n| self.stats.frames + 1 >= n);
         let shot_path = if last { options.screenshot.clone() } else { None };
         self.state.apply(&self.gpu, &before, events);
 
@@ -112,7 +112,7 @@ impl Viewer {
             }
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => {
                 self.stale_swapchain = true;
-                return Ok(false);
+                return Ok(());
             }
             Err(result) => return Err(Error::Vulkan { call: "vkAcquireNextImageKHR", result }),
         };
@@ -148,7 +148,7 @@ impl Viewer {
             Err(result) => return Err(Error::Vulkan { call: "vkQueuePresentKHR", result }),
         }
         self.next_slot = (slot_index + 1) % IN_FLIGHT;
-        self.shown_frames += 1;
+        self.stats.frames += 1;
         let now = Instant::now();
         self.stats.first.get_or_insert(now);
         if let Some(last) = self.stats.last.replace(now) {
@@ -161,6 +161,6 @@ impl Viewer {
                 self.state.write_shot(shot, chain.format, shot_path.as_deref(), events)?;
             }
         }
-        Ok(true)
+        Ok(())
     }
 }
