@@ -74,8 +74,7 @@ fn the_x_server_shows_in_the_window_what_render_writes() {
     let Some(display) = display() else { return };
     let dir = tempfile::tempdir().unwrap();
     let scene = common::scene_path("multiple_lights.toml");
-    let mut viewer = Viewer::start(&display, dir.path(), &[scene.to_str().unwrap(), "--hide-panel"]);
-    viewer.wait_for("prepared in");
+    let viewer = Viewer::start(&display, dir.path(), &[scene.to_str().unwrap(), "--hide-panel"]);
     std::thread::sleep(std::time::Duration::from_millis(1500));
     let shown = viewer.xwd();
     viewer.key("q");
@@ -90,7 +89,6 @@ fn resizes_unmapping_and_hundreds_of_frames_leave_no_validation_message_and_memo
     let Some(display) = display() else { return };
     let dir = tempfile::tempdir().unwrap();
     let mut viewer = Viewer::start(&display, dir.path(), &["--size", "400x300", "--exit-after", "300"]);
-    viewer.wait_for("prepared in");
     let window = viewer.window.clone();
     for (w, h) in [("640", "360"), ("300", "500"), ("800", "600")] {
         viewer.xdotool(&["windowsize", "--sync", &window, w, h]);
@@ -123,7 +121,6 @@ fn a_drag_turns_the_camera_a_key_changes_the_model_and_the_saved_scene_renders_t
     let dir = tempfile::tempdir().unwrap();
     let scene = common::scene_path("multiple_lights.toml");
     let mut viewer = Viewer::start(&display, dir.path(), &[scene.to_str().unwrap(), "--hide-panel", "--size", "400x300"]);
-    viewer.wait_for("prepared in");
     viewer.drag("1", 120, 40);
     viewer.key("m");
     viewer.wait_for("showing blinn-phong, phong");
@@ -167,7 +164,6 @@ fn broken_edits_of_the_scene_and_of_the_glsl_are_shown_and_the_last_frame_stays(
     let lighting = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl/lighting.glsl")).unwrap();
     std::fs::write(shaders.join("lighting.glsl"), &lighting).unwrap();
     let mut viewer = Viewer::start(&display, dir.path(), &["s.toml", "--shaders", "glsl", "--hide-panel", "--size", "400x300"]);
-    viewer.wait_for("prepared in");
     std::thread::sleep(std::time::Duration::from_millis(500));
     assert_eq!(banner_pixels(&viewer.xwd()), 0);
 
@@ -228,7 +224,6 @@ fn a_switch_the_scene_format_refuses_is_said_and_nothing_is_saved_of_it() {
     let dir = tempfile::tempdir().unwrap();
     let scene = common::scene_path("terms.toml");
     let mut viewer = Viewer::start(&display, dir.path(), &[scene.to_str().unwrap(), "--hide-panel", "--size", "320x240"]);
-    viewer.wait_for("prepared in");
     // full, emission, global-ambient, ambient, diffuse, specular, then attenuation: a factor of
     // one light, and the scene has two.
     for term in ["emission", "global-ambient", "ambient", "diffuse", "specular"] {

@@ -58,7 +58,8 @@ pub struct Viewer {
 }
 
 impl Viewer {
-    /// `vkshade view ARGS` in `dir`, validation required, once its window is open.
+    /// `vkshade view ARGS` in `dir`, validation required, once its window is open and its scene
+    /// prepared.
     pub fn start(display: &Display, dir: &Path, args: &[&str]) -> Viewer {
         let mut child = common::command()
             .arg("view")
@@ -82,6 +83,7 @@ impl Viewer {
         let line = viewer.wait_for("vkshade view: window 0x");
         viewer.window = line.split_whitespace().nth(3).unwrap().trim_end_matches(',').to_string();
         viewer.xdotool(&["windowfocus", "--sync", &viewer.window.clone()]);
+        viewer.wait_for("prepared in");
         viewer
     }
 
