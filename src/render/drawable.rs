@@ -72,13 +72,14 @@ impl Drawable {
         let mut upload = Commands::new(device)?;
         upload.set_timeout(parts.upload_timeout);
         let mut staging = Vec::new();
-        let mut uploaded: HashMap<(*const Mesh, bool), Arc<Geometry>> = HashMap::new();
+        let mut uploaded: HashMap<(*const Mesh, bool, bool), Arc<Geometry>> = HashMap::new();
         let mut geometry = Vec::with_capacity(meshes.len());
-        for (mesh, object) in meshes.iter().zip(&plan.objects) {
-            let shared = match uploaded.entry((Arc::as_ptr(mesh), object.flip_winding)) {
+        for (index, (mesh, object)) in meshes.iter().zip(&plan.objects).enumerate() {
+            let normals = plan.vertex_normals(index);
+            let shared = match uploaded.entry((Arc::as_ptr(mesh), object.flip_winding, normals)) {
                 std::collections::hash_map::Entry::Occupied(made) => Arc::clone(made.get()),
                 std::collections::hash_map::Entry::Vacant(slot) => {
-                    let made = Geometry::new(device, &upload, &mut staging, mesh, object, plan.vertex_normals())?;
+                    let made = Geometry::new(device, &upload, &mut staging, mesh, object, normals)?;
                     Arc::clone(slot.insert(Arc::new(made)))
                 }
             };
@@ -213,6 +214,8 @@ impl Drawable {
         // The meshes and textures drawn are those prepared (`replan` checks they are the
         // scene's), so their contents need no second look.
         scene.validate_with(crate::scene::rules::Contents::AsPrepared)?;
+        // An error budget's choices stay those prepared with.
+        let scene = &*super::accuracy::Choice::drawn(self.plan.budget.as_ref(), scene);
         let plan = self.replan(scene)?;
         self.uniforms.write(frame % self.target.frames_in_flight, scene, &plan, extent.width as f64 / extent.height as f64);
         self.plan = plan;
@@ -228,7 +231,7 @@ impl Drawable {
         if let Some(i) = scene.objects.iter().zip(&self.sources).position(|(o, sources)| Sources::of(o) != *sources) {
             return changed(format!("object {i}'s mesh or texture is another one"));
         }
-        let mut plan = Plan::new(scene, &self.meshes, self.device.framebuffer_sample_counts(), self.plan.uber);
+        let mut plan = Plan { budget: self.plan.budget.clone(), ..Plan::new(scene, &self.meshes, self.device.framebuffer_sample_counts(), self.plan.uber) };
         if plan.depth && !self.plan.depth {
             return changed("its objects can now hide each other: a depth test is needed".into());
         }
@@ -245,8 +248,8 @@ impl Drawable {
                 return changed(format!("object {i}'s pipeline would be another (its lights' kinds, its model or its faces)"));
             }
         }
-        if plan.interpolation != self.plan.interpolation {
-            return changed("the interpolation is another".into());
+        if let Some(i) = plan.objects.iter().zip(&self.plan.objects).position(|(new, old)| new.interpolation != old.interpolation) {
+            return changed(format!("object {i}'s interpolation is another"));
         }
         Ok(plan)
     }

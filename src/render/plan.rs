@@ -58,6 +58,9 @@ pub struct Plan {
     /// scene's `[output]`) are not the size drawn at: that is the area given to
     /// [`super::Drawable::update`] and [`super::Drawable::record`].
     pub target: Option<Target>,
+    /// What the scene's error budget chose (`[output] error_budget`), where it has one: the
+    /// objects' interpolations and segments above are these.
+    pub budget: Option<super::accuracy::Choice>,
 }
 
 /// What one object is drawn with.
@@ -68,6 +71,8 @@ pub struct ObjectPlan {
     pub mesh: String,
     /// Its triangles.
     pub triangles: usize,
+    /// Flat, Gouraud or Phong: the object's own (an error budget's choice), else the scene's.
+    pub interpolation: Interpolation,
     /// Closed meshes seen from outside never show back faces: the rasteriser drops them.
     pub cull_back_faces: bool,
     /// A mirroring transform (det M < 0) turns the winding inside out; the indices are flipped.
@@ -153,6 +158,7 @@ impl Plan {
                         other => other.name().to_string(),
                     },
                     triangles: mesh.triangle_count(),
+                    interpolation: object.interpolation(&scene.shading),
                     cull_back_faces: mesh.closed && !two_sided,
                     flip_winding: object.model_matrix().determinant() < 0.0,
                     slots,
@@ -161,7 +167,7 @@ impl Plan {
                     two_sided,
                     precise_specular: precise_specular(model, &material),
                     vertex_colours: !mesh.colours.is_empty(),
-                    textured: object.texture.is_some() && !mesh.uvs.is_empty() && scene.shading.interpolation == Interpolation::Phong,
+                    textured: object.texture.is_some() && !mesh.uvs.is_empty() && object.interpolation(&scene.shading) == Interpolation::Phong,
                     texture: object.texture.as_ref().map(|t| t.label.clone()),
                 }
             })
@@ -192,6 +198,7 @@ impl Plan {
             objects,
             notes: scene.notes.clone(),
             target: None,
+            budget: None,
         }
     }
 
@@ -256,14 +263,21 @@ impl Plan {
         constants
     }
 
-    /// The shader files of the pipeline: vertex, geometry (if any), fragment.
-    pub fn stages(&self) -> (&'static str, Option<&'static str>, &'static str) {
-        stage_files(self.interpolation, false)
+    /// The shader files of object `object`'s pipeline: vertex, geometry (if any), fragment.
+    pub fn stages(&self, object: usize) -> (&'static str, Option<&'static str>, &'static str) {
+        let o = &self.objects[object];
+        stage_files(o.interpolation, o.textured)
     }
 
-    /// Whether the vertex buffer carries normals (flat shading uses face normals instead).
-    pub fn vertex_normals(&self) -> bool {
-        self.interpolation != Interpolation::Flat
+    /// Whether object `object`'s vertex buffer carries normals (flat shading uses face normals
+    /// instead).
+    pub fn vertex_normals(&self, object: usize) -> bool {
+        self.objects[object].interpolation != Interpolation::Flat
+    }
+
+    /// Whether some object is flat shaded (which needs geometry shaders).
+    pub fn any_flat(&self) -> bool {
+        self.objects.iter().any(|o| o.interpolation == Interpolation::Flat)
     }
 
 }

@@ -177,7 +177,7 @@ impl fmt::Display for Plan {
                 writeln!(f, "  samples    {} (asked for {}; the most this device offers up to that)", self.samples, self.requested_samples)?;
             }
         }
-        let (vertex, geometry, fragment) = self.stages();
+        let (vertex, geometry, fragment) = super::plan::stage_files(self.interpolation, false);
         let mut stages = [Some(vertex), geometry, Some(fragment)].into_iter().flatten().collect::<Vec<_>>().join(" + ");
         if self.objects.iter().any(|o| o.textured) {
             stages += " (phong_textured.vert + phong_textured.frag for the textured objects)";
@@ -211,6 +211,9 @@ impl fmt::Display for Plan {
             if object.two_sided && !self.two_sided {
                 own.push("two-sided (its material)".to_string());
             }
+            if object.interpolation != self.interpolation {
+                own.push(format!("{:?} interpolation", object.interpolation));
+            }
             if let (true, Some(texture)) = (object.textured, &object.texture) {
                 own.push(format!("texture {texture}"));
             }
@@ -229,6 +232,9 @@ impl fmt::Display for Plan {
         writeln!(f, "  left out:")?;
         for item in self.left_out() {
             writeln!(f, "    - {item}")?;
+        }
+        if let Some(budget) = &self.budget {
+            write!(f, "  {budget}")?;
         }
         Ok(())
     }

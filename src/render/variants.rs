@@ -21,7 +21,7 @@ impl Renderer {
         for (index, object) in plan.objects.iter().enumerate() {
             let key = PipelineKey {
                 target: target.pipeline_key(),
-                interpolation: plan.interpolation,
+                interpolation: object.interpolation,
                 specialization: plan.specialization(index),
                 cull_back_faces: object.cull_back_faces,
                 vertex_colours: object.vertex_colours,

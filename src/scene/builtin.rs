@@ -14,36 +14,55 @@ pub const TORUS_RING: f64 = 1.0;
 /// See [`TORUS_RING`].
 pub const TORUS_TUBE: f64 = 0.25;
 
+/// The sphere's point and outward normal at grid coordinates (u, v) in [0, 1]: u around Y, v
+/// from the north pole. The meshes are these functions sampled on a grid; the error budget's
+/// predictions evaluate them between the grid's points.
+pub fn sphere_at(u: f64, v: f64) -> (DVec3, DVec3) {
+    let (theta, phi) = (v * PI, u * TAU);
+    let n = DVec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin());
+    (n, n)
+}
+
+/// The torus's point and normal at (u, v): u around the ring, v around the tube.
+pub fn torus_at(u: f64, v: f64) -> (DVec3, DVec3) {
+    let (a, b) = (u * TAU, v * TAU);
+    let n = DVec3::new(b.cos() * a.cos(), b.sin(), b.cos() * a.sin());
+    let centre = DVec3::new(a.cos(), 0.0, a.sin()) * TORUS_RING;
+    (centre + n * TORUS_TUBE, n)
+}
+
+/// The plane's point and normal at (u, v): x and z from -1 to 1.
+pub fn plane_at(u: f64, v: f64) -> (DVec3, DVec3) {
+    (DVec3::new(2.0 * u - 1.0, 0.0, 2.0 * v - 1.0), DVec3::Y)
+}
+
+/// How many grid cells a built-in mesh of `segments` has along u and along v.
+pub fn grid_cells(shape: &str, segments: u32) -> (u32, u32) {
+    match shape {
+        "sphere" => (segments, (segments / 2).max(2)),
+        "torus" => (segments, (segments / 2).max(3)),
+        _ => (segments, segments),
+    }
+}
+
 /// The built-in shapes, in the order the scene format names them.
 impl Mesh {
     /// Radius 1 about the origin: `segments` slices around Y, `segments / 2` stacks from the
     /// north pole (+Y) to the south pole, with the exact sphere normals.
     pub fn sphere(segments: u32) -> Mesh {
         let stacks = (segments / 2).max(2);
-        Mesh::grid(segments, stacks, true, |u, v| {
-            let (theta, phi) = (v * PI, u * TAU);
-            let n = DVec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin());
-            (n, n)
-        })
+        Mesh::grid(segments, stacks, true, sphere_at)
     }
 
     /// About the Y axis: ring radius 1, tube radius 0.25, `segments` around the ring and
     /// `segments / 2` around the tube.
     pub fn torus(segments: u32) -> Mesh {
-        let (ring, tube) = (TORUS_RING, TORUS_TUBE);
-        Mesh::grid(segments, (segments / 2).max(3), true, |u, v| {
-            let (a, b) = (u * TAU, v * TAU);
-            let n = DVec3::new(b.cos() * a.cos(), b.sin(), b.cos() * a.sin());
-            let centre = DVec3::new(a.cos(), 0.0, a.sin()) * ring;
-            (centre + n * tube, n)
-        })
+        Mesh::grid(segments, (segments / 2).max(3), true, torus_at)
     }
 
     /// The square [-1, 1]^2 in the XZ plane, normal +Y, as `segments` x `segments` quads.
     pub fn plane(segments: u32) -> Mesh {
-        let mut mesh = Mesh::grid(segments, segments, false, |u, v| {
-            (DVec3::new(2.0 * u - 1.0, 0.0, 2.0 * v - 1.0), DVec3::Y)
-        });
+        let mut mesh = Mesh::grid(segments, segments, false, plane_at);
         mesh.closed = false;
         mesh
     }

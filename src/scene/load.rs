@@ -214,6 +214,11 @@ impl Context<'_> {
             color: self.choice(&raw.color, defaults.color, &[("linear", ColorEncoding::Linear), ("srgb", ColorEncoding::Srgb)], "color encoding")?,
             format: self.choice(&raw.format, defaults.format, &[("rgba8", PixelFormat::Rgba8), ("rgba32f", PixelFormat::Rgba32F)], "pixel format")?,
             term: self.choice(&raw.term, defaults.term, TERMS, "term")?,
+            error_budget: match raw.error_budget {
+                Some(_) => Some(self.number(&raw.error_budget, 0.0, rules::ERROR_BUDGET.0, rules::ERROR_BUDGET.1, "error_budget")?),
+                None => None,
+            },
+            silhouette_budget: self.number(&raw.silhouette_budget, defaults.silhouette_budget, rules::SILHOUETTE_BUDGET.0, rules::SILHOUETTE_BUDGET.1, "silhouette_budget")?,
         })
     }
 
@@ -363,6 +368,8 @@ mod tests {
             color: ColorEncoding::Linear,
             format: PixelFormat::Rgba8,
             term: Term::Full,
+            error_budget: None,
+            silhouette_budget: 0.5,
         };
         assert_eq!(s.output, output);
         assert_eq!((s.camera.up, s.camera.fov_y, s.camera.near, s.camera.far), (DVec3::Y, 45.0, 0.1, None));

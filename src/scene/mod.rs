@@ -77,12 +77,19 @@ pub struct Output {
     pub format: PixelFormat,
     /// The whole equation, or one part of it (`term`).
     pub term: Term,
+    /// The largest error, in 8-bit steps, that a pixel inside an object may have against the
+    /// exact image (`error_budget`): each object's interpolation and segments, and the samples,
+    /// are then chosen for it ([`crate::render::accuracy`]). None: as the scene says.
+    pub error_budget: Option<f64>,
+    /// How far, in pixels, an outline may lie from the true one under an error budget
+    /// (`silhouette_budget`, 0.5 by default).
+    pub silhouette_budget: f64,
 }
 
 impl Default for Output {
     /// The scene format's defaults: 800 x 600, one sample, black, linear, 8 bits.
     fn default() -> Self {
-        Output { width: 800, height: 600, samples: 1, background: DVec3::ZERO, color: ColorEncoding::Linear, format: PixelFormat::Rgba8, term: Term::Full }
+        Output { width: 800, height: 600, samples: 1, background: DVec3::ZERO, color: ColorEncoding::Linear, format: PixelFormat::Rgba8, term: Term::Full, error_budget: None, silhouette_budget: 0.5 }
     }
 }
 

@@ -121,6 +121,9 @@ pub struct Object {
     pub mesh: MeshSource,
     /// The built-in mesh's resolution.
     pub segments: u32,
+    /// Its own interpolation, in place of `[shading] interpolation` (`interpolation` of its
+    /// `[[objects]]` entry; what an error budget chooses). None: the scene's.
+    pub interpolation: Option<super::Interpolation>,
     /// The table or `[materials]` name it was given by.
     pub material_name: String,
     /// Its material.
@@ -152,6 +155,7 @@ impl Object {
         Object {
             mesh,
             segments: 64,
+            interpolation: None,
             material_name: String::new(),
             material,
             translation: DVec3::ZERO,
@@ -163,6 +167,11 @@ impl Object {
             texture: None,
             entry: None,
         }
+    }
+
+    /// Its interpolation: its own, else the scene's.
+    pub fn interpolation(&self, shading: &Shading) -> super::Interpolation {
+        self.interpolation.unwrap_or(shading.interpolation)
     }
 
     /// M = T Rz Ry Rx S P: the file's placement, then scale, rotate about X, Y, Z, translate.

@@ -69,6 +69,12 @@ pub(crate) fn color(v: DVec3, max: f64, what: &str) -> Rule {
     })
 }
 
+/// `[output] error_budget`'s range, 8-bit steps: below 0.01 f32's own rounding (about 0.005
+/// steps here) would decide; 255 is any error.
+pub(crate) const ERROR_BUDGET: (f64, f64) = (0.01, 255.0);
+/// `[output] silhouette_budget`'s range, pixels.
+pub(crate) const SILHOUETTE_BUDGET: (f64, f64) = (0.01, 64.0);
+
 pub(crate) fn samples(n: i64) -> Rule {
     rule([1, 2, 4, 8].contains(&n), || format!("samples must be 1, 2, 4 or 8, got {n}"))
 }
@@ -152,6 +158,10 @@ pub(crate) fn scene(scene: &Scene, contents: Contents) -> Result<(), (String, St
     integer(o.width as i64, 1, 16384, "width").map_err(at("output.width"))?;
     integer(o.height as i64, 1, 16384, "height").map_err(at("output.height"))?;
     samples(o.samples as i64).map_err(at("output.samples"))?;
+    if let Some(budget) = o.error_budget {
+        within(budget, ERROR_BUDGET.0, ERROR_BUDGET.1, "error_budget").map_err(at("output.error_budget"))?;
+    }
+    within(o.silhouette_budget, SILHOUETTE_BUDGET.0, SILHOUETTE_BUDGET.1, "silhouette_budget").map_err(at("output.silhouette_budget"))?;
     color(o.background, 1.0, "background").map_err(at("output.background"))?;
     camera(&scene.camera, o.height).map_err(|(field, m)| (format!("camera.{field}"), m))?;
     let s = &scene.shading;

@@ -12,9 +12,17 @@ use glam::{DMat4, DVec3};
 use super::{materials, rules, Context, RawMaterial, RawObject, Vec3, COLOUR_MAX, S};
 use crate::error::{Error, Result};
 use crate::model::{self, LoadOptions};
-use crate::scene::{Material, MeshSource, Object, MAX_SEGMENTS};
+use crate::scene::{Interpolation, Material, MeshSource, Object, INTERPOLATIONS, MAX_SEGMENTS};
 
 impl Context<'_> {
+    /// An entry's own `interpolation`, where it names one.
+    fn own_interpolation(&self, raw: &RawObject) -> Result<Option<Interpolation>> {
+        match raw.interpolation {
+            Some(_) => Ok(Some(self.choice(&raw.interpolation, Interpolation::Phong, INTERPOLATIONS, "interpolation")?)),
+            None => Ok(None),
+        }
+    }
+
     pub(super) fn material(&self, raw: &RawMaterial, name: &str) -> Result<Material> {
         let color = |v: &S<Vec3>, what: &str| self.color(&Some(v.clone()), DVec3::ZERO, COLOUR_MAX, &format!("material {name}: {what}"));
         let shininess = self.non_negative(&raw.shininess, "shininess")?;
@@ -56,9 +64,11 @@ impl Context<'_> {
         };
         let material = self.named_material(material_name, materials)?;
         let (translation, rotation, scale) = self.transform(raw)?;
+        let interpolation = self.own_interpolation(raw)?;
         Ok(vec![Object {
             mesh,
             segments,
+            interpolation,
             material_name: material_name.get_ref().clone(),
             material,
             translation,
@@ -78,6 +88,7 @@ impl Context<'_> {
         if let Some(segments) = &raw.segments {
             return Err(self.error(segments.span(), "`segments` applies to the built-in meshes; a glTF mesh is drawn as its file has it"));
         }
+        let interpolation = self.own_interpolation(raw)?;
         let scene = match &raw.scene {
             Some(n) => Some(self.integer(&Some(n.clone()), 0, 0, i64::from(u32::MAX), "scene")? as usize),
             None => None,
@@ -112,6 +123,7 @@ impl Context<'_> {
                 Object {
                     mesh: MeshSource::Model(Arc::clone(&instance.mesh)),
                     segments: 1,
+                    interpolation,
                     material_name,
                     material,
                     translation,

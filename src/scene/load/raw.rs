@@ -59,6 +59,8 @@ pub(super) struct RawOutput {
     pub(super) format: Option<S<String>>,
     pub(super) term: Option<S<String>>,
     pub(super) light: Option<S<i64>>,
+    pub(super) error_budget: Option<S<f64>>,
+    pub(super) silhouette_budget: Option<S<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -142,6 +144,7 @@ pub(super) struct RawObject {
     pub(super) node: Option<S<String>>,
     pub(super) scene: Option<S<i64>>,
     pub(super) segments: Option<S<i64>>,
+    pub(super) interpolation: Option<S<String>>,
     pub(super) material: Option<S<String>>,
     pub(super) translation: Option<S<Vec3>>,
     pub(super) rotation: Option<S<Vec3>>,
