@@ -81,6 +81,15 @@ pub(crate) struct Overrides {
     /// lights that add nothing).
     #[arg(long, value_parser = parse_threshold)]
     pub(crate) light_cull_threshold: Option<f64>,
+    /// Choose each object's interpolation and segments, and the samples, as the cheapest whose
+    /// predicted error inside objects is at most STEPS 8-bit steps from the exact image
+    /// (overrides [output] error_budget; `plan` says what it chose).
+    #[arg(long, value_name = "STEPS", value_parser = parse_error_budget)]
+    pub(crate) error_budget: Option<f64>,
+    /// Under an error budget, how far the outline may lie from the true one, in pixels
+    /// (overrides [output] silhouette_budget) [default: 0.5].
+    #[arg(long, value_name = "PX", value_parser = parse_silhouette_budget)]
+    pub(crate) silhouette_budget: Option<f64>,
     /// Render one term of the equation instead of all of it (overrides [output] term): the sums
     /// emission, global-ambient, ambient, diffuse and specular add up to the full image (in
     /// float, unclamped); attenuation, spot, n.l, r.v and n.h are factors of one light (grey);
@@ -132,6 +141,20 @@ fn parse_orbit(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(x) if x.is_finite() && x.abs() <= 3.6e8 => Ok(x),
         _ => Err(format!("must be a number of degrees in [-360000000, 360000000], got {s}")),
+    }
+}
+
+fn parse_error_budget(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.01..=255.0).contains(&x) => Ok(x),
+        _ => Err(format!("must be a number of 8-bit steps in [0.01, 255], got {s}")),
+    }
+}
+
+fn parse_silhouette_budget(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.01..=64.0).contains(&x) => Ok(x),
+        _ => Err(format!("must be a number of pixels in [0.01, 64], got {s}")),
     }
 }
 

@@ -39,6 +39,12 @@ pub(crate) fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure>
     if let Some(threshold) = overrides.light_cull_threshold {
         scene.shading.light_cull_threshold = threshold;
     }
+    if let Some(budget) = overrides.error_budget {
+        scene.output.error_budget = Some(budget);
+    }
+    if let Some(px) = overrides.silhouette_budget {
+        scene.output.silhouette_budget = px;
+    }
     // The switches, as the window's keys apply them too.
     let mut choices = Choices::default();
     choices.samples = overrides.samples;

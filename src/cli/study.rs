@@ -61,10 +61,11 @@ pub(crate) fn study(args: StudyArgs) -> Result<(), Failure> {
     for group in study::plot_groups(&result) {
         let stem = group.stem();
         let (png, svg) = (plots_dir.join(format!("{stem}.png")), plots_dir.join(format!("{stem}.svg")));
-        study::plot(&group.rows, &group.title(), &png, &svg).map_err(runtime)?;
+        study::plot(&group.rows, &group.budgets, &group.title(), &png, &svg).map_err(runtime)?;
         plots.push((group.scene.clone(), format!("plots/{stem}.png")));
     }
     study::write_csv(&result, &args.output.join("report.csv")).map_err(runtime)?;
+    study::budget::write_csv(&result, &args.output.join("budget.csv")).map_err(runtime)?;
     study::write_markdown(&result, &args.output.join("report.md"), &plots).map_err(runtime)?;
     outln!(
         "{} configurations of {} scenes in {:.0} s -> {}/report.md, report.csv, {} plots",

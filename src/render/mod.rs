@@ -18,6 +18,7 @@ use crate::vk::{
     DescriptorSetLayout, Device, GraphicsPipeline, PipelineCache, PipelineLayout, RenderPass, ValidationLog,
 };
 
+pub mod accuracy;
 mod budget;
 mod cull;
 mod drawable;
@@ -255,7 +256,9 @@ impl Renderer {
 
     /// What rendering `scene` would use and leave out.
     pub fn plan(&self, scene: &Scene) -> Plan {
-        self.meshes_and_plan(scene).1
+        let choice = accuracy::Choice::for_scene(scene);
+        let drawn = accuracy::Choice::drawn(choice.as_ref(), scene);
+        Plan { budget: choice, ..self.meshes_and_plan(&drawn).1 }
     }
 
     /// The scene's meshes, and the plan made from them for this device.
@@ -272,26 +275,34 @@ impl Renderer {
         (meshes, plan)
     }
 
-    /// What `prepare` and `prepare_for` start from: the scene validated and within the memory
-    /// budget, its meshes and plan, and the plan's shading one this device can do.
-    fn checked_plan(&self, scene: &Scene) -> Result<(Vec<Arc<Mesh>>, Plan)> {
+    /// What `prepare` and `prepare_for` start from: the scene validated, as its error budget
+    /// chooses (where it has one), within the memory budget, its meshes and plan, and the
+    /// plan's shading one this device can do.
+    fn checked_plan<'a>(&self, scene: &'a Scene) -> Result<(std::borrow::Cow<'a, Scene>, Vec<Arc<Mesh>>, Plan)> {
         scene.validate()?;
-        self.check_memory(scene)?;
-        let (meshes, plan) = self.meshes_and_plan(scene);
-        if plan.interpolation == Interpolation::Flat && !self.device.has_geometry_shader() {
+        let choice = accuracy::Choice::for_scene(scene);
+        let scene = match &choice {
+            Some(choice) => std::borrow::Cow::Owned(choice.apply(scene)),
+            None => std::borrow::Cow::Borrowed(scene),
+        };
+        self.check_memory(&scene)?;
+        let (meshes, plan) = self.meshes_and_plan(&scene);
+        let plan = Plan { budget: choice, ..plan };
+        if plan.any_flat() && !self.device.has_geometry_shader() {
             return Err(Error::Unsupported {
                 device: self.device_description(),
                 what: "flat shading needs geometry shaders (the geometryShader feature)".into(),
             });
         }
-        Ok((meshes, plan))
+        Ok((scene, meshes, plan))
     }
 
     /// Makes everything a frame of `scene` needs on the device, compiling the pipelines that are
     /// not cached yet (the time that takes is [`Prepared::compile_time`]). The scene is
     /// validated first ([`Scene::validate`]): one built in code is held to a file's rules.
     pub fn prepare(&mut self, scene: &Scene) -> Result<Prepared> {
-        let (meshes, plan) = self.checked_plan(scene)?;
+        let (scene, meshes, plan) = self.checked_plan(scene)?;
+        let scene = &*scene;
         let max = self.device.max_image_dimension();
         if plan.width > max || plan.height > max {
             return Err(Error::Unsupported {
@@ -337,7 +348,8 @@ impl Renderer {
     /// sample count the device does not offer, formats that cannot be the attachments they are
     /// given as, no depth attachment for objects that can hide each other.
     pub fn prepare_for(&mut self, scene: &Scene, target: &Target) -> Result<Drawable> {
-        let (meshes, plan) = self.checked_plan(scene)?;
+        let (scene, meshes, plan) = self.checked_plan(scene)?;
+        let scene = &*scene;
         let refuse = |what: String| Err(Error::Unsupported { device: self.device_description(), what });
         if target.pass == TargetPass::Dynamic && !self.device.has_dynamic_rendering() {
             return refuse("a dynamic-rendering target needs the dynamicRendering feature on".into());

@@ -78,6 +78,7 @@ impl Prepared {
     /// Changes the scene for the next frame, as [`Drawable::update`] does: its camera, lights,
     /// materials or object transforms; its output (size, format, background) stays as prepared.
     pub fn update(&mut self, scene: &Scene) -> Result<()> {
+        let scene = &*super::accuracy::Choice::drawn(self.plan.budget.as_ref(), scene);
         let o = &scene.output;
         let background = o.background.as_vec3();
         // SAFETY: a colour clear value, written as float32 in `new`.

@@ -1,0 +1,214 @@
+//! Choosing by error budget (`[output] error_budget`, `--error-budget STEPS`): for each object
+//! the cheapest interpolation and tessellation whose **predicted** error is within the budget,
+//! at one sample per pixel. The prediction is computed from the scene ([`predict`]); the
+//! rules, and how they compare with the measured error, are in docs/accuracy.md.
+//!
+//! The budget is held against the exact image at the same sample positions: inside an object
+//! (every pixel whose 5 x 5 neighbourhood lies on one smooth piece) no pixel is further than
+//! the budget's steps from it, in float, before rounding; the outline is within
+//! `silhouette_budget` pixels of the true one. MSAA lowers neither: it shades each triangle
+//! once per pixel at a point of its own (adding interior error where triangle edges cross a
+//! pixel), and it moves no outline; so a budget draws one sample per pixel.
+
+use std::fmt;
+
+mod predict;
+mod surface;
+
+use predict::Sampled;
+use surface::{Piece, Surface};
+use crate::scene::{Interpolation, MeshSource, Model, Scene, MAX_SEGMENTS};
+
+/// What an error budget chose for one object.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct ObjectChoice {
+    /// The interpolation chosen.
+    pub interpolation: Interpolation,
+    /// The segments chosen (a built-in mesh's; the cube's and a glTF mesh's are as they are).
+    pub segments: u32,
+    /// The predicted largest error inside the object, 8-bit steps.
+    pub interior: f64,
+    /// The predicted distance of its outline from the true one, pixels.
+    pub outline: f64,
+    /// The predicted GPU time of drawing it, milliseconds (the cost model the choice compares).
+    pub cost_ms: f64,
+    /// Whether the prediction is within the budget (else: the most exact choice tried).
+    pub within: bool,
+    /// Discontinuities no tessellation removes (a hard cone edge, toon's bands): placed per
+    /// fragment by Phong interpolation, and the pixels they cross not held to the budget.
+    pub hard: Vec<String>,
+    /// What the budget left out, and why (the cheaper choices, with their predictions).
+    pub left_out: Vec<String>,
+    /// Whether the object has a prediction: a glTF mesh has no closed form, and keeps the
+    /// scene's interpolation and its own triangles.
+    pub predicted: bool,
+}
+
+/// An error budget's choices for a scene.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct Choice {
+    /// The budget inside objects, 8-bit steps.
+    pub budget: f64,
+    /// The budget of the outline, pixels.
+    pub silhouette_budget: f64,
+    /// The samples the scene asked for; a budget draws 1.
+    pub requested_samples: u32,
+    /// Per object, in scene order.
+    pub objects: Vec<ObjectChoice>,
+}
+
+/// The segment counts a budget tries: about 1.2 times apart, even (a sphere's stacks are
+/// half its slices).
+fn segment_counts(min: u32) -> Vec<u32> {
+    let mut out = Vec::new();
+    let mut n = min.max(4) as f64;
+    while (n as u32) < MAX_SEGMENTS {
+        let even = ((n / 2.0).round() as u32 * 2).max(min);
+        if out.last() != Some(&even) {
+            out.push(even);
+        }
+        n *= 1.2;
+    }
+    out.push(MAX_SEGMENTS);
+    out
+}
+
+/// A predicted GPU time, milliseconds, of drawing `triangles` covering `pixels` with `lights`
+/// at `interpolation`: a cost per triangle and per lit vertex or fragment, fitted to the
+/// study's timings on lavapipe (docs/accuracy.md).
+fn cost_ms(interpolation: Interpolation, triangles: f64, pixels: f64, lights: f64) -> f64 {
+    let ns = match interpolation {
+        Interpolation::Phong => triangles * (60.0 + 10.0 * lights) + pixels * (20.0 + 15.0 * lights),
+        Interpolation::Gouraud => triangles * (50.0 + 25.0 * lights) + pixels * 20.0,
+        Interpolation::Flat => triangles * (100.0 + 45.0 * lights) + pixels * 20.0,
+    };
+    0.05 + ns * 1e-6
+}
+
+impl Choice {
+    /// The budget's choices for `scene`; None where it has no `error_budget`.
+    pub fn for_scene(scene: &Scene) -> Option<Choice> {
+        let budget = scene.output.error_budget?;
+        let outline = scene.output.silhouette_budget;
+        let objects = scene.objects.iter().map(|object| choose_object(scene, object, budget, outline)).collect();
+        Some(Choice { budget, silhouette_budget: outline, requested_samples: scene.output.samples, objects })
+    }
+
+    /// `scene` as a plan with `choice` draws it: chosen where both have a budget, else as it is.
+    pub fn drawn<'a>(choice: Option<&Choice>, scene: &'a Scene) -> std::borrow::Cow<'a, Scene> {
+        match choice {
+            Some(choice) if scene.output.error_budget.is_some() => std::borrow::Cow::Owned(choice.apply(scene)),
+            _ => std::borrow::Cow::Borrowed(scene),
+        }
+    }
+
+    /// `scene` drawn as chosen: each object's interpolation and segments, one sample.
+    pub fn apply(&self, scene: &Scene) -> Scene {
+        let mut chosen = scene.clone();
+        chosen.output.samples = 1;
+        for (object, choice) in chosen.objects.iter_mut().zip(&self.objects) {
+            object.interpolation = Some(choice.interpolation);
+            if !matches!(object.mesh, MeshSource::Model(_) | MeshSource::Cube) {
+                object.segments = choice.segments;
+            }
+        }
+        chosen
+    }
+}
+
+/// The cheapest predicted choice for one object.
+fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outline_budget: f64) -> ObjectChoice {
+    let pieces: Vec<Sampled> = Piece::of(&object.mesh).into_iter().map(|piece| Sampled::new(Surface::new(scene, object, piece))).collect();
+    let model = object.model(&scene.shading);
+    let own = object.interpolation(&scene.shading);
+    if pieces.is_empty() {
+        let left_out = vec!["no prediction: a glTF mesh has no closed form (drawn as its file has it)".into()];
+        return ObjectChoice { interpolation: own, segments: object.segments, interior: f64::NAN, outline: f64::NAN, cost_ms: f64::NAN, within: false, hard: Vec::new(), left_out, predicted: false };
+    }
+    let hard: Vec<String> = pieces.iter().flat_map(|p| p.hard.iter().cloned()).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
+    let pixels: f64 = pieces.iter().map(|p| p.pixels).sum();
+    let lights = if matches!(model, Model::Gooch | Model::Unlit) { 0.0 } else { scene.lights.len() as f64 };
+    let counts = match object.mesh {
+        MeshSource::Cube => vec![object.segments],
+        _ => segment_counts(object.mesh.min_segments()),
+    };
+    let interior = |interpolation, segments, enough| pieces.iter().map(|p| p.interior(interpolation, segments, enough)).fold(0.0, f64::max);
+    let outline = |segments| pieces.iter().map(|p| p.outline(segments)).fold(0.0, f64::max);
+    let triangles = |segments: u32| object.mesh.size(segments).1 as f64;
+    // Toon's bands and hard cone edges are placed per fragment: only Phong interpolation.
+    let candidates: Vec<Interpolation> = if model == Model::Toon || !hard.is_empty() {
+        vec![Interpolation::Phong]
+    } else {
+        vec![Interpolation::Flat, Interpolation::Gouraud, Interpolation::Phong]
+    };
+    let mut options = Vec::new();
+    let mut left_out = Vec::new();
+    for &interpolation in &candidates {
+        let meets = |n: u32| outline(n) <= outline_budget && (model == Model::Toon || interior(interpolation, n, budget) <= budget);
+        // The fewest segments that meet the budget (the error falls as the segments grow).
+        let (mut lo, mut hi) = (0, counts.len() - 1);
+        if !meets(counts[hi]) {
+            let at = counts[hi];
+            left_out.push(format!("{}: predicted {:.2} steps at {at} segments, over the budget", interpolation.name(), interior(interpolation, at, f64::INFINITY)));
+            continue;
+        }
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if meets(counts[mid]) { hi = mid } else { lo = mid + 1 }
+        }
+        let n = counts[lo];
+        options.push((interpolation, n, cost_ms(interpolation, triangles(n), pixels, lights)));
+    }
+    let cheapest = options.iter().copied().min_by(|a, b| a.2.total_cmp(&b.2));
+    let (interpolation, segments, cost, within) = match cheapest {
+        Some((i, n, c)) => (i, n, c, true),
+        None => {
+            let n = *counts.last().unwrap_or(&object.segments);
+            (Interpolation::Phong, n, cost_ms(Interpolation::Phong, triangles(n), pixels, lights), false)
+        }
+    };
+    for &(i, n, c) in &options {
+        if (i, n) != (interpolation, segments) {
+            left_out.push(format!("{} at {n} segments: within the budget, but {c:.2} ms predicted against {cost:.2}", i.name()));
+        }
+    }
+    let interior_error = if model == Model::Toon { f64::NAN } else { interior(interpolation, segments, f64::INFINITY) };
+    ObjectChoice { interpolation, segments, interior: interior_error, outline: outline(segments), cost_ms: cost, within, hard, left_out, predicted: true }
+}
+
+impl fmt::Display for Choice {
+    /// What `vkshade plan` says of the budget: each object's choice, its prediction, and what
+    /// the budget left out.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "error budget  {} steps inside objects, outline within {} px (predicted; docs/accuracy.md)", self.budget, self.silhouette_budget)?;
+        if self.requested_samples > 1 {
+            writeln!(f, "  samples    1 (asked for {}: MSAA lowers neither error the budget holds)", self.requested_samples)?;
+        }
+        for (index, o) in self.objects.iter().enumerate() {
+            if !o.predicted {
+                writeln!(f, "    {} {} interpolation, as the scene has it: no prediction", index + 1, o.interpolation.name())?;
+            } else {
+                let interior = if o.interior.is_nan() { "not predicted (toon's bands)".to_string() } else { format!("{:.2} steps", o.interior) };
+                let over = if o.within { "" } else { ", over the budget: the most exact choice tried" };
+                writeln!(
+                    f,
+                    "    {} {}, {} segments: predicted {interior} inside, outline {:.2} px, {:.2} ms{over}",
+                    index + 1,
+                    o.interpolation.name(),
+                    o.segments,
+                    o.outline,
+                    o.cost_ms
+                )?;
+            }
+            for hard in &o.hard {
+                writeln!(f, "      - {hard}: no tessellation removes it; placed per fragment, its pixels not held to the budget")?;
+            }
+            for item in &o.left_out {
+                writeln!(f, "      - left out: {item}")?;
+            }
+        }
+        Ok(())
+    }
+}

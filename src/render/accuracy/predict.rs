@@ -1,0 +1,372 @@
+//! The predicted error of one object at one interpolation and tessellation: the classic bounds
+//! of interpolating a smooth function over a cell, evaluated on the true surface with the f64
+//! twin (docs/accuracy.md, "Choosing by error budget", states each rule).
+//!
+//! The surface is sampled on a grid about as fine as the pixels it covers, plus a fine patch
+//! about each sharp peak (a highlight, an exponent spot's axis), which a grid of pixel spacing
+//! could step over. At each sample `t`, for a grid of N segments with cells (du, dv):
+//!
+//! - **Gouraud** (colours interpolated linearly): the second difference of the colour along
+//!   each edge of the cell, `|C(t - d/2) - 2 C(t) + C(t + d/2)| / 2`, which is the bound
+//!   `C'' h^2 / 8` with C'' taken at the scale of the edge (so a feature narrower than the cell
+//!   is not averaged away), and the same for the triangle's centroid.
+//! - **Phong** (position and normal interpolated): the colour at the chord's midpoint with the
+//!   normalised mean of the two normals, against the surface's at the same parameter.
+//! - **Flat** (one colour per cell, at its first corner with the face normal): the largest
+//!   difference from that colour over the cell's corners, edge midpoints and centre.
+//! - Each adds the **shift** of the point hit: a ray meets the flat triangle up to the sagitta
+//!   `s = (h / 2) tan(t / 4)` (about `k h^2 / 8`: an edge of length h whose end normals differ
+//!   by the angle t, k the curvature along it) from the true surface, at a point `s tan a`
+//!   along it (a the angle of view to the normal), which changes the colour by its gradient
+//!   times that.
+//!
+//! Each also adds 0.08 steps for f32 arithmetic. The outline lies within the sagitta of the
+//! polygon's edges, projected to pixels,
+//! at the samples that face the eye at a grazing angle.
+
+use glam::DVec3;
+
+use super::surface::{Piece, Point, Surface};
+use crate::lighting::{self, SpotMode};
+use crate::scene::{Interpolation, Model};
+
+/// A sample of the surface, with what every tessellation's bound reuses.
+pub(super) struct Sample {
+    u: f64,
+    v: f64,
+    /// The exact colour there, steps.
+    colour: DVec3,
+    /// The colour's rate of change per world unit along the surface towards the outline (the
+    /// way a ray's hit moves from the true surface to the flat triangle), steps.
+    gradient: f64,
+    /// tan of the angle between the normal and the direction to the eye.
+    tan_view: f64,
+    /// Pixels per world unit there.
+    scale: f64,
+    /// Whether the pixel there is inside the object's outline by 2 pixels or more (the
+    /// interior the budget holds), else at the outline.
+    interior: bool,
+}
+
+/// A surface and its samples.
+pub(super) struct Sampled {
+    pub surface: Surface,
+    pub samples: Vec<Sample>,
+    /// The pixels the object covers, about.
+    pub pixels: f64,
+    /// The hard edges across which no bound holds (said, and placed per fragment).
+    pub hard: Vec<String>,
+    /// The spotlights with a hard edge: (position, axis, cutoff angle).
+    edges: Vec<(DVec3, DVec3, f64)>,
+}
+
+/// What f32 arithmetic alone leaves, steps: the float frame against the exact image where
+/// tessellation no longer matters measured at most 0.075 (docs/accuracy.md).
+const F32_FLOOR: f64 = 0.08;
+/// The parameter step of the finite differences for gradients and curvature.
+const EPS: f64 = 1e-5;
+/// The most samples of the base grid of one piece.
+const MOST_SAMPLES: f64 = 40_000.0;
+
+impl Sampled {
+    pub(super) fn new(surface: Surface) -> Sampled {
+        // The base grid: about one sample per pixel the piece spans, within bounds.
+        let probe = 24;
+        let mut span_u: f64 = 0.0;
+        let mut span_v: f64 = 0.0;
+        for i in 0..probe {
+            for j in 0..probe {
+                let (u, v) = ((i as f64 + 0.5) / probe as f64, (j as f64 + 0.5) / probe as f64);
+                let (a, du, dv) = (surface.point(u, v).p, surface.point(u + EPS, v).p, surface.point(u, v + EPS).p);
+                if let Some((_, _, scale)) = surface.project(a) {
+                    span_u = span_u.max((du - a).length() / EPS * scale);
+                    span_v = span_v.max((dv - a).length() / EPS * scale);
+                }
+            }
+        }
+        let (mut nu, mut nv) = (span_u.clamp(16.0, 2048.0), span_v.clamp(16.0, 2048.0));
+        let thin = (nu * nv / MOST_SAMPLES).sqrt().max(1.0);
+        (nu, nv) = ((nu / thin).max(16.0), (nv / thin).max(16.0));
+        let (nu, nv) = (nu.ceil() as usize, nv.ceil() as usize);
+        let (hard, edges) = hard_edges(&surface);
+        let mut sampled = Sampled { surface, samples: Vec::new(), pixels: 0.0, hard, edges };
+        let area = 1.0 / (nu * nv) as f64;
+        for i in 0..nu {
+            for j in 0..nv {
+                let (u, v) = ((i as f64 + 0.5) / nu as f64, (j as f64 + 0.5) / nv as f64);
+                if let Some(sample) = sampled.sample(u, v) {
+                    sampled.pixels += sample_pixels(&sampled.surface, u, v, area);
+                    sampled.samples.push(sample);
+                }
+            }
+        }
+        sampled.add_peaks();
+        sampled
+    }
+
+    /// The sample at (u, v), where the eye sees it in the image.
+    fn sample(&self, u: f64, v: f64) -> Option<Sample> {
+        let s = &self.surface;
+        let at = s.point(u, v);
+        let (x, y, scale) = s.project(at.p)?;
+        if !at.seen || !s.in_image(x, y, 0.0) {
+            return None;
+        }
+        let colour = s.steps(at.p, at.n);
+        let (pu, pv) = (s.point(u + EPS, v), s.point(u, v + EPS));
+        let to_eye = s.to_eye(at.p);
+        let cos = at.n.dot(to_eye).abs().max(1e-9);
+        // A pixel 2 pixels inside the outline of a surface of radius r (pixels) sees it at
+        // cos a ~ sqrt(2 * 2 / r), r the radius along the way to the outline: the direction
+        // to the eye on the tangent plane.
+        let (towards, gradient) = self.along(u, v, &at, colour, to_eye - at.n * at.n.dot(to_eye), (pu.p - at.p) / EPS, (pv.p - at.p) / EPS);
+        let interior = towards == 0.0 || cos >= 0.9 * (4.0 * towards / scale).sqrt();
+        let tan_view = (1.0 - cos * cos).max(0.0).sqrt() / cos;
+        Some(Sample { u, v, colour, gradient, tan_view, scale, interior })
+    }
+
+    /// The surface's normal curvature at (u, v) along the world direction `t` (on the tangent
+    /// plane), from the grid's tangents `tu` and `tv`, and the colour's rate of change that way
+    /// (steps per world unit; `colour` is the colour at (u, v)).
+    fn along(&self, u: f64, v: f64, at: &Point, colour: DVec3, t: DVec3, tu: DVec3, tv: DVec3) -> (f64, f64) {
+        // (a, b) with a tu + b tv nearest t: the normal equations.
+        let (uu, uv, vv, ut, vt) = (tu.dot(tu), tu.dot(tv), tv.dot(tv), tu.dot(t), tv.dot(t));
+        let det = uu * vv - uv * uv;
+        if det <= 0.0 || t.length_squared() == 0.0 {
+            return (0.0, 0.0);
+        }
+        let (a, b) = ((vv * ut - uv * vt) / det, (uu * vt - uv * ut) / det);
+        let scale = EPS / (a.abs().max(b.abs()).max(1e-300));
+        let moved = self.surface.point(u + a * scale, v + b * scale);
+        let step = (moved.p - at.p).length();
+        if step == 0.0 {
+            return (0.0, 0.0);
+        }
+        let change = (self.surface.steps(moved.p, moved.n) - colour).abs().max_element();
+        ((moved.n - at.n).length() / step, change / step)
+    }
+
+    /// A patch of samples about each sharp peak of a light: the highlight's centre (its
+    /// reflection or half vector on the normal), the axis of an exponent spot. A grid as fine
+    /// as the pixels could step over one narrower than a pixel.
+    fn add_peaks(&mut self) {
+        let lights = self.surface.lights().to_vec();
+        let model = self.surface.model();
+        let material = self.surface.material().clone();
+        let base: Vec<(f64, f64)> = self.samples.iter().map(|s| (s.u, s.v)).collect();
+        for light in &lights {
+            let mut peaks: Vec<(Box<dyn Fn(&Point, DVec3) -> f64>, f64)> = Vec::new();
+            let l_of = {
+                let light = light.clone();
+                move |p: DVec3| if light.kind == lighting::LightType::Directional { -light.dir } else { lighting::safe_normalize(light.pos - p) }
+            };
+            let exponent = if model == Model::BlinnPhong { material.blinnShininess } else { material.shininess };
+            if (light.Ls * material.Ks).max_element() > 0.0 && exponent > 8.0 && matches!(model, Model::Phong | Model::BlinnPhong) {
+                let (l_of, blinn) = (l_of.clone(), model == Model::BlinnPhong);
+                peaks.push((
+                    Box::new(move |at: &Point, v: DVec3| {
+                        let l = l_of(at.p);
+                        if blinn { lighting::safe_normalize(l + v).dot(at.n) } else { lighting::reflect(-l, at.n).dot(v) }
+                    }),
+                    exponent,
+                ));
+            }
+            if light.kind == lighting::LightType::Spot && light.spotMode == SpotMode::Exponent && light.exponent > 8.0 {
+                let (l_of, axis) = (l_of.clone(), -light.dir);
+                peaks.push((Box::new(move |at: &Point, _| l_of(at.p).dot(axis)), light.exponent));
+            }
+            for (cosine, exponent) in peaks {
+                let value = |u: f64, v: f64| {
+                    let at = self.surface.point(u, v);
+                    if at.seen { cosine(&at, self.surface.to_eye(at.p)) } else { -2.0 }
+                };
+                let Some(&(mut u, mut v)) = base.iter().max_by(|a, b| value(a.0, a.1).total_cmp(&value(b.0, b.1))) else { continue };
+                // Pattern search to the peak.
+                let mut step = 0.05;
+                while step > 1e-9 {
+                    let best = [(u + step, v), (u - step, v), (u, v + step), (u, v - step)]
+                        .into_iter()
+                        .filter(|(a, b)| (0.0..=1.0).contains(a) && (0.0..=1.0).contains(b))
+                        .max_by(|a, b| value(a.0, a.1).total_cmp(&value(b.0, b.1)));
+                    match best {
+                        Some(b) if value(b.0, b.1) > value(u, v) => (u, v) = b,
+                        _ => step *= 0.5,
+                    }
+                }
+                // The peak's width: cos^e falls to 1/e where e (1 - cos) = 1.
+                let width = |du: f64, dv: f64| {
+                    let curve = (2.0 * value(u, v) - value(u + du, v + dv) - value(u - du, v - dv)) / (du * du + dv * dv);
+                    if curve > 0.0 { (2.0 / (exponent * curve)).sqrt() } else { 0.05 }
+                };
+                let (wu, wv) = (width(1e-4, 0.0).min(0.05), width(0.0, 1e-4).min(0.05));
+                const PATCH: i32 = 24;
+                for i in -PATCH..=PATCH {
+                    for j in -PATCH..=PATCH {
+                        let (su, sv) = (u + 4.0 * wu * i as f64 / PATCH as f64, v + 4.0 * wv * j as f64 / PATCH as f64);
+                        if (0.0..=1.0).contains(&su) && (0.0..=1.0).contains(&sv) {
+                            if let Some(sample) = self.sample(su, sv) {
+                                self.samples.push(sample);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The grid's cell at N segments, in (u, v).
+    fn cell(&self, segments: u32) -> (f64, f64) {
+        let name = match self.surface.piece {
+            Piece::Sphere => "sphere",
+            Piece::Torus => "torus",
+            Piece::Plane => "plane",
+            Piece::CubeFace(..) => return (1.0, 1.0),
+        };
+        let (cu, cv) = crate::scene::builtin::grid_cells(name, segments);
+        (1.0 / cu as f64, 1.0 / cv as f64)
+    }
+
+    /// The largest predicted error of an interior pixel, steps, at `interpolation` and
+    /// `segments`; it stops counting past `enough`.
+    pub(super) fn interior(&self, interpolation: Interpolation, segments: u32, enough: f64) -> f64 {
+        let (du, dv) = self.cell(segments);
+        let mut worst: f64 = 0.0;
+        for sample in self.samples.iter().filter(|s| s.interior) {
+            worst = worst.max(self.at(sample, interpolation, du, dv));
+            if worst > enough {
+                break;
+            }
+        }
+        worst
+    }
+
+    /// Which side of each hard cone edge `p` lies on, one bit per edge.
+    fn sides(&self, p: DVec3) -> u64 {
+        self.edges.iter().enumerate().fold(0, |bits, (i, &(pos, axis, cutoff))| {
+            let l = lighting::safe_normalize(pos - p);
+            let inside = l.cross(axis).length().atan2(l.dot(axis)) <= cutoff;
+            bits | ((inside as u64) << i)
+        })
+    }
+
+    /// The predicted error at one sample; 0 where the cell crosses a hard edge (no
+    /// tessellation removes it, and Phong interpolation places it per fragment).
+    fn at(&self, sample: &Sample, interpolation: Interpolation, du: f64, dv: f64) -> f64 {
+        let s = &self.surface;
+        let (u, v) = (sample.u, sample.v);
+        if !self.edges.is_empty() {
+            let side = self.sides(s.point(u, v).p);
+            let corners = [(-du, -dv), (du, -dv), (-du, dv), (du, dv)];
+            if corners.iter().any(|(a, b)| self.sides(s.point(u + a, v + b).p) != side) {
+                return 0.0;
+            }
+        }
+        let point = |u: f64, v: f64| s.point(u, v);
+        let colour = |at: &Point| s.steps(at.p, at.n);
+        // The cell's edges in (u, v): along u, along v, and its diagonal (the grid meshes split
+        // each cell from (u + du, v) to (u, v + dv); a cube's face from corner to corner).
+        let diagonal = if matches!(s.piece, Piece::CubeFace(..)) { (du, dv) } else { (-du, dv) };
+        let edges = [(du, 0.0), (0.0, dv), diagonal];
+        let sagitta = self.sagitta(u, v, du, dv);
+        let shift = sample.gradient * sagitta * sample.tan_view;
+        let error = match interpolation {
+            Interpolation::Gouraud => {
+                let mut e: f64 = 0.0;
+                for (eu, ev) in edges {
+                    let (a, b) = (colour(&point(u - eu / 2.0, v - ev / 2.0)), colour(&point(u + eu / 2.0, v + ev / 2.0)));
+                    e = e.max(((a + b) * 0.5 - sample.colour).abs().max_element());
+                }
+                // The centroid of the triangle (u, v) is the centre of.
+                let corners = [(-du / 3.0, -dv / 3.0), (2.0 * du / 3.0, -dv / 3.0), (-du / 3.0, 2.0 * dv / 3.0)];
+                let mean = corners.iter().map(|(a, b)| colour(&point(u + a, v + b))).fold(DVec3::ZERO, |s, c| s + c) / 3.0;
+                e.max((mean - sample.colour).abs().max_element())
+            }
+            Interpolation::Phong => {
+                let mut e: f64 = 0.0;
+                for (eu, ev) in edges {
+                    let (a, b) = (point(u - eu / 2.0, v - ev / 2.0), point(u + eu / 2.0, v + ev / 2.0));
+                    let (p, n) = ((a.p + b.p) * 0.5, lighting::safe_normalize(a.n + b.n));
+                    e = e.max((s.steps(p, n) - sample.colour).abs().max_element());
+                }
+                let corners = [(-du / 3.0, -dv / 3.0), (2.0 * du / 3.0, -dv / 3.0), (-du / 3.0, 2.0 * dv / 3.0)];
+                let at: Vec<Point> = corners.iter().map(|(a, b)| point(u + a, v + b)).collect();
+                let (p, n) = ((at[0].p + at[1].p + at[2].p) / 3.0, lighting::safe_normalize(at[0].n + at[1].n + at[2].n));
+                e.max((s.steps(p, n) - sample.colour).abs().max_element())
+            }
+            Interpolation::Flat => {
+                // The cell (u, v) lies in, its first corner and face normal as flat.geom has them.
+                let (u0, v0) = ((u / du).floor() * du, (v / dv).floor() * dv);
+                let first = if matches!(s.piece, Piece::CubeFace(..)) { (u0, v0) } else { (u0 + du, v0) };
+                let (a, b, c) = (point(first.0, first.1), point(u0, v0), point(u0 + du, v0 + dv));
+                let face = (b.p - a.p).cross(c.p - a.p);
+                let face = if face.dot(a.n) < 0.0 { -face } else { face };
+                let flat = s.steps(a.p, lighting::safe_normalize(face));
+                let mut e: f64 = (flat - sample.colour).abs().max_element();
+                for (fu, fv) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0), (0.5, 0.5), (0.5, 0.0), (0.0, 0.5), (1.0, 0.5), (0.5, 1.0)] {
+                    e = e.max((flat - colour(&point(u0 + fu * du, v0 + fv * dv))).abs().max_element());
+                }
+                e
+            }
+        };
+        error + shift + F32_FLOOR
+    }
+
+    /// The predicted distance of the outline from the true one, pixels, at `segments`.
+    pub(super) fn outline(&self, segments: u32) -> f64 {
+        if matches!(self.surface.piece, Piece::Plane | Piece::CubeFace(..)) {
+            return 0.0; // their outlines are straight: the polygon is exact
+        }
+        let (du, dv) = self.cell(segments);
+        self.samples.iter().filter(|s| !s.interior || s.tan_view > 2.0).map(|s| self.sagitta(s.u, s.v, du, dv) * s.scale).fold(0.0, f64::max)
+    }
+
+    /// The largest sagitta of the cell's edges from (u, v) (along u, along v, and its
+    /// diagonal), world units: an arc of chord L turning by the angle t between its end
+    /// normals lies (L / 2) tan(t / 4) from the chord.
+    fn sagitta(&self, u: f64, v: f64, du: f64, dv: f64) -> f64 {
+        let diagonal = if matches!(self.surface.piece, Piece::CubeFace(..)) { (du, dv) } else { (-du, dv) };
+        let at = self.surface.point(u, v);
+        [(du, 0.0), (0.0, dv), diagonal]
+            .into_iter()
+            .map(|(eu, ev)| {
+                let end = self.surface.point(u + eu, v + ev);
+                let turn = at.n.angle_between(end.n);
+                (end.p - at.p).length() / 2.0 * (turn / 4.0).tan()
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// About how many pixels the sample's share of the grid covers.
+fn sample_pixels(s: &Surface, u: f64, v: f64, area: f64) -> f64 {
+    let at = s.point(u, v);
+    let (pu, pv) = (s.point(u + EPS, v).p - at.p, s.point(u, v + EPS).p - at.p);
+    let Some((_, _, scale)) = s.project(at.p) else { return 0.0 };
+    let cos = at.n.dot(s.to_eye(at.p)).abs();
+    pu.cross(pv).length() / (EPS * EPS) * area * scale * scale * cos
+}
+
+/// The discontinuities in a surface's lighting that no tessellation removes: said, and the
+/// spotlights' cones (position, axis, cutoff).
+fn hard_edges(s: &Surface) -> (Vec<String>, Vec<(DVec3, DVec3, f64)>) {
+    let (mut hard, mut edges) = (Vec::new(), Vec::new());
+    for (i, light) in s.lights().iter().enumerate() {
+        if light.kind != lighting::LightType::Spot {
+            continue;
+        }
+        let edge = match light.spotMode {
+            // cos^e at the cutoff: what the light drops by there.
+            SpotMode::Exponent => light.cutoff < std::f64::consts::PI && light.cosCutoff.max(0.0).powf(light.exponent) * 255.0 > 0.01,
+            SpotMode::InnerOuter => light.outerAngle <= light.innerAngle && light.outerAngle < std::f64::consts::PI,
+        };
+        if edge {
+            hard.push(format!("light {}'s cone has a hard edge", i + 1));
+            let cutoff = if light.spotMode == SpotMode::Exponent { light.cutoff } else { light.outerAngle };
+            edges.push((light.pos, -light.dir, cutoff));
+        }
+    }
+    if s.model() == Model::Toon {
+        hard.push("toon's bands are hard edges".into());
+    }
+    (hard, edges)
+}

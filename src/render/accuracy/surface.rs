@@ -1,0 +1,163 @@
+//! An object's true surface as its mesh's grid parametrises it, lit by the f64 twin and seen by
+//! the scene's camera: what the error budget's predictions evaluate.
+
+use glam::{DMat3, DMat4, DVec3};
+
+use crate::lighting::{self, Material, SceneUniforms, Shader};
+use crate::pixel::ColorEncoding;
+use crate::scene::{builtin, MeshSource, Model, Object, Projection, Scene};
+
+/// One smooth piece of a built-in shape: the whole sphere, torus or plane, or a cube's face.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Piece {
+    Sphere,
+    Torus,
+    Plane,
+    /// A cube's face: its axis (0 to 2) and side (+1 or -1).
+    CubeFace(usize, f64),
+}
+
+impl Piece {
+    /// The pieces of a built-in mesh; none for a glTF mesh (it has no closed form).
+    pub(super) fn of(mesh: &MeshSource) -> Vec<Piece> {
+        match mesh {
+            MeshSource::Sphere => vec![Piece::Sphere],
+            MeshSource::Torus => vec![Piece::Torus],
+            MeshSource::Plane => vec![Piece::Plane],
+            MeshSource::Cube => (0..3).flat_map(|axis| [Piece::CubeFace(axis, 1.0), Piece::CubeFace(axis, -1.0)]).collect(),
+            MeshSource::Model(_) => Vec::new(),
+        }
+    }
+
+    /// Object-space point and unit normal at grid coordinates (u, v) in [0, 1].
+    fn at(self, u: f64, v: f64) -> (DVec3, DVec3) {
+        match self {
+            Piece::Sphere => builtin::sphere_at(u, v),
+            Piece::Torus => builtin::torus_at(u, v),
+            Piece::Plane => builtin::plane_at(u, v),
+            Piece::CubeFace(axis, sign) => {
+                let mut n = DVec3::ZERO;
+                n[axis] = sign;
+                let helper = if axis == 1 { DVec3::Z } else { DVec3::Y };
+                let (t1, t2) = (helper.cross(n), n.cross(helper.cross(n)));
+                (n + t1 * (2.0 * u - 1.0) + t2 * (2.0 * v - 1.0), n)
+            }
+        }
+    }
+}
+
+/// A point of the surface, in world space, as the exact reference lights it.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Point {
+    pub p: DVec3,
+    /// The unit normal, turned towards the eye where the object is lit on both sides.
+    pub n: DVec3,
+    /// Whether the eye sees its front (or, lit on both sides, either side).
+    pub seen: bool,
+}
+
+/// An object's surface under the scene's lights and camera.
+pub(super) struct Surface {
+    pub piece: Piece,
+    model: DMat4,
+    normal_matrix: DMat3,
+    uniforms: SceneUniforms,
+    material: Material,
+    two_sided: bool,
+    eye: DVec3,
+    color: ColorEncoding,
+    view_projection: DMat4,
+    view: DMat4,
+    width: f64,
+    height: f64,
+    /// Pixels per world unit at view depth 1 (perspective) or everywhere (orthographic).
+    focal: f64,
+    perspective: bool,
+}
+
+impl Surface {
+    pub(super) fn new(scene: &Scene, object: &Object, piece: Piece) -> Surface {
+        let uniforms = SceneUniforms { MODEL: object.model(&scene.shading), ..SceneUniforms::from_scene(scene) };
+        let camera = &scene.camera;
+        let (width, height) = (scene.output.width as f64, scene.output.height as f64);
+        let view = camera.view();
+        let (focal, perspective) = match camera.projection {
+            Projection::Perspective => (height / (2.0 * (camera.fov_y.to_radians() * 0.5).tan()), true),
+            Projection::Orthographic { ymag } => (height / (2.0 * ymag), false),
+        };
+        Surface {
+            piece,
+            model: object.model_matrix(),
+            normal_matrix: object.normal_matrix(),
+            uniforms,
+            material: Material::from_scene(&object.material),
+            two_sided: object.lit_two_sided(&scene.shading),
+            eye: camera.eye,
+            color: scene.output.color,
+            view_projection: camera.projection(width / height) * view,
+            view,
+            width,
+            height,
+            focal,
+            perspective,
+        }
+    }
+
+    /// The reflection model the object is lit with.
+    pub(super) fn model(&self) -> Model {
+        self.uniforms.MODEL
+    }
+
+    /// The scene's lights, as the twin has them.
+    pub(super) fn lights(&self) -> &[lighting::Light] {
+        &self.uniforms.uLight
+    }
+
+    /// The object's material, as the twin has it.
+    pub(super) fn material(&self) -> &Material {
+        &self.material
+    }
+
+    /// The surface's point at (u, v).
+    pub(super) fn point(&self, u: f64, v: f64) -> Point {
+        let (p, n) = self.piece.at(u, v);
+        let p = self.model.transform_point3(p);
+        let n = (self.normal_matrix * n).normalize();
+        let front = n.dot(self.eye - p) > 0.0;
+        Point { p, n: if self.two_sided && !front { -n } else { n }, seen: front || self.two_sided || !self.closed() }
+    }
+
+    fn closed(&self) -> bool {
+        !matches!(self.piece, Piece::Plane)
+    }
+
+    /// The unit vector from `p` to the eye.
+    pub(super) fn to_eye(&self, p: DVec3) -> DVec3 {
+        lighting::safe_normalize(self.eye - p)
+    }
+
+    /// The colour at `p` with unit normal `n`, as stored (encoded where the scene is sRGB),
+    /// in 8-bit steps.
+    pub(super) fn steps(&self, p: DVec3, n: DVec3) -> DVec3 {
+        let shader = Shader { u: &self.uniforms, uMaterial: &self.material };
+        self.color.encode(shader.illuminate(p, n, self.to_eye(p))) * 255.0
+    }
+
+    /// The point's place in the image, pixels (x right, y down), and how many pixels a world
+    /// unit across the view covers there; None behind the eye.
+    pub(super) fn project(&self, p: DVec3) -> Option<(f64, f64, f64)> {
+        let clip = self.view_projection * p.extend(1.0);
+        let depth = -self.view.transform_point3(p).z;
+        if clip.w <= 0.0 && self.perspective || depth <= 0.0 {
+            return None;
+        }
+        let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+        let scale = if self.perspective { self.focal / depth } else { self.focal };
+        Some(((x + 1.0) * 0.5 * self.width, (y + 1.0) * 0.5 * self.height, scale))
+    }
+
+    /// Whether a pixel position lies in the image, at least `margin` pixels inside it.
+    pub(super) fn in_image(&self, x: f64, y: f64, margin: f64) -> bool {
+        x >= margin && y >= margin && x <= self.width - margin && y <= self.height - margin
+    }
+}
