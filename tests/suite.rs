@@ -11,6 +11,8 @@ mod common;
 mod api;
 #[path = "bench.rs"]
 mod bench;
+#[path = "budget.rs"]
+mod budget;
 #[path = "capture.rs"]
 mod capture;
 #[path = "cli.rs"]

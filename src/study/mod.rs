@@ -15,7 +15,9 @@ use crate::reference::{Exact, ExactImage};
 use crate::render::{timing, Renderer};
 use crate::scene::{Interpolation, Model, PixelFormat, Scene};
 
+pub mod budget;
 pub mod metrics;
+pub mod outline;
 mod plot;
 mod report;
 
@@ -210,6 +212,9 @@ pub struct Study {
     pub grid: Grid,
     /// One row per configuration.
     pub rows: Vec<Row>,
+    /// Each scene at each of [`budget::BUDGETS`], as its own size and model: the plan's
+    /// choice, predicted and measured.
+    pub budgets: Vec<(String, budget::BudgetRow)>,
     /// Wall time of the whole study.
     pub elapsed: Duration,
 }
@@ -300,7 +305,13 @@ pub fn run(renderer: &mut Renderer, scenes: &[StudyScene], grid: &Grid, progress
         let image = &exact.as_ref().expect("made above").1;
         rows.push(measure(renderer, base, config, grid, image)?);
     }
-    Ok(Study { device: renderer.device_description(), grid: grid.clone(), rows, elapsed: start.elapsed() })
+    let mut budgets = Vec::new();
+    for s in scenes {
+        for b in budget::BUDGETS {
+            budgets.push((s.name.clone(), budget::measure(renderer, &s.scene, b)?));
+        }
+    }
+    Ok(Study { device: renderer.device_description(), grid: grid.clone(), rows, budgets, elapsed: start.elapsed() })
 }
 
 fn measure(renderer: &mut Renderer, base: &Scene, config: &Config, grid: &Grid, exact: &ExactImage) -> Result<Row> {
@@ -351,6 +362,8 @@ pub struct PlotGroup<'a> {
     pub size: (u32, u32),
     /// The rows, every interpolation and tessellation.
     pub rows: Vec<&'a Row>,
+    /// The error budgets' choices for this scene, where the group is its own size and model.
+    pub budgets: Vec<&'a budget::BudgetRow>,
 }
 
 impl PlotGroup<'_> {
@@ -372,7 +385,15 @@ pub fn plot_groups(study: &Study) -> Vec<PlotGroup<'_>> {
         let c = &row.config;
         match groups.iter_mut().find(|g| g.scene == c.scene && g.model == c.model && g.size == (c.width, c.height)) {
             Some(g) => g.rows.push(row),
-            None => groups.push(PlotGroup { scene: c.scene.clone(), model: c.model, size: (c.width, c.height), rows: vec![row] }),
+            None => {
+                let budgets = study
+                    .budgets
+                    .iter()
+                    .filter(|(scene, b)| *scene == c.scene && b.model == c.model && b.size == (c.width, c.height))
+                    .map(|(_, b)| b)
+                    .collect();
+                groups.push(PlotGroup { scene: c.scene.clone(), model: c.model, size: (c.width, c.height), rows: vec![row], budgets })
+            }
         }
     }
     groups

@@ -2,6 +2,7 @@
 //! interpolation, one marker per MSAA sample count, each series joined in order of
 //! tessellation, and the Pareto front marked.
 
+use super::budget::BudgetRow;
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -37,7 +38,8 @@ fn time(row: &Row) -> f64 {
 }
 
 /// Draws `rows` (one scene, model and size) to `png` and `svg`, each whole or not at all.
-pub fn plot(rows: &[&Row], title: &str, png: &Path, svg: &Path) -> Result<()> {
+/// Each of `chosen` (an error budget's choice: its GPU time, error and budget) is marked.
+pub fn plot(rows: &[&Row], chosen: &[&BudgetRow], title: &str, png: &Path, svg: &Path) -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let registered = *REGISTERED.get_or_init(|| plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok());
     let failed = |what: &str, path: &Path, e: String| Error::Io {
@@ -51,7 +53,7 @@ pub fn plot(rows: &[&Row], title: &str, png: &Path, svg: &Path) -> Result<()> {
     let mut pixels = vec![255u8; (SIZE.0 * SIZE.1 * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut pixels, SIZE).into_drawing_area();
-        draw(&root, rows, title).map_err(|e| failed("PNG", png, e))?;
+        draw(&root, rows, chosen, title).map_err(|e| failed("PNG", png, e))?;
         root.present().map_err(|e| failed("PNG", png, e.to_string()))?;
     }
     let image = crate::frame::Frame::from_rgba8(SIZE.0, SIZE.1, pixels.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect())?;
@@ -60,17 +62,18 @@ pub fn plot(rows: &[&Row], title: &str, png: &Path, svg: &Path) -> Result<()> {
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();
-        draw(&root, rows, title).map_err(|e| failed("SVG", svg, e))?;
+        draw(&root, rows, chosen, title).map_err(|e| failed("SVG", svg, e))?;
         root.present().map_err(|e| failed("SVG", svg, e.to_string()))?;
     }
     crate::output::write_text(svg, &text)
 }
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[&Row], title: &str) -> Result<(), String> {
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[&Row], chosen: &[&BudgetRow], title: &str) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
-    let (t0, t1) = bounds(rows.iter().map(|r| time(r)));
-    let (e0, e1) = bounds(rows.iter().map(|r| error(r)).chain([ROUNDING]));
+    let marked = |b: &BudgetRow| (b.gpu_ms.max(1e-3), b.rmse_all.max(FLOOR));
+    let (t0, t1) = bounds(rows.iter().map(|r| time(r)).chain(chosen.iter().map(|b| marked(b).0)));
+    let (e0, e1) = bounds(rows.iter().map(|r| error(r)).chain([ROUNDING]).chain(chosen.iter().map(|b| marked(b).1)));
     let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 22))
         .margin(16)
@@ -140,6 +143,21 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[&Row], title:
         .label("Pareto front (choose on it)")
         .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.stroke_width(2)));
     chart.draw_series(front.iter().map(|&p| Circle::new(p, 8, BLACK.stroke_width(2)))).map_err(e)?;
+
+    // Each budget's choice: a red cross, labelled with the budget.
+    let red = RGBColor(200, 0, 40);
+    if !chosen.is_empty() {
+        chart
+            .draw_series(chosen.iter().map(|b| Cross::new(marked(b), 9, red.stroke_width(3))))
+            .map_err(e)?
+            .label("chosen by --error-budget (steps)")
+            .legend(move |(x, y)| Cross::new((x + 9, y), 6, red.stroke_width(3)));
+        chart
+            .draw_series(chosen.iter().map(|b| {
+                Text::new(format!("{}", b.budget), (marked(b).0 * 1.08, marked(b).1 * 1.12), ("sans-serif", 16).into_font().color(&red))
+            }))
+            .map_err(e)?;
+    }
 
     chart
         .configure_series_labels()

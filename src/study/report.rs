@@ -110,6 +110,9 @@ pub fn write_markdown(study: &Study, path: &Path, plots: &[(String, String)]) ->
             }
             let _ = writeln!(w, "### {} model\n", model.name());
             reading(w, &rows);
+            let size = (rows[0].config.width, rows[0].config.height);
+            let chosen: Vec<_> = study.budgets.iter().filter(|(s, b)| *s == scene && b.model == model && b.size == size).map(|(_, b)| b).collect();
+            w.push_str(&super::budget::markdown(&rows, &chosen));
             budget_table(w, &rows);
             convergence_table(w, &rows);
             let front = pareto(&rows, |r| r.errors_f32.all.rmse);

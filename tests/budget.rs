@@ -1,0 +1,75 @@
+//! Choosing by error budget, held to the measurement: every scene of scenes/study/ and every
+//! smooth case of the stability suite, rendered with `error_budget` at 0.5, 2 and 8 steps in
+//! float, against the exact image: the largest interior error within the budget and the
+//! outline within `silhouette_budget`, wherever the plan predicted it would be.
+
+use crate::common;
+
+use std::path::Path;
+
+use vkshade::study::budget::{self, BudgetRow, BUDGETS};
+use vkshade::study::{stiff, StudyScene};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The rows of `scenes` at every budget, each line printed; the rows that broke their budget.
+fn held(scenes: &[(String, vkshade::scene::Scene)]) -> (Vec<(String, BudgetRow)>, Vec<String>) {
+    let Some(mut renderer) = common::renderer() else { return (Vec::new(), Vec::new()) };
+    let log = renderer.validation_log();
+    let (mut rows, mut broken) = (Vec::new(), Vec::new());
+    for (name, scene) in scenes {
+        for b in BUDGETS {
+            let row = budget::measure(&mut renderer, scene, b).unwrap_or_else(|e| panic!("{name} at {b}: {e}"));
+            let line = format!(
+                "{name:<28} budget {b:>3}: {:<24} predicted {:>6.3} steps {:>5.2} px, measured {:>6.3} steps ({} px) {:>5.2} px, {:.2} ms",
+                row.configuration(),
+                row.predicted_interior(),
+                row.predicted_outline(),
+                row.interior,
+                row.interior_pixels,
+                row.outline,
+                row.gpu_ms
+            );
+            eprintln!("{line}");
+            if row.predicted_within() && (row.interior > b || row.outline > scene.output.silhouette_budget) {
+                broken.push(line);
+            }
+            rows.push((name.clone(), row));
+        }
+    }
+    drop(renderer);
+    common::assert_validation_clean(&log);
+    (rows, broken)
+}
+
+#[test]
+fn the_study_scenes_keep_their_budgets() {
+    let scenes = StudyScene::load_dir(&root().join("scenes").join("study")).unwrap();
+    let scenes: Vec<_> = scenes.into_iter().map(|s| (s.name, s.scene)).collect();
+    let (rows, broken) = held(&scenes);
+    assert!(broken.is_empty(), "over the budget:\n{}", broken.join("\n"));
+    for (name, row) in &rows {
+        assert!(row.interior_pixels > 100, "{name}: {} interior pixels", row.interior_pixels);
+    }
+}
+
+#[test]
+fn the_smooth_stiff_cases_keep_their_budgets() {
+    let cases = stiff::load_cases(&root().join("tests").join("stiff")).unwrap();
+    // Smooth: held to the bounds, and no hard edge (a cone's cutoff, toon's bands).
+    let smooth: Vec<_> = cases
+        .into_iter()
+        .filter(|c| !c.ill_posed)
+        .filter(|c| {
+            let mut s = c.scene.clone();
+            s.output.error_budget = Some(1.0);
+            vkshade::render::accuracy::Choice::for_scene(&s).is_some_and(|choice| choice.objects.iter().all(|o| o.hard.is_empty() && o.predicted))
+        })
+        .map(|c| (c.name, c.scene))
+        .collect();
+    assert!(smooth.len() >= 30, "only {} smooth cases", smooth.len());
+    let (_, broken) = held(&smooth);
+    assert!(broken.is_empty(), "over the budget:\n{}", broken.join("\n"));
+}
