@@ -165,7 +165,10 @@ fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outl
     let (interpolation, segments, cost, within) = match cheapest {
         Some((i, n, c)) => (i, n, c, true),
         None => {
-            let n = *counts.last().unwrap_or(&object.segments);
+            // Over the budget at any segments: Phong at the fewest that come within 5% of its
+            // error at the most (more segments would cost and not help).
+            let best = interior(Interpolation::Phong, MAX_SEGMENTS, f64::INFINITY);
+            let n = counts.iter().copied().find(|&n| interior(Interpolation::Phong, n, f64::INFINITY) <= 1.05 * best + 0.01).unwrap_or(MAX_SEGMENTS);
             (Interpolation::Phong, n, cost_ms(Interpolation::Phong, triangles(n), pixels, lights), false)
         }
     };

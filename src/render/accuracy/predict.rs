@@ -166,14 +166,14 @@ impl Sampled {
                 peaks.push((
                     Box::new(move |at: &Point, v: DVec3| {
                         let l = l_of(at.p);
-                        if blinn { lighting::safe_normalize(l + v).dot(at.n) } else { lighting::reflect(-l, at.n).dot(v) }
+                        if blinn { closeness(l + v, at.n) } else { closeness(lighting::reflect(-l, at.n), v) }
                     }),
                     exponent,
                 ));
             }
             if light.kind == lighting::LightType::Spot && light.spotMode == SpotMode::Exponent && light.exponent > 8.0 {
                 let (l_of, axis) = (l_of.clone(), -light.dir);
-                peaks.push((Box::new(move |at: &Point, _| l_of(at.p).dot(axis)), light.exponent));
+                peaks.push((Box::new(move |at: &Point, _| closeness(l_of(at.p), axis)), light.exponent));
             }
             for (cosine, exponent) in peaks {
                 let value = |u: f64, v: f64| {
@@ -183,7 +183,7 @@ impl Sampled {
                 let Some(&(mut u, mut v)) = base.iter().max_by(|a, b| value(a.0, a.1).total_cmp(&value(b.0, b.1))) else { continue };
                 // Pattern search to the peak.
                 let mut step = 0.05;
-                while step > 1e-9 {
+                while step > 1e-16 {
                     let best = [(u + step, v), (u - step, v), (u, v + step), (u, v - step)]
                         .into_iter()
                         .filter(|(a, b)| (0.0..=1.0).contains(a) && (0.0..=1.0).contains(b))
@@ -335,6 +335,18 @@ impl Sampled {
             })
             .fold(0.0, f64::max)
     }
+}
+
+/// How near `a` and `b` point the same way: -sin^2 of the angle between them, from the cross
+/// product, which keeps its precision at the peak (a cosine there is 1 to within 1e-16, and so
+/// cannot find a peak as narrow as a shininess of 1e30 makes); below -1 facing away.
+fn closeness(a: DVec3, b: DVec3) -> f64 {
+    let (aa, bb) = (a.length_squared(), b.length_squared());
+    if aa == 0.0 || bb == 0.0 {
+        return -2.0;
+    }
+    let sin2 = a.cross(b).length_squared() / (aa * bb);
+    if a.dot(b) >= 0.0 { -sin2 } else { -2.0 + sin2 }
 }
 
 /// About how many pixels the sample's share of the grid covers.
