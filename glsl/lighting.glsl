@@ -68,6 +68,15 @@ layout(constant_id = 13) const bool LITERAL = false;
 #define KIND_NO_SPECULAR   16   // Ks Ls = 0: no specular term
 #define KIND_PRECISE_SPOT  32   // a cone or ramp too narrow, or an exponent too high: see spot_falloff()
 #define KIND_FAR           64   // over 1e18 units of the lighting frame away: see to_light()
+// Mixed rate (an error budget's choice, for Phong interpolation; docs/accuracy.md): parts of the
+// light evaluated at the vertices (phong_vertex.glsl) and interpolated, the rest per fragment.
+#define KIND_VERTEX_DIFFUSE 128 // att, spot and att spot Id at the vertices; the specular per fragment
+#define KIND_VERTEX_LIGHT  256  // all of the light at the vertices
+
+// The slots' mixed-rate bits together: 0 where every light is evaluated per fragment, and
+// then the vertex stage passes nothing on and the fragment stage reads nothing of it.
+const int VERTEX_KINDS = (LIGHT_0 | LIGHT_1 | LIGHT_2 | LIGHT_3 | LIGHT_4 | LIGHT_5 | LIGHT_6) & (KIND_VERTEX_DIFFUSE | KIND_VERTEX_LIGHT);
+const bool MIXED_RATE = NUM_LIGHTS > 0 && VERTEX_KINDS != 0;
 
 #define MODEL_PHONG       0
 #define MODEL_BLINN_PHONG 1
@@ -332,12 +341,72 @@ vec3 spotlight(int i, vec3 p, vec3 n, vec3 v) {
     return light_terms(attenuation(i, dist), spot_falloff(i, l), l, n, v, Ia, Id, Is);
 }
 
-// Light i's part of the sum, by its kind.
-vec3 light_contribution(int i, vec3 p, vec3 n, vec3 v) {
+// Light i's whole part of the sum, by its kind.
+vec3 whole_light(int i, vec3 p, vec3 n, vec3 v) {
     int type = light_kind(i) & KIND_TYPE;
     if (type == POINT_LIGHT) return point_light(i, p, n, v);
     if (type == DIRECTIONAL_LIGHT) return directional_light(i, p, n, v);
     return spotlight(i, p, n, v);
+}
+
+// Mixed rate, in the fragment stage: the sum of the vertices' parts, and att spot of each
+// KIND_VERTEX_DIFFUSE slot (slots 0 to 3, then 4 to 6), interpolated; set before lighting.
+vec3 gVertexLight = vec3(0.0);
+vec4 gVertexFactors0 = vec4(1.0);
+vec3 gVertexFactors1 = vec3(1.0);
+
+// The unit vector l from p to light i, its attenuation and its spotlight falloff.
+void light_factors(int i, vec3 p, out vec3 l, out float att, out float spot) {
+    int type = light_kind(i) & KIND_TYPE;
+    float dist = 0.0;
+    att = 1.0;
+    spot = 1.0;
+    if (type == DIRECTIONAL_LIGHT) {
+        l = -uLight[i].dir;
+        return;
+    }
+    to_light(i, p, l, dist);
+    att = attenuation(i, dist);
+    if (type == SPOTLIGHT) spot = spot_falloff(i, l);
+}
+
+// Mixed rate, at a vertex: light i's part evaluated there (all of it, or att spot Id), and
+// att spot, which the fragment stage's specular term is multiplied by.
+vec3 vertex_part(int i, vec3 p, vec3 n, vec3 v, out float factor) {
+    factor = 1.0;
+    int kind = light_kind(i);
+    if ((kind & KIND_VERTEX_LIGHT) != 0) return whole_light(i, p, n, v);
+    if ((kind & KIND_VERTEX_DIFFUSE) == 0) return vec3(0.0);
+    vec3 l;
+    float att, spot;
+    light_factors(i, p, l, att, spot);
+    factor = att * spot;
+    return factor * (uKdLd[i] * max(dot(l, n), 0.0));
+}
+
+// Mixed rate, per fragment: light i's specular term, att spot Ks Ls (specular factor), with att
+// spot from the vertices.
+vec3 fragment_part(int i, vec3 p, vec3 n, vec3 v) {
+    vec3 l;
+    if ((light_kind(i) & KIND_TYPE) == DIRECTIONAL_LIGHT) {
+        l = -uLight[i].dir;
+    } else {
+        float dist;
+        to_light(i, p, l, dist);
+    }
+    float factor = i < 4 ? gVertexFactors0[i] : gVertexFactors1[i - 4];
+    if (dot(l, n) <= 0.0 || (light_kind(i) & KIND_NO_SPECULAR) != 0) return vec3(0.0);
+    return factor * (uKsLs[i] * specular_factor(l, n, v));
+}
+
+// Light i's part of the sum; under mixed rate (which only Phong interpolation's fragment stage
+// lights with: see phong_fragment.glsl), its part per fragment.
+vec3 light_contribution(int i, vec3 p, vec3 n, vec3 v) {
+    if (MIXED_RATE) {
+        if ((light_kind(i) & KIND_VERTEX_LIGHT) != 0) return vec3(0.0);
+        if ((light_kind(i) & KIND_VERTEX_DIFFUSE) != 0) return fragment_part(i, p, n, v);
+    }
+    return whole_light(i, p, n, v);
 }
 
 // The colour the equation ends with: clamped to [0, 1]; a term, and the slide, as they are.
@@ -361,6 +430,7 @@ vec3 phong_illumination(vec3 p, vec3 n, vec3 v) {
     // Unrolled by hand (the driver does not unroll the loop): each slot's index and kind are
     // constants, and a slot past NUM_LIGHTS is no code at all.
     vec3 color = VERTEX_COLOUR ? Ke + gSurface * uAmbientKa : uAmbient;
+    if (MIXED_RATE) color += gVertexLight;
     if (NUM_LIGHTS > 0) color += light_contribution(0, p, n, v);
     if (NUM_LIGHTS > 1) color += light_contribution(1, p, n, v);
     if (NUM_LIGHTS > 2) color += light_contribution(2, p, n, v);

@@ -53,6 +53,9 @@ fn the_study_scenes_keep_their_budgets() {
     for (name, row) in &rows {
         assert!(row.interior_pixels > 100, "{name}: {} interior pixels", row.interior_pixels);
     }
+    // Mixed rate is among what was chosen and held (a light at the vertices).
+    let mixed: Vec<String> = rows.iter().filter(|(_, r)| r.choice.objects.iter().any(|o| o.mixed_rate().is_some())).map(|(n, r)| format!("{n} at {}", r.budget)).collect();
+    assert!(mixed.len() >= 3, "mixed rate chosen only for {mixed:?}");
 }
 
 #[test]

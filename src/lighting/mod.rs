@@ -405,6 +405,19 @@ impl Shader<'_> {
         self.light_terms(self.attenuation(i, dist), self.spot_falloff(i, l), (l, n, v), terms)
     }
 
+    /// GLSL `light_factors(i, p)`: the unit vector l from `p` to light `i`, its attenuation and
+    /// its spotlight falloff (what mixed rate evaluates at the vertices).
+    pub fn light_factors(&self, i: usize, p: DVec3) -> (DVec3, f64, f64) {
+        let light = &self.u.uLight[i];
+        if light.kind == LightType::Directional {
+            return (-light.dir, 1.0, 1.0);
+        }
+        let l = safe_normalize(light.pos - p);
+        let att = self.attenuation(i, safe_length(light.pos - p));
+        let spot = if light.kind == LightType::Spot { self.spot_falloff(i, l) } else { 1.0 };
+        (l, att, spot)
+    }
+
     /// I = Ke + Ka I_a' + the sum over lights, clamped to [0, 1] (a term is not clamped); n
     /// and v are unit vectors.
     pub fn phong_illumination(&self, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {

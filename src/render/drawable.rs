@@ -231,7 +231,7 @@ impl Drawable {
         if let Some(i) = scene.objects.iter().zip(&self.sources).position(|(o, sources)| Sources::of(o) != *sources) {
             return changed(format!("object {i}'s mesh or texture is another one"));
         }
-        let mut plan = Plan { budget: self.plan.budget.clone(), ..Plan::new(scene, &self.meshes, self.device.framebuffer_sample_counts(), self.plan.uber) };
+        let mut plan = Plan::new(scene, &self.meshes, self.device.framebuffer_sample_counts(), self.plan.uber).with_budget(self.plan.budget.clone());
         if plan.depth && !self.plan.depth {
             return changed("its objects can now hide each other: a depth test is needed".into());
         }

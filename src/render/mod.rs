@@ -258,7 +258,7 @@ impl Renderer {
     pub fn plan(&self, scene: &Scene) -> Plan {
         let choice = accuracy::Choice::for_scene(scene);
         let drawn = accuracy::Choice::drawn(choice.as_ref(), scene);
-        Plan { budget: choice, ..self.meshes_and_plan(&drawn).1 }
+        self.meshes_and_plan(&drawn).1.with_budget(choice)
     }
 
     /// The scene's meshes, and the plan made from them for this device.
@@ -287,7 +287,7 @@ impl Renderer {
         };
         self.check_memory(&scene)?;
         let (meshes, plan) = self.meshes_and_plan(&scene);
-        let plan = Plan { budget: choice, ..plan };
+        let plan = plan.with_budget(choice);
         if plan.any_flat() && !self.device.has_geometry_shader() {
             return Err(Error::Unsupported {
                 device: self.device_description(),

@@ -113,6 +113,8 @@ pub const KIND_UNATTENUATED: u32 = 8;
 pub const KIND_NO_SPECULAR: u32 = 16;
 pub const KIND_PRECISE_SPOT: u32 = 32;
 pub const KIND_FAR: u32 = 64;
+pub const KIND_VERTEX_DIFFUSE: u32 = 128;
+pub const KIND_VERTEX_LIGHT: u32 = 256;
 
 /// The specialization constants of glsl/lighting.glsl (`constant_id` 0 to 13).
 pub const SPECIALIZATION_CONSTANTS: usize = 14;
@@ -202,6 +204,23 @@ impl Plan {
         }
     }
 
+    /// This plan under an error budget's `choice` (where there is one): each slot of an
+    /// object at mixed rate gets its rate's kind bit (`KIND_VERTEX_*`).
+    pub(super) fn with_budget(mut self, choice: Option<super::accuracy::Choice>) -> Plan {
+        use super::accuracy::Rate;
+        for (object, chosen) in self.objects.iter_mut().zip(choice.iter().flat_map(|c| &c.objects)) {
+            let mixes = object.interpolation == Interpolation::Phong && !self.uber && !object.two_sided && !object.textured && !object.vertex_colours;
+            for slot in object.slots.iter_mut().filter(|_| mixes) {
+                slot.kind |= match chosen.rates.get(slot.light) {
+                    Some(Rate::Vertex) => KIND_VERTEX_LIGHT,
+                    Some(Rate::VertexDiffuse) => KIND_VERTEX_DIFFUSE,
+                    _ => 0,
+                };
+            }
+        }
+        Plan { budget: choice, ..self }
+    }
+
     /// This plan for the caller's `target`: its samples and its depth attachment.
     pub(super) fn for_target(self, target: &Target) -> Plan {
         Plan { requested_samples: target.samples, samples: target.samples, depth: target.depth_format.is_some(), target: Some(*target), ..self }
@@ -266,7 +285,7 @@ impl Plan {
     /// The shader files of object `object`'s pipeline: vertex, geometry (if any), fragment.
     pub fn stages(&self, object: usize) -> (&'static str, Option<&'static str>, &'static str) {
         let o = &self.objects[object];
-        stage_files(o.interpolation, o.textured)
+        stage_files(o.interpolation, o.textured, mixed_rate(&self.specialization(object)))
     }
 
     /// Whether object `object`'s vertex buffer carries normals (flat shading uses face normals
@@ -282,12 +301,18 @@ impl Plan {
 
 }
 
+/// Whether specialization constants put a light at mixed rate (a slot's `KIND_VERTEX_*`).
+pub(crate) fn mixed_rate(specialization: &[u32; SPECIALIZATION_CONSTANTS]) -> bool {
+    specialization[2] as i32 > 0 && specialization[3..10].iter().any(|kind| kind & (KIND_VERTEX_DIFFUSE | KIND_VERTEX_LIGHT) != 0)
+}
+
 /// The shader files (in `glsl/`) of a pipeline: vertex, geometry (if any), fragment.
-pub(crate) fn stage_files(interpolation: Interpolation, textured: bool) -> (&'static str, Option<&'static str>, &'static str) {
+pub(crate) fn stage_files(interpolation: Interpolation, textured: bool, mixed: bool) -> (&'static str, Option<&'static str>, &'static str) {
     match interpolation {
         Interpolation::Flat => ("flat.vert", Some("flat.geom"), "flat.frag"),
         Interpolation::Gouraud => ("gouraud.vert", None, "gouraud.frag"),
         Interpolation::Phong if textured => ("phong_textured.vert", None, "phong_textured.frag"),
+        Interpolation::Phong if mixed => ("phong_mixed.vert", None, "phong_mixed.frag"),
         Interpolation::Phong => ("phong.vert", None, "phong.frag"),
     }
 }

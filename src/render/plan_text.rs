@@ -177,10 +177,13 @@ impl fmt::Display for Plan {
                 writeln!(f, "  samples    {} (asked for {}; the most this device offers up to that)", self.samples, self.requested_samples)?;
             }
         }
-        let (vertex, geometry, fragment) = super::plan::stage_files(self.interpolation, false);
+        let (vertex, geometry, fragment) = super::plan::stage_files(self.interpolation, false, false);
         let mut stages = [Some(vertex), geometry, Some(fragment)].into_iter().flatten().collect::<Vec<_>>().join(" + ");
         if self.objects.iter().any(|o| o.textured) {
             stages += " (phong_textured.vert + phong_textured.frag for the textured objects)";
+        }
+        if (0..self.objects.len()).any(|i| super::plan::mixed_rate(&self.specialization(i))) {
+            stages += " (phong_mixed.vert + phong_mixed.frag for the objects at mixed rate)";
         }
         writeln!(f, "  shading    {:?} model, {:?} interpolation", self.model, self.interpolation)?;
         if self.term != Term::Full {

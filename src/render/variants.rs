@@ -63,7 +63,7 @@ impl Renderer {
             return Ok((Arc::clone(pipeline), false));
         }
         let target = key.target;
-        let (vertex, geometry, fragment) = plan::stage_files(key.interpolation, key.textured);
+        let (vertex, geometry, fragment) = plan::stage_files(key.interpolation, key.textured, plan::mixed_rate(&key.specialization));
         let (vertex, fragment) = (self.module(vertex)?, self.module(fragment)?);
         let geometry = geometry.map(|g| self.module(g)).transpose()?;
         let (bindings, attributes) = vertex_layout(key.interpolation, key.vertex_colours, key.textured);

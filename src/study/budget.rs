@@ -54,7 +54,15 @@ impl BudgetRow {
 
     /// The choice in words: `phong 184 seg` for each object.
     pub fn configuration(&self) -> String {
-        let each: Vec<String> = self.choice.objects.iter().map(|o| format!("{} {} seg", o.interpolation.name(), o.segments)).collect();
+        let each: Vec<String> = self
+            .choice
+            .objects
+            .iter()
+            .map(|o| match o.mixed_rate() {
+                Some(mixed) => format!("{} {} seg ({mixed})", o.interpolation.name(), o.segments),
+                None => format!("{} {} seg", o.interpolation.name(), o.segments),
+            })
+            .collect();
         each.join(" + ")
     }
 }
@@ -63,6 +71,13 @@ impl BudgetRow {
 /// `budget`: what a budget's choice is compared with.
 pub fn cheapest_within<'a>(rows: &[&'a super::Row], budget: f64) -> Option<&'a super::Row> {
     rows.iter().copied().filter(|r| r.config.samples == 1 && r.errors_f32.interior.max <= budget).min_by_key(|r| r.gpu)
+}
+
+/// The grid's cheapest configuration within `budget`, in words, its interior error (steps) and
+/// its GPU time (ms).
+fn grid_cheapest(rows: &[&super::Row], budget: f64) -> Option<(String, f64, f64)> {
+    let r = cheapest_within(rows, budget)?;
+    Some((format!("{} {} seg", r.config.interpolation.name(), r.config.segments), r.errors_f32.interior.max, r.gpu.as_secs_f64() * 1e3))
 }
 
 /// `scene` rendered with an error budget of `budget` steps, measured.
@@ -98,11 +113,8 @@ pub fn markdown(rows: &[&super::Row], budgets: &[&BudgetRow]) -> String {
     let _ = writeln!(w, "| budget | chosen | predicted inside / outline | measured inside / outline | GPU ms | cheapest of the grid within it | its GPU ms | ratio |");
     let _ = writeln!(w, "| --- | --- | --- | --- | --- | --- | --- | --- |");
     for b in budgets {
-        let (grid, grid_ms, ratio) = match cheapest_within(rows, b.budget) {
-            Some(r) => {
-                let ms = r.gpu.as_secs_f64() * 1e3;
-                (format!("{} {} seg ({:.3})", r.config.interpolation.name(), r.config.segments, r.errors_f32.interior.max), format!("{ms:.2}"), format!("{:.2}", b.gpu_ms / ms))
-            }
+        let (grid, grid_ms, ratio) = match grid_cheapest(rows, b.budget) {
+            Some((grid, error, ms)) => (format!("{grid} ({error:.3})"), format!("{ms:.2}"), format!("{:.2}", b.gpu_ms / ms)),
             None => ("none".into(), "-".into(), "-".into()),
         };
         let _ = writeln!(
@@ -127,12 +139,9 @@ pub fn write_csv(study: &super::Study, path: &std::path::Path) -> Result<()> {
     for (scene, b) in &study.budgets {
         let rows: Vec<&super::Row> =
             study.rows.iter().filter(|r| r.config.scene == *scene && r.config.model == b.model && (r.config.width, r.config.height) == b.size && r.config.own_threshold).collect();
-        let (grid, ms) = match cheapest_within(&rows, b.budget) {
-            Some(r) => (format!("{} {} seg", r.config.interpolation.name(), r.config.segments), format!("{:.4}", r.gpu.as_secs_f64() * 1e3)),
-            None => (String::new(), String::new()),
-        };
+        let (grid, ms) = grid_cheapest(&rows, b.budget).map_or((String::new(), String::new()), |(grid, _, ms)| (grid, format!("{ms:.4}")));
         text += &format!(
-            "{scene},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{grid},{ms}\n",
+            "{scene},{},\"{}\",{:.4},{:.4},{:.4},{:.4},{:.4},{grid},{ms}\n",
             b.budget,
             b.configuration(),
             b.predicted_interior(),

@@ -12,12 +12,15 @@
 
 use std::fmt;
 
+mod mixed;
 mod predict;
 mod surface;
 
+pub use mixed::Rate;
 use predict::Sampled;
 use surface::{Piece, Surface};
-use crate::scene::{Interpolation, MeshSource, Model, Scene, MAX_SEGMENTS};
+use crate::lighting::LightType;
+use crate::scene::{Interpolation, MeshSource, Model, Scene, Term, MAX_SEGMENTS};
 
 /// What an error budget chose for one object.
 #[derive(Clone, Debug, PartialEq)]
@@ -43,6 +46,9 @@ pub struct ObjectChoice {
     /// Whether the object has a prediction: a glTF mesh has no closed form, and keeps the
     /// scene's interpolation and its own triangles.
     pub predicted: bool,
+    /// Where each of the scene's lights is evaluated (mixed rate, under Phong interpolation);
+    /// all per fragment where it is not mixed.
+    pub rates: Vec<Rate>,
 }
 
 /// An error budget's choices for a scene.
@@ -87,6 +93,43 @@ fn cost_ms(interpolation: Interpolation, triangles: f64, pixels: f64, lights: f6
     0.05 + ns * 1e-6
 }
 
+/// The cost of Phong interpolation at mixed rate, milliseconds, fitted to the bench scene's
+/// timings on lavapipe (docs/performance.md, "Mixed rate"), where triangles of a few pixels
+/// each are shaded in 2 x 2 quads: each triangle facing the eye (half of them) adds about 10
+/// fragments to the F covered, and each fragment costs 17 ns and, per light, 5.3 ns per
+/// fragment, 2.1 ns at the vertices (or with a spot's falloff and diffuse term there: the angle's
+/// `acos` is most of a spot's cost), 5 ns with only a point or directional light's diffuse term
+/// there; a light at the vertices costs 5 ns per triangle.
+fn mixed_cost_ms(triangles: f64, pixels: f64, rates: &[Rate], kinds: &[LightType]) -> f64 {
+    let per_fragment: f64 = rates
+        .iter()
+        .zip(kinds)
+        .map(|(rate, kind)| match (rate, kind) {
+            (Rate::Fragment, _) => 5.3,
+            (Rate::Vertex, _) | (Rate::VertexDiffuse, LightType::Spot) => 2.1,
+            (Rate::VertexDiffuse, _) => 5.0,
+        })
+        .sum();
+    let at_vertices = rates.iter().filter(|&&r| r != Rate::Fragment).count() as f64;
+    let fragments = pixels + 10.0 * triangles / 2.0;
+    0.05 + (fragments * (17.0 + per_fragment) + triangles * 5.0 * at_vertices) * 1e-6
+}
+
+impl ObjectChoice {
+    /// Which lights are evaluated at the vertices (`light 3 per vertex; light 1, 2 diffuse per
+    /// vertex`), counted from 1 in the scene's order; None where all are per fragment.
+    pub fn mixed_rate(&self) -> Option<String> {
+        let each: Vec<String> = [Rate::Vertex, Rate::VertexDiffuse]
+            .into_iter()
+            .filter_map(|rate| {
+                let lights: Vec<String> = self.rates.iter().enumerate().filter(|(_, &r)| r == rate).map(|(i, _)| (i + 1).to_string()).collect();
+                (!lights.is_empty()).then(|| format!("light {} {}", lights.join(", "), rate.name()))
+            })
+            .collect();
+        (!each.is_empty()).then(|| each.join("; "))
+    }
+}
+
 impl Choice {
     /// The budget's choices for `scene`; None where it has no `error_budget`.
     pub fn for_scene(scene: &Scene) -> Option<Choice> {
@@ -125,7 +168,8 @@ fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outl
     let own = object.interpolation(&scene.shading);
     if pieces.is_empty() {
         let left_out = vec!["no prediction: a glTF mesh has no closed form (drawn as its file has it)".into()];
-        return ObjectChoice { interpolation: own, segments: object.segments, interior: f64::NAN, outline: f64::NAN, cost_ms: f64::NAN, within: false, hard: Vec::new(), left_out, predicted: false };
+        let rates = vec![Rate::Fragment; scene.lights.len()];
+        return ObjectChoice { interpolation: own, segments: object.segments, interior: f64::NAN, outline: f64::NAN, cost_ms: f64::NAN, within: false, hard: Vec::new(), left_out, predicted: false, rates };
     }
     let hard: Vec<String> = pieces.iter().flat_map(|p| p.hard.iter().cloned()).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
     let pixels: f64 = pieces.iter().map(|p| p.pixels).sum();
@@ -162,6 +206,30 @@ fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outl
         options.push((interpolation, n, cost_ms(interpolation, triangles(n), pixels, lights)));
     }
     let cheapest = options.iter().copied().min_by(|a, b| a.2.total_cmp(&b.2));
+    let mut rates = vec![Rate::Fragment; scene.lights.len()];
+    let mut mixed_error = None;
+    let phong_least = options.iter().find(|o| o.0 == Interpolation::Phong).map(|o| o.1);
+    let mixable = matches!(model, Model::Phong | Model::BlinnPhong) && !object.lit_two_sided(&scene.shading) && scene.output.term == Term::Full && !scene.shading.literal;
+    if let (Some(least), Some(plain), true) = (phong_least, cheapest, mixable && !scene.lights.is_empty()) {
+        // From the fewest segments Phong interpolation needs, up to about twice as many.
+        let tried: Vec<u32> = counts.iter().copied().filter(|&n| n >= least).take(5).collect();
+        let eligible: Vec<bool> = (0..scene.lights.len()).map(|i| !pieces.iter().any(|p| p.hard_lights.contains(&i))).collect();
+        let kinds: Vec<LightType> = pieces[0].surface.lights().iter().map(|l| l.kind).collect();
+        let cost = |n: u32, rates: &[Rate]| mixed_cost_ms(triangles(n), pixels, rates, &kinds);
+        // The plain choice at mixed rate's cost model, where it is Phong interpolation too.
+        let plain_cost = if plain.0 == Interpolation::Phong { cost(plain.1, &rates) } else { plain.2 };
+        if let Some((n, chosen, error, c)) = mixed::cheapest(&pieces, &tried, &eligible, budget, &cost) {
+            if c < plain_cost {
+                let every = if plain.0 == Interpolation::Phong { ", every light per fragment" } else { "" };
+                left_out.push(format!("{} at {} segments{every}: within the budget, but {plain_cost:.2} ms predicted against {c:.2} at mixed rate", plain.0.name(), plain.1));
+                options.retain(|o| (o.0, o.1) != (plain.0, plain.1));
+                options.push((Interpolation::Phong, n, c));
+                rates = chosen;
+                mixed_error = Some(error);
+            }
+        }
+    }
+    let cheapest = if mixed_error.is_some() { options.last().copied() } else { cheapest };
     let (interpolation, segments, cost, within) = match cheapest {
         Some((i, n, c)) => (i, n, c, true),
         None => {
@@ -177,8 +245,12 @@ fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outl
             left_out.push(format!("{} at {n} segments: within the budget, but {c:.2} ms predicted against {cost:.2}", i.name()));
         }
     }
-    let interior_error = if model == Model::Toon { f64::NAN } else { interior(interpolation, segments, f64::INFINITY) };
-    ObjectChoice { interpolation, segments, interior: interior_error, outline: outline(segments), cost_ms: cost, within, hard, left_out, predicted: true }
+    let interior_error = match mixed_error {
+        Some(error) => error,
+        None if model == Model::Toon => f64::NAN,
+        None => interior(interpolation, segments, f64::INFINITY),
+    };
+    ObjectChoice { interpolation, segments, interior: interior_error, outline: outline(segments), cost_ms: cost, within, hard, left_out, predicted: true, rates }
 }
 
 impl fmt::Display for Choice {
@@ -204,6 +276,9 @@ impl fmt::Display for Choice {
                     o.outline,
                     o.cost_ms
                 )?;
+            }
+            if let Some(mixed) = o.mixed_rate() {
+                writeln!(f, "      - mixed rate: {mixed}")?;
             }
             for hard in &o.hard {
                 writeln!(f, "      - {hard}: no tessellation removes it; placed per fragment, its pixels not held to the budget")?;

@@ -32,20 +32,20 @@ use crate::scene::{Interpolation, Model};
 
 /// A sample of the surface, with what every tessellation's bound reuses.
 pub(super) struct Sample {
-    u: f64,
-    v: f64,
+    pub(super) u: f64,
+    pub(super) v: f64,
     /// The exact colour there, steps.
-    colour: DVec3,
+    pub(super) colour: DVec3,
     /// The colour's rate of change per world unit along the surface towards the outline (the
     /// way a ray's hit moves from the true surface to the flat triangle), steps.
-    gradient: f64,
+    pub(super) gradient: f64,
     /// tan of the angle between the normal and the direction to the eye.
-    tan_view: f64,
+    pub(super) tan_view: f64,
     /// Pixels per world unit there.
-    scale: f64,
+    pub(super) scale: f64,
     /// Whether the pixel there is inside the object's outline by 2 pixels or more (the
     /// interior the budget holds), else at the outline.
-    interior: bool,
+    pub(super) interior: bool,
 }
 
 /// A surface and its samples.
@@ -58,6 +58,8 @@ pub(super) struct Sampled {
     pub hard: Vec<String>,
     /// The spotlights with a hard edge: (position, axis, cutoff angle).
     edges: Vec<(DVec3, DVec3, f64)>,
+    /// Their indices among the scene's lights.
+    pub hard_lights: Vec<usize>,
 }
 
 /// What f32 arithmetic alone leaves, steps: the float frame against the exact image where
@@ -88,8 +90,8 @@ impl Sampled {
         let thin = (nu * nv / MOST_SAMPLES).sqrt().max(1.0);
         (nu, nv) = ((nu / thin).max(16.0), (nv / thin).max(16.0));
         let (nu, nv) = (nu.ceil() as usize, nv.ceil() as usize);
-        let (hard, edges) = hard_edges(&surface);
-        let mut sampled = Sampled { surface, samples: Vec::new(), pixels: 0.0, hard, edges };
+        let (hard, edges, hard_lights) = hard_edges(&surface);
+        let mut sampled = Sampled { surface, samples: Vec::new(), pixels: 0.0, hard, edges, hard_lights };
         let area = 1.0 / (nu * nv) as f64;
         for i in 0..nu {
             for j in 0..nv {
@@ -150,72 +152,76 @@ impl Sampled {
     /// reflection or half vector on the normal), the axis of an exponent spot. A grid as fine
     /// as the pixels could step over one narrower than a pixel.
     fn add_peaks(&mut self) {
-        let lights = self.surface.lights().to_vec();
-        let model = self.surface.model();
-        let material = self.surface.material().clone();
         let base: Vec<(f64, f64)> = self.samples.iter().map(|s| (s.u, s.v)).collect();
-        for light in &lights {
-            let mut peaks: Vec<(Box<dyn Fn(&Point, DVec3) -> f64>, f64)> = Vec::new();
-            let l_of = {
-                let light = light.clone();
-                move |p: DVec3| if light.kind == lighting::LightType::Directional { -light.dir } else { lighting::safe_normalize(light.pos - p) }
-            };
-            let exponent = if model == Model::BlinnPhong { material.blinnShininess } else { material.shininess };
-            if (light.Ls * material.Ks).max_element() > 0.0 && exponent > 8.0 && matches!(model, Model::Phong | Model::BlinnPhong) {
-                let (l_of, blinn) = (l_of.clone(), model == Model::BlinnPhong);
-                peaks.push((
-                    Box::new(move |at: &Point, v: DVec3| {
-                        let l = l_of(at.p);
-                        if blinn { closeness(l + v, at.n) } else { closeness(lighting::reflect(-l, at.n), v) }
-                    }),
-                    exponent,
-                ));
-            }
-            if light.kind == lighting::LightType::Spot && light.spotMode == SpotMode::Exponent && light.exponent > 8.0 {
-                let (l_of, axis) = (l_of.clone(), -light.dir);
-                peaks.push((Box::new(move |at: &Point, _| closeness(l_of(at.p), axis)), light.exponent));
-            }
-            for (cosine, exponent) in peaks {
-                let value = |u: f64, v: f64| {
-                    let at = self.surface.point(u, v);
-                    if at.seen { cosine(&at, self.surface.to_eye(at.p)) } else { -2.0 }
-                };
-                let Some(&(mut u, mut v)) = base.iter().max_by(|a, b| value(a.0, a.1).total_cmp(&value(b.0, b.1))) else { continue };
-                // Pattern search to the peak.
-                let mut step = 0.05;
-                while step > 1e-16 {
-                    let best = [(u + step, v), (u - step, v), (u, v + step), (u, v - step)]
-                        .into_iter()
-                        .filter(|(a, b)| (0.0..=1.0).contains(a) && (0.0..=1.0).contains(b))
-                        .max_by(|a, b| value(a.0, a.1).total_cmp(&value(b.0, b.1)));
-                    match best {
-                        Some(b) if value(b.0, b.1) > value(u, v) => (u, v) = b,
-                        _ => step *= 0.5,
-                    }
-                }
-                // The peak's width: cos^e falls to 1/e where e (1 - cos) = 1.
-                let width = |du: f64, dv: f64| {
-                    let curve = (2.0 * value(u, v) - value(u + du, v + dv) - value(u - du, v - dv)) / (du * du + dv * dv);
-                    if curve > 0.0 { (2.0 / (exponent * curve)).sqrt() } else { 0.05 }
-                };
-                let (wu, wv) = (width(1e-4, 0.0).min(0.05), width(0.0, 1e-4).min(0.05));
-                const PATCH: i32 = 24;
-                for i in -PATCH..=PATCH {
-                    for j in -PATCH..=PATCH {
-                        let (su, sv) = (u + 4.0 * wu * i as f64 / PATCH as f64, v + 4.0 * wv * j as f64 / PATCH as f64);
-                        if (0.0..=1.0).contains(&su) && (0.0..=1.0).contains(&sv) {
-                            if let Some(sample) = self.sample(su, sv) {
-                                self.samples.push(sample);
-                            }
-                        }
-                    }
-                }
+        for light in self.surface.lights().to_vec() {
+            for (closeness, exponent) in self.peaks(&light) {
+                let patch = self.patch(&base, closeness.as_ref(), exponent);
+                self.samples.extend(patch);
             }
         }
     }
 
+    /// The sharp peaks of `light` on this surface: how close a point is to each (largest at
+    /// the peak), and the exponent that makes it sharp.
+    fn peaks(&self, light: &lighting::Light) -> Vec<(Box<dyn Fn(&Point, DVec3) -> f64>, f64)> {
+        let (model, material) = (self.surface.model(), self.surface.material());
+        let mut peaks: Vec<(Box<dyn Fn(&Point, DVec3) -> f64>, f64)> = Vec::new();
+        let l_of = {
+            let light = *light;
+            move |p: DVec3| if light.kind == lighting::LightType::Directional { -light.dir } else { lighting::safe_normalize(light.pos - p) }
+        };
+        let exponent = if model == Model::BlinnPhong { material.blinnShininess } else { material.shininess };
+        if (light.Ls * material.Ks).max_element() > 0.0 && exponent > 8.0 && matches!(model, Model::Phong | Model::BlinnPhong) {
+            let blinn = model == Model::BlinnPhong;
+            let highlight = move |at: &Point, v: DVec3| {
+                let l = l_of(at.p);
+                if blinn { closeness(l + v, at.n) } else { closeness(lighting::reflect(-l, at.n), v) }
+            };
+            peaks.push((Box::new(highlight), exponent));
+        }
+        if light.kind == lighting::LightType::Spot && light.spotMode == SpotMode::Exponent && light.exponent > 8.0 {
+            let axis = -light.dir;
+            peaks.push((Box::new(move |at: &Point, _| closeness(l_of(at.p), axis)), light.exponent));
+        }
+        peaks
+    }
+
+    /// The patch of samples about the peak of `closeness`: found from the best of the `base`
+    /// grid by a pattern search, and spanning 4 of its widths each way.
+    fn patch(&self, base: &[(f64, f64)], closeness: &dyn Fn(&Point, DVec3) -> f64, exponent: f64) -> Vec<Sample> {
+        let value = |u: f64, v: f64| {
+            let at = self.surface.point(u, v);
+            if at.seen { closeness(&at, self.surface.to_eye(at.p)) } else { -2.0 }
+        };
+        let Some(&(mut u, mut v)) = base.iter().max_by(|a, b| value(a.0, a.1).total_cmp(&value(b.0, b.1))) else { return Vec::new() };
+        let mut step = 0.05;
+        while step > 1e-16 {
+            let best = [(u + step, v), (u - step, v), (u, v + step), (u, v - step)]
+                .into_iter()
+                .filter(|(a, b)| (0.0..=1.0).contains(a) && (0.0..=1.0).contains(b))
+                .max_by(|a, b| value(a.0, a.1).total_cmp(&value(b.0, b.1)));
+            match best {
+                Some(b) if value(b.0, b.1) > value(u, v) => (u, v) = b,
+                _ => step *= 0.5,
+            }
+        }
+        // The peak's width: cos^e falls to 1/e where e (1 - cos) = 1.
+        let width = |du: f64, dv: f64| {
+            let curve = (2.0 * value(u, v) - value(u + du, v + dv) - value(u - du, v - dv)) / (du * du + dv * dv);
+            if curve > 0.0 { (2.0 / (exponent * curve)).sqrt() } else { 0.05 }
+        };
+        let (wu, wv) = (width(1e-4, 0.0).min(0.05), width(0.0, 1e-4).min(0.05));
+        const PATCH: i32 = 24;
+        let offsets = (-PATCH..=PATCH).flat_map(|i| (-PATCH..=PATCH).map(move |j| (i as f64 / PATCH as f64, j as f64 / PATCH as f64)));
+        offsets
+            .map(|(i, j)| (u + 4.0 * wu * i, v + 4.0 * wv * j))
+            .filter(|(su, sv)| (0.0..=1.0).contains(su) && (0.0..=1.0).contains(sv))
+            .filter_map(|(su, sv)| self.sample(su, sv))
+            .collect()
+    }
+
     /// The grid's cell at N segments, in (u, v).
-    fn cell(&self, segments: u32) -> (f64, f64) {
+    pub(super) fn cell(&self, segments: u32) -> (f64, f64) {
         let name = match self.surface.piece {
             Piece::Sphere => "sphere",
             Piece::Torus => "torus",
@@ -251,7 +257,7 @@ impl Sampled {
 
     /// The predicted error at one sample; 0 where the cell crosses a hard edge (no
     /// tessellation removes it, and Phong interpolation places it per fragment).
-    fn at(&self, sample: &Sample, interpolation: Interpolation, du: f64, dv: f64) -> f64 {
+    pub(super) fn at(&self, sample: &Sample, interpolation: Interpolation, du: f64, dv: f64) -> f64 {
         let s = &self.surface;
         let (u, v) = (sample.u, sample.v);
         if !self.edges.is_empty() {
@@ -263,10 +269,7 @@ impl Sampled {
         }
         let point = |u: f64, v: f64| s.point(u, v);
         let colour = |at: &Point| s.steps(at.p, at.n);
-        // The cell's edges in (u, v): along u, along v, and its diagonal (the grid meshes split
-        // each cell from (u + du, v) to (u, v + dv); a cube's face from corner to corner).
-        let diagonal = if matches!(s.piece, Piece::CubeFace(..)) { (du, dv) } else { (-du, dv) };
-        let edges = [(du, 0.0), (0.0, dv), diagonal];
+        let edges = self.edges(du, dv);
         let sagitta = self.sagitta(u, v, du, dv);
         let shift = sample.gradient * sagitta * sample.tan_view;
         let error = match interpolation {
@@ -277,8 +280,7 @@ impl Sampled {
                     e = e.max(((a + b) * 0.5 - sample.colour).abs().max_element());
                 }
                 // The centroid of the triangle (u, v) is the centre of.
-                let corners = [(-du / 3.0, -dv / 3.0), (2.0 * du / 3.0, -dv / 3.0), (-du / 3.0, 2.0 * dv / 3.0)];
-                let mean = corners.iter().map(|(a, b)| colour(&point(u + a, v + b))).fold(DVec3::ZERO, |s, c| s + c) / 3.0;
+                let mean = centroid_corners(du, dv).iter().map(|(a, b)| colour(&point(u + a, v + b))).fold(DVec3::ZERO, |s, c| s + c) / 3.0;
                 e.max((mean - sample.colour).abs().max_element())
             }
             Interpolation::Phong => {
@@ -288,8 +290,7 @@ impl Sampled {
                     let (p, n) = ((a.p + b.p) * 0.5, lighting::safe_normalize(a.n + b.n));
                     e = e.max((s.steps(p, n) - sample.colour).abs().max_element());
                 }
-                let corners = [(-du / 3.0, -dv / 3.0), (2.0 * du / 3.0, -dv / 3.0), (-du / 3.0, 2.0 * dv / 3.0)];
-                let at: Vec<Point> = corners.iter().map(|(a, b)| point(u + a, v + b)).collect();
+                let at: Vec<Point> = centroid_corners(du, dv).iter().map(|(a, b)| point(u + a, v + b)).collect();
                 let (p, n) = ((at[0].p + at[1].p + at[2].p) / 3.0, lighting::safe_normalize(at[0].n + at[1].n + at[2].n));
                 e.max((s.steps(p, n) - sample.colour).abs().max_element())
             }
@@ -311,6 +312,13 @@ impl Sampled {
         error + shift + F32_FLOOR
     }
 
+    /// The cell's edges in (u, v): along u, along v, and its diagonal (the grid meshes split
+    /// each cell from (u + du, v) to (u, v + dv); a cube's face from corner to corner).
+    pub(super) fn edges(&self, du: f64, dv: f64) -> [(f64, f64); 3] {
+        let diagonal = if matches!(self.surface.piece, Piece::CubeFace(..)) { (du, dv) } else { (-du, dv) };
+        [(du, 0.0), (0.0, dv), diagonal]
+    }
+
     /// The predicted distance of the outline from the true one, pixels, at `segments`.
     pub(super) fn outline(&self, segments: u32) -> f64 {
         if matches!(self.surface.piece, Piece::Plane | Piece::CubeFace(..)) {
@@ -324,9 +332,8 @@ impl Sampled {
     /// diagonal), world units: an arc of chord L turning by the angle t between its end
     /// normals lies (L / 2) tan(t / 4) from the chord.
     fn sagitta(&self, u: f64, v: f64, du: f64, dv: f64) -> f64 {
-        let diagonal = if matches!(self.surface.piece, Piece::CubeFace(..)) { (du, dv) } else { (-du, dv) };
         let at = self.surface.point(u, v);
-        [(du, 0.0), (0.0, dv), diagonal]
+        self.edges(du, dv)
             .into_iter()
             .map(|(eu, ev)| {
                 let end = self.surface.point(u + eu, v + ev);
@@ -335,6 +342,11 @@ impl Sampled {
             })
             .fold(0.0, f64::max)
     }
+}
+
+/// The corners, about a point, of the cell's triangle whose centroid it is.
+pub(super) fn centroid_corners(du: f64, dv: f64) -> [(f64, f64); 3] {
+    [(-du / 3.0, -dv / 3.0), (2.0 * du / 3.0, -dv / 3.0), (-du / 3.0, 2.0 * dv / 3.0)]
 }
 
 /// How near `a` and `b` point the same way: -sin^2 of the angle between them, from the cross
@@ -358,10 +370,10 @@ fn sample_pixels(s: &Surface, u: f64, v: f64, area: f64) -> f64 {
     pu.cross(pv).length() / (EPS * EPS) * area * scale * scale * cos
 }
 
-/// The discontinuities in a surface's lighting that no tessellation removes: said, and the
-/// spotlights' cones (position, axis, cutoff).
-fn hard_edges(s: &Surface) -> (Vec<String>, Vec<(DVec3, DVec3, f64)>) {
-    let (mut hard, mut edges) = (Vec::new(), Vec::new());
+/// The discontinuities in a surface's lighting that no tessellation removes: said, the
+/// spotlights' cones (position, axis, cutoff), and which lights they are.
+fn hard_edges(s: &Surface) -> (Vec<String>, Vec<(DVec3, DVec3, f64)>, Vec<usize>) {
+    let (mut hard, mut edges, mut lights) = (Vec::new(), Vec::new(), Vec::new());
     for (i, light) in s.lights().iter().enumerate() {
         if light.kind != lighting::LightType::Spot {
             continue;
@@ -375,10 +387,11 @@ fn hard_edges(s: &Surface) -> (Vec<String>, Vec<(DVec3, DVec3, f64)>) {
             hard.push(format!("light {}'s cone has a hard edge", i + 1));
             let cutoff = if light.spotMode == SpotMode::Exponent { light.cutoff } else { light.outerAngle };
             edges.push((light.pos, -light.dir, cutoff));
+            lights.push(i);
         }
     }
     if s.model() == Model::Toon {
         hard.push("toon's bands are hard edges".into());
     }
-    (hard, edges)
+    (hard, edges, lights)
 }

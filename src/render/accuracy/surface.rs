@@ -143,6 +143,27 @@ impl Surface {
         self.color.encode(shader.illuminate(p, n, self.to_eye(p))) * 255.0
     }
 
+    /// The colour at `p` with unit normal `n`, linear, 0 to 1.
+    pub(super) fn linear(&self, p: DVec3, n: DVec3) -> DVec3 {
+        let shader = Shader { u: &self.uniforms, uMaterial: &self.material };
+        shader.illuminate(p, n, self.to_eye(p))
+    }
+
+    /// How the image stores colours.
+    pub(super) fn encoding(&self) -> ColorEncoding {
+        self.color
+    }
+
+    /// Light `i`'s parts at `p` with unit normal `n`, linear, as mixed rate splits them: att
+    /// spot, att spot Id, and Is (its specular term, gated on l.n > 0), so that the light adds
+    /// att spot (Id + Is).
+    pub(super) fn light_parts(&self, i: usize, p: DVec3, n: DVec3) -> (f64, DVec3, DVec3) {
+        let shader = Shader { u: &self.uniforms, uMaterial: &self.material };
+        let (l, att, spot) = shader.light_factors(i, p);
+        let (_, id, is) = shader.phong_terms(i, l, n, self.to_eye(p));
+        (att * spot, att * spot * id, is)
+    }
+
     /// The point's place in the image, pixels (x right, y down), and how many pixels a world
     /// unit across the view covers there; None behind the eye.
     pub(super) fn project(&self, p: DVec3) -> Option<(f64, f64, f64)> {
