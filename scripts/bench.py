@@ -53,9 +53,11 @@ def vkshade_turntable_fps(scene, w, h, frames, out):
 
 def peers_table(args, python, bench_scene, tmp):
     W, H, N = 1920, 1080, args.frames
-    rows = {k: [] for k in ["vk", "vk_uber", "gl_seed", "vtk", "gl_floor", "vk_turntable", "vtk_turntable"]}
+    rows = {k: [] for k in ["vk", "vk_uber", "gl_seed", "vtk", "gl_floor", "vk_turntable", "vtk_turntable"] + [f"vk_budget_{b}" for b in BUDGETS]}
     for r in range(args.rounds):
         rows["vk"].append(vkshade_bench(bench_scene, N)["frame_ms"]["median"])
+        for b in BUDGETS:
+            rows[f"vk_budget_{b}"].append(vkshade_bench(bench_scene, N, ["--error-budget", str(b)])["frame_ms"]["median"])
         rows["vtk"].append(peer_ms(python, args.peers, "vtk_phong.py", [W, H, N, 256]))
         rows["gl_seed"].append(peer_ms(python, args.peers, "gl_seed.py", [W, H, N, 256]))
         rows["gl_floor"].append(peer_ms(python, args.peers, "gl_floor.py", [W, H, N, 256]))
@@ -73,11 +75,22 @@ def peers_table(args, python, bench_scene, tmp):
     for key, name in [("vk_uber", "vkshade --uber (uniform-driven)"), ("vtk", "VTK (vtk_phong.py)"),
                       ("gl_seed", "the lecture's GLSL on OpenGL (gl_seed.py)"), ("gl_floor", "the floor: trivial shader on OpenGL (gl_floor.py)")]:
         print(f"| {name} | {m[key]:.1f} | {m['vk'] / m[key]:.2f} |")
+    print(f"\nChosen by error budget (`--error-budget STEPS`), in the same rounds; each choice then drawn once in float and "
+          f"measured against the exact image (`vkshade bench --exact`):\n")
+    print("| budget | chosen | ms per frame | its ratio to vkshade (specialised) | to VTK | to the floor | inside, predicted / measured (steps) | outline, predicted / measured (px) |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for b in BUDGETS:
+        e = vkshade_bench(bench_scene, 1, ["--error-budget", str(b), "--exact"])["exact"]
+        ms = m[f"vk_budget_{b}"]
+        print(f"| {b} | {e['chosen']} | {ms:.1f} | {ms / m['vk']:.2f} | {ms / m['vtk']:.2f} | {ms / m['gl_floor']:.2f} | "
+              f"{e['predicted_interior']:.3f} / {e['measured_interior']:.3f} | {e['predicted_outline_px']:.2f} / {e['measured_outline_px']:.2f} |")
     print(f"\nTurntable to PNG files, 1280x720, {120 if not args.quick else 30} frames: vkshade {m['vk_turntable']:.1f} frames/s, "
           f"VTK (vtk_batch.py) {m['vtk_turntable']:.1f} frames/s: {m['vk_turntable'] / m['vtk_turntable']:.2f} times VTK's rate.\n")
 
 
 BENCH_LIGHTS = None
+# The error budgets the peer table draws the bench scene at, steps.
+BUDGETS = [0.5, 2, 8]
 
 
 def scene_text(bench_scene, lights=None, objects=1, segments=256):

@@ -22,6 +22,10 @@ pub(crate) struct BenchArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub(crate) json: bool,
+    /// Also draw the error budget's choice once in float and measure it against the exact
+    /// image: the largest interior error and the outline's distance, beside the prediction.
+    #[arg(long)]
+    pub(crate) exact: bool,
     #[command(flatten)]
     pub(crate) overrides: Overrides,
     #[command(flatten)]
@@ -37,6 +41,11 @@ fn json_stats(s: Option<Stats>) -> String {
         Some(s) => format!("{{\"median\": {:.3}, \"min\": {:.3}, \"max\": {:.3}}}", ms(s.median), ms(s.min), ms(s.max)),
         None => "null".into(),
     }
+}
+
+/// A number as JSON has it: null where it is not finite (a prediction toon's bands have not).
+fn json_number(x: f64) -> String {
+    if x.is_finite() { format!("{x:.4}") } else { "null".into() }
 }
 
 fn text_stats(s: Option<Stats>) -> String {
@@ -58,6 +67,11 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
     let start = Instant::now();
     let scene = load(&args.scene, &args.overrides)?;
     let load_time = start.elapsed();
+    let exact_budget = match (args.exact, scene.output.error_budget) {
+        (true, None) => return Err(super::bad_input(anyhow::anyhow!("--exact measures an error budget's choice: give --error-budget STEPS or [output] error_budget"))),
+        (true, budget) => budget,
+        (false, _) => None,
+    };
     let mut renderer = renderer(&args.device, args.overrides.budget())?;
     let start = Instant::now();
     let prepared = renderer.prepare(&scene).context("preparing the scene failed").map_err(runtime)?;
@@ -65,6 +79,10 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
     let (_, timing) = timing::time_frames(&prepared, args.warmup as usize, args.frames as usize, true)
         .context("rendering failed")
         .map_err(runtime)?;
+    let measured = match exact_budget {
+        Some(budget) => Some(vkshade::study::budget::measure(&mut renderer, &scene, budget).context("measuring against the exact image failed").map_err(runtime)?),
+        None => None,
+    };
     super::save_pipeline_cache(&renderer);
     let plan = prepared.plan();
     let variant = if plan.uber { "uber" } else { "specialised" };
@@ -74,7 +92,7 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
         outln!(
             "{{\"scene\": {}, \"device\": {}, \"width\": {}, \"height\": {}, \"samples\": {}, \"frames\": {}, \"warmup\": {}, \
              \"gpu_ms\": {}, \"frame_ms\": {}, \"encode_ms\": {}, \"pipeline_ms\": {:.3}, \"prepare_ms\": {:.3}, \
-             \"load_ms\": {:.3}, \"triangles\": {}, \"gpu_timestamps\": {}, \"variant\": \"{variant}\", \"peak_rss_mb\": {}}}",
+             \"load_ms\": {:.3}, \"triangles\": {}, \"gpu_timestamps\": {}, \"variant\": \"{variant}\", \"peak_rss_mb\": {}, \"exact\": {}}}",
             super::json_string(&scene_name),
             super::json_string(&renderer.device_description()),
             plan.width,
@@ -91,6 +109,15 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
             triangles,
             timing.gpu_timestamps,
             peak_rss_mb().map_or("null".into(), |m| format!("{m:.1}")),
+            measured.as_ref().map_or("null".into(), |m| format!(
+                "{{\"budget\": {}, \"chosen\": {}, \"predicted_interior\": {}, \"measured_interior\": {}, \"predicted_outline_px\": {}, \"measured_outline_px\": {}}}",
+                m.budget,
+                super::json_string(&m.configuration()),
+                json_number(m.predicted_interior()),
+                json_number(m.interior),
+                json_number(m.predicted_outline()),
+                json_number(m.outline)
+            )),
         );
         return Ok(());
     }
@@ -110,6 +137,17 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
     outln!("  {:<7} {}", "encode", text_stats(timing.encode()));
     if let Some(mb) = peak_rss_mb() {
         outln!("  peak resident memory {mb:.0} MB");
+    }
+    if let Some(m) = &measured {
+        outln!(
+            "  error budget {} steps: {}; inside predicted {:.3}, measured {:.3} steps; outline predicted {:.2}, measured {:.2} px",
+            m.budget,
+            m.configuration(),
+            m.predicted_interior(),
+            m.interior,
+            m.predicted_outline(),
+            m.outline
+        );
     }
     Ok(())
 }
