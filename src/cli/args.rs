@@ -70,7 +70,7 @@ pub(crate) struct Overrides {
     /// The shading model (overrides [shading] model).
     #[arg(long, value_parser = PossibleValuesParser::new(MODELS.iter().map(|m| m.0)))]
     pub(crate) model: Option<String>,
-    /// Where the model is evaluated (overrides [shading] interpolation).
+    /// Where the model is evaluated (overrides [shading] interpolation and each object's own).
     #[arg(long, value_parser = PossibleValuesParser::new(INTERPOLATIONS.iter().map(|m| m.0)))]
     pub(crate) interpolation: Option<String>,
     /// Tessellation of every built-in mesh (overrides each object's segments).

@@ -13,7 +13,8 @@ pub struct Choices {
     pub samples: Option<u32>,
     /// `[shading] model`.
     pub model: Option<Model>,
-    /// `[shading] interpolation`.
+    /// `[shading] interpolation`, and every object's (an object's own `interpolation` gives
+    /// way to it).
     pub interpolation: Option<Interpolation>,
     /// `[output] term`.
     pub term: Option<Term>,
@@ -39,6 +40,9 @@ impl Choices {
         }
         if let Some(i) = self.interpolation {
             shown.shading.interpolation = i;
+            for object in &mut shown.objects {
+                object.interpolation = None;
+            }
         }
         if let Some(t) = self.term {
             shown.output.term = t;

@@ -146,6 +146,19 @@ mod tests {
     }
 
     #[test]
+    fn the_interpolation_key_sets_every_object_s_own_too() {
+        let mut scene = Scene::default_scene();
+        scene.objects[0].interpolation = Some(crate::scene::Interpolation::Gouraud);
+        let mut switches = Switches::default();
+        let shown = applied(&mut switches, &scene);
+        assert_eq!(shown.objects[0].interpolation(&shown.shading), crate::scene::Interpolation::Gouraud);
+        apply_action(&mut switches, Action::NextInterpolation, &shown, scene.lights.len(), &[1]);
+        let shown = applied(&mut switches, &scene);
+        // Phong's next is flat: the object's own gave way.
+        assert_eq!(shown.objects[0].interpolation(&shown.shading), crate::scene::Interpolation::Flat);
+    }
+
+    #[test]
     fn keys_are_found_by_their_text_in_either_case() {
         assert_eq!(action("m"), Some(Action::NextModel));
         assert_eq!(action("M"), Some(Action::NextModel));

@@ -162,7 +162,7 @@ fn light_table(light: &crate::scene::Light) -> Table {
 }
 
 /// Each `[[objects]]` entry: its mesh path as read from `to_folder`, the segments the switch
-/// chose, and its material where the panel changed it (as a new `[materials]` entry).
+/// chose (and no interpolation of its own where the switch chose one), and its material where the panel changed it (as a new `[materials]` entry).
 fn objects(doc: &mut DocumentMut, e: &Edited<'_>, to_folder: &Path) -> Result<()> {
     let mut new_materials = Vec::new();
     if let Some(entries) = entries(doc, "objects") {
@@ -175,6 +175,10 @@ fn objects(doc: &mut DocumentMut, e: &Edited<'_>, to_folder: &Path) -> Result<()
                 if !builtin && Path::new(&mesh).is_relative() {
                     entry["mesh"] = value(relative_to(&e.folder.join(&mesh), to_folder).display().to_string());
                 }
+            }
+            // The interpolation switch is every object's, as it draws them.
+            if e.switches.interpolation.is_some() {
+                entry.remove("interpolation");
             }
             if builtin {
                 if let Some(segments) = e.switches.segments {
