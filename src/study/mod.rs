@@ -219,6 +219,13 @@ pub struct Study {
     pub elapsed: Duration,
 }
 
+impl Study {
+    /// The error budgets' rows of `scene` drawn at `model` and `size`.
+    pub fn budgets_of(&self, scene: &str, model: Model, size: (u32, u32)) -> Vec<&budget::BudgetRow> {
+        self.budgets.iter().filter(|(s, b)| s == scene && b.model == model && b.size == size).map(|(_, b)| b).collect()
+    }
+}
+
 /// Where the study is: `done` of `total` configurations, and the one measured next.
 pub struct Progress<'a> {
     /// Configurations measured.
@@ -386,12 +393,7 @@ pub fn plot_groups(study: &Study) -> Vec<PlotGroup<'_>> {
         match groups.iter_mut().find(|g| g.scene == c.scene && g.model == c.model && g.size == (c.width, c.height)) {
             Some(g) => g.rows.push(row),
             None => {
-                let budgets = study
-                    .budgets
-                    .iter()
-                    .filter(|(scene, b)| *scene == c.scene && b.model == c.model && b.size == (c.width, c.height))
-                    .map(|(_, b)| b)
-                    .collect();
+                let budgets = study.budgets_of(&c.scene, c.model, (c.width, c.height));
                 groups.push(PlotGroup { scene: c.scene.clone(), model: c.model, size: (c.width, c.height), rows: vec![row], budgets })
             }
         }

@@ -111,7 +111,7 @@ pub fn write_markdown(study: &Study, path: &Path, plots: &[(String, String)]) ->
             let _ = writeln!(w, "### {} model\n", model.name());
             reading(w, &rows);
             let size = (rows[0].config.width, rows[0].config.height);
-            let chosen: Vec<_> = study.budgets.iter().filter(|(s, b)| *s == scene && b.model == model && b.size == size).map(|(_, b)| b).collect();
+            let chosen = study.budgets_of(&scene, model, size);
             w.push_str(&super::budget::markdown(&rows, &chosen));
             budget_table(w, &rows);
             convergence_table(w, &rows);
