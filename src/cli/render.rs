@@ -59,7 +59,17 @@ pub(crate) fn plan(args: PlanArgs) -> Result<(), Failure> {
 /// there goes to standard error.
 pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, destination: &Destination, show_plan: bool) -> Result<(), Failure> {
     let start = Instant::now();
-    let plan = renderer.plan(scene);
+    let failed = |e: vkshade::Error| match e {
+        vkshade::Error::Timeout { .. } => runtime(anyhow::anyhow!("rendering failed: {e} (--timeout SECONDS)")),
+        e @ vkshade::Error::Glsl { .. } => super::render_failure(e),
+        e => runtime(anyhow::Error::new(e).context("rendering failed")),
+    };
+    // Prepared once: the plan said is the one drawn (an error budget's choice is made once).
+    let spinner = super::Spinner::start("rendering");
+    let prepared = renderer.prepare(scene);
+    drop(spinner);
+    let prepared = prepared.map_err(failed)?;
+    let plan = prepared.plan().clone();
     let say = |text: std::fmt::Arguments| {
         if destination.is_stdout() {
             use std::io::Write as _;
@@ -80,11 +90,7 @@ pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, destinatio
         );
     }
     let spinner = super::Spinner::start("rendering");
-    let frame = renderer.render(scene).map_err(|e| match e {
-        vkshade::Error::Timeout { .. } => runtime(anyhow::anyhow!("rendering failed: {e} (--timeout SECONDS)")),
-        e @ vkshade::Error::Glsl { .. } => super::render_failure(e),
-        e => runtime(anyhow::Error::new(e).context("rendering failed")),
-    });
+    let frame = prepared.draw().map_err(failed);
     drop(spinner);
     let frame = frame?;
     super::save_pipeline_cache(&renderer);

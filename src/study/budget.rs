@@ -85,9 +85,8 @@ pub fn measure(renderer: &mut Renderer, scene: &Scene, budget: f64) -> Result<Bu
     let mut scene = scene.clone();
     scene.output.error_budget = Some(budget);
     scene.output.format = PixelFormat::Rgba32F;
-    let plan = renderer.plan(&scene);
-    let choice = plan.budget.clone().expect("a scene with an error budget has a choice");
     let prepared = renderer.prepare(&scene)?;
+    let choice = prepared.plan().budget.clone().expect("a scene with an error budget has a choice");
     let (frame, timing) = crate::render::timing::time_frames(&prepared, 1, 5, false)?;
     let timing = timing.median().as_secs_f64() * 1e3;
     let exact = Exact::new(&choice.apply(&scene))?;
