@@ -206,33 +206,20 @@ fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outl
         options.push((interpolation, n, cost_ms(interpolation, triangles(n), pixels, lights)));
     }
     let cheapest = options.iter().copied().min_by(|a, b| a.2.total_cmp(&b.2));
-    let mut rates = vec![Rate::Fragment; scene.lights.len()];
-    let mut mixed_error = None;
-    let phong_least = options.iter().find(|o| o.0 == Interpolation::Phong).map(|o| o.1);
     let mixable = matches!(model, Model::Phong | Model::BlinnPhong) && !object.lit_two_sided(&scene.shading) && scene.output.term == Term::Full && !scene.shading.literal;
-    if let (Some(least), Some(plain), true) = (phong_least, cheapest, mixable && !scene.lights.is_empty()) {
-        // From the fewest segments Phong interpolation needs, up to about twice as many.
-        let tried: Vec<u32> = counts.iter().copied().filter(|&n| n >= least).take(5).collect();
-        let eligible: Vec<bool> = (0..scene.lights.len()).map(|i| !pieces.iter().any(|p| p.hard_lights.contains(&i))).collect();
-        let kinds: Vec<LightType> = pieces[0].surface.lights().iter().map(|l| l.kind).collect();
-        let cost = |n: u32, rates: &[Rate]| mixed_cost_ms(triangles(n), pixels, rates, &kinds);
-        // The plain choice at mixed rate's cost model, where it is Phong interpolation too.
-        let plain_cost = if plain.0 == Interpolation::Phong { cost(plain.1, &rates) } else { plain.2 };
-        if let Some((n, chosen, error, c)) = mixed::cheapest(&pieces, &tried, &eligible, budget, &cost) {
-            if c < plain_cost {
-                let every = if plain.0 == Interpolation::Phong { ", every light per fragment" } else { "" };
-                left_out.push(format!("{} at {} segments{every}: within the budget, but {plain_cost:.2} ms predicted against {c:.2} at mixed rate", plain.0.name(), plain.1));
-                options.retain(|o| (o.0, o.1) != (plain.0, plain.1));
-                options.push((Interpolation::Phong, n, c));
-                rates = chosen;
-                mixed_error = Some(error);
-            }
-        }
+    let phong_least = options.iter().find(|o| o.0 == Interpolation::Phong).map(|o| o.1);
+    let mixed = match (phong_least, cheapest) {
+        (Some(least), Some(plain)) if mixable && !scene.lights.is_empty() => mixed_choice(&pieces, &counts, least, plain, budget, |n| triangles(n), pixels),
+        _ => None,
+    };
+    if let (Some(m), Some(plain)) = (&mixed, cheapest) {
+        left_out.push(m.instead.clone());
+        options.retain(|o| (o.0, o.1) != (plain.0, plain.1));
     }
-    let cheapest = if mixed_error.is_some() { options.last().copied() } else { cheapest };
-    let (interpolation, segments, cost, within) = match cheapest {
-        Some((i, n, c)) => (i, n, c, true),
-        None => {
+    let (interpolation, segments, cost, within) = match (&mixed, cheapest) {
+        (Some(m), _) => (Interpolation::Phong, m.segments, m.cost, true),
+        (None, Some((i, n, c))) => (i, n, c, true),
+        (None, None) => {
             // Over the budget at any segments: Phong at the fewest that come within 5% of its
             // error at the most (more segments would cost and not help).
             let best = interior(Interpolation::Phong, MAX_SEGMENTS, f64::INFINITY);
@@ -245,12 +232,44 @@ fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outl
             left_out.push(format!("{} at {n} segments: within the budget, but {c:.2} ms predicted against {cost:.2}", i.name()));
         }
     }
-    let interior_error = match mixed_error {
-        Some(error) => error,
+    let interior_error = match &mixed {
+        Some(m) => m.error,
         None if model == Model::Toon => f64::NAN,
         None => interior(interpolation, segments, f64::INFINITY),
     };
+    let rates = mixed.map_or_else(|| vec![Rate::Fragment; scene.lights.len()], |m| m.rates);
     ObjectChoice { interpolation, segments, interior: interior_error, outline: outline(segments), cost_ms: cost, within, hard, left_out, predicted: true, rates }
+}
+
+/// Phong interpolation at mixed rate, where it is cheaper than the plain choice.
+struct Mixed {
+    segments: u32,
+    rates: Vec<Rate>,
+    /// The predicted largest interior error, steps.
+    error: f64,
+    cost: f64,
+    /// What it was chosen instead of, said.
+    instead: String,
+}
+
+/// The cheapest mixed rate for an object whose plain choice is `plain` (interpolation,
+/// segments, cost) and whose Phong interpolation needs `least` segments; None where it is not
+/// cheaper. `triangles(n)` is the mesh's at n segments, `pixels` those it covers.
+fn mixed_choice(pieces: &[Sampled], counts: &[u32], least: u32, plain: (Interpolation, u32, f64), budget: f64, triangles: impl Fn(u32) -> f64 + Sync, pixels: f64) -> Option<Mixed> {
+    // From the fewest segments Phong interpolation needs, up to about twice as many.
+    let tried: Vec<u32> = counts.iter().copied().filter(|&n| n >= least).take(5).collect();
+    let lights = pieces[0].surface.lights();
+    let eligible: Vec<bool> = (0..lights.len()).map(|i| !pieces.iter().any(|p| p.hard_lights.contains(&i))).collect();
+    let kinds: Vec<LightType> = lights.iter().map(|l| l.kind).collect();
+    let cost = |n: u32, rates: &[Rate]| mixed_cost_ms(triangles(n), pixels, rates, &kinds);
+    // The plain choice at mixed rate's cost model, where it is Phong interpolation too.
+    let (plain_cost, every) = match plain.0 {
+        Interpolation::Phong => (cost(plain.1, &vec![Rate::Fragment; lights.len()]), ", every light per fragment"),
+        _ => (plain.2, ""),
+    };
+    let (segments, rates, error, c) = mixed::cheapest(pieces, &tried, &eligible, budget, &cost)?;
+    let instead = format!("{} at {} segments{every}: within the budget, but {plain_cost:.2} ms predicted against {c:.2} at mixed rate", plain.0.name(), plain.1);
+    (c < plain_cost).then_some(Mixed { segments, rates, error, cost: c, instead })
 }
 
 impl fmt::Display for Choice {
