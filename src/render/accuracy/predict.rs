@@ -10,19 +10,19 @@
 //!   each edge of the cell, `|C(t - d/2) - 2 C(t) + C(t + d/2)| / 2`, which is the bound
 //!   `C'' h^2 / 8` with C'' taken at the scale of the edge (so a feature narrower than the cell
 //!   is not averaged away), and the same for the triangle's centroid.
-//! - **Phong** (position and normal interpolated): the colour at the chord's midpoint with the
-//!   normalised mean of the two normals, against the surface's at the same parameter.
+//! - **Phong** (position and normal interpolated): the colour drawn at the chord's midpoint with
+//!   the normalised mean of the two normals, against the true colour where the eye's ray
+//!   through that point meets the surface.
 //! - **Flat** (one colour per cell, at its first corner with the face normal): the largest
 //!   difference from that colour over the cell's corners, edge midpoints and centre.
-//! - Each adds the **shift** of the point hit: a ray meets the flat triangle up to the sagitta
-//!   `s = (h / 2) tan(t / 4)` (about `k h^2 / 8`: an edge of length h whose end normals differ
-//!   by the angle t, k the curvature along it) from the true surface, at a point `s tan a`
-//!   along it (a the angle of view to the normal), which changes the colour by its gradient
-//!   times that.
+//! - Gouraud and flat add the **shift** of the point hit: a ray meets the flat triangle up to
+//!   the sagitta `s = (h / 2) tan(t / 4)` (about `k h^2 / 8`: an edge of length h whose end
+//!   normals differ by the angle t, k the curvature along it) from the true surface, at a point
+//!   `s tan a` along it (a the angle of view to the normal), which changes the colour by its
+//!   gradient times that.
 //!
 //! Each also adds 0.08 steps for f32 arithmetic. The outline lies within the sagitta of the
-//! polygon's edges, projected to pixels,
-//! at the samples that face the eye at a grazing angle.
+//! polygon's edges, projected to pixels, at the samples that face the eye at a grazing angle.
 
 use glam::DVec3;
 
@@ -46,6 +46,9 @@ pub(super) struct Sample {
     /// Whether the pixel there is inside the object's outline by 2 pixels or more (the
     /// interior the budget holds), else at the outline.
     pub(super) interior: bool,
+    /// The surface there (point and normal) and its tangents along u and v, per unit of each.
+    at: Point,
+    tangents: (DVec3, DVec3),
 }
 
 /// A surface and its samples.
@@ -121,23 +124,18 @@ impl Sampled {
         // A pixel 2 pixels inside the outline of a surface of radius r (pixels) sees it at
         // cos a ~ sqrt(2 * 2 / r), r the radius along the way to the outline: the direction
         // to the eye on the tangent plane.
-        let (towards, gradient) = self.along(u, v, &at, colour, to_eye - at.n * at.n.dot(to_eye), (pu.p - at.p) / EPS, (pv.p - at.p) / EPS);
+        let tangents = ((pu.p - at.p) / EPS, (pv.p - at.p) / EPS);
+        let (towards, gradient) = self.along(u, v, &at, colour, to_eye - at.n * at.n.dot(to_eye), tangents);
         let interior = towards == 0.0 || cos >= 0.9 * (4.0 * towards / scale).sqrt();
         let tan_view = (1.0 - cos * cos).max(0.0).sqrt() / cos;
-        Some(Sample { u, v, colour, gradient, tan_view, scale, interior })
+        Some(Sample { u, v, colour, gradient, tan_view, scale, interior, at, tangents })
     }
 
     /// The surface's normal curvature at (u, v) along the world direction `t` (on the tangent
-    /// plane), from the grid's tangents `tu` and `tv`, and the colour's rate of change that way
-    /// (steps per world unit; `colour` is the colour at (u, v)).
-    fn along(&self, u: f64, v: f64, at: &Point, colour: DVec3, t: DVec3, tu: DVec3, tv: DVec3) -> (f64, f64) {
-        // (a, b) with a tu + b tv nearest t: the normal equations.
-        let (uu, uv, vv, ut, vt) = (tu.dot(tu), tu.dot(tv), tv.dot(tv), tu.dot(t), tv.dot(t));
-        let det = uu * vv - uv * uv;
-        if det <= 0.0 || t.length_squared() == 0.0 {
-            return (0.0, 0.0);
-        }
-        let (a, b) = ((vv * ut - uv * vt) / det, (uu * vt - uv * ut) / det);
+    /// plane), from the grid's tangents, and the colour's rate of change that way (steps per
+    /// world unit; `colour` is the colour at (u, v)).
+    fn along(&self, u: f64, v: f64, at: &Point, colour: DVec3, t: DVec3, tangents: (DVec3, DVec3)) -> (f64, f64) {
+        let Some((a, b)) = in_parameters(tangents, t) else { return (0.0, 0.0) };
         let scale = EPS / (a.abs().max(b.abs()).max(1e-300));
         let moved = self.surface.point(u + a * scale, v + b * scale);
         let step = (moved.p - at.p).length();
@@ -270,8 +268,8 @@ impl Sampled {
         let point = |u: f64, v: f64| s.point(u, v);
         let colour = |at: &Point| s.steps(at.p, at.n);
         let edges = self.edges(du, dv);
-        let sagitta = self.sagitta(u, v, du, dv);
-        let shift = sample.gradient * sagitta * sample.tan_view;
+        // A ray meets the flat triangle behind the surface: what that moves the colour by.
+        let shift = || sample.gradient * self.sagitta(u, v, du, dv) * sample.tan_view;
         let error = match interpolation {
             Interpolation::Gouraud => {
                 let mut e: f64 = 0.0;
@@ -281,18 +279,18 @@ impl Sampled {
                 }
                 // The centroid of the triangle (u, v) is the centre of.
                 let mean = centroid_corners(du, dv).iter().map(|(a, b)| colour(&point(u + a, v + b))).fold(DVec3::ZERO, |s, c| s + c) / 3.0;
-                e.max((mean - sample.colour).abs().max_element())
+                e.max((mean - sample.colour).abs().max_element()) + shift()
             }
             Interpolation::Phong => {
+                // The ray's hit is where the triangle is: no shift to add.
                 let mut e: f64 = 0.0;
                 for (eu, ev) in edges {
                     let (a, b) = (point(u - eu / 2.0, v - ev / 2.0), point(u + eu / 2.0, v + ev / 2.0));
-                    let (p, n) = ((a.p + b.p) * 0.5, lighting::safe_normalize(a.n + b.n));
-                    e = e.max((s.steps(p, n) - sample.colour).abs().max_element());
+                    e = e.max(self.seen_through(sample, (a.p + b.p) * 0.5, lighting::safe_normalize(a.n + b.n)));
                 }
                 let at: Vec<Point> = centroid_corners(du, dv).iter().map(|(a, b)| point(u + a, v + b)).collect();
                 let (p, n) = ((at[0].p + at[1].p + at[2].p) / 3.0, lighting::safe_normalize(at[0].n + at[1].n + at[2].n));
-                e.max((s.steps(p, n) - sample.colour).abs().max_element())
+                e.max(self.seen_through(sample, p, n))
             }
             Interpolation::Flat => {
                 // The cell (u, v) lies in, its first corner and face normal as flat.geom has them.
@@ -306,10 +304,25 @@ impl Sampled {
                 for (fu, fv) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0), (0.5, 0.5), (0.5, 0.0), (0.0, 0.5), (1.0, 0.5), (0.5, 1.0)] {
                     e = e.max((flat - colour(&point(u0 + fu * du, v0 + fv * dv))).abs().max_element());
                 }
-                e
+                e + shift()
             }
         };
-        error + shift + F32_FLOOR
+        error + F32_FLOOR
+    }
+
+    /// Phong interpolation's error at the triangle's point `p` with the interpolated normal `n`,
+    /// the triangle about `sample`: the colour drawn there against the true colour where the
+    /// eye's ray through `p` meets the surface (its tangent plane at the sample, to first order:
+    /// the ray's hit moves along the surface by about the sagitta times tan of the angle of view).
+    fn seen_through(&self, sample: &Sample, p: DVec3, n: DVec3) -> f64 {
+        let s = &self.surface;
+        let (at, ray) = (&sample.at, s.to_eye(p));
+        let cos = ray.dot(at.n);
+        let depth = (at.p - p).dot(at.n);
+        let hit = if depth == 0.0 || cos.abs() < 1e-9 { at.p } else { p + ray * (depth / cos) };
+        let (a, b) = in_parameters(sample.tangents, hit - at.p).unwrap_or((0.0, 0.0));
+        let true_hit = s.point(sample.u + a, sample.v + b);
+        (s.steps(p, n) - s.steps(true_hit.p, true_hit.n)).abs().max_element()
     }
 
     /// The cell's edges in (u, v): along u, along v, and its diagonal (the grid meshes split
@@ -342,6 +355,18 @@ impl Sampled {
             })
             .fold(0.0, f64::max)
     }
+}
+
+/// The (u, v) step nearest the world step `t` on the tangent plane spanned by `tangents` (per
+/// unit of u and of v): the normal equations. None where the tangents are degenerate or `t` is
+/// zero.
+fn in_parameters((tu, tv): (DVec3, DVec3), t: DVec3) -> Option<(f64, f64)> {
+    let (uu, uv, vv, ut, vt) = (tu.dot(tu), tu.dot(tv), tv.dot(tv), tu.dot(t), tv.dot(t));
+    let det = uu * vv - uv * uv;
+    if det <= 0.0 || t.length_squared() == 0.0 {
+        return None;
+    }
+    Some(((vv * ut - uv * vt) / det, (uu * vt - uv * ut) / det))
 }
 
 /// The corners, about a point, of the cell's triangle whose centroid it is.
@@ -395,3 +420,4 @@ fn hard_edges(s: &Surface) -> (Vec<String>, Vec<(DVec3, DVec3, f64)>, Vec<usize>
     }
     (hard, edges, lights)
 }
+
