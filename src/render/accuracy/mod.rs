@@ -65,7 +65,21 @@ pub struct Choice {
     pub objects: Vec<ObjectChoice>,
 }
 
-/// The segment counts a budget tries: about 1.2 times apart, even (a sphere's stacks are
+/// The first of `counts` (ascending) that `meets`, by bisection (what meets it at some count
+/// meets it at every count above); None where the last does not.
+fn fewest(counts: &[u32], meets: impl Fn(u32) -> bool) -> Option<u32> {
+    let (mut lo, mut hi) = (0, counts.len().checked_sub(1)?);
+    if !meets(counts[hi]) {
+        return None;
+    }
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if meets(counts[mid]) { hi = mid } else { lo = mid + 1 }
+    }
+    Some(counts[lo])
+}
+
+/// The segment counts a budget tries: about 1.06 times apart, even (a sphere's stacks are
 /// half its slices).
 fn segment_counts(min: u32) -> Vec<u32> {
     let mut out = Vec::new();
@@ -75,7 +89,7 @@ fn segment_counts(min: u32) -> Vec<u32> {
         if out.last() != Some(&even) {
             out.push(even);
         }
-        n *= 1.2;
+        n *= 1.06;
     }
     out.push(MAX_SEGMENTS);
     out
@@ -192,17 +206,11 @@ fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outl
     for &interpolation in &candidates {
         let meets = |n: u32| outline(n) <= outline_budget && (model == Model::Toon || interior(interpolation, n, budget) <= budget);
         // The fewest segments that meet the budget (the error falls as the segments grow).
-        let (mut lo, mut hi) = (0, counts.len() - 1);
-        if !meets(counts[hi]) {
-            let at = counts[hi];
+        let Some(n) = fewest(&counts, meets) else {
+            let at = counts[counts.len() - 1];
             left_out.push(format!("{}: predicted {:.2} steps at {at} segments, over the budget", interpolation.name(), interior(interpolation, at, f64::INFINITY)));
             continue;
-        }
-        while lo < hi {
-            let mid = (lo + hi) / 2;
-            if meets(counts[mid]) { hi = mid } else { lo = mid + 1 }
-        }
-        let n = counts[lo];
+        };
         options.push((interpolation, n, cost_ms(interpolation, triangles(n), pixels, lights)));
     }
     let cheapest = options.iter().copied().min_by(|a, b| a.2.total_cmp(&b.2));
@@ -223,7 +231,7 @@ fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outl
             // Over the budget at any segments: Phong at the fewest that come within 5% of its
             // error at the most (more segments would cost and not help).
             let best = interior(Interpolation::Phong, MAX_SEGMENTS, f64::INFINITY);
-            let n = counts.iter().copied().find(|&n| interior(Interpolation::Phong, n, f64::INFINITY) <= 1.05 * best + 0.01).unwrap_or(MAX_SEGMENTS);
+            let n = fewest(&counts, |n| interior(Interpolation::Phong, n, f64::INFINITY) <= 1.05 * best + 0.01).unwrap_or(MAX_SEGMENTS);
             (Interpolation::Phong, n, cost_ms(Interpolation::Phong, triangles(n), pixels, lights), false)
         }
     };
@@ -256,8 +264,14 @@ struct Mixed {
 /// segments, cost) and whose Phong interpolation needs `least` segments; None where it is not
 /// cheaper. `triangles(n)` is the mesh's at n segments, `pixels` those it covers.
 fn mixed_choice(pieces: &[Sampled], counts: &[u32], least: u32, plain: (Interpolation, u32, f64), budget: f64, triangles: impl Fn(u32) -> f64 + Sync, pixels: f64) -> Option<Mixed> {
-    // From the fewest segments Phong interpolation needs, up to about twice as many.
-    let tried: Vec<u32> = counts.iter().copied().filter(|&n| n >= least).take(5).collect();
+    // From the fewest segments Phong interpolation needs, up to about twice as many, each about
+    // 1.2 times the last.
+    let mut tried: Vec<u32> = Vec::new();
+    for n in counts.iter().copied().filter(|&n| n >= least) {
+        if tried.len() < 5 && tried.last().is_none_or(|&last| n as f64 >= 1.2 * last as f64) {
+            tried.push(n);
+        }
+    }
     let lights = pieces[0].surface.lights();
     let eligible: Vec<bool> = (0..lights.len()).map(|i| !pieces.iter().any(|p| p.hard_lights.contains(&i))).collect();
     let kinds: Vec<LightType> = lights.iter().map(|l| l.kind).collect();

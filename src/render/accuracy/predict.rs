@@ -24,7 +24,7 @@
 //! Each also adds 0.08 steps for f32 arithmetic. The outline lies within the sagitta of the
 //! polygon's edges, projected to pixels, at the samples that face the eye at a grazing angle.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 use super::surface::{Piece, Point, Surface};
 use crate::lighting::{self, SpotMode};
@@ -49,6 +49,9 @@ pub(super) struct Sample {
     /// The surface there (point and normal) and its tangents along u and v, per unit of each.
     at: Point,
     tangents: (DVec3, DVec3),
+    /// Whether it lies about a peak whose pixels' centres are sampled too, and is not one:
+    /// Phong interpolation's error is theirs there (see [`Sampled::add_peaks`]).
+    off_pixel: bool,
 }
 
 /// A surface and its samples.
@@ -70,6 +73,14 @@ pub(super) struct Sampled {
 const F32_FLOOR: f64 = 0.08;
 /// The parameter step of the finite differences for gradients and curvature.
 const EPS: f64 = 1e-5;
+/// Phong interpolation's estimate is the error at the samples, no bound: what lies between
+/// them, and the first-order hit, are allowed for by this factor (without it the measured
+/// error reached 0.98 of the estimate over the study's scenes and the smooth stiff cases).
+const BETWEEN_SAMPLES: f64 = 1.1;
+/// The most peaks of one light's highlight (or spot) sampled on one piece.
+const MOST_PEAKS: usize = 4;
+/// The widest patch about a peak whose pixels' centres are sampled, pixels (radius).
+const PIXEL_PATCH: f64 = 16.0;
 /// The most samples of the base grid of one piece.
 const MOST_SAMPLES: f64 = 40_000.0;
 
@@ -128,7 +139,7 @@ impl Sampled {
         let (towards, gradient) = self.along(u, v, &at, colour, to_eye - at.n * at.n.dot(to_eye), tangents);
         let interior = towards == 0.0 || cos >= 0.9 * (4.0 * towards / scale).sqrt();
         let tan_view = (1.0 - cos * cos).max(0.0).sqrt() / cos;
-        Some(Sample { u, v, colour, gradient, tan_view, scale, interior, at, tangents })
+        Some(Sample { u, v, colour, gradient, tan_view, scale, interior, at, tangents, off_pixel: false })
     }
 
     /// The surface's normal curvature at (u, v) along the world direction `t` (on the tangent
@@ -149,14 +160,34 @@ impl Sampled {
     /// A patch of samples about each sharp peak of a light: the highlight's centre (its
     /// reflection or half vector on the normal), the axis of an exponent spot. A grid as fine
     /// as the pixels could step over one narrower than a pixel.
+    ///
+    /// Where the patch spans few pixels, the centres of those pixels are sampled too, and
+    /// Phong interpolation's error there is taken at them alone: the budget holds the pixels'
+    /// centres, and a flank narrower than a pixel that none of them sees moves none of them.
+    /// What is evaluated at the vertices (Gouraud, flat, mixed rate) keeps every sample: a
+    /// vertex can lie on the peak.
     fn add_peaks(&mut self) {
         let base: Vec<(f64, f64)> = self.samples.iter().map(|s| (s.u, s.v)).collect();
+        let (mut at_pixels, mut regions) = (Vec::new(), Vec::new());
         for light in self.surface.lights().to_vec() {
             for (closeness, exponent) in self.peaks(&light) {
-                let patch = self.patch(&base, closeness.as_ref(), exponent);
-                self.samples.extend(patch);
+                for (u, v) in self.tops(&base, closeness.as_ref()) {
+                    let (su, sv) = self.widths(u, v, closeness.as_ref(), exponent);
+                    let patch = self.patch(u, v, su, sv);
+                    self.samples.extend(patch);
+                    if let Some((samples, region)) = self.at_pixels(u, v, su, sv) {
+                        at_pixels.extend(samples);
+                        regions.push(region);
+                    }
+                }
             }
         }
+        let s = &self.surface;
+        let inside = |p: DVec3| s.project(p).is_some_and(|(x, y, _)| regions.iter().any(|&(c, r): &(DVec2, f64)| (DVec2::new(x, y) - c).length() <= r));
+        for sample in &mut self.samples {
+            sample.off_pixel = inside(sample.at.p);
+        }
+        self.samples.extend(at_pixels);
     }
 
     /// The sharp peaks of `light` on this surface: how close a point is to each (largest at
@@ -184,38 +215,119 @@ impl Sampled {
         peaks
     }
 
-    /// The patch of samples about the peak of `closeness`: found from the best of the `base`
-    /// grid by a pattern search, and spanning 4 of its widths each way.
-    fn patch(&self, base: &[(f64, f64)], closeness: &dyn Fn(&Point, DVec3) -> f64, exponent: f64) -> Vec<Sample> {
+    /// The peaks of `closeness` (a torus can have several of one light): a pattern search from
+    /// each of the `base` grid's best samples that lie apart, the distinct ones, at most
+    /// [`MOST_PEAKS`].
+    fn tops(&self, base: &[(f64, f64)], closeness: &dyn Fn(&Point, DVec3) -> f64) -> Vec<(f64, f64)> {
+        let value = |(u, v): (f64, f64)| {
+            let at = self.surface.point(u, v);
+            if at.seen { closeness(&at, self.surface.to_eye(at.p)) } else { -2.0 }
+        };
+        let mut best: Vec<((f64, f64), f64)> = base.iter().map(|&t| (t, value(t))).filter(|&(_, c)| c > -0.01).collect();
+        best.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let apart = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs().max((a.1 - b.1).abs()) > 0.05;
+        let (mut starts, mut tops): (Vec<(f64, f64)>, Vec<(f64, f64)>) = (Vec::new(), Vec::new());
+        for (t, _) in best {
+            if tops.len() == MOST_PEAKS || starts.len() == 4 * MOST_PEAKS {
+                break;
+            }
+            if !starts.iter().all(|&s| apart(s, t)) {
+                continue;
+            }
+            starts.push(t);
+            let (mut u, mut v) = t;
+            let mut step = 0.02;
+            while step > 1e-16 {
+                let next = [(u + step, v), (u - step, v), (u, v + step), (u, v - step)]
+                    .into_iter()
+                    .filter(|(a, b)| (0.0..=1.0).contains(a) && (0.0..=1.0).contains(b))
+                    .max_by(|a, b| value(*a).total_cmp(&value(*b)));
+                match next {
+                    Some(n) if value(n) > value((u, v)) => (u, v) = n,
+                    _ => step *= 0.5,
+                }
+            }
+            if tops.iter().all(|&(a, b): &(f64, f64)| (a - u).abs().max((b - v).abs()) > 1e-4) {
+                tops.push((u, v));
+            }
+        }
+        tops
+    }
+
+    /// 4 widths each way of the peak of `closeness` at (u, v): cos^e falls to 1/e where
+    /// e (1 - cos) = 1.
+    fn widths(&self, u: f64, v: f64, closeness: &dyn Fn(&Point, DVec3) -> f64, exponent: f64) -> (f64, f64) {
         let value = |u: f64, v: f64| {
             let at = self.surface.point(u, v);
             if at.seen { closeness(&at, self.surface.to_eye(at.p)) } else { -2.0 }
         };
-        let Some(&(mut u, mut v)) = base.iter().max_by(|a, b| value(a.0, a.1).total_cmp(&value(b.0, b.1))) else { return Vec::new() };
-        let mut step = 0.05;
-        while step > 1e-16 {
-            let best = [(u + step, v), (u - step, v), (u, v + step), (u, v - step)]
-                .into_iter()
-                .filter(|(a, b)| (0.0..=1.0).contains(a) && (0.0..=1.0).contains(b))
-                .max_by(|a, b| value(a.0, a.1).total_cmp(&value(b.0, b.1)));
-            match best {
-                Some(b) if value(b.0, b.1) > value(u, v) => (u, v) = b,
-                _ => step *= 0.5,
-            }
-        }
-        // The peak's width: cos^e falls to 1/e where e (1 - cos) = 1.
         let width = |du: f64, dv: f64| {
             let curve = (2.0 * value(u, v) - value(u + du, v + dv) - value(u - du, v - dv)) / (du * du + dv * dv);
             if curve > 0.0 { (2.0 / (exponent * curve)).sqrt() } else { 0.05 }
         };
-        let (wu, wv) = (width(1e-4, 0.0).min(0.05), width(0.0, 1e-4).min(0.05));
+        (4.0 * width(1e-4, 0.0).min(0.05), 4.0 * width(0.0, 1e-4).min(0.05))
+    }
+
+    /// 49 x 49 samples about the peak at (u, v), spanning (su, sv) each way.
+    fn patch(&self, u: f64, v: f64, su: f64, sv: f64) -> Vec<Sample> {
         const PATCH: i32 = 24;
         let offsets = (-PATCH..=PATCH).flat_map(|i| (-PATCH..=PATCH).map(move |j| (i as f64 / PATCH as f64, j as f64 / PATCH as f64)));
         offsets
-            .map(|(i, j)| (u + 4.0 * wu * i, v + 4.0 * wv * j))
+            .map(|(i, j)| (u + su * i, v + sv * j))
             .filter(|(su, sv)| (0.0..=1.0).contains(su) && (0.0..=1.0).contains(sv))
             .filter_map(|(su, sv)| self.sample(su, sv))
             .collect()
+    }
+
+    /// The samples at the centres of the pixels about the peak at (u, v) that spans (su, sv)
+    /// each way, with that region (centre and radius, pixels); None where it spans more than
+    /// [`PIXEL_PATCH`] pixels (its patch is then coarser than the pixels, and the base grid is
+    /// about as fine as they are), and where the point a pixel's centre sees there is not
+    /// found on the surface facing the eye (at an outline, say).
+    fn at_pixels(&self, u: f64, v: f64, su: f64, sv: f64) -> Option<(Vec<Sample>, (DVec2, f64))> {
+        let s = &self.surface;
+        let pixel = |u: f64, v: f64| s.project(s.point(u, v).p).map(|(x, y, _)| DVec2::new(x, y));
+        let jacobian = |u: f64, v: f64| -> Option<(DVec2, DVec2, DVec2)> {
+            let c = pixel(u, v)?;
+            Some((c, (pixel(u + EPS, v)? - c) / EPS, (pixel(u, v + EPS)? - c) / EPS))
+        };
+        let (centre, ju, jv) = jacobian(u, v)?;
+        let radius = (ju * su).length().max((jv * sv).length()) + 1.5;
+        if radius > PIXEL_PATCH {
+            return None;
+        }
+        let mut samples = Vec::new();
+        let (x0, y0) = ((centre.x - radius).floor() as i64, (centre.y - radius).floor() as i64);
+        let reach = (2.0 * radius).ceil() as i64 + 1;
+        for (i, j) in (0..=reach).flat_map(|i| (0..=reach).map(move |j| (i, j))) {
+            let target = DVec2::new((x0 + i) as f64 + 0.5, (y0 + j) as f64 + 0.5);
+            if (target - centre).length() > radius {
+                continue;
+            }
+            // Newton's method from the peak: the (u, v) the pixel's centre sees.
+            let (mut pu, mut pv) = (u, v);
+            for _ in 0..12 {
+                let Some((at, a, b)) = jacobian(pu, pv) else { break };
+                let r = target - at;
+                let det = a.x * b.y - a.y * b.x;
+                if r.length() < 1e-4 || det == 0.0 {
+                    break;
+                }
+                (pu, pv) = (pu + (r.x * b.y - r.y * b.x) / det, pv + (a.x * r.y - a.y * r.x) / det);
+            }
+            // The sphere's u and the torus's u and v go round.
+            let (wrap_u, wrap_v) = match s.piece {
+                Piece::Sphere => (true, false),
+                Piece::Torus => (true, true),
+                Piece::Plane | Piece::CubeFace(..) => (false, false),
+            };
+            let (pu, pv) = (if wrap_u { pu.rem_euclid(1.0) } else { pu }, if wrap_v { pv.rem_euclid(1.0) } else { pv });
+            let found = pixel(pu, pv).is_some_and(|p| (p - target).length() < 1e-3) && (0.0..=1.0).contains(&pu) && (0.0..=1.0).contains(&pv);
+            // A pixel whose point was not found (or is not seen) leaves the region to the
+            // samples in (u, v).
+            samples.push(self.sample(pu, pv).filter(|_| found)?);
+        }
+        Some((samples, (centre, radius)))
     }
 
     /// The grid's cell at N segments, in (u, v).
@@ -258,6 +370,9 @@ impl Sampled {
     pub(super) fn at(&self, sample: &Sample, interpolation: Interpolation, du: f64, dv: f64) -> f64 {
         let s = &self.surface;
         let (u, v) = (sample.u, sample.v);
+        if sample.off_pixel && interpolation == Interpolation::Phong {
+            return 0.0;
+        }
         if !self.edges.is_empty() {
             let side = self.sides(s.point(u, v).p);
             let corners = [(-du, -dv), (du, -dv), (-du, dv), (du, dv)];
@@ -285,12 +400,16 @@ impl Sampled {
                 // The ray's hit is where the triangle is: no shift to add.
                 let mut e: f64 = 0.0;
                 for (eu, ev) in edges {
-                    let (a, b) = (point(u - eu / 2.0, v - ev / 2.0), point(u + eu / 2.0, v + ev / 2.0));
-                    e = e.max(self.seen_through(sample, (a.p + b.p) * 0.5, lighting::safe_normalize(a.n + b.n)));
+                    e = e.max(self.seen_through(sample, |u, v| {
+                        let (a, b) = (point(u - eu / 2.0, v - ev / 2.0), point(u + eu / 2.0, v + ev / 2.0));
+                        ((a.p + b.p) * 0.5, lighting::safe_normalize(a.n + b.n))
+                    }));
                 }
-                let at: Vec<Point> = centroid_corners(du, dv).iter().map(|(a, b)| point(u + a, v + b)).collect();
-                let (p, n) = ((at[0].p + at[1].p + at[2].p) / 3.0, lighting::safe_normalize(at[0].n + at[1].n + at[2].n));
-                e.max(self.seen_through(sample, p, n))
+                let e = e.max(self.seen_through(sample, |u, v| {
+                    let at: Vec<Point> = centroid_corners(du, dv).iter().map(|(a, b)| point(u + a, v + b)).collect();
+                    ((at[0].p + at[1].p + at[2].p) / 3.0, lighting::safe_normalize(at[0].n + at[1].n + at[2].n))
+                }));
+                e * BETWEEN_SAMPLES
             }
             Interpolation::Flat => {
                 // The cell (u, v) lies in, its first corner and face normal as flat.geom has them.
@@ -310,19 +429,29 @@ impl Sampled {
         error + F32_FLOOR
     }
 
-    /// Phong interpolation's error at the triangle's point `p` with the interpolated normal `n`,
-    /// the triangle about `sample`: the colour drawn there against the true colour where the
-    /// eye's ray through `p` meets the surface (its tangent plane at the sample, to first order:
-    /// the ray's hit moves along the surface by about the sagitta times tan of the angle of view).
-    fn seen_through(&self, sample: &Sample, p: DVec3, n: DVec3) -> f64 {
+    /// Phong interpolation's error at the pixel whose ray meets the surface at `sample`, where
+    /// it meets the triangle at the point `chord` gives (with its interpolated normal) for a
+    /// triangle about (u, v): the midpoint of an edge, the centroid. The triangle lies the
+    /// depth `s` behind the surface there, so the ray meets it `s / cos a` further on, which is
+    /// the chord's point of a triangle `s tan a` along the surface (to first order): the
+    /// colour drawn there, against the sample's.
+    fn seen_through(&self, sample: &Sample, chord: impl Fn(f64, f64) -> (DVec3, DVec3)) -> f64 {
         let s = &self.surface;
-        let (at, ray) = (&sample.at, s.to_eye(p));
+        let at = &sample.at;
+        let (mut u, mut v) = (sample.u, sample.v);
+        let ray = -s.to_eye(at.p);
         let cos = ray.dot(at.n);
-        let depth = (at.p - p).dot(at.n);
-        let hit = if depth == 0.0 || cos.abs() < 1e-9 { at.p } else { p + ray * (depth / cos) };
-        let (a, b) = in_parameters(sample.tangents, hit - at.p).unwrap_or((0.0, 0.0));
-        let true_hit = s.point(sample.u + a, sample.v + b);
-        (s.steps(p, n) - s.steps(true_hit.p, true_hit.n)).abs().max_element()
+        if cos.abs() > 1e-9 {
+            // The chord's point lies `off` from the sample: along the normal (the depth) and,
+            // to second order, along the surface too.
+            let off = chord(u, v).0 - at.p;
+            let along = off - at.n * off.dot(at.n);
+            if let Some((a, b)) = in_parameters(sample.tangents, (ray - at.n * cos) * (off.dot(at.n) / cos) - along) {
+                (u, v) = (u + a, v + b);
+            }
+        }
+        let (p, n) = chord(u, v);
+        (s.steps(p, n) - sample.colour).abs().max_element()
     }
 
     /// The cell's edges in (u, v): along u, along v, and its diagonal (the grid meshes split
@@ -420,4 +549,5 @@ fn hard_edges(s: &Surface) -> (Vec<String>, Vec<(DVec3, DVec3, f64)>, Vec<usize>
     }
     (hard, edges, lights)
 }
+
 
