@@ -148,6 +148,8 @@ fn quick_study_writes_a_report_whose_rows_are_reproduced_by_their_commands() {
     for row in &rows {
         assert_eq!(row["nonfinite"], "0", "{row:?}");
         assert!(number(row, "gpu_ms") > 0.0 && number(row, "rmse") >= number(row, "rmse_interior") * 0.5, "{row:?}");
+        // The outline is measured at one sample, where a pixel's coverage is its centre's.
+        assert_eq!(row["outline_px"].is_empty(), row["samples"] != "1", "{row:?}");
     }
 
     // What the plot must show: error falls with tessellation, and at equal triangles Phong
@@ -173,6 +175,12 @@ fn quick_study_writes_a_report_whose_rows_are_reproduced_by_their_commands() {
             }
             let at = |i| number(find(&s.name, model, i, 128, 1), "rmse_interior_f32");
             assert!(at("phong") <= at("gouraud") && at("phong") <= at("flat"), "{} {model}: Phong is not the most exact", s.name);
+            // A curved outline comes nearer the true one as the polygon gets more sides (an
+            // octagon's sagitta is 8% of the radius: pixels here).
+            let outline = |segments| number(find(&s.name, model, "phong", segments, 1), "outline_px");
+            if !s.name.contains("plane") && s.name != "grazing" {
+                assert!(outline(8) > 1.0 && outline(128) < 0.5, "{}: outline {} px at 8 segments, {} at 128", s.name, outline(8), outline(128));
+            }
         }
         if *counts.last().unwrap() > 1 && !s.name.contains("plane") && s.name != "grazing" {
             // MSAA smooths a coarse silhouette.
@@ -181,6 +189,27 @@ fn quick_study_writes_a_report_whose_rows_are_reproduced_by_their_commands() {
             assert!(number(many, "rmse") < number(one, "rmse"), "{}: {n}x MSAA does not reduce the error", s.name);
         }
     }
+
+    // budget.csv: each scene at each budget, against the grid's cheapest within it, timed
+    // side by side (the chosen text is quoted: it can hold commas).
+    let budget = std::fs::read_to_string(out.path().join("budget.csv")).unwrap();
+    let mut lines = budget.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|c| *c == name).unwrap_or_else(|| panic!("budget.csv has no column {name}"));
+    let (grid, chosen_ms, grid_ms, ratio) = (column("grid_cheapest"), column("beside_chosen_ms"), column("beside_grid_ms"), column("ratio"));
+    let budget_rows: Vec<Vec<&str>> = lines
+        .map(|line| {
+            let (before, rest) = line.split_once(",\"").unwrap();
+            let (_, after) = rest.split_once("\",").unwrap();
+            before.split(',').chain(["chosen"]).chain(after.split(',')).collect()
+        })
+        .collect();
+    assert_eq!(budget_rows.len(), scenes.len() * 3);
+    for row in budget_rows.iter().filter(|r| !r[grid].is_empty()) {
+        let n = |i: usize| row[i].parse::<f64>().unwrap();
+        assert!(n(chosen_ms) > 0.0 && n(grid_ms) > 0.0 && (n(ratio) - n(chosen_ms) / n(grid_ms)).abs() < 1e-3, "{row:?}");
+    }
+    assert!(budget_rows.iter().any(|r| !r[grid].is_empty()), "no budget met by the quick grid: {budget}");
 
     // report.md reads the tables in words and shows the plots; the plots are real PNG and SVG.
     let md = std::fs::read_to_string(out.path().join("report.md")).unwrap();

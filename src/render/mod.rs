@@ -276,11 +276,11 @@ impl Renderer {
     }
 
     /// What `prepare` and `prepare_for` start from: the scene validated, as its error budget
-    /// chooses (where it has one), within the memory budget, its meshes and plan, and the
-    /// plan's shading one this device can do.
-    fn checked_plan<'a>(&self, scene: &'a Scene) -> Result<(std::borrow::Cow<'a, Scene>, Vec<Arc<Mesh>>, Plan)> {
+    /// chooses (where it has one; `chosen` where that choice was made already), within the
+    /// memory budget, its meshes and plan, and the plan's shading one this device can do.
+    fn checked_plan<'a>(&self, scene: &'a Scene, chosen: Option<accuracy::Choice>) -> Result<(std::borrow::Cow<'a, Scene>, Vec<Arc<Mesh>>, Plan)> {
         scene.validate()?;
-        let choice = accuracy::Choice::for_scene(scene);
+        let choice = chosen.or_else(|| accuracy::Choice::for_scene(scene));
         let scene = match &choice {
             Some(choice) => std::borrow::Cow::Owned(choice.apply(scene)),
             None => std::borrow::Cow::Borrowed(scene),
@@ -301,7 +301,13 @@ impl Renderer {
     /// not cached yet (the time that takes is [`Prepared::compile_time`]). The scene is
     /// validated first ([`Scene::validate`]): one built in code is held to a file's rules.
     pub fn prepare(&mut self, scene: &Scene) -> Result<Prepared> {
-        let (scene, meshes, plan) = self.checked_plan(scene)?;
+        self.prepare_chosen(scene, None)
+    }
+
+    /// [`Renderer::prepare`] with the error budget's choice already made (`chosen`, of this
+    /// scene): what measures one choice at several formats predicts it once.
+    pub(crate) fn prepare_chosen(&mut self, scene: &Scene, chosen: Option<accuracy::Choice>) -> Result<Prepared> {
+        let (scene, meshes, plan) = self.checked_plan(scene, chosen)?;
         let scene = &*scene;
         let max = self.device.max_image_dimension();
         if plan.width > max || plan.height > max {
@@ -348,7 +354,7 @@ impl Renderer {
     /// sample count the device does not offer, formats that cannot be the attachments they are
     /// given as, no depth attachment for objects that can hide each other.
     pub fn prepare_for(&mut self, scene: &Scene, target: &Target) -> Result<Drawable> {
-        let (scene, meshes, plan) = self.checked_plan(scene)?;
+        let (scene, meshes, plan) = self.checked_plan(scene, None)?;
         let scene = &*scene;
         let refuse = |what: String| Err(Error::Unsupported { device: self.device_description(), what });
         if target.pass == TargetPass::Dynamic && !self.device.has_dynamic_rendering() {

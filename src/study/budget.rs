@@ -6,7 +6,8 @@ use crate::error::Result;
 use crate::pixel::{standard_sample_positions, PixelFormat};
 use crate::reference::Exact;
 use crate::render::accuracy::Choice;
-use crate::render::Renderer;
+use crate::render::timing::{time_frames, Stats};
+use crate::render::{Prepared, Renderer};
 use crate::scene::Scene;
 
 /// The error budgets the study and the tests hold the prediction to, steps.
@@ -28,8 +29,11 @@ pub struct BudgetRow {
     pub outline: f64,
     /// The float frame's RMSE over all covered pixels, steps (the study's plots' axis).
     pub rmse_all: f64,
-    /// The GPU time of the frame, ms (median of 5 after a warm-up).
+    /// The GPU time of the 8-bit frame, ms (median of 5 after 3 drawn to warm up).
     pub gpu_ms: f64,
+    /// Against the grid's cheapest within the same budget, timed side by side (the study's;
+    /// None elsewhere, and where none of the grid is within the budget).
+    pub beside: Option<Beside>,
     /// The scene's model and size.
     pub model: crate::scene::Model,
     /// See `model`.
@@ -67,38 +71,126 @@ impl BudgetRow {
     }
 }
 
-/// The cheapest of `rows` (one scene's grid) at one sample whose float interior error is within
-/// `budget`: what a budget's choice is compared with.
-pub fn cheapest_within<'a>(rows: &[&'a super::Row], budget: f64) -> Option<&'a super::Row> {
-    rows.iter().copied().filter(|r| r.config.samples == 1 && r.errors_f32.interior.max <= budget).min_by_key(|r| r.gpu)
+/// The rows of `rows` (one scene's grid) at one sample whose float interior error is within
+/// `budget` and whose outline is within `outline` pixels of the true one, cheapest first as the
+/// grid timed them: what a budget's choice is compared with.
+fn cheapest_within<'a>(rows: &[&'a super::Row], budget: f64, outline: f64) -> Vec<&'a super::Row> {
+    let meets = |r: &super::Row| r.config.samples == 1 && r.errors_f32.interior.max <= budget && r.outline.is_some_and(|o| o <= outline);
+    let mut within: Vec<&super::Row> = rows.iter().copied().filter(|r| meets(r)).collect();
+    within.sort_by_key(|r| r.gpu);
+    within
 }
 
-/// The grid's cheapest configuration within `budget`, in words, its interior error (steps) and
-/// its GPU time (ms).
-fn grid_cheapest(rows: &[&super::Row], budget: f64) -> Option<(String, f64, f64)> {
-    let r = cheapest_within(rows, budget)?;
-    Some((format!("{} {} seg", r.config.interpolation.name(), r.config.segments), r.errors_f32.interior.max, r.gpu.as_secs_f64() * 1e3))
-}
-
-/// `scene` rendered with an error budget of `budget` steps, measured.
+/// `scene` rendered with an error budget of `budget` steps, measured: the float frame against
+/// the exact image, and the 8-bit frame (the grid's) timed.
 pub fn measure(renderer: &mut Renderer, scene: &Scene, budget: f64) -> Result<BudgetRow> {
     let mut scene = scene.clone();
     scene.output.error_budget = Some(budget);
+    let choice = Choice::for_scene(&scene).expect("a scene with an error budget has a choice");
+    let (_, timing) = time_frames(&at_8_bits(renderer, &scene, &choice)?, 3, 5, false)?;
     scene.output.format = PixelFormat::Rgba32F;
-    let prepared = renderer.prepare(&scene)?;
-    let choice = prepared.plan().budget.clone().expect("a scene with an error budget has a choice");
-    let (frame, timing) = crate::render::timing::time_frames(&prepared, 1, 5, false)?;
-    let timing = timing.median().as_secs_f64() * 1e3;
+    let frame = renderer.prepare_chosen(&scene, Some(choice.clone()))?.draw()?;
     let exact = Exact::new(&choice.apply(&scene))?;
     let image = exact.image(standard_sample_positions(1).unwrap_or(&[(0.5, 0.5)]));
     let measured = super::metrics::measure(&frame, &image)?;
     let outline = super::outline::outline_px(&frame, &exact);
-    Ok(BudgetRow { budget, choice, interior: measured.interior.max, interior_pixels: measured.interior.pixels, outline, rmse_all: measured.all.rmse, gpu_ms: timing, model: scene.shading.model, size: (scene.output.width, scene.output.height) })
+    Ok(BudgetRow {
+        budget,
+        choice,
+        interior: measured.interior.max,
+        interior_pixels: measured.interior.pixels,
+        outline,
+        rmse_all: measured.all.rmse,
+        gpu_ms: ms(timing.median()),
+        beside: None,
+        model: scene.shading.model,
+        size: (scene.output.width, scene.output.height),
+    })
 }
 
-/// The budgets' rows of one scene against its grid (`rows`: its own size and model): what was
-/// chosen, predicted and measured, and the cheapest grid configuration within the same budget.
-pub fn markdown(rows: &[&super::Row], budgets: &[&BudgetRow]) -> String {
+/// `scene` (with its budget) prepared at 8 bits, as the grid's frames are, as `choice` chose.
+fn at_8_bits(renderer: &mut Renderer, scene: &Scene, choice: &Choice) -> Result<Prepared> {
+    let mut scene = scene.clone();
+    scene.output.format = PixelFormat::Rgba8;
+    renderer.prepare_chosen(&scene, Some(choice.clone()))
+}
+
+/// The grid's configurations compared with a choice, timed again beside it.
+const CANDIDATES: usize = 3;
+/// Rounds of that: each draws every one of them in turn.
+const ROUNDS: usize = 4;
+
+/// `row` (of `scene`) against the [`CANDIDATES`] cheapest configurations of its grid (`rows`)
+/// within the same budgets (interior and outline), all timed again in [`ROUNDS`] alternating rounds: times taken
+/// minutes apart on a noisy machine make a ratio that says little, and the least of a grid's
+/// noisy times is biased low. None where no configuration of the grid is within the budget.
+pub fn beside(renderer: &mut Renderer, scene: &Scene, row: &BudgetRow, rows: &[&super::Row], grid: &super::Grid) -> Result<Option<Beside>> {
+    let mut candidates = cheapest_within(rows, row.budget, scene.output.silhouette_budget);
+    candidates.truncate(CANDIDATES);
+    if candidates.is_empty() {
+        return Ok(None);
+    }
+    let mut budgeted = scene.clone();
+    budgeted.output.error_budget = Some(row.budget);
+    let mut prepared = vec![at_8_bits(renderer, &budgeted, &row.choice)?];
+    for c in &candidates {
+        prepared.push(renderer.prepare(&c.config.apply(scene, PixelFormat::Rgba8))?);
+    }
+    // A round untimed first (the device and the CPU settle after the exact image's burst),
+    // then each round in another order, so that none is always drawn first.
+    for p in &prepared {
+        time_frames(p, grid.warmup, grid.frames, false)?;
+    }
+    let mut times = vec![Vec::new(); prepared.len()];
+    for round in 0..ROUNDS {
+        for k in 0..prepared.len() {
+            let i = (k + round) % prepared.len();
+            times[i].extend(time_frames(&prepared[i], grid.warmup, grid.frames, false)?.1.frames.iter().map(|f| f.gpu));
+        }
+    }
+    let median = |t: &[std::time::Duration]| Stats::of(t.iter().copied()).map_or(f64::NAN, |s| ms(s.median));
+    let (best, grid_ms) = (1..times.len()).map(|i| (i, median(&times[i]))).min_by(|a, b| a.1.total_cmp(&b.1)).expect("one candidate at least");
+    let c = &candidates[best - 1];
+    Ok(Some(Beside {
+        grid: format!("{} {} seg", c.config.interpolation.name(), c.config.segments),
+        grid_interior: c.errors_f32.interior.max,
+        grid_outline: c.outline.unwrap_or(f64::NAN),
+        grid_ms,
+        chosen_ms: median(&times[0]),
+    }))
+}
+
+fn ms(d: std::time::Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// A budget's choice and the grid's cheapest configuration within the same budget, timed in the
+/// same rounds.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct Beside {
+    /// The grid's configuration, in words (`phong 64 seg`).
+    pub grid: String,
+    /// Its float interior maximum, as the grid measured it, steps.
+    pub grid_interior: f64,
+    /// Its outline's distance from the true one, as the grid measured it, pixels.
+    pub grid_outline: f64,
+    /// Its GPU time, ms: the median of the rounds' frames.
+    pub grid_ms: f64,
+    /// The choice's GPU time in the same rounds, ms.
+    pub chosen_ms: f64,
+}
+
+impl Beside {
+    /// The choice's time over the grid's.
+    pub fn ratio(&self) -> f64 {
+        self.chosen_ms / self.grid_ms
+    }
+}
+
+/// The budgets' rows of one scene: what was chosen, predicted and measured, and the cheapest
+/// grid configuration within the same budget, timed beside it.
+pub fn markdown(budgets: &[&BudgetRow]) -> String {
     use std::fmt::Write;
     let mut w = String::new();
     if budgets.is_empty() {
@@ -107,25 +199,25 @@ pub fn markdown(rows: &[&super::Row], budgets: &[&BudgetRow]) -> String {
     let _ = writeln!(
         w,
         "Chosen by error budget (`--error-budget STEPS`, one sample, outline within 0.5 px), against the cheapest \
-         configuration of the grid whose float interior maximum is within the same budget, timed in this run:\n"
+         configurations of the grid whose float interior maximum and outline are within the same budgets, timed again side by side \
+         ({ROUNDS} alternating rounds with the {CANDIDATES} cheapest; the fastest of them shown):\n"
     );
-    let _ = writeln!(w, "| budget | chosen | predicted inside / outline | measured inside / outline | GPU ms | cheapest of the grid within it | its GPU ms | ratio |");
-    let _ = writeln!(w, "| --- | --- | --- | --- | --- | --- | --- | --- |");
+    let _ = writeln!(w, "| budget | chosen | predicted inside / outline | measured inside / outline | cheapest of the grid within it | GPU ms side by side | ratio |");
+    let _ = writeln!(w, "| --- | --- | --- | --- | --- | --- | --- |");
     for b in budgets {
-        let (grid, grid_ms, ratio) = match grid_cheapest(rows, b.budget) {
-            Some((grid, error, ms)) => (format!("{grid} ({error:.3})"), format!("{ms:.2}"), format!("{:.2}", b.gpu_ms / ms)),
+        let (grid, times, ratio) = match &b.beside {
+            Some(g) => (format!("{} ({:.3} / {:.2} px)", g.grid, g.grid_interior, g.grid_outline), format!("{:.2} / {:.2}", g.chosen_ms, g.grid_ms), format!("{:.2}", g.ratio())),
             None => ("none".into(), "-".into(), "-".into()),
         };
         let _ = writeln!(
             w,
-            "| {} | {} | {:.3} / {:.2} px | {:.3} / {:.2} px | {:.2} | {grid} | {grid_ms} | {ratio} |",
+            "| {} | {} | {:.3} / {:.2} px | {:.3} / {:.2} px | {grid} | {times} | {ratio} |",
             b.budget,
             b.configuration(),
             b.predicted_interior(),
             b.predicted_outline(),
             b.interior,
             b.outline,
-            b.gpu_ms
         );
     }
     let _ = writeln!(w);
@@ -134,13 +226,16 @@ pub fn markdown(rows: &[&super::Row], budgets: &[&BudgetRow]) -> String {
 
 /// `budget.csv`: one row per scene and budget.
 pub fn write_csv(study: &super::Study, path: &std::path::Path) -> Result<()> {
-    let mut text = String::from("scene,budget,chosen,predicted_interior,predicted_outline_px,measured_interior,measured_outline_px,gpu_ms,grid_cheapest,grid_cheapest_ms\n");
+    let mut text = String::from(
+        "scene,budget,chosen,predicted_interior,predicted_outline_px,measured_interior,measured_outline_px,gpu_ms,\
+         grid_cheapest,grid_cheapest_interior,grid_cheapest_outline_px,beside_chosen_ms,beside_grid_ms,ratio\n",
+    );
     for (scene, b) in &study.budgets {
-        let rows: Vec<&super::Row> =
-            study.rows.iter().filter(|r| r.config.scene == *scene && r.config.model == b.model && (r.config.width, r.config.height) == b.size && r.config.own_threshold).collect();
-        let (grid, ms) = grid_cheapest(&rows, b.budget).map_or((String::new(), String::new()), |(grid, _, ms)| (grid, format!("{ms:.4}")));
+        let grid = b.beside.as_ref().map_or(",,,,,".into(), |g| {
+            format!("{},{:.4},{:.4},{:.4},{:.4},{:.4}", g.grid, g.grid_interior, g.grid_outline, g.chosen_ms, g.grid_ms, g.ratio())
+        });
         text += &format!(
-            "{scene},{},\"{}\",{:.4},{:.4},{:.4},{:.4},{:.4},{grid},{ms}\n",
+            "{scene},{},\"{}\",{:.4},{:.4},{:.4},{:.4},{:.4},{grid}\n",
             b.budget,
             b.configuration(),
             b.predicted_interior(),
@@ -152,3 +247,4 @@ pub fn write_csv(study: &super::Study, path: &std::path::Path) -> Result<()> {
     }
     crate::output::write_text(path, &text)
 }
+

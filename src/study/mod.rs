@@ -199,6 +199,9 @@ pub struct Row {
     pub flip: f64,
     /// Non-finite pixels of the float frame.
     pub nonfinite: usize,
+    /// How far the float frame's outline lies from the true one, pixels, at one sample (None at
+    /// more, where a pixel's coverage is no longer one sample's).
+    pub outline: Option<f64>,
     /// What the error is measured against: `exact` (the true shapes), or `triangles` where
     /// the scene has a glTF mesh (its own triangles, in the same f64 ray-caster).
     pub reference: &'static str,
@@ -297,7 +300,7 @@ pub fn run(renderer: &mut Renderer, scenes: &[StudyScene], grid: &Grid, progress
     let configs = configurations(scenes, grid);
     let mut rows = Vec::with_capacity(configs.len());
     // The exact image depends on the scene, size, model and samples only: made once for each.
-    let mut exact: Option<(Config, ExactImage)> = None;
+    let mut exact: Option<(Config, Exact, ExactImage)> = None;
     for (done, config) in configs.iter().enumerate() {
         progress(Progress { done, total: configs.len(), config });
         let base = &scenes.iter().find(|s| s.name == config.scene).expect("configured from these scenes").scene;
@@ -305,23 +308,28 @@ pub fn run(renderer: &mut Renderer, scenes: &[StudyScene], grid: &Grid, progress
         let same_image = |c: &Config| {
             (&c.scene, c.model, c.samples, c.width, c.height) == (&config.scene, config.model, config.samples, config.width, config.height)
         };
-        if !exact.as_ref().is_some_and(|(c, _)| same_image(c)) {
+        if !exact.as_ref().is_some_and(|(c, _, _)| same_image(c)) {
             let positions = renderer.sample_positions(config.samples)?;
-            exact = Some((config.clone(), Exact::new(&config.apply(base, PixelFormat::Rgba8))?.image(positions)));
+            let shapes = Exact::new(&config.apply(base, PixelFormat::Rgba8))?;
+            let image = shapes.image(positions);
+            exact = Some((config.clone(), shapes, image));
         }
-        let image = &exact.as_ref().expect("made above").1;
-        rows.push(measure(renderer, base, config, grid, image)?);
+        let (_, shapes, image) = exact.as_ref().expect("made above");
+        rows.push(measure(renderer, base, config, grid, shapes, image)?);
     }
     let mut budgets = Vec::new();
     for s in scenes {
         for b in budget::BUDGETS {
-            budgets.push((s.name.clone(), budget::measure(renderer, &s.scene, b)?));
+            let mut row = budget::measure(renderer, &s.scene, b)?;
+            let grid_rows: Vec<&Row> = rows.iter().filter(|r| r.config.scene == s.name && r.config.model == row.model && (r.config.width, r.config.height) == row.size && r.config.own_threshold).collect();
+            row.beside = budget::beside(renderer, &s.scene, &row, &grid_rows, grid)?;
+            budgets.push((s.name.clone(), row));
         }
     }
     Ok(Study { device: renderer.device_description(), grid: grid.clone(), rows, budgets, elapsed: start.elapsed() })
 }
 
-fn measure(renderer: &mut Renderer, base: &Scene, config: &Config, grid: &Grid, exact: &ExactImage) -> Result<Row> {
+fn measure(renderer: &mut Renderer, base: &Scene, config: &Config, grid: &Grid, shapes: &Exact, exact: &ExactImage) -> Result<Row> {
     let prepared = renderer.prepare(&config.apply(base, PixelFormat::Rgba8))?;
     let (frame, timing) = timing::time_frames(&prepared, grid.warmup, grid.frames, false)?;
     let triangles = prepared.plan().objects.iter().map(|o| o.triangles).sum();
@@ -339,6 +347,7 @@ fn measure(renderer: &mut Renderer, base: &Scene, config: &Config, grid: &Grid, 
         errors_f32: metrics::measure(&float, exact)?,
         flip: metrics::flip_mean(&frame, exact)?,
         nonfinite: float.non_finite(),
+        outline: (config.samples == 1).then(|| outline::outline_px(&float, shapes)),
         reference: if base.objects.iter().any(|o| matches!(o.mesh, crate::scene::MeshSource::Model(_))) { "triangles" } else { "exact" },
     })
 }

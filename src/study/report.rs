@@ -12,7 +12,7 @@ use crate::scene::{Interpolation, Model};
 /// The columns of `report.csv`, in order.
 pub const CSV_HEADER: &str = "scene,model,interpolation,segments,samples,width,height,triangles,light_cull_threshold,culled_lights,gpu_ms,compile_ms,first_ms,\
 rmse,max,p99,psnr_db,flip,over2,over8,nonfinite,rmse_interior,max_interior,\
-rmse_f32,max_f32,rmse_interior_f32,max_interior_f32,pixels,interior_pixels,reference,command";
+rmse_f32,max_f32,rmse_interior_f32,max_interior_f32,pixels,interior_pixels,outline_px,reference,command";
 
 fn ms(d: std::time::Duration) -> f64 {
     d.as_secs_f64() * 1e3
@@ -26,7 +26,7 @@ pub fn write_csv(study: &Study, path: &Path) -> Result<()> {
         let (c, e, f) = (&row.config, &row.errors, &row.errors_f32);
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{:.3},{:.1},{:.3},{:.4},{:.4},{:.4},{:.3},{:.5},{:.6},{:.6},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{:.3},{:.1},{:.3},{:.4},{:.4},{:.4},{:.3},{:.5},{:.6},{:.6},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},{}",
             c.scene,
             c.model.name(),
             c.interpolation.name(),
@@ -56,6 +56,7 @@ pub fn write_csv(study: &Study, path: &Path) -> Result<()> {
             f.interior.max,
             e.all.pixels,
             e.interior.pixels,
+            row.outline.map_or(String::new(), |o| format!("{o:.3}")),
             row.reference,
             c.command()
         )
@@ -112,7 +113,7 @@ pub fn write_markdown(study: &Study, path: &Path, plots: &[(String, String)]) ->
             reading(w, &rows);
             let size = (rows[0].config.width, rows[0].config.height);
             let chosen = study.budgets_of(&scene, model, size);
-            w.push_str(&super::budget::markdown(&rows, &chosen));
+            w.push_str(&super::budget::markdown(&chosen));
             budget_table(w, &rows);
             convergence_table(w, &rows);
             let front = pareto(&rows, |r| r.errors_f32.all.rmse);
