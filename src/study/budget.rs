@@ -121,9 +121,10 @@ const CANDIDATES: usize = 3;
 const ROUNDS: usize = 4;
 
 /// `row` (of `scene`) against the [`CANDIDATES`] cheapest configurations of its grid (`rows`)
-/// within the same budgets (interior and outline), all timed again in [`ROUNDS`] alternating rounds: times taken
-/// minutes apart on a noisy machine make a ratio that says little, and the least of a grid's
-/// noisy times is biased low. None where no configuration of the grid is within the budget.
+/// within the same budgets (interior and outline), all timed again in [`ROUNDS`] alternating
+/// rounds: times taken minutes apart on a noisy machine make a ratio that says little, and the
+/// least of a grid's noisy times is biased low. None where no configuration of the grid is
+/// within the budgets.
 pub fn beside(renderer: &mut Renderer, scene: &Scene, row: &BudgetRow, rows: &[&super::Row], grid: &super::Grid) -> Result<Option<Beside>> {
     let mut candidates = cheapest_within(rows, row.budget, scene.output.silhouette_budget);
     candidates.truncate(CANDIDATES);
