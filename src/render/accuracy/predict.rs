@@ -155,7 +155,6 @@ impl Sampled {
         ((moved.n - at.n).length() / step, change / step)
     }
 
-
     /// The grid's cell at N segments, in (u, v).
     pub(super) fn cell(&self, segments: u32) -> (f64, f64) {
         let name = match self.surface.piece {
@@ -200,7 +199,7 @@ impl Sampled {
             return 0.0;
         }
         if !self.edges.is_empty() {
-            let side = self.sides(s.point(u, v).p);
+            let side = self.sides(sample.at.p);
             let corners = [(-du, -dv), (du, -dv), (-du, dv), (du, dv)];
             if corners.iter().any(|(a, b)| self.sides(s.point(u + a, v + b).p) != side) {
                 return 0.0;
@@ -363,5 +362,3 @@ fn hard_edges(s: &Surface) -> (Vec<String>, Vec<(DVec3, DVec3, f64)>, Vec<usize>
     }
     (hard, edges, lights)
 }
-
-

@@ -154,6 +154,12 @@ impl Sampled {
         if radius > PIXEL_PATCH {
             return None;
         }
+        // The sphere's u and the torus's u and v go round.
+        let (wrap_u, wrap_v) = match s.piece {
+            Piece::Sphere => (true, false),
+            Piece::Torus => (true, true),
+            Piece::Plane | Piece::CubeFace(..) => (false, false),
+        };
         let mut samples = Vec::new();
         let (x0, y0) = ((centre.x - radius).floor() as i64, (centre.y - radius).floor() as i64);
         let reach = (2.0 * radius).ceil() as i64 + 1;
@@ -173,12 +179,6 @@ impl Sampled {
                 }
                 (pu, pv) = (pu + (r.x * b.y - r.y * b.x) / det, pv + (a.x * r.y - a.y * r.x) / det);
             }
-            // The sphere's u and the torus's u and v go round.
-            let (wrap_u, wrap_v) = match s.piece {
-                Piece::Sphere => (true, false),
-                Piece::Torus => (true, true),
-                Piece::Plane | Piece::CubeFace(..) => (false, false),
-            };
             let (pu, pv) = (if wrap_u { pu.rem_euclid(1.0) } else { pu }, if wrap_v { pv.rem_euclid(1.0) } else { pv });
             let found = pixel(pu, pv).is_some_and(|p| (p - target).length() < 1e-3) && (0.0..=1.0).contains(&pu) && (0.0..=1.0).contains(&pv);
             // A pixel whose point was not found (or is not seen) leaves the region to the
