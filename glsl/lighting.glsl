@@ -72,6 +72,8 @@ layout(constant_id = 13) const bool LITERAL = false;
 // light evaluated at the vertices (phong_vertex.glsl) and interpolated, the rest per fragment.
 #define KIND_VERTEX_DIFFUSE 128 // att, spot and att spot Id at the vertices; the specular per fragment
 #define KIND_VERTEX_LIGHT  256  // all of the light at the vertices
+// Left out of one region of the object (an error budget's choice): the light adds nothing there.
+#define KIND_LEFT_OUT      512
 
 // The slots' mixed-rate bits together: 0 where every light is evaluated per fragment, and
 // then the vertex stage passes nothing on and the fragment stage reads nothing of it.
@@ -375,6 +377,7 @@ void light_factors(int i, vec3 p, out vec3 l, out float att, out float spot) {
 vec3 vertex_part(int i, vec3 p, vec3 n, vec3 v, out float factor) {
     factor = 1.0;
     int kind = light_kind(i);
+    if ((kind & KIND_LEFT_OUT) != 0) return vec3(0.0);
     if ((kind & KIND_VERTEX_LIGHT) != 0) return whole_light(i, p, n, v);
     if ((kind & KIND_VERTEX_DIFFUSE) == 0) return vec3(0.0);
     vec3 l;
@@ -402,6 +405,7 @@ vec3 fragment_part(int i, vec3 p, vec3 n, vec3 v) {
 // Light i's part of the sum; under mixed rate (which only Phong interpolation's fragment stage
 // lights with: see phong_fragment.glsl), its part per fragment.
 vec3 light_contribution(int i, vec3 p, vec3 n, vec3 v) {
+    if ((light_kind(i) & KIND_LEFT_OUT) != 0) return vec3(0.0);
     if (MIXED_RATE) {
         if ((light_kind(i) & KIND_VERTEX_LIGHT) != 0) return vec3(0.0);
         if ((light_kind(i) & KIND_VERTEX_DIFFUSE) != 0) return fragment_part(i, p, n, v);

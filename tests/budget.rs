@@ -7,6 +7,7 @@ use crate::common;
 
 use std::path::Path;
 
+use vkshade::render::accuracy::Rate;
 use vkshade::study::budget::{self, BudgetRow, BUDGETS};
 use vkshade::study::{stiff, StudyScene};
 
@@ -56,6 +57,13 @@ fn the_study_scenes_keep_their_budgets() {
     // Mixed rate is among what was chosen and held (a light at the vertices).
     let mixed: Vec<String> = rows.iter().filter(|(_, r)| r.choice.objects.iter().any(|o| o.mixed_rate().is_some())).map(|(n, r)| format!("{n} at {}", r.budget)).collect();
     assert!(mixed.len() >= 3, "mixed rate chosen only for {mixed:?}");
+    // And by region, with some light left out of some region.
+    let regional: Vec<String> = rows
+        .iter()
+        .filter(|(_, r)| r.choice.objects.iter().any(|o| o.regions.as_ref().is_some_and(|g| g.rates.iter().flatten().any(|&rate| rate == Rate::LeftOut))))
+        .map(|(n, r)| format!("{n} at {}", r.budget))
+        .collect();
+    assert!(regional.len() >= 3, "mixed rate by region, with a light left out, chosen only for {regional:?}");
 }
 
 #[test]

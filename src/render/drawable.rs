@@ -34,8 +34,8 @@ pub struct Drawable {
     geometry: Vec<Arc<Geometry>>,
     white: Buffer,
     uniforms: Uniforms,
-    /// Per object, the pipeline it is drawn with.
-    pipelines: Vec<Arc<GraphicsPipeline>>,
+    /// Per object, its draws: the pipeline, and the range of its indices (None: all).
+    pipelines: Vec<Vec<(Arc<GraphicsPipeline>, Option<(u32, u32)>)>>,
     pipeline_layout: Arc<PipelineLayout>,
     textured_layout: Arc<PipelineLayout>,
     /// The scene's meshes (what [`Drawable::update`] plans with), and per object what its mesh
@@ -53,7 +53,7 @@ pub(super) struct Parts<'a> {
     pub texture_layout: &'a DescriptorSetLayout,
     pub pipeline_layout: &'a Arc<PipelineLayout>,
     pub textured_layout: &'a Arc<PipelineLayout>,
-    pub pipelines: Vec<Arc<GraphicsPipeline>>,
+    pub pipelines: Vec<Vec<(Arc<GraphicsPipeline>, Option<(u32, u32)>)>>,
     pub compile_time: Duration,
     pub upload_timeout: Duration,
 }
@@ -170,8 +170,7 @@ impl Drawable {
             let raw = &self.device.raw;
             raw.cmd_set_viewport(cmd, 0, &[viewport]);
             raw.cmd_set_scissor(cmd, 0, &[area]);
-            for (i, (geometry, pipeline)) in self.geometry.iter().zip(&self.pipelines).enumerate() {
-                raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
+            for (i, (geometry, draws)) in self.geometry.iter().zip(&self.pipelines).enumerate() {
                 let uniforms = self.uniforms.set(frame, i);
                 let colours = geometry.colours.as_ref().unwrap_or(&self.white);
                 match &self.textures[i] {
@@ -188,7 +187,11 @@ impl Drawable {
                     }
                 }
                 raw.cmd_bind_index_buffer(cmd, geometry.indices.raw, 0, vk::IndexType::UINT32);
-                raw.cmd_draw_indexed(cmd, geometry.count, 1, 0, 0, 0);
+                for (pipeline, range) in draws {
+                    raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
+                    let (first, count) = range.unwrap_or((0, geometry.count));
+                    raw.cmd_draw_indexed(cmd, count, 1, first, 0, 0);
+                }
             }
         }
     }
@@ -231,7 +234,7 @@ impl Drawable {
         if let Some(i) = scene.objects.iter().zip(&self.sources).position(|(o, sources)| Sources::of(o) != *sources) {
             return changed(format!("object {i}'s mesh or texture is another one"));
         }
-        let mut plan = Plan::new(scene, &self.meshes, self.device.framebuffer_sample_counts(), self.plan.uber).with_budget(self.plan.budget.clone());
+        let mut plan = Plan::new(scene, &self.meshes, self.device.framebuffer_sample_counts(), self.plan.uber).with_budget(self.plan.budget.clone(), &self.meshes);
         if plan.depth && !self.plan.depth {
             return changed("its objects can now hide each other: a depth test is needed".into());
         }
@@ -241,7 +244,7 @@ impl Drawable {
             if lights(old) != lights(new) {
                 return changed(format!("object {i} is lit by lights {:?}, prepared with {:?}", lights(new), lights(old)));
             }
-            let same = self.plan.specialization(i) == plan.specialization(i)
+            let same = self.plan.draws(i) == plan.draws(i)
                 && (old.cull_back_faces, old.flip_winding, old.textured, old.vertex_colours)
                     == (new.cull_back_faces, new.flip_winding, new.textured, new.vertex_colours);
             if !same {
@@ -266,9 +269,24 @@ impl Drawable {
         Ok(())
     }
 
-    /// The Vulkan pipeline each object is drawn with, in scene order.
+    /// The Vulkan pipeline each object is drawn with, in scene order (an object an error
+    /// budget mixes by region: its first draw's; see [`Drawable::draws`]).
     pub fn pipelines(&self) -> Vec<vk::Pipeline> {
-        self.pipelines.iter().map(|p| p.raw).collect()
+        self.pipelines.iter().filter_map(|draws| draws.first()).map(|(p, _)| p.raw).collect()
+    }
+
+    /// Each object's draws, in scene order: the pipeline, the first index and how many
+    /// indices. One draw of all its indices, but for an object an error budget mixes by region
+    /// (`ObjectPlan::regions`), which has one per region.
+    pub fn draws(&self) -> Vec<Vec<(vk::Pipeline, u32, u32)>> {
+        self.pipelines
+            .iter()
+            .zip(&self.geometry)
+            .map(|(draws, geometry)| draws.iter().map(|(p, range)| {
+                let (first, count) = range.unwrap_or((0, geometry.count));
+                (p.raw, first, count)
+            }).collect())
+            .collect()
     }
 
     /// The pipeline layouts: untextured (set 0: the uniforms), and textured (set 0, and set 1

@@ -258,18 +258,28 @@ impl Renderer {
     pub fn plan(&self, scene: &Scene) -> Plan {
         let choice = accuracy::Choice::for_scene(scene);
         let drawn = accuracy::Choice::drawn(choice.as_ref(), scene);
-        self.meshes_and_plan(&drawn).1.with_budget(choice)
+        let (meshes, plan) = self.meshes_and_plan(&drawn, choice.as_ref());
+        plan.with_budget(choice, &meshes)
     }
 
     /// The scene's meshes, and the plan made from them for this device.
     /// Objects with the same built-in mesh at the same segments (or the same model mesh) share
-    /// one.
-    fn meshes_and_plan(&self, scene: &Scene) -> (Vec<Arc<Mesh>>, Plan) {
+    /// one; one an error budget mixes by region (`choice`) has its own, its triangles ordered
+    /// by region.
+    fn meshes_and_plan(&self, scene: &Scene, choice: Option<&accuracy::Choice>) -> (Vec<Arc<Mesh>>, Plan) {
         let mut built: HashMap<MeshKey, Arc<Mesh>> = HashMap::new();
+        let regions = |i: usize| choice.and_then(|c| c.objects.get(i)).and_then(|o| o.regions.as_ref());
         let meshes: Vec<Arc<Mesh>> = scene
             .objects
             .iter()
-            .map(|o| Arc::clone(built.entry(MeshKey::of(o)).or_insert_with(|| o.mesh())))
+            .enumerate()
+            .map(|(i, o)| {
+                let shared = Arc::clone(built.entry(MeshKey::of(o)).or_insert_with(|| o.mesh()));
+                match regions(i).and_then(|r| r.ordered(&shared)) {
+                    Some(ordered) => Arc::new(ordered),
+                    None => shared,
+                }
+            })
             .collect();
         let plan = Plan::new(scene, &meshes, self.device.framebuffer_sample_counts(), self.uber);
         (meshes, plan)
@@ -286,8 +296,8 @@ impl Renderer {
             None => std::borrow::Cow::Borrowed(scene),
         };
         self.check_memory(&scene)?;
-        let (meshes, plan) = self.meshes_and_plan(&scene);
-        let plan = plan.with_budget(choice);
+        let (meshes, plan) = self.meshes_and_plan(&scene, choice.as_ref());
+        let plan = plan.with_budget(choice, &meshes);
         if plan.any_flat() && !self.device.has_geometry_shader() {
             return Err(Error::Unsupported {
                 device: self.device_description(),

@@ -4,9 +4,13 @@ use std::sync::Arc;
 
 use ash::vk;
 
+mod kinds;
+
+pub use kinds::*;
+use kinds::{rate_bits, slot_kind};
 use super::cull::{self, Culled};
 use super::gpu::LightingFrame;
-use crate::lighting::{self, LightType};
+use crate::lighting;
 use super::target::Target;
 use crate::mesh::Mesh;
 use crate::pixel::{ColorEncoding, PixelFormat};
@@ -95,6 +99,22 @@ pub struct ObjectPlan {
     pub textured: bool,
     /// Its texture's name (`/textures/0 (image 0, 512x512)`), where it has one.
     pub texture: Option<String>,
+    /// Mixed rate by region (an error budget's choice): its draws, each a range of its
+    /// triangles with its slots' kinds; empty where it is drawn whole with `slots`' kinds.
+    pub regions: Vec<RegionDraw>,
+}
+
+/// One draw of an object at mixed rate by region: a range of its mesh's indices, and the kind
+/// of each of its slots there.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct RegionDraw {
+    /// The first index.
+    pub first: u32,
+    /// How many indices.
+    pub count: u32,
+    /// Per slot, in slot order.
+    pub kinds: Vec<u32>,
 }
 
 /// A light slot of an object's pipeline: which of the scene's lights, and its kind (a
@@ -106,27 +126,6 @@ pub struct Slot {
     /// The slot's kind: `LightType` and the `KIND_*` bits.
     pub kind: u32,
 }
-
-// The bits of a slot's kind, as in glsl/lighting.glsl.
-pub const KIND_EXPONENT: u32 = 4;
-pub const KIND_UNATTENUATED: u32 = 8;
-pub const KIND_NO_SPECULAR: u32 = 16;
-pub const KIND_PRECISE_SPOT: u32 = 32;
-pub const KIND_FAR: u32 = 64;
-pub const KIND_VERTEX_DIFFUSE: u32 = 128;
-pub const KIND_VERTEX_LIGHT: u32 = 256;
-
-/// The specialization constants of glsl/lighting.glsl (`constant_id` 0 to 13).
-pub const SPECIALIZATION_CONSTANTS: usize = 14;
-
-/// Above this exponent (specular or spot), f32's rounding of cos near 1 would show in the slide's
-/// pow(): the shader takes cos^e from sin^2 instead (glsl/lighting.glsl, pow_cos).
-pub const PRECISE_EXPONENT: f64 = 1000.0;
-/// Below this cone angle (radians; 2 degrees), acos of a rounded cosine is not exact enough.
-pub const PRECISE_CONE: f64 = 2.0 * std::f64::consts::PI / 180.0;
-/// Below this ramp between the inner and outer cones (radians; 5 degrees), acos's error of about
-/// 1e-4 would show in the falloff.
-pub const PRECISE_RAMP: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
 impl Plan {
     /// What `scene` needs from a device with `device_samples`, through its `meshes` (one per
@@ -171,6 +170,7 @@ impl Plan {
                     vertex_colours: !mesh.colours.is_empty(),
                     textured: object.texture.is_some() && !mesh.uvs.is_empty() && object.interpolation(&scene.shading) == Interpolation::Phong,
                     texture: object.texture.as_ref().map(|t| t.label.clone()),
+                    regions: Vec::new(),
                 }
             })
             .collect();
@@ -204,18 +204,21 @@ impl Plan {
         }
     }
 
-    /// This plan under an error budget's `choice` (where there is one): each slot of an
-    /// object at mixed rate gets its rate's kind bit (`KIND_VERTEX_*`).
-    pub(super) fn with_budget(mut self, choice: Option<super::accuracy::Choice>) -> Plan {
-        use super::accuracy::Rate;
-        for (object, chosen) in self.objects.iter_mut().zip(choice.iter().flat_map(|c| &c.objects)) {
+    /// This plan under an error budget's `choice` (where there is one), drawing `meshes`: each
+    /// slot of an object at mixed rate gets its rate's kind bit (`KIND_VERTEX_*`), and an object
+    /// mixed by region one draw per range of its (ordered) mesh.
+    pub(super) fn with_budget(mut self, choice: Option<super::accuracy::Choice>, meshes: &[Arc<Mesh>]) -> Plan {
+        for ((object, chosen), mesh) in self.objects.iter_mut().zip(choice.iter().flat_map(|c| &c.objects)).zip(meshes) {
             let mixes = object.interpolation == Interpolation::Phong && !self.uber && !object.two_sided && !object.textured && !object.vertex_colours;
-            for slot in object.slots.iter_mut().filter(|_| mixes) {
-                slot.kind |= match chosen.rates.get(slot.light) {
-                    Some(Rate::Vertex) => KIND_VERTEX_LIGHT,
-                    Some(Rate::VertexDiffuse) => KIND_VERTEX_DIFFUSE,
-                    _ => 0,
-                };
+            if !mixes {
+                continue;
+            }
+            if let Some(regions) = &chosen.regions {
+                let kinds = |group: usize| object.slots.iter().map(|slot| slot.kind | rate_bits(regions.rates[group].get(slot.light))).collect();
+                object.regions = regions.ranges(mesh).into_iter().map(|(group, first, count)| RegionDraw { first, count, kinds: kinds(group) }).collect();
+            }
+            for slot in object.slots.iter_mut() {
+                slot.kind |= rate_bits(chosen.rates.get(slot.light));
             }
         }
         Plan { budget: choice, ..self }
@@ -282,6 +285,25 @@ impl Plan {
         constants
     }
 
+    /// The specialization constants of region `region`'s draw of object `object`
+    /// (`ObjectPlan::regions`): the object's, with the region's kinds in the slots.
+    pub fn region_specialization(&self, object: usize, region: usize) -> [u32; SPECIALIZATION_CONSTANTS] {
+        let mut constants = self.specialization(object);
+        for (constant, kind) in constants[3..10].iter_mut().zip(&self.objects[object].regions[region].kinds) {
+            *constant = *kind;
+        }
+        constants
+    }
+
+    /// Each of object `object`'s draws: its specialization constants and its range of indices
+    /// (first, count; None: all of them).
+    pub fn draws(&self, object: usize) -> Vec<([u32; SPECIALIZATION_CONSTANTS], Option<(u32, u32)>)> {
+        match self.objects[object].regions.len() {
+            0 => vec![(self.specialization(object), None)],
+            n => (0..n).map(|r| (self.region_specialization(object, r), Some((self.objects[object].regions[r].first, self.objects[object].regions[r].count)))).collect(),
+        }
+    }
+
     /// The shader files of object `object`'s pipeline: vertex, geometry (if any), fragment.
     pub fn stages(&self, object: usize) -> (&'static str, Option<&'static str>, &'static str) {
         let o = &self.objects[object];
@@ -301,11 +323,6 @@ impl Plan {
 
 }
 
-/// Whether specialization constants put a light at mixed rate (a slot's `KIND_VERTEX_*`).
-pub(crate) fn mixed_rate(specialization: &[u32; SPECIALIZATION_CONSTANTS]) -> bool {
-    specialization[2] as i32 > 0 && specialization[3..10].iter().any(|kind| kind & (KIND_VERTEX_DIFFUSE | KIND_VERTEX_LIGHT) != 0)
-}
-
 /// The shader files (in `glsl/`) of a pipeline: vertex, geometry (if any), fragment.
 pub(crate) fn stage_files(interpolation: Interpolation, textured: bool, mixed: bool) -> (&'static str, Option<&'static str>, &'static str) {
     match interpolation {
@@ -315,41 +332,6 @@ pub(crate) fn stage_files(interpolation: Interpolation, textured: bool, mixed: b
         Interpolation::Phong if mixed => ("phong_mixed.vert", None, "phong_mixed.frag"),
         Interpolation::Phong => ("phong.vert", None, "phong.frag"),
     }
-}
-
-/// A slot's kind for `light` on an object of `material`: its type, and what it can leave out.
-fn slot_kind(light: &lighting::Light, material: &lighting::Material, bounds: &cull::Bounds, frame: &LightingFrame) -> u32 {
-    let mut kind = light.kind as u32;
-    if light.kind == LightType::Spot && light.spotMode == lighting::SpotMode::Exponent {
-        kind |= KIND_EXPONENT;
-    }
-    if light.kind == LightType::Directional || light.att == glam::DVec3::X {
-        kind |= KIND_UNATTENUATED;
-    }
-    if (light.Ls * material.Ks).max_element() == 0.0 {
-        kind |= KIND_NO_SPECULAR;
-    }
-    let narrow = match light.spotMode {
-        lighting::SpotMode::Exponent => light.cutoff < PRECISE_CONE || light.exponent > PRECISE_EXPONENT,
-        lighting::SpotMode::InnerOuter => {
-            let ramp = light.outerAngle - light.innerAngle;
-            light.outerAngle < PRECISE_CONE || (ramp > 0.0 && ramp < PRECISE_RAMP)
-        }
-    };
-    if light.kind == LightType::Spot && narrow {
-        kind |= KIND_PRECISE_SPOT;
-    }
-    // Squares of lengths over about 1e19 overflow f32.
-    if light.kind != LightType::Directional && (light.pos.distance(bounds.centre) + bounds.radius) / frame.unit > 1e18 {
-        kind |= KIND_FAR;
-    }
-    kind
-}
-
-/// Whether an object's specular exponent needs pow_cos (see [`PRECISE_EXPONENT`]).
-pub(crate) fn precise_specular(model: Model, material: &lighting::Material) -> bool {
-    let exponent = if model == Model::BlinnPhong { material.blinnShininess } else { material.shininess };
-    exponent > PRECISE_EXPONENT
 }
 
 /// The most samples the device offers up to `requested`.

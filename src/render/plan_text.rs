@@ -182,7 +182,7 @@ impl fmt::Display for Plan {
         if self.objects.iter().any(|o| o.textured) {
             stages += " (phong_textured.vert + phong_textured.frag for the textured objects)";
         }
-        if (0..self.objects.len()).any(|i| super::plan::mixed_rate(&self.specialization(i))) {
+        if (0..self.objects.len()).any(|i| self.draws(i).iter().any(|(constants, _)| super::plan::mixed_rate(constants))) {
             stages += " (phong_mixed.vert + phong_mixed.frag for the objects at mixed rate)";
         }
         writeln!(f, "  shading    {:?} model, {:?} interpolation", self.model, self.interpolation)?;
@@ -219,6 +219,9 @@ impl fmt::Display for Plan {
             }
             if let (true, Some(texture)) = (object.textured, &object.texture) {
                 own.push(format!("texture {texture}"));
+            }
+            if !object.regions.is_empty() {
+                own.push(format!("{} draws, one per group of regions (the error budget's mixed rate)", object.regions.len()));
             }
             let own = if own.is_empty() { String::new() } else { format!(", {}", own.join(", ")) };
             writeln!(f, "    {} {:<7} lights: {lights}{own}", index + 1, object.mesh)?;

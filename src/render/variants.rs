@@ -19,20 +19,24 @@ impl Renderer {
         let mut compile_time = Duration::ZERO;
         let mut pipelines = Vec::with_capacity(plan.objects.len());
         for (index, object) in plan.objects.iter().enumerate() {
-            let key = PipelineKey {
-                target: target.pipeline_key(),
-                interpolation: object.interpolation,
-                specialization: plan.specialization(index),
-                cull_back_faces: object.cull_back_faces,
-                vertex_colours: object.vertex_colours,
-                textured: object.textured,
-            };
-            let started = Instant::now();
-            let (pipeline, compiled) = self.pipeline(key)?;
-            if compiled {
-                compile_time += started.elapsed();
+            let mut draws = Vec::new();
+            for (specialization, range) in plan.draws(index) {
+                let key = PipelineKey {
+                    target: target.pipeline_key(),
+                    interpolation: object.interpolation,
+                    specialization,
+                    cull_back_faces: object.cull_back_faces,
+                    vertex_colours: object.vertex_colours,
+                    textured: object.textured,
+                };
+                let started = Instant::now();
+                let (pipeline, compiled) = self.pipeline(key)?;
+                if compiled {
+                    compile_time += started.elapsed();
+                }
+                draws.push((pipeline, range));
             }
-            pipelines.push(pipeline);
+            pipelines.push(draws);
         }
         let parts = drawable::Parts {
             device: &self.device,

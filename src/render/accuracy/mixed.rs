@@ -12,8 +12,13 @@
 
 use glam::DVec3;
 
-use super::predict::{centroid_corners, Sampled};
+use super::predict::{centroid_corners, Sample, Sampled};
+use super::surface::Point;
 use crate::scene::Interpolation;
+
+/// The farthest, in pixels, the base grid's next samples may lie from a sample about which a
+/// light's specular term, or the light, is left out, where they lie outside the image.
+const SPARSE_PIXELS: f64 = 8.0;
 
 /// Where one light's part of the equation is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,6 +31,12 @@ pub enum Rate {
     VertexDiffuse,
     /// All of it at the vertices, interpolated.
     Vertex,
+    /// All but its specular term, per fragment: left out of a region of the object where the
+    /// highlight adds within the budget (mixed rate by region).
+    NoSpecular,
+    /// None of it: left out of a region of the object where all it adds is within the budget
+    /// (mixed rate by region).
+    LeftOut,
 }
 
 impl Rate {
@@ -35,17 +46,24 @@ impl Rate {
             Rate::Fragment => "per fragment",
             Rate::VertexDiffuse => "diffuse per vertex",
             Rate::Vertex => "per vertex",
+            Rate::NoSpecular => "without its specular",
+            Rate::LeftOut => "left out",
         }
     }
 }
 
 /// Per interior sample at one tessellation, steps as stored: the Phong interpolation's
 /// predicted error, and for each light what each rate adds to it.
+#[derive(Clone, Default)]
 pub(super) struct Errors {
-    phong: Vec<f64>,
+    pub(super) phong: Vec<f64>,
     /// `[light][sample]`.
-    diffuse: Vec<Vec<f64>>,
-    whole: Vec<Vec<f64>>,
+    pub(super) diffuse: Vec<Vec<f64>>,
+    pub(super) whole: Vec<Vec<f64>>,
+    /// What leaving the light's specular term out takes away.
+    pub(super) specular: Vec<Vec<f64>>,
+    /// What leaving the light out takes away: all it adds there.
+    pub(super) off: Vec<Vec<f64>>,
 }
 
 impl Sampled {
@@ -53,7 +71,7 @@ impl Sampled {
     pub(super) fn mixed_errors(&self, segments: u32, lights: usize) -> Errors {
         let (du, dv) = self.cell(segments);
         let s = &self.surface;
-        let mut errors = Errors { phong: Vec::new(), diffuse: vec![Vec::new(); lights], whole: vec![Vec::new(); lights] };
+        let mut errors = Errors { phong: Vec::new(), diffuse: vec![Vec::new(); lights], whole: vec![Vec::new(); lights], specular: vec![Vec::new(); lights], off: vec![Vec::new(); lights] };
         let parts = |u: f64, v: f64| {
             let at = s.point(u, v);
             (0..lights).map(|i| s.light_parts(i, at.p, at.n)).collect::<Vec<_>>()
@@ -64,6 +82,8 @@ impl Sampled {
             let at = s.point(u, v);
             let linear = s.linear(at.p, at.n);
             let centre = parts(u, v);
+            let reach = self.reach(sample);
+            let dense = self.dense(sample);
             // The linear interpolations that meet at (u, v): the edges' midpoints and the
             // triangle's centroid.
             let mut spans: Vec<Vec<Vec<(f64, DVec3, DVec3)>>> =
@@ -83,9 +103,48 @@ impl Sampled {
                 }
                 errors.diffuse[i].push(stored(s.encoding(), linear, e_diffuse));
                 errors.whole[i].push(stored(s.encoding(), linear, e_whole));
+                // Where the base grid's next sample lies far off in the image, the pixels between
+                // are not sampled (a plane seen from just above it): what leaving a part out
+                // takes away there is not known.
+                let known = dense;
+                let (specular, whole) = reach[i];
+                errors.specular[i].push(if known { stored(s.encoding(), linear, specular) } else { f64::INFINITY });
+                errors.off[i].push(if known { stored(s.encoding(), linear, whole) } else { f64::INFINITY });
             }
         }
         errors
+    }
+}
+
+impl Sampled {
+    /// The most each light can add about `sample` (`Surface::light_reach`, over its neighbours
+    /// on the base grid), linear: its specular term, and the whole of it.
+    fn reach(&self, sample: &Sample) -> Vec<(DVec3, DVec3)> {
+        let s = &self.surface;
+        let (du, dv) = self.spacing;
+        let at = s.point(sample.u, sample.v);
+        let near: Vec<Point> = [(du, 0.0), (-du, 0.0), (0.0, dv), (0.0, -dv)].iter().map(|(a, b)| s.point(sample.u + a, sample.v + b)).collect();
+        (0..s.lights().len()).map(|i| s.light_reach(i, &at, &near)).collect()
+    }
+
+    /// Whether the pixels between `sample` and the base grid's next samples are sampled: each
+    /// of those lies in the image (the pixels between lie between samples) or within
+    /// [`SPARSE_PIXELS`] of it.
+    pub(super) fn dense(&self, sample: &Sample) -> bool {
+        let s = &self.surface;
+        let (du, dv) = self.spacing;
+        let Some((x, y, _)) = s.project(s.point(sample.u, sample.v).p) else { return false };
+        [(du, 0.0), (-du, 0.0), (0.0, dv), (0.0, -dv)].iter().all(|(a, b)| {
+            s.project(s.point(sample.u + a, sample.v + b).p).is_some_and(|(nx, ny, _)| s.in_image(nx, ny, 0.0) || (nx - x).hypot(ny - y) <= SPARSE_PIXELS)
+        })
+    }
+
+    /// The most each light can add about `sample`, steps as stored.
+    pub(super) fn light_steps(&self, sample: &Sample) -> Vec<f64> {
+        let s = &self.surface;
+        let at = s.point(sample.u, sample.v);
+        let linear = s.linear(at.p, at.n);
+        self.reach(sample).into_iter().map(|(_, whole)| stored(s.encoding(), linear, whole)).collect()
     }
 }
 
@@ -98,17 +157,18 @@ fn stored(encoding: crate::pixel::ColorEncoding, c: DVec3, e: DVec3) -> f64 {
     up.max(down).max_element() * 255.0
 }
 
-/// The rates, among `eligible` lights, that save the most (`saving(light, rate)`, any unit)
-/// while the sum of the errors stays within `budget` at every sample: moved one at a time,
-/// the largest saving that fits first. Returns the rates and the predicted largest error.
-pub(super) fn allocate(errors: &Errors, eligible: &[bool], budget: f64, saving: impl Fn(usize, Rate) -> f64) -> (Vec<Rate>, f64) {
-    let mut rates = vec![Rate::Fragment; eligible.len()];
+/// The rates of `lights` lights, each `allowed(light, rate)`, that save the most
+/// (`saving(light, rate)`, any unit) while the sum of the errors stays within `budget` at every
+/// sample: moved one at a time, the largest saving that fits first. Returns the rates and the
+/// predicted largest error.
+pub(super) fn allocate(errors: &Errors, lights: usize, allowed: impl Fn(usize, Rate) -> bool, budget: f64, saving: impl Fn(usize, Rate) -> f64) -> (Vec<Rate>, f64) {
+    let mut rates = vec![Rate::Fragment; lights];
     let mut total = errors.phong.clone();
     let worst = |total: &[f64]| total.iter().copied().fold(0.0, f64::max);
     loop {
         let mut best: Option<(usize, Rate, f64)> = None;
-        for (i, _) in eligible.iter().enumerate().filter(|(_, &e)| e) {
-            for rate in [Rate::VertexDiffuse, Rate::Vertex] {
+        for i in 0..lights {
+            for rate in [Rate::VertexDiffuse, Rate::Vertex, Rate::NoSpecular, Rate::LeftOut].into_iter().filter(|&r| allowed(i, r)) {
                 let gain = saving(i, rate) - saving(i, rates[i]);
                 if gain <= 0.0 || best.is_some_and(|b| b.2 >= gain) {
                     continue;
@@ -128,12 +188,21 @@ pub(super) fn allocate(errors: &Errors, eligible: &[bool], budget: f64, saving: 
     (rates, worst(&total))
 }
 
+impl Errors {
+    /// The largest error at these samples with `rates`.
+    pub(super) fn worst(&self, rates: &[Rate]) -> f64 {
+        (0..self.phong.len()).map(|s| self.phong[s] + rates.iter().enumerate().map(|(i, &r)| added(self, i, r, s)).sum::<f64>()).fold(0.0, f64::max)
+    }
+}
+
 /// What light `i` at `rate` adds to sample `s`'s error.
 fn added(errors: &Errors, i: usize, rate: Rate, s: usize) -> f64 {
     match rate {
         Rate::Fragment => 0.0,
         Rate::VertexDiffuse => errors.diffuse[i][s],
         Rate::Vertex => errors.whole[i][s],
+        Rate::NoSpecular => errors.specular[i][s],
+        Rate::LeftOut => errors.off[i][s],
     }
 }
 
@@ -148,6 +217,12 @@ impl Errors {
                 a.extend(b);
             }
             for (a, b) in joined.whole.iter_mut().zip(e.whole) {
+                a.extend(b);
+            }
+            for (a, b) in joined.specular.iter_mut().zip(e.specular) {
+                a.extend(b);
+            }
+            for (a, b) in joined.off.iter_mut().zip(e.off) {
                 a.extend(b);
             }
         }
@@ -169,7 +244,7 @@ pub(super) fn cheapest(pieces: &[Sampled], counts: &[u32], eligible: &[bool], bu
             one[i] = rate;
             everything - cost(n, &one)
         };
-        let (rates, error) = allocate(&errors, eligible, budget, saving);
+        let (rates, error) = allocate(&errors, lights, |i, rate| eligible[i] && matches!(rate, Rate::VertexDiffuse | Rate::Vertex), budget, saving);
         let mixed = error <= budget && rates.iter().any(|&r| r != Rate::Fragment);
         mixed.then(|| (n, rates.clone(), error, cost(n, &rates)))
     };

@@ -14,9 +14,11 @@ use std::fmt;
 
 mod mixed;
 mod predict;
+mod regions;
 mod surface;
 
 pub use mixed::Rate;
+pub use regions::Regions;
 use predict::Sampled;
 use surface::{Piece, Surface};
 use crate::lighting::LightType;
@@ -47,8 +49,10 @@ pub struct ObjectChoice {
     /// scene's interpolation and its own triangles.
     pub predicted: bool,
     /// Where each of the scene's lights is evaluated (mixed rate, under Phong interpolation);
-    /// all per fragment where it is not mixed.
+    /// all per fragment where it is not mixed, or mixed by region.
     pub rates: Vec<Rate>,
+    /// Mixed rate by region: each region's own rates (a built-in sphere, torus or plane).
+    pub regions: Option<Regions>,
 }
 
 /// An error budget's choices for a scene.
@@ -122,9 +126,11 @@ fn mixed_cost_ms(triangles: f64, pixels: f64, rates: &[Rate], kinds: &[LightType
             (Rate::Fragment, _) => 5.3,
             (Rate::Vertex, _) | (Rate::VertexDiffuse, LightType::Spot) => 2.1,
             (Rate::VertexDiffuse, _) => 5.0,
+            (Rate::NoSpecular, _) => 2.5,
+            (Rate::LeftOut, _) => 0.0,
         })
         .sum();
-    let at_vertices = rates.iter().filter(|&&r| r != Rate::Fragment).count() as f64;
+    let at_vertices = rates.iter().filter(|&&r| matches!(r, Rate::Vertex | Rate::VertexDiffuse)).count() as f64;
     let fragments = pixels + 10.0 * triangles / 2.0;
     0.05 + (fragments * (17.0 + per_fragment) + triangles * 5.0 * at_vertices) * 1e-6
 }
@@ -133,15 +139,31 @@ impl ObjectChoice {
     /// Which lights are evaluated at the vertices (`light 3 per vertex; light 1, 2 diffuse per
     /// vertex`), counted from 1 in the scene's order; None where all are per fragment.
     pub fn mixed_rate(&self) -> Option<String> {
-        let each: Vec<String> = [Rate::Vertex, Rate::VertexDiffuse]
-            .into_iter()
-            .filter_map(|rate| {
-                let lights: Vec<String> = self.rates.iter().enumerate().filter(|(_, &r)| r == rate).map(|(i, _)| (i + 1).to_string()).collect();
-                (!lights.is_empty()).then(|| format!("light {} {}", lights.join(", "), rate.name()))
-            })
-            .collect();
-        (!each.is_empty()).then(|| each.join("; "))
+        if let Some(r) = &self.regions {
+            return Some(format!("by region: {} x {} blocks of {} x {} cells, in {} groups", r.blocks.0, r.blocks.1, r.block.0, r.block.1, r.rates.len()));
+        }
+        said(&self.rates)
     }
+
+    /// Mixed rate by region: each group's share of the object's pixels and its rates
+    /// (`41% of its pixels: light 3 per vertex; light 6 left out`).
+    pub fn region_rates(&self) -> Vec<String> {
+        let Some(r) = &self.regions else { return Vec::new() };
+        r.rates.iter().zip(&r.share).map(|(rates, share)| format!("{:.0}% of its pixels: {}", share * 100.0, said(rates).unwrap_or_else(|| "every light per fragment".into()))).collect()
+    }
+}
+
+/// Which lights `rates` evaluates other than per fragment, counted from 1 in the scene's order;
+/// None where all are per fragment.
+fn said(rates: &[Rate]) -> Option<String> {
+    let each: Vec<String> = [Rate::Vertex, Rate::VertexDiffuse, Rate::NoSpecular, Rate::LeftOut]
+        .into_iter()
+        .filter_map(|rate| {
+            let lights: Vec<String> = rates.iter().enumerate().filter(|(_, &r)| r == rate).map(|(i, _)| (i + 1).to_string()).collect();
+            (!lights.is_empty()).then(|| format!("light {} {}", lights.join(", "), rate.name()))
+        })
+        .collect();
+    (!each.is_empty()).then(|| each.join("; "))
 }
 
 impl Choice {
@@ -183,7 +205,7 @@ fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outl
     if pieces.is_empty() {
         let left_out = vec!["no prediction: a glTF mesh has no closed form (drawn as its file has it)".into()];
         let rates = vec![Rate::Fragment; scene.lights.len()];
-        return ObjectChoice { interpolation: own, segments: object.segments, interior: f64::NAN, outline: f64::NAN, cost_ms: f64::NAN, within: false, hard: Vec::new(), left_out, predicted: false, rates };
+        return ObjectChoice { interpolation: own, segments: object.segments, interior: f64::NAN, outline: f64::NAN, cost_ms: f64::NAN, within: false, hard: Vec::new(), left_out, predicted: false, rates, regions: None };
     }
     let hard: Vec<String> = pieces.iter().flat_map(|p| p.hard.iter().cloned()).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
     let pixels: f64 = pieces.iter().map(|p| p.pixels).sum();
@@ -245,14 +267,15 @@ fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outl
         None if model == Model::Toon => f64::NAN,
         None => interior(interpolation, segments, f64::INFINITY),
     };
-    let rates = mixed.map_or_else(|| vec![Rate::Fragment; scene.lights.len()], |m| m.rates);
-    ObjectChoice { interpolation, segments, interior: interior_error, outline: outline(segments), cost_ms: cost, within, hard, left_out, predicted: true, rates }
+    let (rates, regions) = mixed.map_or_else(|| (vec![Rate::Fragment; scene.lights.len()], None), |m| (m.rates, m.regions));
+    ObjectChoice { interpolation, segments, interior: interior_error, outline: outline(segments), cost_ms: cost, within, hard, left_out, predicted: true, rates, regions }
 }
 
 /// Phong interpolation at mixed rate, where it is cheaper than the plain choice.
 struct Mixed {
     segments: u32,
     rates: Vec<Rate>,
+    regions: Option<Regions>,
     /// The predicted largest interior error, steps.
     error: f64,
     cost: f64,
@@ -281,9 +304,15 @@ fn mixed_choice(pieces: &[Sampled], counts: &[u32], least: u32, plain: (Interpol
         Interpolation::Phong => (cost(plain.1, &vec![Rate::Fragment; lights.len()]), ", every light per fragment"),
         _ => (plain.2, ""),
     };
-    let (segments, rates, error, c) = mixed::cheapest(pieces, &tried, &eligible, budget, &cost)?;
-    let instead = format!("{} at {} segments{every}: within the budget, but {plain_cost:.2} ms predicted against {c:.2} at mixed rate", plain.0.name(), plain.1);
-    (c < plain_cost).then_some(Mixed { segments, rates, error, cost: c, instead })
+    let whole = mixed::cheapest(pieces, &tried, &eligible, budget, &cost).map(|(n, rates, error, c)| Mixed { segments: n, rates, regions: None, error, cost: c, instead: String::new() });
+    let by_region = match pieces {
+        [piece] => regions::cheapest(piece, &tried, &eligible, budget, &triangles, |t, p, rates| mixed_cost_ms(t, p, rates, &kinds)),
+        _ => None,
+    };
+    let by_region = by_region.map(|(n, regions, error, c)| Mixed { segments: n, rates: vec![Rate::Fragment; lights.len()], regions: Some(regions), error, cost: c, instead: String::new() });
+    let best = [whole, by_region].into_iter().flatten().min_by(|a, b| a.cost.total_cmp(&b.cost))?;
+    let instead = format!("{} at {} segments{every}: within the budget, but {plain_cost:.2} ms predicted against {:.2} at mixed rate", plain.0.name(), plain.1, best.cost);
+    (best.cost < plain_cost).then_some(Mixed { instead, ..best })
 }
 
 impl fmt::Display for Choice {
@@ -312,6 +341,9 @@ impl fmt::Display for Choice {
             }
             if let Some(mixed) = o.mixed_rate() {
                 writeln!(f, "      - mixed rate: {mixed}")?;
+            }
+            for group in o.region_rates() {
+                writeln!(f, "          {group}")?;
             }
             for hard in &o.hard {
                 writeln!(f, "      - {hard}: no tessellation removes it; placed per fragment, its pixels not held to the budget")?;

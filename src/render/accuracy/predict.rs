@@ -54,6 +54,8 @@ pub(super) struct Sample {
     /// Whether it lies about a peak whose pixels' centres are sampled too, and is not one:
     /// Phong interpolation's error is theirs there (see [`Sampled::add_peaks`]).
     off_pixel: bool,
+    /// The pixels its share of the base grid covers, about (0 off the base grid).
+    pub(super) pixels: f64,
 }
 
 /// A surface and its samples.
@@ -68,6 +70,8 @@ pub(super) struct Sampled {
     edges: Vec<(DVec3, DVec3, f64)>,
     /// Their indices among the scene's lights.
     pub hard_lights: Vec<usize>,
+    /// The base grid's spacing in (u, v).
+    pub(super) spacing: (f64, f64),
 }
 
 /// What f32 arithmetic alone leaves, steps: the float frame against the exact image where
@@ -103,13 +107,15 @@ impl Sampled {
         (nu, nv) = ((nu / thin).max(16.0), (nv / thin).max(16.0));
         let (nu, nv) = (nu.ceil() as usize, nv.ceil() as usize);
         let (hard, edges, hard_lights) = hard_edges(&surface);
-        let mut sampled = Sampled { surface, samples: Vec::new(), pixels: 0.0, hard, edges, hard_lights };
+        let spacing = (1.0 / nu as f64, 1.0 / nv as f64);
+        let mut sampled = Sampled { surface, samples: Vec::new(), pixels: 0.0, hard, edges, hard_lights, spacing };
         let area = 1.0 / (nu * nv) as f64;
         for i in 0..nu {
             for j in 0..nv {
                 let (u, v) = ((i as f64 + 0.5) / nu as f64, (j as f64 + 0.5) / nv as f64);
-                if let Some(sample) = sampled.sample(u, v) {
-                    sampled.pixels += sample_pixels(&sampled.surface, u, v, area);
+                if let Some(mut sample) = sampled.sample(u, v) {
+                    sample.pixels = sample_pixels(&sampled.surface, u, v, area);
+                    sampled.pixels += sample.pixels;
                     sampled.samples.push(sample);
                 }
             }
@@ -137,7 +143,7 @@ impl Sampled {
         let (towards, gradient) = self.along(u, v, &at, colour, to_eye - at.n * at.n.dot(to_eye), tangents);
         let interior = towards == 0.0 || cos >= 0.9 * (4.0 * towards / scale).sqrt();
         let tan_view = (1.0 - cos * cos).max(0.0).sqrt() / cos;
-        Some(Sample { u, v, colour, gradient, tan_view, scale, interior, at, tangents, off_pixel: false })
+        Some(Sample { u, v, colour, gradient, tan_view, scale, interior, at, tangents, off_pixel: false, pixels: 0.0 })
     }
 
     /// The surface's normal curvature at (u, v) along the world direction `t` (on the tangent

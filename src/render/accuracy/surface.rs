@@ -164,6 +164,41 @@ impl Surface {
         (att * spot, att * spot * id, is)
     }
 
+    /// Light `i`'s n.l and the angle its specular factor is a power of (between r and v, or
+    /// Blinn-Phong's n and h) at `p` with unit normal `n`.
+    fn light_angles(&self, i: usize, p: DVec3, n: DVec3) -> (f64, f64) {
+        let shader = Shader { u: &self.uniforms, uMaterial: &self.material };
+        let (l, _, _) = shader.light_factors(i, p);
+        let v = self.to_eye(p);
+        let angle = if self.model() == Model::BlinnPhong { n.angle_between(lighting::safe_normalize(l + v)) } else { (2.0 * l.dot(n) * n - l).angle_between(v) };
+        (l.dot(n), angle)
+    }
+
+    /// The most light `i` can add, linear, anywhere between `at` and the points `near` (its
+    /// neighbours on the sampling grid): its specular term and the whole of it, each with n.l
+    /// and the specular's angle moved towards the light by as much as they change from `at` to
+    /// any of `near` (att spot as at `at`). Leaving the specular or the light out takes away at
+    /// most these, where the samples alone could step over a highlight between them.
+    pub(super) fn light_reach(&self, i: usize, at: &Point, near: &[Point]) -> (DVec3, DVec3) {
+        let shader = Shader { u: &self.uniforms, uMaterial: &self.material };
+        let (_, att, spot) = shader.light_factors(i, at.p);
+        let (nl, angle) = self.light_angles(i, at.p, at.n);
+        let (mut dnl, mut dangle): (f64, f64) = (0.0, 0.0);
+        for q in near {
+            let (a, b) = self.light_angles(i, q.p, q.n);
+            dnl = dnl.max((a - nl).abs());
+            dangle = dangle.max((b - angle).abs());
+        }
+        let light = &self.uniforms.uLight[i];
+        let m = &self.material;
+        let exponent = if self.model() == Model::BlinnPhong { m.blinnShininess } else { m.shininess };
+        let lit = nl + dnl > 0.0;
+        let factor = if exponent == 0.0 { 1.0 } else { (angle - dangle).max(0.0).cos().max(0.0).powf(exponent) };
+        let specular = if lit { att * spot * light.Ls * m.Ks * factor } else { DVec3::ZERO };
+        let diffuse = att * spot * light.Ld * m.Kd * (nl + dnl).max(0.0);
+        (specular, diffuse + specular)
+    }
+
     /// The point's place in the image, pixels (x right, y down), and how many pixels a world
     /// unit across the view covers there; None behind the eye.
     pub(super) fn project(&self, p: DVec3) -> Option<(f64, f64, f64)> {
@@ -175,6 +210,11 @@ impl Surface {
         let (x, y) = (clip.x / clip.w, clip.y / clip.w);
         let scale = if self.perspective { self.focal / depth } else { self.focal };
         Some(((x + 1.0) * 0.5 * self.width, (y + 1.0) * 0.5 * self.height, scale))
+    }
+
+    /// The image's width and height, pixels.
+    pub(super) fn size(&self) -> (f64, f64) {
+        (self.width, self.height)
     }
 
     /// Whether a pixel position lies in the image, at least `margin` pixels inside it.
