@@ -84,3 +84,25 @@ fn the_smooth_stiff_cases_keep_their_budgets() {
     let (_, broken) = held(&smooth);
     assert!(broken.is_empty(), "over the budget:\n{}", broken.join("\n"));
 }
+
+/// Regions hold for the view they were chosen for: a prepared scene mixed by region takes the
+/// same scene again, and refuses a moved camera (which a capture or the window then prepares
+/// anew) rather than show a side whose lights were left out.
+#[test]
+fn regions_are_chosen_again_when_the_view_moves() {
+    let Some(mut renderer) = common::renderer() else { return };
+    let mut scene = vkshade::scene::from_path(&root().join("scenes").join("study").join("point_sphere.toml")).unwrap();
+    scene.output.error_budget = Some(2.0);
+    let mut prepared = renderer.prepare(&scene).unwrap();
+    assert!(prepared.plan().objects[0].regions.len() > 1, "{}", prepared.plan());
+    let draws = prepared.drawable().draws();
+    assert_eq!(draws[0].len(), prepared.plan().objects[0].regions.len());
+    let indices: u32 = draws[0].iter().map(|d| d.2).sum();
+    assert_eq!(indices as usize, prepared.plan().objects[0].triangles * 3);
+    prepared.update(&scene).unwrap();
+    scene.camera.eye.x += 0.5;
+    match prepared.update(&scene) {
+        Err(vkshade::Error::Changed { what }) => assert!(what.contains("regions"), "{what}"),
+        other => panic!("a moved camera under regions: {other:?}"),
+    }
+}

@@ -42,6 +42,9 @@ pub struct Drawable {
     /// and texture were made from.
     meshes: Vec<Arc<Mesh>>,
     sources: Vec<Sources>,
+    /// The scene as drawn, where an error budget mixes an object by region: its regions hold
+    /// for this scene's camera, lights and objects only.
+    regions_for: Option<Scene>,
     target: Target,
     device: Arc<Device>,
 }
@@ -99,6 +102,7 @@ impl Drawable {
         let white = Buffer::device_local(device, "white", vk::BufferUsageFlags::VERTEX_BUFFER, &[[1.0f32; 3]], &upload, &mut staging)?;
         upload.submit_and_wait()?;
         drop(staging);
+        let regions_for = plan.objects.iter().any(|o| !o.regions.is_empty()).then(|| scene.clone());
         Ok(Drawable {
             plan,
             compile_time: parts.compile_time,
@@ -110,6 +114,7 @@ impl Drawable {
             pipeline_layout: Arc::clone(parts.pipeline_layout),
             textured_layout: Arc::clone(parts.textured_layout),
             sources: scene.objects.iter().map(Sources::of).collect(),
+            regions_for,
             meshes,
             target,
             device: Arc::clone(device),
@@ -233,6 +238,9 @@ impl Drawable {
         }
         if let Some(i) = scene.objects.iter().zip(&self.sources).position(|(o, sources)| Sources::of(o) != *sources) {
             return changed(format!("object {i}'s mesh or texture is another one"));
+        }
+        if self.regions_for.as_ref().is_some_and(|drawn| drawn != scene) {
+            return changed("the error budget chose its regions (the lights each leaves out) for the scene as it was prepared".into());
         }
         let mut plan = Plan::new(scene, &self.meshes, self.device.framebuffer_sample_counts(), self.plan.uber).with_budget(self.plan.budget.clone(), &self.meshes);
         if plan.depth && !self.plan.depth {

@@ -163,9 +163,10 @@ fn regions_at(piece: &Sampled, segments: u32, wraps: (bool, bool), eligible: &[b
             .flat_map(|by| span(x - 1.0, x + 1.0, block.0, blocks.0, wraps.0).into_iter().map(move |bx| (by * blocks.0 + bx) as usize))
             .collect();
         if sample.interior {
+            let on_grid = (sample.pixels > 0.0 && piece.dense(sample)) as usize;
             for &b in &near {
                 each[b].members.push(k);
-                each[b].on_grid += (sample.pixels > 0.0 && piece.dense(sample)) as usize;
+                each[b].on_grid += on_grid;
             }
             k += 1;
         } else {
@@ -189,11 +190,7 @@ fn regions_at(piece: &Sampled, segments: u32, wraps: (bool, bool), eligible: &[b
             }
             let errors = errors.subset(&b.members);
             let everything = block_cost(b, &fragment);
-            let saving = |i: usize, rate: Rate| {
-                let mut one = fragment.clone();
-                one[i] = rate;
-                everything - block_cost(b, &one)
-            };
+            let saving = |i: usize, rate: Rate| everything - block_cost(b, &with(&fragment, i, rate));
             let allowed = |i: usize, rate: Rate| eligible[i] && (rate != Rate::LeftOut || b.rim[i] <= budget);
             Some(allocate(&errors, lights, allowed, budget, saving).0)
         })
@@ -201,14 +198,50 @@ fn regions_at(piece: &Sampled, segments: u32, wraps: (bool, bool), eligible: &[b
     if rates.iter().all(|r| r.as_ref().is_none_or(|r| r == &fragment)) {
         return None;
     }
-    // The groups: the distinct rates, then the two that cost least to make one merged while
-    // there are too many (a light where they differ goes per fragment, which adds no error).
+    // The groups: the distinct rates, merged while there are too many.
     let mut groups: Vec<Vec<Rate>> = Vec::new();
     for r in rates.iter().flatten() {
         if !groups.contains(r) {
             groups.push(r.clone());
         }
     }
+    merge(&mut groups, &mut rates, &each, &errors, budget, &block_cost)?;
+    // The blocks with no sample the interior budget holds: where a triangle of one may face
+    // the eye inside the image and no sample lies at its outline, it is seen between the
+    // samples (a grid too coarse for the view), and every light is per fragment there; the
+    // others (unseen, or seen only at the outline) take the group that draws them cheapest of
+    // those that leave out no light their outline shows.
+    let mut group = vec![0; count];
+    for (k, b) in each.iter().enumerate() {
+        if let Some(r) = &rates[k] {
+            group[k] = groups.iter().position(|g| g == r).unwrap_or(0);
+            continue;
+        }
+        let unsampled = b.rim.iter().all(|&r| r == 0.0) && shown(piece, cells, block, (k as u32 % blocks.0, k as u32 / blocks.0));
+        let keeps = |g: &Vec<Rate>| !unsampled && g.iter().zip(&b.rim).all(|(&r, &rim)| r != Rate::LeftOut || rim <= budget) || g == &fragment;
+        let cheapest = (0..groups.len()).filter(|&g| keeps(&groups[g])).min_by(|&x, &y| block_cost(b, &groups[x]).total_cmp(&block_cost(b, &groups[y])));
+        group[k] = cheapest.unwrap_or_else(|| {
+            groups.push(fragment.clone());
+            groups.len() - 1
+        });
+    }
+    let error = each.iter().enumerate().filter(|(_, b)| !b.members.is_empty()).map(|(k, b)| errors.subset(&b.members).worst(&groups[group[k]])).fold(0.0, f64::max);
+    if error > budget {
+        return None;
+    }
+    let total_pixels: f64 = each.iter().map(|b| b.pixels).sum::<f64>().max(1e-9);
+    let share = (0..groups.len()).map(|g| (0..count).filter(|&k| group[k] == g).map(|k| each[k].pixels).sum::<f64>() / total_pixels).collect();
+    let total = cost(0.0, 0.0, &fragment) + each.iter().enumerate().map(|(k, b)| block_cost(b, &groups[group[k]]) - cost(0.0, 0.0, &fragment)).sum::<f64>() + GROUP_MS * groups.len() as f64;
+    Some((segments, Regions { cells, block, blocks, group, rates: groups, share }, error, total))
+}
+
+/// Merges `groups` while there are more than [`MOST_GROUPS`]: the two whose merging costs least
+/// (a light where they differ per fragment, which adds no error), then each light where they
+/// differ at the cheaper of their two rates where that still fits both. `rates` are the
+/// blocks' (`each`), moved with their groups; None where there is no pair to merge.
+fn merge(groups: &mut Vec<Vec<Rate>>, rates: &mut [Option<Vec<Rate>>], each: &[Block], errors: &Errors, budget: f64, block_cost: &dyn Fn(&Block, &[Rate]) -> f64) -> Option<()> {
+    let (count, lights) = (each.len(), errors.diffuse.len());
+    let fragment = vec![Rate::Fragment; lights];
     while groups.len() > MOST_GROUPS {
         let of = |g: &[Rate]| -> Vec<usize> { (0..count).filter(|&b| rates[b].as_deref() == Some(g)).collect() };
         let mut best: Option<(f64, usize, usize, Vec<Rate>)> = None;
@@ -247,33 +280,7 @@ fn regions_at(piece: &Sampled, segments: u32, wraps: (bool, bool), eligible: &[b
             groups.push(merged);
         }
     }
-    // The blocks with no sample the interior budget holds: where a triangle of one may face
-    // the eye inside the image and no sample lies at its outline, it is seen between the
-    // samples (a grid too coarse for the view), and every light is per fragment there; the
-    // others (unseen, or seen only at the outline) take the group that draws them cheapest of
-    // those that leave out no light their outline shows.
-    let mut group = vec![0; count];
-    for (k, b) in each.iter().enumerate() {
-        if let Some(r) = &rates[k] {
-            group[k] = groups.iter().position(|g| g == r).unwrap_or(0);
-            continue;
-        }
-        let unsampled = b.rim.iter().all(|&r| r == 0.0) && shown(piece, cells, block, (k as u32 % blocks.0, k as u32 / blocks.0));
-        let keeps = |g: &Vec<Rate>| !unsampled && g.iter().zip(&b.rim).all(|(&r, &rim)| r != Rate::LeftOut || rim <= budget) || g == &fragment;
-        let cheapest = (0..groups.len()).filter(|&g| keeps(&groups[g])).min_by(|&x, &y| block_cost(b, &groups[x]).total_cmp(&block_cost(b, &groups[y])));
-        group[k] = cheapest.unwrap_or_else(|| {
-            groups.push(fragment.clone());
-            groups.len() - 1
-        });
-    }
-    let error = each.iter().enumerate().filter(|(_, b)| !b.members.is_empty()).map(|(k, b)| errors.subset(&b.members).worst(&groups[group[k]])).fold(0.0, f64::max);
-    if error > budget {
-        return None;
-    }
-    let total_pixels: f64 = each.iter().map(|b| b.pixels).sum::<f64>().max(1e-9);
-    let share = (0..groups.len()).map(|g| (0..count).filter(|&k| group[k] == g).map(|k| each[k].pixels).sum::<f64>() / total_pixels).collect();
-    let total = cost(0.0, 0.0, &fragment) + each.iter().enumerate().map(|(k, b)| block_cost(b, &groups[group[k]]) - cost(0.0, 0.0, &fragment)).sum::<f64>() + GROUP_MS * groups.len() as f64;
-    Some((segments, Regions { cells, block, blocks, group, rates: groups, share }, error, total))
+    Some(())
 }
 
 /// Whether a triangle of block `(x, y)` (of `block` cells, of `cells`) may face the eye
