@@ -287,7 +287,7 @@ impl Plan {
 
     /// The specialization constants of region `region`'s draw of object `object`
     /// (`ObjectPlan::regions`): the object's, with the region's kinds in the slots.
-    pub fn region_specialization(&self, object: usize, region: usize) -> [u32; SPECIALIZATION_CONSTANTS] {
+    pub(crate) fn region_specialization(&self, object: usize, region: usize) -> [u32; SPECIALIZATION_CONSTANTS] {
         let mut constants = self.specialization(object);
         for (constant, kind) in constants[3..10].iter_mut().zip(&self.objects[object].regions[region].kinds) {
             *constant = *kind;
@@ -297,7 +297,7 @@ impl Plan {
 
     /// Each of object `object`'s draws: its specialization constants and its range of indices
     /// (first, count; None: all of them).
-    pub fn draws(&self, object: usize) -> Vec<([u32; SPECIALIZATION_CONSTANTS], Option<(u32, u32)>)> {
+    pub(crate) fn draws(&self, object: usize) -> Vec<([u32; SPECIALIZATION_CONSTANTS], Option<(u32, u32)>)> {
         match self.objects[object].regions.len() {
             0 => vec![(self.specialization(object), None)],
             n => (0..n).map(|r| (self.region_specialization(object, r), Some((self.objects[object].regions[r].first, self.objects[object].regions[r].count)))).collect(),

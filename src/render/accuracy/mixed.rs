@@ -54,7 +54,6 @@ impl Rate {
 
 /// Per interior sample at one tessellation, steps as stored: the Phong interpolation's
 /// predicted error, and for each light what each rate adds to it.
-#[derive(Clone, Default)]
 pub(super) struct Errors {
     pub(super) phong: Vec<f64>,
     /// `[light][sample]`.
@@ -82,8 +81,9 @@ impl Sampled {
             let at = s.point(u, v);
             let linear = s.linear(at.p, at.n);
             let centre = parts(u, v);
-            let reach = self.reach(sample);
-            let dense = self.dense(sample);
+            let near = self.near(sample);
+            let reach: Vec<(DVec3, DVec3)> = (0..lights).map(|i| s.light_reach(i, &at, &near)).collect();
+            let dense = self.dense(&at, &near);
             // The linear interpolations that meet at (u, v): the edges' midpoints and the
             // triangle's centroid.
             let mut spans: Vec<Vec<Vec<(f64, DVec3, DVec3)>>> =
@@ -106,10 +106,9 @@ impl Sampled {
                 // Where the base grid's next sample lies far off in the image, the pixels between
                 // are not sampled (a plane seen from just above it): what leaving a part out
                 // takes away there is not known.
-                let known = dense;
                 let (specular, whole) = reach[i];
-                errors.specular[i].push(if known { stored(s.encoding(), linear, specular) } else { f64::INFINITY });
-                errors.off[i].push(if known { stored(s.encoding(), linear, whole) } else { f64::INFINITY });
+                errors.specular[i].push(if dense { stored(s.encoding(), linear, specular) } else { f64::INFINITY });
+                errors.off[i].push(if dense { stored(s.encoding(), linear, whole) } else { f64::INFINITY });
             }
         }
         errors
@@ -117,34 +116,32 @@ impl Sampled {
 }
 
 impl Sampled {
-    /// The most each light can add about `sample` (`Surface::light_reach`, over its neighbours
-    /// on the base grid), linear: its specular term, and the whole of it.
-    fn reach(&self, sample: &Sample) -> Vec<(DVec3, DVec3)> {
-        let s = &self.surface;
+    /// The base grid's next samples about `sample`, along u and v either way.
+    fn near(&self, sample: &Sample) -> Vec<Point> {
         let (du, dv) = self.spacing;
-        let at = s.point(sample.u, sample.v);
-        let near: Vec<Point> = [(du, 0.0), (-du, 0.0), (0.0, dv), (0.0, -dv)].iter().map(|(a, b)| s.point(sample.u + a, sample.v + b)).collect();
-        (0..s.lights().len()).map(|i| s.light_reach(i, &at, &near)).collect()
+        [(du, 0.0), (-du, 0.0), (0.0, dv), (0.0, -dv)].iter().map(|(a, b)| self.surface.point(sample.u + a, sample.v + b)).collect()
     }
 
-    /// Whether the pixels between `sample` and the base grid's next samples are sampled: each
-    /// of those lies in the image (the pixels between lie between samples) or within
-    /// [`SPARSE_PIXELS`] of it.
-    pub(super) fn dense(&self, sample: &Sample) -> bool {
+    /// Whether the pixels between the point `at` and the base grid's next samples about it
+    /// (`near`) are sampled: each of those lies in the image (the pixels between lie between
+    /// samples) or within [`SPARSE_PIXELS`] of it.
+    fn dense(&self, at: &Point, near: &[Point]) -> bool {
         let s = &self.surface;
-        let (du, dv) = self.spacing;
-        let Some((x, y, _)) = s.project(s.point(sample.u, sample.v).p) else { return false };
-        [(du, 0.0), (-du, 0.0), (0.0, dv), (0.0, -dv)].iter().all(|(a, b)| {
-            s.project(s.point(sample.u + a, sample.v + b).p).is_some_and(|(nx, ny, _)| s.in_image(nx, ny, 0.0) || (nx - x).hypot(ny - y) <= SPARSE_PIXELS)
-        })
+        let Some((x, y, _)) = s.project(at.p) else { return false };
+        near.iter().all(|q| s.project(q.p).is_some_and(|(nx, ny, _)| s.in_image(nx, ny, 0.0) || (nx - x).hypot(ny - y) <= SPARSE_PIXELS))
+    }
+
+    /// Whether the pixels about `sample` are sampled ([`Sampled::dense`]).
+    pub(super) fn dense_about(&self, sample: &Sample) -> bool {
+        self.dense(&self.surface.point(sample.u, sample.v), &self.near(sample))
     }
 
     /// The most each light can add about `sample`, steps as stored.
     pub(super) fn light_steps(&self, sample: &Sample) -> Vec<f64> {
         let s = &self.surface;
-        let at = s.point(sample.u, sample.v);
+        let (at, near) = (s.point(sample.u, sample.v), self.near(sample));
         let linear = s.linear(at.p, at.n);
-        self.reach(sample).into_iter().map(|(_, whole)| stored(s.encoding(), linear, whole)).collect()
+        (0..s.lights().len()).map(|i| stored(s.encoding(), linear, s.light_reach(i, &at, &near).1)).collect()
     }
 }
 

@@ -94,8 +94,8 @@ struct Block {
     /// The interior samples on it or within a cell of it, as indices of the errors.
     members: Vec<usize>,
     /// How many of them are of the base grid (not only about a peak) with its next samples
-    /// near (`Sampled::dense`): with fewer than [`FEWEST_SAMPLES`] the grid is too coarse for
-    /// the view there, and the block is not held by its samples.
+    /// near (`Sampled::dense_about`): with fewer than [`FEWEST_SAMPLES`] the grid is too
+    /// coarse for the view there, and the block is not held by its samples.
     on_grid: usize,
     /// Per light, the most it adds to a sample at the outline on it or within a cell of it,
     /// steps: a light is not left out of a rim it lights.
@@ -163,7 +163,7 @@ fn regions_at(piece: &Sampled, segments: u32, wraps: (bool, bool), eligible: &[b
             .flat_map(|by| span(x - 1.0, x + 1.0, block.0, blocks.0, wraps.0).into_iter().map(move |bx| (by * blocks.0 + bx) as usize))
             .collect();
         if sample.interior {
-            let on_grid = (sample.pixels > 0.0 && piece.dense(sample)) as usize;
+            let on_grid = (sample.pixels > 0.0 && piece.dense_about(sample)) as usize;
             for &b in &near {
                 each[b].members.push(k);
                 each[b].on_grid += on_grid;
