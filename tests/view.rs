@@ -147,6 +147,35 @@ fn a_drag_turns_the_camera_a_key_changes_the_model_and_the_saved_scene_renders_t
     assert!(worst <= 2, "the window showed {worst} steps off the saved scene's render at {at:?}");
 }
 
+/// A scene an error budget draws by region (its lights left out where they add too little,
+/// for one view): a drag prepares it anew for the view it ends at, the last frame shown
+/// meanwhile, and the window then shows what the saved scene renders.
+#[test]
+fn a_drag_on_a_scene_drawn_by_region_prepares_it_anew_and_shows_what_render_writes() {
+    let Some(display) = display() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/study/point_sphere.toml")).unwrap();
+    std::fs::write(dir.path().join("budget.toml"), text.replace("[output]\n", "[output]\nerror_budget = 2.0\n")).unwrap();
+    let mut viewer = Viewer::start(&display, dir.path(), &["budget.toml", "--hide-panel", "--size", "400x300"]);
+    viewer.drag("1", 120, 40);
+    viewer.wait_for("prepared in");
+    viewer.key("p");
+    viewer.wait_for("wrote budget-view-1.toml and budget-view-1.png");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let shown = viewer.xwd();
+    viewer.key("q");
+    let (status, output) = viewer.finish();
+    assert!(status.success(), "{output}");
+
+    let saved = vkshade::scene::from_path(&dir.path().join("budget-view-1.toml")).unwrap();
+    assert!(saved.camera.eye.x < -0.1, "the drag moved the eye: {:?}", saved.camera.eye);
+    let plan = common::command().args(["plan", "budget-view-1.toml"]).current_dir(dir.path()).output().unwrap();
+    assert!(String::from_utf8_lossy(&plan.stdout).contains("by region"), "{}", String::from_utf8_lossy(&plan.stdout));
+    let rendered = render(dir.path(), Path::new("budget-view-1.toml"), "again.png");
+    let (worst, at) = largest_difference(&shown, &rendered);
+    assert!(worst <= 2, "the window showed {worst} steps off the saved scene's render at {at:?}");
+}
+
 /// Pixels of the error banner's dark red in an RGB image.
 fn banner_pixels(image: &(u32, u32, Vec<u8>)) -> usize {
     image.2.chunks_exact(3).filter(|p| (80..=100).contains(&p[0]) && p[1] < 8 && p[2] < 8).count()

@@ -9,7 +9,7 @@ use std::time::Instant;
 
 mod prepare;
 
-use prepare::{target_for, Preparing};
+use prepare::{follows_camera, target_for, Preparing};
 
 use ash::vk;
 use glam::DVec3;
@@ -301,8 +301,11 @@ impl State {
                     self.announce(events);
                 }
                 Err(Error::Changed { what: why }) => {
-                    // Drawn as it was meanwhile, but seen from where the camera is now.
-                    self.drawn.camera = candidate.camera.clone();
+                    // Drawn as it was meanwhile, seen from where the camera is now where the
+                    // drawable follows a camera (regions chosen for one view do not).
+                    if follows_camera(drawable) {
+                        self.drawn.camera = candidate.camera.clone();
+                    }
                     if let Err(e) = self.prepare(gpu, candidate, &why) {
                         self.fail(e, events);
                     }
