@@ -106,3 +106,23 @@ fn regions_are_chosen_again_when_the_view_moves() {
         other => panic!("a moved camera under regions: {other:?}"),
     }
 }
+
+/// An object mixed by region draws a copy of its mesh, its triangles ordered by region: the
+/// memory budget counts it before anything is allocated (a budget that holds the scene as
+/// chosen, with one mesh, refuses it, saying the figure).
+#[test]
+fn the_memory_budget_counts_the_mesh_a_region_orders() {
+    let Some(mut renderer) = common::renderer() else { return };
+    let mut scene = vkshade::scene::from_path(&root().join("scenes").join("study").join("point_sphere.toml")).unwrap();
+    scene.output.error_budget = Some(2.0);
+    let prepared = renderer.prepare(&scene).unwrap();
+    let object = &prepared.plan().objects[0];
+    assert!(object.regions.len() > 1, "{}", prepared.plan());
+    let one_mesh = vkshade::memory::MemoryEstimate::of(&prepared.plan().budget.as_ref().unwrap().apply(&scene));
+    drop(prepared);
+    let Some(mut tight) = common::renderer_with_budget(one_mesh.total() + one_mesh.meshes / 2) else { return };
+    match tight.prepare(&scene) {
+        Err(vkshade::Error::OverBudget { estimate, .. }) => assert_eq!(estimate.meshes, 2 * one_mesh.meshes, "{estimate}"),
+        other => panic!("a region's copy of the mesh over the budget: {:?}", other.map(|_| ())),
+    }
+}

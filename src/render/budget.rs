@@ -35,13 +35,19 @@ impl MeshKey {
 impl MemoryEstimate {
     /// What `scene` takes, computed from its sizes without building a mesh.
     pub fn of(scene: &Scene) -> MemoryEstimate {
+        MemoryEstimate::of_drawn(scene, |_| false)
+    }
+
+    /// [`MemoryEstimate::of`], where the objects `own` names also have a mesh of their own (an
+    /// error budget's mixed rate by region draws a copy with its triangles ordered by region).
+    pub(crate) fn of_drawn(scene: &Scene, own: impl Fn(usize) -> bool) -> MemoryEstimate {
         let mut seen = HashSet::new();
         let mut meshes = 0u64;
-        for object in &scene.objects {
-            if seen.insert(MeshKey::of(object)) {
-                let (vertices, triangles) = object.mesh.size(object.segments);
-                meshes = meshes.saturating_add(vertices.saturating_mul(BYTES_PER_VERTEX)).saturating_add(triangles.saturating_mul(BYTES_PER_TRIANGLE));
-            }
+        for (i, object) in scene.objects.iter().enumerate() {
+            let (vertices, triangles) = object.mesh.size(object.segments);
+            let bytes = vertices.saturating_mul(BYTES_PER_VERTEX).saturating_add(triangles.saturating_mul(BYTES_PER_TRIANGLE));
+            let copies = u64::from(seen.insert(MeshKey::of(object))) + u64::from(own(i));
+            meshes = meshes.saturating_add(bytes.saturating_mul(copies));
         }
         let output = &scene.output;
         let pixels = output.width as u64 * output.height as u64;
@@ -55,7 +61,12 @@ impl MemoryEstimate {
 
     /// `scene`'s estimate, or `Error::OverBudget` where it is more than `budget` bytes.
     pub fn check(scene: &Scene, budget: Option<u64>) -> Result<MemoryEstimate> {
-        let estimate = MemoryEstimate::of(scene);
+        MemoryEstimate::check_drawn(scene, budget, |_| false)
+    }
+
+    /// [`MemoryEstimate::check`] of [`MemoryEstimate::of_drawn`].
+    pub(crate) fn check_drawn(scene: &Scene, budget: Option<u64>, own: impl Fn(usize) -> bool) -> Result<MemoryEstimate> {
+        let estimate = MemoryEstimate::of_drawn(scene, own);
         match budget {
             Some(budget) if estimate.total() > budget => Err(Error::OverBudget { estimate, budget }),
             _ => Ok(estimate),

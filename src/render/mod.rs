@@ -249,7 +249,9 @@ impl Renderer {
     }
 
     /// What `scene` will take in memory, refused (`Error::OverBudget`) where that is more than
-    /// the options' memory budget. Building the plan builds the meshes: check this first.
+    /// the options' memory budget. Building the plan builds the meshes: check this first. It
+    /// takes the scene as it is: `prepare` checks a scene with an error budget as the budget
+    /// chooses it (its segments, and a mesh of its own for an object mixed by region).
     pub fn check_memory(&self, scene: &Scene) -> Result<MemoryEstimate> {
         MemoryEstimate::check(scene, self.memory_budget)
     }
@@ -295,7 +297,8 @@ impl Renderer {
             Some(choice) => std::borrow::Cow::Owned(choice.apply(scene)),
             None => std::borrow::Cow::Borrowed(scene),
         };
-        self.check_memory(&scene)?;
+        let by_region = |i: usize| choice.as_ref().and_then(|c| c.objects.get(i)).is_some_and(|o| o.regions.is_some());
+        MemoryEstimate::check_drawn(&scene, self.memory_budget, by_region)?;
         let (meshes, plan) = self.meshes_and_plan(&scene, choice.as_ref());
         let plan = plan.with_budget(choice, &meshes);
         if plan.any_flat() && !self.device.has_geometry_shader() {
