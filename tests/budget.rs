@@ -126,3 +126,22 @@ fn the_memory_budget_counts_the_mesh_a_region_orders() {
         other => panic!("a region's copy of the mesh over the budget: {:?}", other.map(|_| ())),
     }
 }
+
+/// A texture's pipelines evaluate every light per fragment: a textured sphere (an engine may
+/// give a built-in shape one) is chosen without mixed rate, as it is drawn, where the same
+/// sphere without its texture is mixed by region.
+#[test]
+fn a_textured_object_is_not_chosen_at_mixed_rate() {
+    use vkshade::model::texture::{Level, Mipmap, Sampler, Texture, Wrap};
+    let Some(renderer) = common::renderer() else { return };
+    let mut scene = vkshade::scene::from_path(&root().join("scenes").join("study").join("point_sphere.toml")).unwrap();
+    scene.output.error_budget = Some(2.0);
+    let chosen = |scene: &vkshade::scene::Scene| renderer.plan(scene).budget.unwrap().objects.remove(0);
+    assert!(chosen(&scene).regions.is_some(), "untextured, by region");
+    let sampler = Sampler { mag_linear: true, min_linear: true, mipmap: Mipmap::Linear, wrap: [Wrap::Repeat; 2] };
+    let level = Level { width: 1, height: 1, rgba: vec![255; 4] };
+    scene.objects[0].texture = Some(std::sync::Arc::new(Texture { levels: vec![level], sampler, tex_coord: 0, label: "white".into() }));
+    let textured = chosen(&scene);
+    assert!(textured.regions.is_none() && textured.mixed_rate().is_none(), "{textured:?}");
+    assert!(textured.within, "{textured:?}");
+}

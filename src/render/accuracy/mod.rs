@@ -236,7 +236,9 @@ fn choose_object(scene: &Scene, object: &crate::scene::Object, budget: f64, outl
         options.push((interpolation, n, cost_ms(interpolation, triangles(n), pixels, lights)));
     }
     let cheapest = options.iter().copied().min_by(|a, b| a.2.total_cmp(&b.2));
-    let mixable = matches!(model, Model::Phong | Model::BlinnPhong) && !object.lit_two_sided(&scene.shading) && scene.output.term == Term::Full && !scene.shading.literal;
+    // As the plan mixes: not two-sided lighting, nor a texture (a glTF material's, or one an
+    // engine gives a built-in shape), whose pipelines evaluate every light per fragment.
+    let mixable = matches!(model, Model::Phong | Model::BlinnPhong) && !object.lit_two_sided(&scene.shading) && object.texture.is_none() && scene.output.term == Term::Full && !scene.shading.literal;
     let phong_least = options.iter().find(|o| o.0 == Interpolation::Phong).map(|o| o.1);
     let mixed = match (phong_least, cheapest) {
         (Some(least), Some(plain)) if mixable && !scene.lights.is_empty() => mixed_choice(&pieces, &counts, least, plain, budget, |n| triangles(n), pixels),
