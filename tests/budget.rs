@@ -97,6 +97,10 @@ fn regions_are_chosen_again_when_the_view_moves() {
     assert!(prepared.plan().objects[0].regions.len() > 1, "{}", prepared.plan());
     let draws = prepared.drawable().draws();
     assert_eq!(draws[0].len(), prepared.plan().objects[0].regions.len());
+    assert!(!prepared.drawable().follows_camera());
+    let mut whole = scene.clone();
+    whole.output.error_budget = None;
+    assert!(renderer.prepare(&whole).unwrap().drawable().follows_camera(), "without a budget");
     let indices: u32 = draws[0].iter().map(|d| d.2).sum();
     assert_eq!(indices as usize, prepared.plan().objects[0].triangles * 3);
     prepared.update(&scene).unwrap();

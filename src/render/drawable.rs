@@ -277,6 +277,13 @@ impl Drawable {
         Ok(())
     }
 
+    /// Whether [`Drawable::update`] follows a moved camera: not where an error budget mixes an
+    /// object by region, whose regions (the lights each leaves out) hold for the view they were
+    /// chosen for; any other scene is refused with `Error::Changed` (prepare it again).
+    pub fn follows_camera(&self) -> bool {
+        self.regions_for.is_none()
+    }
+
     /// The Vulkan pipeline each object is drawn with, in scene order (an object an error
     /// budget mixes by region: its first draw's; see [`Drawable::draws`]).
     pub fn pipelines(&self) -> Vec<vk::Pipeline> {

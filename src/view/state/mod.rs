@@ -9,7 +9,7 @@ use std::time::Instant;
 
 mod prepare;
 
-use prepare::{follows_camera, target_for, Preparing};
+use prepare::{target_for, Preparing};
 
 use ash::vk;
 use glam::DVec3;
@@ -303,7 +303,7 @@ impl State {
                 Err(Error::Changed { what: why }) => {
                     // Drawn as it was meanwhile, seen from where the camera is now where the
                     // drawable follows a camera (regions chosen for one view do not).
-                    if follows_camera(drawable) {
+                    if drawable.follows_camera() {
                         self.drawn.camera = candidate.camera.clone();
                     }
                     if let Err(e) = self.prepare(gpu, candidate, &why) {

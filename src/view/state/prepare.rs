@@ -27,12 +27,6 @@ pub(super) fn target_for(gpu: &Gpu, scene: &Scene) -> Result<Target> {
     Ok(Target::dynamic(format).with_depth(DEPTH).with_samples(scene.output.samples).with_frames_in_flight(IN_FLIGHT))
 }
 
-/// Whether `drawable` draws its scene from another camera: not where an error budget mixes an
-/// object by region (its regions' lights are left out for the view they were chosen for).
-pub(super) fn follows_camera(drawable: &Drawable) -> bool {
-    drawable.plan().objects.iter().all(|o| o.regions.is_empty())
-}
-
 impl State {
     /// Prepares `scene` on a thread of its own (pipelines compile for a while, and the window
     /// keeps drawing the last scene meanwhile); `poll_prepared` takes the result. While one is
@@ -96,7 +90,7 @@ impl State {
     /// `drawable` is drawn from now on; the one it replaces is returned.
     pub(super) fn adopt(&mut self, drawable: Drawable, scene: Scene, why: &str, start: Instant, events: &mut dyn FnMut(Event)) -> Option<Drawable> {
         self.left_out = drawable.plan().left_out();
-        let follows = follows_camera(&drawable);
+        let follows = drawable.follows_camera();
         let old = self.drawable.replace(drawable);
         // The camera may have moved while it was prepared (a drawable that does not follow
         // it is drawn from the camera it was prepared for, and the latest change comes next).
