@@ -270,14 +270,13 @@ impl Renderer {
     /// by region.
     fn meshes_and_plan(&self, scene: &Scene, choice: Option<&accuracy::Choice>) -> (Vec<Arc<Mesh>>, Plan) {
         let mut built: HashMap<MeshKey, Arc<Mesh>> = HashMap::new();
-        let regions = |i: usize| choice.and_then(|c| c.objects.get(i)).and_then(|o| o.regions.as_ref());
         let meshes: Vec<Arc<Mesh>> = scene
             .objects
             .iter()
             .enumerate()
             .map(|(i, o)| {
                 let shared = Arc::clone(built.entry(MeshKey::of(o)).or_insert_with(|| o.mesh()));
-                match regions(i).and_then(|r| r.ordered(&shared)) {
+                match accuracy::Choice::regions_of(choice, i).and_then(|r| r.ordered(&shared)) {
                     Some(ordered) => Arc::new(ordered),
                     None => shared,
                 }
@@ -297,8 +296,7 @@ impl Renderer {
             Some(choice) => std::borrow::Cow::Owned(choice.apply(scene)),
             None => std::borrow::Cow::Borrowed(scene),
         };
-        let by_region = |i: usize| choice.as_ref().and_then(|c| c.objects.get(i)).is_some_and(|o| o.regions.is_some());
-        MemoryEstimate::check_drawn(&scene, self.memory_budget, by_region)?;
+        MemoryEstimate::check_drawn(&scene, self.memory_budget, |i| accuracy::Choice::regions_of(choice.as_ref(), i).is_some())?;
         let (meshes, plan) = self.meshes_and_plan(&scene, choice.as_ref());
         let plan = plan.with_budget(choice, &meshes);
         if plan.any_flat() && !self.device.has_geometry_shader() {

@@ -175,6 +175,11 @@ impl Choice {
         Some(Choice { budget, silhouette_budget: outline, requested_samples: scene.output.samples, objects })
     }
 
+    /// Object `object`'s regions, where the budget mixes it by region.
+    pub(crate) fn regions_of(choice: Option<&Choice>, object: usize) -> Option<&Regions> {
+        choice?.objects.get(object)?.regions.as_ref()
+    }
+
     /// `scene` as a plan with `choice` draws it: chosen where both have a budget, else as it is.
     pub fn drawn<'a>(choice: Option<&Choice>, scene: &'a Scene) -> std::borrow::Cow<'a, Scene> {
         match choice {
