@@ -15,6 +15,22 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// One scene's row at one budget in a line: what was chosen, predicted and measured.
+pub fn said(name: &str, row: &BudgetRow) -> String {
+    format!(
+        "{name:<28} budget {:>3}: {:<24} predicted {:>6.3} steps {:>5.2} px, measured {:>6.3} steps ({} px) {:>5.2} px, {:.2} ms{}",
+        row.budget,
+        row.configuration(),
+        row.predicted_interior(),
+        row.predicted_outline(),
+        row.interior,
+        row.interior_pixels,
+        row.outline,
+        row.gpu_ms,
+        if row.predicted_within() { "" } else { " (not predicted within)" }
+    )
+}
+
 /// The rows of `scenes` at every budget, each line printed; the rows that broke their budget.
 fn held(scenes: &[(String, vkshade::scene::Scene)]) -> (Vec<(String, BudgetRow)>, Vec<String>) {
     let Some(mut renderer) = common::renderer() else { return (Vec::new(), Vec::new()) };
@@ -23,16 +39,7 @@ fn held(scenes: &[(String, vkshade::scene::Scene)]) -> (Vec<(String, BudgetRow)>
     for (name, scene) in scenes {
         for b in BUDGETS {
             let row = budget::measure(&mut renderer, scene, b).unwrap_or_else(|e| panic!("{name} at {b}: {e}"));
-            let line = format!(
-                "{name:<28} budget {b:>3}: {:<24} predicted {:>6.3} steps {:>5.2} px, measured {:>6.3} steps ({} px) {:>5.2} px, {:.2} ms",
-                row.configuration(),
-                row.predicted_interior(),
-                row.predicted_outline(),
-                row.interior,
-                row.interior_pixels,
-                row.outline,
-                row.gpu_ms
-            );
+            let line = said(name, &row);
             eprintln!("{line}");
             if row.predicted_within() && (row.interior > b || row.outline > scene.output.silhouette_budget) {
                 broken.push(line);
@@ -148,4 +155,26 @@ fn a_textured_object_is_not_chosen_at_mixed_rate() {
     let textured = chosen(&scene);
     assert!(textured.regions.is_none() && textured.mixed_rate().is_none(), "{textured:?}");
     assert!(textured.within, "{textured:?}");
+}
+
+/// The specular term is cut where l.n = 0, and at Blinn-Phong's low exponents it is far from 0
+/// there: a hard edge along each such light's terminator, which the plan says, and whose pixels
+/// the measure leaves out (a pixel between the true terminator and the mesh's takes the whole
+/// jump, at any tessellation). The rest is held to the budget; at a high exponent there is no
+/// cut to say.
+#[test]
+fn a_cut_specular_is_said_and_its_pixels_left_out() {
+    let Some(mut renderer) = common::renderer() else { return };
+    let mut scene = vkshade::scene::from_path(&root().join("tests").join("budget").join("blinn_phong_cut.toml")).unwrap();
+    for b in [2.0, 8.0] {
+        let row = budget::measure(&mut renderer, &scene, b).unwrap();
+        let cuts: Vec<&String> = row.choice.objects[0].hard.iter().filter(|h| h.contains("specular is cut where l.n = 0")).collect();
+        assert!(cuts.len() >= 2, "at {b}: {:?}", row.choice.objects[0].hard);
+        assert!(row.predicted_within() && row.interior <= b, "at {b}: measured {} steps", row.interior);
+        assert!(row.interior_pixels > 5000, "{} interior pixels", row.interior_pixels);
+    }
+    scene.objects[0].material.shininess = 1000.0;
+    scene.output.error_budget = Some(2.0);
+    let high = vkshade::render::accuracy::Choice::for_scene(&scene).unwrap();
+    assert!(high.objects[0].hard.is_empty(), "{:?}", high.objects[0].hard);
 }

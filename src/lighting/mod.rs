@@ -464,5 +464,6 @@ impl Shader<'_> {
     }
 }
 
+pub mod edges;
 #[cfg(test)]
 mod tests;

@@ -167,3 +167,30 @@ fn gooch_mixes_cool_to_warm() {
     let side = Shader { u: &u, uMaterial: &M }.gooch(DVec3::ZERO, DVec3::X, DVec3::Y);
     assert!((side - cool).length() < 1e-12);
 }
+
+#[test]
+fn the_specular_cut_at_the_terminator_is_what_the_gate_takes_away() {
+    // A directional light along +X grazing a surface facing +Y: l.n = 0, the terminator.
+    let mut l = light(LightType::Directional);
+    l.dir = DVec3::NEG_X;
+    let (n, beside) = (DVec3::Y, DVec3::new(1.0, 0.0, 0.0));
+    let tilted = |a: f64| DVec3::new(a.sin(), a.cos(), 0.0);
+    // Blinn-Phong seen from above: n.h = cos 45 degrees, a jump of Ks Ls 0.5^(40/2).
+    let u = uniforms(vec![l], Model::BlinnPhong);
+    let shader = Shader { u: &u, uMaterial: &M };
+    let cut = shader.specular_cut(0, DVec3::ZERO, n, DVec3::Y);
+    assert!((cut.x - 0.5 * 0.5f64.powf(20.0)).abs() < 1e-15, "{cut}");
+    let lit = shader.directional_light(0, DVec3::ZERO, tilted(1e-9), DVec3::Y) - shader.directional_light(0, DVec3::ZERO, tilted(-1e-9), DVec3::Y);
+    assert!((lit - cut).length() < 1e-9, "{lit} against {cut}");
+    // Either side of the terminator, marked where the cut is over 0.1 steps.
+    let (a, b) = (shader.cut_sides(DVec3::ZERO, tilted(0.01), DVec3::Y), shader.cut_sides(DVec3::ZERO, tilted(-0.01), DVec3::Y));
+    assert_eq!((a.0, b.0), (1, 0));
+    assert_eq!((a.1, b.1), (0, 0), "0.5^20 of a step is no edge");
+    let low = Material { blinnShininess: 2.0, ..M };
+    let shader = Shader { u: &u, uMaterial: &low };
+    assert_eq!(shader.cut_sides(DVec3::ZERO, tilted(0.01), DVec3::Y).1, 1, "Ks Ls / 2 is");
+    // Phong with the eye on the light's side: r = -l points away from it, nothing is cut.
+    let u = uniforms(vec![l], Model::Phong);
+    let shader = Shader { u: &u, uMaterial: &low };
+    assert_eq!(shader.specular_cut(0, DVec3::ZERO, n, beside), DVec3::ZERO);
+}

@@ -134,8 +134,28 @@ impl Exact {
             }
         }
         let n = samples.len().max(1) as f64;
-        let surface = self.hit(x + 0.5, y + 0.5).map(|h| (h.object as u32, h.patch));
-        ExactPixel { linear: sum / n, coverage: covered as f64 / n, surface }
+        let centre = self.hit(x + 0.5, y + 0.5);
+        let surface = centre.map(|h| (h.object as u32, h.patch));
+        let cuts = centre.map_or((0, 0), |h| self.shapes[h.object].surface.cut_sides(h.position, h.normal, h.front_facing, self.rays.eye));
+        let joins = centre.map_or(JOINED, |h| self.joins(&h, x + 0.5, y + 0.5));
+        ExactPixel { linear: sum / n, coverage: covered as f64 / n, surface, cuts, joins }
+    }
+
+    /// Whether the surface seen at the pixel centre (x, y) goes on smoothly to the centres to
+    /// its right (bit 0) and below (bit 1). Only a torus can hide part of itself behind its
+    /// tube: there the next centre may see its far side, on the same piece of surface, and the
+    /// hit leaps along the ray; elsewhere it goes on wherever the piece does.
+    fn joins(&self, hit: &ExactHit, x: f64, y: f64) -> u8 {
+        if !matches!(self.shapes[hit.object].source, MeshSource::Torus) {
+            return JOINED;
+        }
+        [(1.0, 0.0), (0.0, 1.0)].iter().enumerate().fold(0, |bits, (bit, &(dx, dy))| {
+            let (x, y) = (x + dx, y + dy);
+            // Where the next ray passes at the same depth: a leap far beyond that is a jump.
+            let beside = self.rays.origin(x, y) + self.rays.dir(x, y) * hit.depth;
+            let joined = self.hit(x, y).is_none_or(|next| next.object != hit.object || (next.position - hit.position).length() <= LEAP * (beside - hit.position).length());
+            bits | ((joined as u8) << bit)
+        })
     }
 }
 
@@ -148,7 +168,19 @@ pub struct ExactPixel {
     pub coverage: f64,
     /// The object and patch at the pixel centre.
     pub surface: Option<(u32, u8)>,
+    /// Which side of each light's cut at l.n = 0 the pixel centre lies on (bit i for light i),
+    /// and which of those cuts are hard edges there ([`crate::lighting::Shader::cut_sides`]).
+    pub cuts: (u8, u8),
+    /// Whether the surface seen at the centre goes on smoothly to the centre to its right (bit
+    /// 0) and below (bit 1): not where a torus's tube hides its far side.
+    pub joins: u8,
 }
+
+/// Both of [`ExactPixel::joins`].
+const JOINED: u8 = 3;
+/// How much farther than the next ray at the same depth the next hit may lie, on one smooth
+/// stretch of surface: 1 / cos of the angle of view, up to within 4 degrees of grazing.
+const LEAP: f64 = 16.0;
 
 /// The exact image of a scene, made by [`Exact::image`]: one pixel for each of its width times
 /// height.
@@ -198,11 +230,18 @@ impl ExactImage {
     }
 
     /// True where the (2 radius + 1)^2 pixel centres around (x, y) all lie on one smooth piece
-    /// of one object (a cube's face counts as a piece): away from silhouettes and creases, where
-    /// only shading is measured. False outside the image.
+    /// of one object (a cube's face counts as a piece), joined (no part of a torus hidden
+    /// behind its tube between them), and on one side of every light's hard cut at l.n = 0:
+    /// away from silhouettes, creases and the model's own jumps, where only shading is
+    /// measured. False outside the image.
     pub fn is_interior(&self, x: u32, y: u32, radius: u32) -> bool {
-        let Some(centre) = self.at(x, y).and_then(|p| p.surface) else { return false };
+        let Some(&ExactPixel { surface: Some(centre), cuts: (sides, marks), .. }) = self.at(x, y) else { return false };
         let r = radius as i64;
+        // On one piece, one side of each hard cut, and joined to the next centres within.
+        let same = |p: &ExactPixel, dx: i64, dy: i64| {
+            let joined = (dx == r || p.joins & 1 != 0) && (dy == r || p.joins & 2 != 0);
+            p.surface == Some(centre) && (p.cuts.0 ^ sides) & (p.cuts.1 | marks) == 0 && joined
+        };
         (-r..=r).all(|dy| {
             (-r..=r).all(|dx| {
                 let (nx, ny) = (x as i64 + dx, y as i64 + dy);
@@ -210,7 +249,7 @@ impl ExactImage {
                     && ny >= 0
                     && nx < self.width as i64
                     && ny < self.height as i64
-                    && self.pixel(nx as u32, ny as u32).surface == Some(centre)
+                    && same(self.pixel(nx as u32, ny as u32), dx, dy)
             })
         })
     }

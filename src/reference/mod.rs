@@ -70,6 +70,14 @@ impl Surface {
         }
     }
 
+    /// Which side of each light's cut at l.n = 0 `p` lies on, and which cuts there are hard
+    /// edges ([`crate::lighting::Shader::cut_sides`]), as [`Surface::lit`] lights it.
+    fn cut_sides(&self, p: DVec3, n: DVec3, front_facing: bool, eye: DVec3) -> (u8, u8) {
+        let shader = Shader { u: &self.uniforms, uMaterial: &self.material };
+        let n = if self.two_sided && !front_facing { -n } else { n };
+        shader.cut_sides(p, n, lighting::safe_normalize(eye - p))
+    }
+
     /// The colour at `p` with unit normal `n` (turned where a back face is lit), seen from
     /// `eye`, with the vertex colour there if the mesh has one.
     fn lit(&self, p: DVec3, n: DVec3, colour: Option<DVec3>, front_facing: bool, eye: DVec3) -> DVec3 {

@@ -31,6 +31,7 @@ use crate::lighting::{self, SpotMode};
 use crate::scene::{Interpolation, Model};
 
 mod peaks;
+mod terminators;
 
 /// A sample of the surface, with what every tessellation's bound reuses.
 pub(super) struct Sample {
@@ -68,7 +69,11 @@ pub(super) struct Sampled {
     pub hard: Vec<String>,
     /// The spotlights with a hard edge: (position, axis, cutoff angle).
     edges: Vec<(DVec3, DVec3, f64)>,
-    /// Their indices among the scene's lights.
+    /// The lights whose specular term is cut at l.n = 0 by more than
+    /// [`lighting::edges::CUT_STEPS`] where the eye sees their terminator. Mixed rate may still
+    /// take them: the bounds of each part keep them per fragment about their terminator.
+    cuts: Vec<usize>,
+    /// The spotlights' indices among the scene's lights.
     pub hard_lights: Vec<usize>,
     /// The base grid's spacing in (u, v).
     pub(super) spacing: (f64, f64),
@@ -108,7 +113,8 @@ impl Sampled {
         let (nu, nv) = (nu.ceil() as usize, nv.ceil() as usize);
         let (hard, edges, hard_lights) = hard_edges(&surface);
         let spacing = (1.0 / nu as f64, 1.0 / nv as f64);
-        let mut sampled = Sampled { surface, samples: Vec::new(), pixels: 0.0, hard, edges, hard_lights, spacing };
+        let mut sampled = Sampled { surface, samples: Vec::new(), pixels: 0.0, hard, edges, cuts: Vec::new(), hard_lights, spacing };
+        sampled.find_cuts(nu, nv);
         let area = 1.0 / (nu * nv) as f64;
         for i in 0..nu {
             for j in 0..nv {
@@ -187,13 +193,15 @@ impl Sampled {
         worst
     }
 
-    /// Which side of each hard cone edge `p` lies on, one bit per edge.
-    fn sides(&self, p: DVec3) -> u64 {
-        self.edges.iter().enumerate().fold(0, |bits, (i, &(pos, axis, cutoff))| {
-            let l = lighting::safe_normalize(pos - p);
+    /// Which side of each hard cone edge and each hard cut the point lies on, one bit each.
+    fn sides(&self, at: &Point) -> u64 {
+        let cones = self.edges.iter().enumerate().fold(0, |bits, (i, &(pos, axis, cutoff))| {
+            let l = lighting::safe_normalize(pos - at.p);
             let inside = l.cross(axis).length().atan2(l.dot(axis)) <= cutoff;
             bits | ((inside as u64) << i)
-        })
+        });
+        let lit = self.surface.cut_sides(at);
+        self.cuts.iter().enumerate().fold(cones, |bits, (k, &light)| bits | (((lit >> light & 1) as u64) << (self.edges.len() + k)))
     }
 
     /// The predicted error at one sample; 0 where the cell crosses a hard edge (no
@@ -204,10 +212,10 @@ impl Sampled {
         if sample.off_pixel && interpolation == Interpolation::Phong {
             return 0.0;
         }
-        if !self.edges.is_empty() {
-            let side = self.sides(sample.at.p);
+        if !self.edges.is_empty() || !self.cuts.is_empty() {
+            let side = self.sides(&sample.at);
             let corners = [(-du, -dv), (du, -dv), (-du, dv), (du, dv)];
-            if corners.iter().any(|(a, b)| self.sides(s.point(u + a, v + b).p) != side) {
+            if corners.iter().any(|(a, b)| self.sides(&s.point(u + a, v + b)) != side) {
                 return 0.0;
             }
         }

@@ -164,6 +164,19 @@ impl Surface {
         (att * spot, att * spot * id, is)
     }
 
+    /// Which side of each light's cut at l.n = 0 the point lies on (bit i for light i).
+    pub(super) fn cut_sides(&self, at: &Point) -> u8 {
+        let shader = Shader { u: &self.uniforms, uMaterial: &self.material };
+        shader.cut_sides(at.p, at.n, self.to_eye(at.p)).0
+    }
+
+    /// What light `i`'s specular would add at the point were it not cut at l.n = 0, steps
+    /// (linear, its largest channel): the jump where the point lies on the terminator.
+    pub(super) fn cut_steps(&self, i: usize, at: &Point) -> f64 {
+        let shader = Shader { u: &self.uniforms, uMaterial: &self.material };
+        shader.specular_cut(i, at.p, at.n, self.to_eye(at.p)).max_element() * 255.0
+    }
+
     /// Light `i`'s n.l and the angle its specular factor is a power of (between r and v, or
     /// Blinn-Phong's n and h) at `p` with unit normal `n`.
     fn light_angles(&self, i: usize, p: DVec3, n: DVec3) -> (f64, f64) {

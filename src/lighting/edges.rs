@@ -1,0 +1,43 @@
+//! Where the model itself jumps: the specular term is cut where l.n falls to 0 (the lecture's
+//! equation gates it on the diffuse term), and wherever the specular factor is not 0 there,
+//! the image has a hard edge along the light's terminator. No tessellation places it exactly
+//! (a pixel whose centre lies between the true terminator and the mesh's takes the whole
+//! jump), so the error budget says it and does not hold its pixels, as for a hard cone edge.
+//! Not a function of glsl/lighting.glsl: what the prediction and the exact image's measure
+//! agree on.
+
+use glam::DVec3;
+
+use super::Shader;
+use crate::scene::Model;
+
+/// A cut whose jump is larger than this, in 8-bit steps (linear), is a hard edge.
+pub const CUT_STEPS: f64 = 0.1;
+
+impl Shader<'_> {
+    /// What light `i`'s specular term would add at `p` with unit normal `n`, seen along `v`,
+    /// were it not cut at l.n = 0 (linear; attenuation and spot falloff included): near the
+    /// terminator, the jump there. Zero for the models without the cut (toon's specular has a
+    /// cutoff of its own; Gooch and unlit have none).
+    pub fn specular_cut(&self, i: usize, p: DVec3, n: DVec3, v: DVec3) -> DVec3 {
+        if !matches!(self.u.MODEL, Model::Phong | Model::BlinnPhong) {
+            return DVec3::ZERO;
+        }
+        let (l, att, spot) = self.light_factors(i, p);
+        let light = &self.u.uLight[i];
+        att * spot * light.Ls * self.uMaterial.Ks * self.specular_factor(l, n, v)
+    }
+
+    /// For each light (bit i), whether p lies on its lit side (l.n > 0), and whether its cut
+    /// there would be more than [`CUT_STEPS`]: two points on different sides of a light that
+    /// either marks lie across a hard edge.
+    pub fn cut_sides(&self, p: DVec3, n: DVec3, v: DVec3) -> (u8, u8) {
+        let (mut sides, mut marks) = (0u8, 0u8);
+        for i in 0..self.u.uLight.len().min(8) {
+            let (l, _, _) = self.light_factors(i, p);
+            sides |= ((l.dot(n) > 0.0) as u8) << i;
+            marks |= ((self.specular_cut(i, p, n, v).max_element() * 255.0 > CUT_STEPS) as u8) << i;
+        }
+        (sides, marks)
+    }
+}
