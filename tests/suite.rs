@@ -13,6 +13,8 @@ mod api;
 mod bench;
 #[path = "budget.rs"]
 mod budget;
+#[path = "budget_random.rs"]
+mod budget_random;
 #[path = "capture.rs"]
 mod capture;
 #[path = "cli.rs"]
