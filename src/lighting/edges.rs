@@ -28,16 +28,16 @@ impl Shader<'_> {
         att * spot * light.Ls * self.uMaterial.Ks * self.specular_factor(l, n, v)
     }
 
-    /// For each light (bit i), whether p lies on its lit side (l.n > 0), and whether its cut
-    /// there would be more than [`CUT_STEPS`]: two points on different sides of a light that
-    /// either marks lie across a hard edge.
+    /// For each light (bit i), whether p with unit normal n lies on its lit side (l.n > 0).
+    pub fn lit_sides(&self, p: DVec3, n: DVec3) -> u8 {
+        (0..self.u.uLight.len().min(8)).fold(0, |sides, i| sides | ((self.light_factors(i, p).0.dot(n) > 0.0) as u8) << i)
+    }
+
+    /// For each light (bit i), whether p lies on its lit side ([`Shader::lit_sides`]), and
+    /// whether its cut there would be more than [`CUT_STEPS`]: two points on different sides
+    /// of a light that either marks lie across a hard edge.
     pub fn cut_sides(&self, p: DVec3, n: DVec3, v: DVec3) -> (u8, u8) {
-        let (mut sides, mut marks) = (0u8, 0u8);
-        for i in 0..self.u.uLight.len().min(8) {
-            let (l, _, _) = self.light_factors(i, p);
-            sides |= ((l.dot(n) > 0.0) as u8) << i;
-            marks |= ((self.specular_cut(i, p, n, v).max_element() * 255.0 > CUT_STEPS) as u8) << i;
-        }
-        (sides, marks)
+        let marks = (0..self.u.uLight.len().min(8)).fold(0, |marks, i| marks | ((self.specular_cut(i, p, n, v).max_element() * 255.0 > CUT_STEPS) as u8) << i);
+        (self.lit_sides(p, n), marks)
     }
 }

@@ -166,8 +166,7 @@ impl Surface {
 
     /// Which side of each light's cut at l.n = 0 the point lies on (bit i for light i).
     pub(super) fn cut_sides(&self, at: &Point) -> u8 {
-        let shader = Shader { u: &self.uniforms, uMaterial: &self.material };
-        shader.cut_sides(at.p, at.n, self.to_eye(at.p)).0
+        Shader { u: &self.uniforms, uMaterial: &self.material }.lit_sides(at.p, at.n)
     }
 
     /// What light `i`'s specular would add at the point were it not cut at l.n = 0, steps
