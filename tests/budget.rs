@@ -38,7 +38,7 @@ fn held(scenes: &[(String, vkshade::scene::Scene)]) -> (Vec<(String, BudgetRow)>
     let (mut rows, mut broken) = (Vec::new(), Vec::new());
     for (name, scene) in scenes {
         for b in BUDGETS {
-            let row = budget::measure(&mut renderer, scene, b).unwrap_or_else(|e| panic!("{name} at {b}: {e}"));
+            let row = budget::measure_untimed(&mut renderer, scene, b).unwrap_or_else(|e| panic!("{name} at {b}: {e}"));
             let line = said(name, &row);
             eprintln!("{line}");
             if row.predicted_within() && (row.interior > b || row.outline > scene.output.silhouette_budget) {
@@ -92,11 +92,12 @@ fn the_smooth_stiff_cases_keep_their_budgets() {
     assert!(broken.is_empty(), "over the budget:\n{}", broken.join("\n"));
 }
 
-/// Regions hold for the view they were chosen for: a prepared scene mixed by region takes the
-/// same scene again, and refuses a moved camera (which a capture or the window then prepares
-/// anew) rather than show a side whose lights were left out.
+/// A choice holds for the views it was made for: a prepared scene under a budget takes the same
+/// scene again and refuses a moved camera, mixed by region or not (a capture or the window
+/// chooses again), where one made for the orbit about the target follows any eye of it.
 #[test]
-fn regions_are_chosen_again_when_the_view_moves() {
+fn a_choice_holds_for_its_views_only() {
+    use vkshade::render::accuracy::{Choice, Views};
     let Some(mut renderer) = common::renderer() else { return };
     let mut scene = vkshade::scene::from_path(&root().join("scenes").join("study").join("point_sphere.toml")).unwrap();
     scene.output.error_budget = Some(2.0);
@@ -111,11 +112,35 @@ fn regions_are_chosen_again_when_the_view_moves() {
     let indices: u32 = draws[0].iter().map(|d| d.2).sum();
     assert_eq!(indices as usize, prepared.plan().objects[0].triangles * 3);
     prepared.update(&scene).unwrap();
-    scene.camera.eye.x += 0.5;
-    match prepared.update(&scene) {
-        Err(vkshade::Error::Changed { what }) => assert!(what.contains("regions"), "{what}"),
-        other => panic!("a moved camera under regions: {other:?}"),
-    }
+    let mut moved = scene.clone();
+    moved.camera = vkshade::capture::orbit(&scene.camera, 30.0);
+    let refused = |result: vkshade::Result<()>| match result {
+        Err(vkshade::Error::Changed { what }) => assert!(what.contains("error budget's choice was made for its camera"), "{what}"),
+        other => panic!("a moved camera under a budget: {other:?}"),
+    };
+    refused(prepared.update(&moved));
+    // A choice of one rate for the whole object is refused alike (it was kept for any view).
+    let mut at_8 = scene.clone();
+    at_8.output.error_budget = Some(8.0);
+    at_8.output.width = 64;
+    at_8.output.height = 48;
+    let mut one = renderer.prepare(&at_8).unwrap();
+    assert!(one.plan().objects[0].regions.is_empty(), "{}", one.plan());
+    let mut turned = at_8.clone();
+    turned.camera = moved.camera.clone();
+    refused(one.update(&turned));
+    // Made for the orbit, the choice follows an orbit's eye; a nearer eye is another choice.
+    let orbit = Choice::new(&scene, Views::Orbit, None).unwrap();
+    let mut nearer = scene.clone();
+    nearer.camera.eye = scene.camera.target + (scene.camera.eye - scene.camera.target) * 0.9;
+    assert!(orbit.holds_for(&moved) && !orbit.holds_for(&nearer));
+    let mut orbiting = renderer.prepare_chosen(&scene, Some(orbit)).unwrap();
+    orbiting.update(&moved).unwrap();
+    let frame = orbiting.draw().unwrap();
+    assert_eq!((frame.width(), frame.height()), (scene.output.width, scene.output.height));
+    // And a choice made for another scene is refused before anything is made.
+    let other = Choice::new(&at_8, Views::Camera, Some(1)).unwrap();
+    assert!(matches!(renderer.prepare_chosen(&scene, Some(other)), Err(vkshade::Error::Changed { .. })));
 }
 
 /// An object mixed by region draws a copy of its mesh, its triangles ordered by region: the
@@ -167,7 +192,7 @@ fn a_cut_specular_is_said_and_its_pixels_left_out() {
     let Some(mut renderer) = common::renderer() else { return };
     let mut scene = vkshade::scene::from_path(&root().join("tests").join("budget").join("blinn_phong_cut.toml")).unwrap();
     for b in [2.0, 8.0] {
-        let row = budget::measure(&mut renderer, &scene, b).unwrap();
+        let row = budget::measure_untimed(&mut renderer, &scene, b).unwrap();
         let cuts: Vec<&String> = row.choice.objects[0].hard.iter().filter(|h| h.contains("specular is cut where l.n = 0")).collect();
         assert!(cuts.len() >= 2, "at {b}: {:?}", row.choice.objects[0].hard);
         assert!(row.predicted_within() && row.interior <= b, "at {b}: measured {} steps", row.interior);

@@ -1,12 +1,8 @@
-//! Error budgets on scenes drawn at random: spheres, ellipsoids and planes under one to seven
-//! lights of every kind (point, directional, spots of both approaches, soft cones only: a hard
-//! cone edge is said and placed per fragment), Phong and Blinn-Phong, shininess from 1 to 10^4,
-//! each rendered at 0.5, 2 and 8 steps and measured against the exact image, as the study's
-//! scenes are.
-//!
-//! Tori are not drawn here: one drawn at random, mixed by region at budget 0.5, is 1.3 steps
-//! off at 3 interior pixels on the inner side of its ring, where the prediction takes the
-//! samples for the outline's (docs/accuracy.md, "Held to the measurement").
+//! Error budgets on scenes drawn at random: spheres, ellipsoids, tori and planes under one to
+//! seven lights of every kind (point, directional, spots of both approaches, soft cones only:
+//! a hard cone edge is said and placed per fragment), Phong and Blinn-Phong, shininess from 1
+//! to 10^4, each rendered at 0.5, 2 and 8 steps and measured against the exact image, as the
+//! study's scenes are.
 //!
 //! A fixed seed, so the suite's run is the same every time; `VKSHADE_BUDGET_SEED` and
 //! `VKSHADE_BUDGET_SCENES` choose others for a longer run (README, "Tests"). A scene over its
@@ -97,9 +93,10 @@ impl Draw {
             text += &self.light();
         }
         let rotation = self.triple(-90.0, 90.0);
-        let object = match self.0.usize(..3) {
+        let object = match self.0.usize(..4) {
             0 => format!("mesh = \"sphere\"\nscale = [{0:.3}, {0:.3}, {0:.3}]\n", self.between(0.6, 1.3)),
             1 => format!("mesh = \"sphere\"\nscale = {}\nrotation = {rotation}\n", self.triple(0.4, 1.4)),
+            2 => format!("mesh = \"torus\"\nscale = [{0:.3}, {0:.3}, {0:.3}]\nrotation = {rotation}\n", self.between(0.7, 1.3)),
             _ => format!("mesh = \"plane\"\nscale = [{0:.3}, 1.0, {0:.3}]\nrotation = {rotation}\n", self.between(1.0, 2.5)),
         };
         text + "[[objects]]\nmaterial = \"m\"\n" + &object
@@ -118,7 +115,7 @@ fn scenes_drawn_at_random_keep_their_budgets() {
         let text = draw.scene();
         let scene = vkshade::scene::from_str(&text, &format!("random {seed}/{i}")).unwrap_or_else(|e| panic!("{e}\n{text}"));
         for b in BUDGETS {
-            let row = budget::measure(&mut renderer, &scene, b).unwrap_or_else(|e| panic!("{seed}/{i} at {b}: {e}\n{text}"));
+            let row = budget::measure_untimed(&mut renderer, &scene, b).unwrap_or_else(|e| panic!("{seed}/{i} at {b}: {e}\n{text}"));
             let line = crate::budget::said(&format!("{seed}/{i}"), &row);
             eprintln!("{line}");
             if row.interior > b || row.outline > scene.output.silhouette_budget {

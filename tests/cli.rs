@@ -349,8 +349,13 @@ fn the_readme_shows_what_the_program_prints() {
     let shown = &readme[start..start + readme[start..].find("```").unwrap()];
     let out = vkshade(root, &["plan", "scenes/spot_exponent.toml"]);
     let printed = String::from_utf8_lossy(&out.stdout);
-    // All but the device's name, which depends on the driver's version.
-    let body = |text: &str| text.lines().skip(1).map(String::from).collect::<Vec<_>>();
+    // All but the device's name, which depends on the driver's version, and the time the error
+    // budget's choice took.
+    let timed = |line: &str| match line.split_once("chosen     in ") {
+        Some((head, rest)) => format!("{head}chosen     in ? ms{}", rest.split_once(" ms").map_or("", |(_, tail)| tail)),
+        None => line.to_string(),
+    };
+    let body = |text: &str| text.lines().skip(1).map(timed).collect::<Vec<_>>();
     assert_eq!(body(shown), body(&printed), "README.md's plan example is not what `vkshade plan` prints");
 }
 

@@ -153,6 +153,10 @@ fn mutated_scene_files_load_plan_and_render_or_are_refused() {
             if render_this {
                 scene.output.width = scene.output.width.min(48);
                 scene.output.height = scene.output.height.min(36);
+                // The plan above made the default error budget's choice (where the scene leaves
+                // one open); the frame is drawn as the scene says, so that each mutant does not
+                // compile pipelines of kinds of its own.
+                scene.output.default_budget = false;
                 outcome_ref.1 = renderer.render(&scene).is_ok();
             }
         }));

@@ -13,6 +13,8 @@ mod api;
 mod bench;
 #[path = "budget.rs"]
 mod budget;
+#[path = "budget_orbit.rs"]
+mod budget_orbit;
 #[path = "budget_random.rs"]
 mod budget_random;
 #[path = "capture.rs"]
@@ -21,6 +23,8 @@ mod capture;
 mod cli;
 #[path = "compare.rs"]
 mod compare;
+#[path = "default_budget.rs"]
+mod default_budget;
 #[path = "embed.rs"]
 mod embed;
 #[path = "gltf.rs"]

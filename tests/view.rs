@@ -60,10 +60,12 @@ fn the_scripted_screenshot_of_every_example_scene_is_what_render_writes() {
     for scene in &scenes {
         let name = scene.file_stem().unwrap().to_str().unwrap();
         let shot = format!("{name}-view.png");
-        let viewer = Viewer::start(&display, dir.path(), &[scene.to_str().unwrap(), "--exit-after", "3", "--screenshot", &shot, "--hide-panel"]);
+        // As the scene says: under an error budget the window chooses for its orbit, render for
+        // its one frame (a_drag_keeps_the_orbits_choice holds the window to its budget).
+        let viewer = Viewer::start(&display, dir.path(), &[scene.to_str().unwrap(), "--exit-after", "3", "--screenshot", &shot, "--hide-panel", "--error-budget", "off"]);
         let (status, text) = viewer.finish();
         assert!(status.success() && text.contains(&format!("wrote {shot}")), "{name}: {text}");
-        let rendered = render(dir.path(), scene, &format!("{name}-render.png"));
+        let rendered = render_with(dir.path(), scene, &format!("{name}-render.png"), &["--error-budget", "off"]);
         let (worst, at) = largest_difference(&png_rgb(&dir.path().join(&shot)), &rendered);
         assert!(worst <= 2, "{name}: the window's frame differs from render's by {worst} steps at {at:?}");
     }
@@ -147,18 +149,52 @@ fn a_drag_turns_the_camera_a_key_changes_the_model_and_the_saved_scene_renders_t
     assert!(worst <= 2, "the window showed {worst} steps off the saved scene's render at {at:?}");
 }
 
-/// A scene an error budget draws by region (its lights left out where they add too little,
-/// for one view): a drag prepares it anew for the view it ends at, the last frame shown
-/// meanwhile, and the window then shows what the saved scene renders.
+/// The largest difference of any channel of a pixel, in 8-bit steps, and where, at the pixels
+/// both images show an object more than 2 pixels inside its outline (none of the 5 x 5 about
+/// it is `background`).
+fn largest_interior_difference(a: &(u32, u32, Vec<u8>), b: &(u32, u32, Vec<u8>), background: [u8; 3]) -> (u8, (u32, u32)) {
+    assert_eq!((a.0, a.1), (b.0, b.1), "sizes differ");
+    let (w, h) = (a.0 as i64, a.1 as i64);
+    let pixel = |image: &(u32, u32, Vec<u8>), x: i64, y: i64| {
+        let i = 3 * (y * w + x) as usize;
+        [image.2[i], image.2[i + 1], image.2[i + 2]]
+    };
+    let inside = |x: i64, y: i64| (-2..=2).all(|dy| (-2..=2).all(|dx| {
+        let (px, py) = (x + dx, y + dy);
+        px >= 0 && py >= 0 && px < w && py < h && pixel(a, px, py) != background && pixel(b, px, py) != background
+    }));
+    let mut worst = (0u8, (0, 0));
+    for y in 0..h {
+        for x in 0..w {
+            if !inside(x, y) {
+                continue;
+            }
+            let d = pixel(a, x, y).iter().zip(pixel(b, x, y)).map(|(p, q)| p.abs_diff(q)).max().unwrap_or(0);
+            if d > worst.0 {
+                worst = (d, (x as u32, y as u32));
+            }
+        }
+    }
+    worst
+}
+
+/// Under an error budget the window chooses for every eye of the orbit about the target: a
+/// drag keeps its choice (nothing is prepared again, no frame waits), and what it shows is
+/// within the budget of what `vkshade render` writes of the saved scene (each within it of the
+/// exact image, inside the objects).
 #[test]
-fn a_drag_on_a_scene_drawn_by_region_prepares_it_anew_and_shows_what_render_writes() {
+fn a_drag_keeps_the_orbits_choice_under_an_error_budget() {
     let Some(display) = display() else { return };
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/study/point_sphere.toml")).unwrap();
-    std::fs::write(dir.path().join("budget.toml"), text.replace("[output]\n", "[output]\nerror_budget = 2.0\n")).unwrap();
+    std::fs::write(dir.path().join("budget.toml"), text.replace("[output]\n", "[output]\nerror_budget = 2.0\n").replace("background = [0.05, 0.05, 0.08]", "background = [0.0, 0.0, 0.0]")).unwrap();
     let mut viewer = Viewer::start(&display, dir.path(), &["budget.toml", "--hide-panel", "--size", "400x300"]);
-    viewer.drag("1", 120, 40);
-    viewer.wait_for("prepared in");
+    if !viewer.seen.iter().any(|line| line.contains("prepared in")) {
+        viewer.wait_for("prepared in");
+    }
+    for _ in 0..3 {
+        viewer.drag("1", 120, 40);
+    }
     viewer.key("p");
     viewer.wait_for("wrote budget-view-1.toml and budget-view-1.png");
     std::thread::sleep(std::time::Duration::from_millis(300));
@@ -166,14 +202,16 @@ fn a_drag_on_a_scene_drawn_by_region_prepares_it_anew_and_shows_what_render_writ
     viewer.key("q");
     let (status, output) = viewer.finish();
     assert!(status.success(), "{output}");
+    // Prepared once, at the start: the drags moved the eye on the orbit the choice holds for.
+    assert_eq!(output.matches("prepared in").count(), 1, "{output}");
+    let longest: f64 = output.split("the longest ").nth(1).and_then(|t| t.split(" ms").next()).and_then(|t| t.parse().ok()).unwrap_or_else(|| panic!("{output}"));
+    assert!(longest <= 100.0, "a frame took {longest} ms: {output}");
 
     let saved = vkshade::scene::from_path(&dir.path().join("budget-view-1.toml")).unwrap();
     assert!(saved.camera.eye.x < -0.1, "the drag moved the eye: {:?}", saved.camera.eye);
-    let plan = common::command().args(["plan", "budget-view-1.toml"]).current_dir(dir.path()).output().unwrap();
-    assert!(String::from_utf8_lossy(&plan.stdout).contains("by region"), "{}", String::from_utf8_lossy(&plan.stdout));
     let rendered = render(dir.path(), Path::new("budget-view-1.toml"), "again.png");
-    let (worst, at) = largest_difference(&shown, &rendered);
-    assert!(worst <= 2, "the window showed {worst} steps off the saved scene's render at {at:?}");
+    let (worst, at) = largest_interior_difference(&shown, &rendered, [0, 0, 0]);
+    assert!(worst <= 5, "the window showed {worst} steps off the saved scene's render at {at:?}, inside the sphere");
 }
 
 /// Pixels of the error banner's dark red in an RGB image.

@@ -8,13 +8,14 @@
 //! failure stops it, with the frame's file named: never a silent gap.
 
 use std::path::{Path, PathBuf};
-use std::sync::mpsc;
+use std::sync::{mpsc, Arc};
 use std::time::{Duration, Instant};
 
 use glam::DQuat;
 
 use crate::error::{Error, Result};
 use crate::frame::Frame;
+use crate::render::accuracy::Views;
 use crate::render::{Prepared, Renderer};
 use crate::scene::{Camera, Scene};
 
@@ -35,6 +36,9 @@ pub struct Request {
     pub scene: Scene,
     /// Where it is written.
     pub path: PathBuf,
+    /// The cameras of every frame of its sequence (a shard's frames among them), which an error
+    /// budget chooses for once (None: a frame of its own).
+    pub sequence: Option<Arc<Vec<Camera>>>,
 }
 
 /// Every `count`-th frame from `index` (`I/N`, 0 <= I < N): shards of one capture split it with
@@ -76,19 +80,22 @@ pub fn orbit(camera: &Camera, degrees: f64) -> Camera {
 pub fn batch(scenes: Vec<(String, Scene)>, dir: &Path, extension: &str) -> Vec<Request> {
     scenes
         .into_iter()
-        .map(|(name, scene)| Request { path: dir.join(format!("{name}.{extension}")), name, frame: 0, scene })
+        .map(|(name, scene)| Request { path: dir.join(format!("{name}.{extension}")), name, frame: 0, scene, sequence: None })
         .collect()
 }
 
 /// `frames` frames of `scene`, the camera turning `orbit_degrees` about its target over the whole
 /// sequence (frame k at `orbit_degrees * k / frames`), the frames of `shard` only.
 pub fn sequence(name: &str, scene: &Scene, frames: u32, orbit_degrees: f64, pattern: &Pattern, shard: Shard) -> Vec<Request> {
+    let camera = |k: u32| orbit(&scene.camera, orbit_degrees * k as f64 / frames as f64);
+    // Every shard chooses for the whole sequence: its frames are drawn alike whatever the shards.
+    let cameras = Arc::new((0..frames).map(camera).collect::<Vec<Camera>>());
     (0..frames)
         .filter(|&k| shard.has(k))
         .map(|k| {
             let mut s = scene.clone();
-            s.camera = orbit(&scene.camera, orbit_degrees * k as f64 / frames as f64);
-            Request { name: name.to_string(), frame: k, scene: s, path: pattern.path(k) }
+            s.camera = camera(k);
+            Request { name: name.to_string(), frame: k, scene: s, path: pattern.path(k), sequence: Some(Arc::clone(&cameras)) }
         })
         .collect()
 }
@@ -252,7 +259,12 @@ impl<'a> Frames<'a> {
         };
         if !moved {
             self.prepared = None; // its resources go before the next scene's are made
-            self.prepared = Some(renderer.prepare(&request.scene)?);
+            // An error budget chooses once for the whole sequence (one frame of a batch).
+            let choice = match &request.sequence {
+                Some(cameras) => renderer.choose(&request.scene, Views::Cameras(cameras.to_vec()), Some(cameras.len() as u64)),
+                None => renderer.choose(&request.scene, Views::Camera, Some(1)),
+            };
+            self.prepared = Some(renderer.prepare_chosen(&request.scene, choice)?);
         }
         let frame = self.prepared.as_ref().expect("prepared above").draw()?;
         if frame.non_finite() > 0 && !request.scene.shading.literal {

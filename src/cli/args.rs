@@ -83,9 +83,11 @@ pub(crate) struct Overrides {
     pub(crate) light_cull_threshold: Option<f64>,
     /// Choose each object's interpolation and segments, and the samples, as the cheapest whose
     /// predicted error inside objects is at most STEPS 8-bit steps from the exact image
-    /// (overrides [output] error_budget; `plan` says what it chose).
-    #[arg(long, value_name = "STEPS", value_parser = parse_error_budget)]
-    pub(crate) error_budget: Option<f64>,
+    /// (overrides [output] error_budget; `plan` says what it chose); `off` draws exactly what
+    /// the scene says. A scene file without error_budget has 0.5, which chooses only what the
+    /// scene leaves open.
+    #[arg(long, value_name = "STEPS|off", value_parser = parse_error_budget)]
+    pub(crate) error_budget: Option<Budget>,
     /// Under an error budget, how far the outline may lie from the true one, in pixels
     /// (overrides [output] silhouette_budget) [default: 0.5].
     #[arg(long, value_name = "PX", value_parser = parse_silhouette_budget)]
@@ -144,10 +146,18 @@ fn parse_orbit(s: &str) -> Result<f64, String> {
     }
 }
 
-fn parse_error_budget(s: &str) -> Result<f64, String> {
+/// `--error-budget`: steps, or `off`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Budget {
+    Off,
+    Steps(f64),
+}
+
+pub(crate) fn parse_error_budget(s: &str) -> Result<Budget, String> {
     match s.parse::<f64>() {
-        Ok(x) if (0.01..=255.0).contains(&x) => Ok(x),
-        _ => Err(format!("must be a number of 8-bit steps in [0.01, 255], got {s}")),
+        _ if s == "off" => Ok(Budget::Off),
+        Ok(x) if (0.01..=255.0).contains(&x) => Ok(Budget::Steps(x)),
+        _ => Err(format!("must be a number of 8-bit steps in [0.01, 255], or off, got {s}")),
     }
 }
 

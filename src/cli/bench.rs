@@ -67,24 +67,28 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
     let start = Instant::now();
     let scene = load(&args.scene, &args.overrides)?;
     let load_time = start.elapsed();
-    let exact_budget = match (args.exact, scene.output.error_budget) {
+    let exact_budget = match (args.exact, scene.output.budget()) {
         (true, None) => return Err(super::bad_input(anyhow::anyhow!("--exact measures an error budget's choice: give --error-budget STEPS or [output] error_budget"))),
         (true, budget) => budget,
         (false, _) => None,
     };
     let mut renderer = renderer(&args.device, args.overrides.budget())?;
     let start = Instant::now();
-    let prepared = renderer.prepare(&scene).context("preparing the scene failed").map_err(runtime)?;
+    // Chosen for the frames the bench draws, as many as wanted (the default budget too).
+    let choice = renderer.choose(&scene, vkshade::render::accuracy::Views::Camera, None);
+    let prepared = renderer.prepare_chosen(&scene, choice).context("preparing the scene failed").map_err(runtime)?;
     let prepare = start.elapsed();
     let (_, timing) = timing::time_frames(&prepared, args.warmup as usize, args.frames as usize, true)
         .context("rendering failed")
         .map_err(runtime)?;
     let measured = match exact_budget {
-        Some(budget) => Some(vkshade::study::budget::measure(&mut renderer, &scene, budget).context("measuring against the exact image failed").map_err(runtime)?),
+        Some(budget) => Some(vkshade::study::budget::measure_untimed(&mut renderer, &scene, budget).context("measuring against the exact image failed").map_err(runtime)?),
         None => None,
     };
     super::save_pipeline_cache(&renderer);
     let plan = prepared.plan();
+    // The error budget's choice: made once, before the scene was prepared.
+    let choose = plan.budget.as_ref().map(|c| ms(c.time));
     let variant = if plan.uber { "uber" } else { "specialised" };
     let triangles: usize = plan.objects.iter().map(|o| o.triangles).sum();
     let scene_name = args.scene.display().to_string();
@@ -92,7 +96,7 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
         outln!(
             "{{\"scene\": {}, \"device\": {}, \"width\": {}, \"height\": {}, \"samples\": {}, \"frames\": {}, \"warmup\": {}, \
              \"gpu_ms\": {}, \"frame_ms\": {}, \"encode_ms\": {}, \"pipeline_ms\": {:.3}, \"prepare_ms\": {:.3}, \
-             \"load_ms\": {:.3}, \"triangles\": {}, \"gpu_timestamps\": {}, \"variant\": \"{variant}\", \"peak_rss_mb\": {}, \"exact\": {}}}",
+             \"load_ms\": {:.3}, \"choose_ms\": {}, \"triangles\": {}, \"gpu_timestamps\": {}, \"variant\": \"{variant}\", \"peak_rss_mb\": {}, \"exact\": {}}}",
             super::json_string(&scene_name),
             super::json_string(&renderer.device_description()),
             plan.width,
@@ -106,6 +110,7 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
             ms(timing.compile),
             ms(prepare),
             ms(load_time),
+            choose.map_or("null".into(), |t| format!("{t:.3}")),
             triangles,
             timing.gpu_timestamps,
             peak_rss_mb().map_or("null".into(), |m| format!("{m:.1}")),
@@ -129,6 +134,9 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
         ms(timing.compile),
         ms(prepare)
     );
+    if let Some(choose) = choose {
+        outln!("  the error budget's choice made in {choose:.1} ms");
+    }
     let rate = triangles as f64 / load_time.as_secs_f64().max(1e-9);
     outln!("  scene loaded in {:.1} ms: {triangles} triangles, {:.2} M triangles/s", ms(load_time), rate / 1e6);
     let gpu = if timing.gpu_timestamps { "gpu" } else { "gpu (no timestamps: frame time)" };

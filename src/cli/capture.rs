@@ -64,7 +64,7 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
     } else if args.scenes.len() == 1 && !is_folder(&args.output) {
         // One frame to one file (--skip-existing).
         let scene = load(&args.scenes[0], &args.overrides)?;
-        vec![Request { name: stem(&args.scenes[0]), frame: 0, scene, path: args.output.clone() }]
+        vec![Request { name: stem(&args.scenes[0]), frame: 0, scene, path: args.output.clone(), sequence: None }]
     } else {
         if !is_folder(&args.output) {
             return fail(format!("{output}: several scenes are written into a folder; name one with a trailing slash, e.g. -o frames/"));

@@ -32,6 +32,11 @@ pub(crate) fn reference(args: ReferenceArgs) -> Result<(), Failure> {
         )));
     }
     let destination = super::destination(&args.output, &mut scene, std::slice::from_ref(&args.scene))?;
+    // The triangles `vkshade render` draws: under an error budget, its interpolation and segments
+    // (every light per fragment: the twin has no vertex rate).
+    if let Some(choice) = vkshade::render::accuracy::Choice::new(&scene, vkshade::render::accuracy::Views::Camera, Some(1)) {
+        scene = choice.apply(&scene);
+    }
     let start = Instant::now();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let frame = vkshade::reference::Reference::new(&scene).map_err(bad_input)?.image(threads);

@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 use vkshade::output::Destination;
+use vkshade::render::accuracy::Views;
 use vkshade::{Renderer, Scene};
 
 use super::args::{DeviceArgs, Overrides, RenderArgs};
@@ -51,7 +52,8 @@ pub(crate) fn plan(args: PlanArgs) -> Result<(), Failure> {
     let scene = load(&args.scene, &args.overrides)?;
     let renderer = renderer(&args.device, args.overrides.budget())?;
     outln!("device: {}", renderer.device_description());
-    out!("{}", renderer.plan(&scene));
+    // What `vkshade render` draws: one frame.
+    out!("{}", renderer.plan_chosen(&scene, renderer.choose(&scene, Views::Camera, Some(1))));
     Ok(())
 }
 
@@ -66,7 +68,8 @@ pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, destinatio
     };
     // Prepared once: the plan said is the one drawn (an error budget's choice is made once).
     let spinner = super::Spinner::start("rendering");
-    let prepared = renderer.prepare(scene);
+    let choice = renderer.choose(scene, Views::Camera, Some(1));
+    let prepared = renderer.prepare_chosen(scene, choice);
     drop(spinner);
     let prepared = prepared.map_err(failed)?;
     let plan = prepared.plan().clone();

@@ -39,8 +39,10 @@ pub(crate) fn load(path: &Path, overrides: &Overrides) -> Result<Scene, Failure>
     if let Some(threshold) = overrides.light_cull_threshold {
         scene.shading.light_cull_threshold = threshold;
     }
-    if let Some(budget) = overrides.error_budget {
-        scene.output.error_budget = Some(budget);
+    match overrides.error_budget {
+        Some(super::args::Budget::Steps(steps)) => scene.output.error_budget = Some(steps),
+        Some(super::args::Budget::Off) => (scene.output.error_budget, scene.output.default_budget) = (None, false),
+        None => {}
     }
     if let Some(px) = overrides.silhouette_budget {
         scene.output.silhouette_budget = px;

@@ -31,6 +31,10 @@ pub(crate) struct ViewArgs {
     /// Let glTF files read external URIs outside their own folder (absolute paths, `..`).
     #[arg(long)]
     pub(crate) allow_outside_uris: bool,
+    /// The error budget instead of the scene's (`off` draws exactly what the scene says); the
+    /// window chooses for every eye of the orbit about the target, at its own size.
+    #[arg(long, value_name = "STEPS|off", value_parser = super::args::parse_error_budget)]
+    pub(crate) error_budget: Option<super::args::Budget>,
     #[command(flatten)]
     pub(crate) device: DeviceArgs,
 }
@@ -72,6 +76,10 @@ pub(crate) fn view(args: ViewArgs) -> Result<(), Failure> {
     options.models = vkshade::model::LoadOptions { allow_outside_uris: args.allow_outside_uris, memory_budget: budget, ..Default::default() };
     options.renderer = renderer;
     options.validation = validation;
+    options.error_budget = args.error_budget.map(|b| match b {
+        super::args::Budget::Off => None,
+        super::args::Budget::Steps(steps) => Some(steps),
+    });
     let mut events = |event: vkshade::view::Event| {
         use vkshade::view::Event;
         match event {

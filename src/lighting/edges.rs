@@ -8,7 +8,7 @@
 
 use glam::DVec3;
 
-use super::Shader;
+use super::{safe_normalize, LightType, Shader};
 use crate::scene::Model;
 
 /// A cut whose jump is larger than this, in 8-bit steps (linear), is a hard edge.
@@ -28,9 +28,21 @@ impl Shader<'_> {
         att * spot * light.Ls * self.uMaterial.Ks * self.specular_factor(l, n, v)
     }
 
+    /// The unit vector l from `p` to light `i`, as [`Shader::light_factors`] makes it (without
+    /// its attenuation and falloff, which a side does not need).
+    pub fn light_direction(&self, i: usize, p: DVec3) -> DVec3 {
+        let light = &self.u.uLight[i];
+        if light.kind == LightType::Directional { -light.dir } else { safe_normalize(light.pos - p) }
+    }
+
+    /// Whether p with unit normal n lies on light `i`'s lit side (l.n > 0).
+    pub fn lit_side(&self, i: usize, p: DVec3, n: DVec3) -> bool {
+        self.light_direction(i, p).dot(n) > 0.0
+    }
+
     /// For each light (bit i), whether p with unit normal n lies on its lit side (l.n > 0).
     pub fn lit_sides(&self, p: DVec3, n: DVec3) -> u8 {
-        (0..self.u.uLight.len().min(8)).fold(0, |sides, i| sides | ((self.light_factors(i, p).0.dot(n) > 0.0) as u8) << i)
+        (0..self.u.uLight.len().min(8)).fold(0, |sides, i| sides | (self.lit_side(i, p, n) as u8) << i)
     }
 
     /// For each light (bit i), whether p lies on its lit side ([`Shader::lit_sides`]), and

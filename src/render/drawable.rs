@@ -10,16 +10,17 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use ash::vk;
-use gpu_allocator::MemoryLocation;
 
 use super::budget::MeshKey;
+use uniforms::Uniforms;
+
+mod uniforms;
 use super::geometry::{Geometry, Textured};
 use super::{gpu, Plan, Target};
 use crate::error::{Error, Result};
-use crate::lighting;
 use crate::mesh::Mesh;
 use crate::scene::Scene;
-use crate::vk::{Buffer, Commands, DescriptorPool, DescriptorSetLayout, Device, GraphicsPipeline, PipelineLayout};
+use crate::vk::{Buffer, Commands, DescriptorSetLayout, Device, GraphicsPipeline, PipelineLayout};
 
 /// A scene prepared for the caller's [`Target`] by [`super::Renderer::prepare_for`]. Field order
 /// is drop order. Dropping it destroys its buffers, images and descriptor pools at once: the
@@ -42,9 +43,6 @@ pub struct Drawable {
     /// and texture were made from.
     meshes: Vec<Arc<Mesh>>,
     sources: Vec<Sources>,
-    /// The scene as drawn, where an error budget mixes an object by region: its regions hold
-    /// for this scene's camera, lights and objects only.
-    regions_for: Option<Scene>,
     target: Target,
     device: Arc<Device>,
 }
@@ -102,7 +100,6 @@ impl Drawable {
         let white = Buffer::device_local(device, "white", vk::BufferUsageFlags::VERTEX_BUFFER, &[[1.0f32; 3]], &upload, &mut staging)?;
         upload.submit_and_wait()?;
         drop(staging);
-        let regions_for = plan.objects.iter().any(|o| !o.regions.is_empty()).then(|| scene.clone());
         Ok(Drawable {
             plan,
             compile_time: parts.compile_time,
@@ -114,7 +111,6 @@ impl Drawable {
             pipeline_layout: Arc::clone(parts.pipeline_layout),
             textured_layout: Arc::clone(parts.textured_layout),
             sources: scene.objects.iter().map(Sources::of).collect(),
-            regions_for,
             meshes,
             target,
             device: Arc::clone(device),
@@ -222,7 +218,21 @@ impl Drawable {
         // The meshes and textures drawn are those prepared (`replan` checks they are the
         // scene's), so their contents need no second look.
         scene.validate_with(crate::scene::rules::Contents::AsPrepared)?;
-        // An error budget's choices stay those prepared with.
+        // An error budget's choice holds for the views and the scene it was made for, at the
+        // scene's size.
+        if let Some(choice) = &self.plan.budget {
+            if !choice.holds_for(scene) {
+                let what = format!("the error budget's choice was made for {} of the scene as prepared: this camera or scene is another (choose again)", choice.views.said());
+                return Err(Error::Changed { what });
+            }
+            if (extent.width, extent.height) != (scene.output.width, scene.output.height) {
+                let what = format!(
+                    "the error budget chose for {}x{} pixels ([output]), the area drawn is {}x{} (choose again at its size)",
+                    scene.output.width, scene.output.height, extent.width, extent.height
+                );
+                return Err(Error::Changed { what });
+            }
+        }
         let scene = &*super::accuracy::Choice::drawn(self.plan.budget.as_ref(), scene);
         let plan = self.replan(scene)?;
         self.uniforms.write(frame % self.target.frames_in_flight, scene, &plan, extent.width as f64 / extent.height as f64);
@@ -238,9 +248,6 @@ impl Drawable {
         }
         if let Some(i) = scene.objects.iter().zip(&self.sources).position(|(o, sources)| Sources::of(o) != *sources) {
             return changed(format!("object {i}'s mesh or texture is another one"));
-        }
-        if self.regions_for.as_ref().is_some_and(|drawn| drawn != scene) {
-            return changed("the error budget chose its regions (the lights each leaves out) for the scene as it was prepared".into());
         }
         let mut plan = Plan::new(scene, &self.meshes, self.device.framebuffer_sample_counts(), self.plan.uber).with_budget(self.plan.budget.clone(), &self.meshes);
         if plan.depth && !self.plan.depth {
@@ -277,11 +284,11 @@ impl Drawable {
         Ok(())
     }
 
-    /// Whether [`Drawable::update`] follows a moved camera: not where an error budget mixes an
-    /// object by region, whose regions (the lights each leaves out) hold for the view they were
-    /// chosen for; any other scene is refused with `Error::Changed` (prepare it again).
+    /// Whether [`Drawable::update`] follows any camera: not under an error budget, whose
+    /// choice holds for the views it was made for ([`super::accuracy::Choice::holds_for`]):
+    /// another camera is refused with `Error::Changed` (choose and prepare again).
     pub fn follows_camera(&self) -> bool {
-        self.regions_for.is_none()
+        self.plan.budget.is_none()
     }
 
     /// The Vulkan pipeline each object is drawn with, in scene order (an object an error
@@ -337,74 +344,5 @@ struct Sources {
 impl Sources {
     fn of(object: &crate::scene::Object) -> Sources {
         Sources { mesh: MeshKey::of(object), texture: object.texture.as_ref().map(|t| Arc::as_ptr(t) as usize) }
-    }
-}
-
-/// Per frame in flight and per object, a scene block (the lights in the object's lighting
-/// frame) and an object block, each at an aligned stride, and a descriptor set pointing at both.
-struct Uniforms {
-    pool: DescriptorPool,
-    scenes: Buffer,
-    objects: Buffer,
-    scene_stride: u64,
-    object_stride: u64,
-    /// Objects per frame.
-    count: usize,
-}
-
-const SCENE_SIZE: usize = std::mem::size_of::<gpu::SceneBlock>();
-const OBJECT_SIZE: usize = std::mem::size_of::<gpu::ObjectBlock>();
-
-impl Uniforms {
-    fn new(device: &Arc<Device>, layout: &DescriptorSetLayout, count: usize, frames: usize) -> Result<Self> {
-        let align = device.min_uniform_offset_alignment();
-        let stride = |size: usize| (size as u64).div_ceil(align) * align;
-        let blocks = (count * frames).max(1) as u64;
-        let usage = vk::BufferUsageFlags::UNIFORM_BUFFER;
-        let scenes = Buffer::new(device, "scene blocks", stride(SCENE_SIZE) * blocks, usage, MemoryLocation::CpuToGpu)?;
-        let objects = Buffer::new(device, "object blocks", stride(OBJECT_SIZE) * blocks, usage, MemoryLocation::CpuToGpu)?;
-        let pool = DescriptorPool::new(device, layout, (count * frames) as u32)?;
-        let uniforms = Uniforms { pool, scenes, objects, scene_stride: stride(SCENE_SIZE), object_stride: stride(OBJECT_SIZE), count };
-        for set in 0..count * frames {
-            let (scene_offset, object_offset) = (set as u64 * uniforms.scene_stride, set as u64 * uniforms.object_stride);
-            let buffers = [(&uniforms.scenes, scene_offset, SCENE_SIZE as u64), (&uniforms.objects, object_offset, OBJECT_SIZE as u64)];
-            uniforms.pool.write(layout, set, &buffers);
-        }
-        Ok(uniforms)
-    }
-
-    fn set(&self, frame: usize, object: usize) -> vk::DescriptorSet {
-        self.pool.sets[frame * self.count + object]
-    }
-
-    fn ranges(&self, frame: usize, object: usize) -> [(vk::Buffer, u64, u64); 2] {
-        let set = (frame * self.count + object) as u64;
-        [(self.scenes.raw, set * self.scene_stride, SCENE_SIZE as u64), (self.objects.raw, set * self.object_stride, OBJECT_SIZE as u64)]
-    }
-
-    /// Frame `frame`'s blocks of every object of `scene`, planned by `plan`, projected at
-    /// `aspect` (width / height).
-    fn write(&mut self, frame: usize, scene: &Scene, plan: &Plan, aspect: f64) {
-        let lights = lighting::SceneUniforms::from_scene(scene);
-        let view_projection = scene.camera.projection(aspect) * scene.camera.view();
-        for (i, (object, object_plan)) in scene.objects.iter().zip(&plan.objects).enumerate() {
-            let slots: Vec<usize> = object_plan.slots.iter().map(|s| s.light).collect();
-            let scene_block = gpu::SceneBlock::new(&lights, &slots, &gpu::LightingFrame::of(object));
-            let material = lighting::Material::from_scene(&object.material);
-            let ambient = (lighting::folded_ambient(&lights, &material), lighting::folded_ambient_ka(&lights, &material));
-            let slot_lights: Vec<&lighting::Light> = slots.iter().map(|&l| &lights.uLight[l]).collect();
-            let block = gpu::ObjectBlock::new(object, view_projection, scene.camera.eye, &material, ambient, &slot_lights);
-            self.write_blocks(frame, i, Some(&scene_block), Some(&block));
-        }
-    }
-
-    fn write_blocks(&mut self, frame: usize, object: usize, scene: Option<&gpu::SceneBlock>, block: Option<&gpu::ObjectBlock>) {
-        let set = frame * self.count + object;
-        if let Some(scene) = scene {
-            self.scenes.write(set * self.scene_stride as usize, bytemuck::bytes_of(scene));
-        }
-        if let Some(block) = block {
-            self.objects.write(set * self.object_stride as usize, bytemuck::bytes_of(block));
-        }
     }
 }

@@ -11,15 +11,14 @@ use ash::vk;
 use crate::error::{Error, Result};
 use crate::frame::Frame;
 use crate::memory::{mib, MemoryEstimate};
-use crate::mesh::Mesh;
 use crate::scene::{Interpolation, Scene};
-use budget::MeshKey;
 use crate::vk::{
     DescriptorSetLayout, Device, GraphicsPipeline, PipelineCache, PipelineLayout, RenderPass, ValidationLog,
 };
 
 pub mod accuracy;
 mod budget;
+mod chosen;
 mod cull;
 mod drawable;
 mod geometry;
@@ -86,6 +85,8 @@ pub struct Renderer {
     textured_layout: Arc<PipelineLayout>,
     texture_layout: DescriptorSetLayout,
     set_layout: DescriptorSetLayout,
+    /// The error budgets' choices made so far ([`Renderer::choose`]).
+    choices: accuracy::Kept,
     device: Arc<Device>,
 }
 
@@ -164,6 +165,7 @@ impl Renderer {
             textured_layout,
             texture_layout,
             set_layout,
+            choices: accuracy::Kept::default(),
             device,
         })
     }
@@ -256,69 +258,22 @@ impl Renderer {
         MemoryEstimate::check(scene, self.memory_budget)
     }
 
-    /// What rendering `scene` would use and leave out.
-    pub fn plan(&self, scene: &Scene) -> Plan {
-        let choice = accuracy::Choice::for_scene(scene);
-        let drawn = accuracy::Choice::drawn(choice.as_ref(), scene);
-        let (meshes, plan) = self.meshes_and_plan(&drawn, choice.as_ref());
-        plan.with_budget(choice, &meshes)
-    }
-
-    /// The scene's meshes, and the plan made from them for this device.
-    /// Objects with the same built-in mesh at the same segments (or the same model mesh) share
-    /// one; one an error budget mixes by region (`choice`) has its own, its triangles ordered
-    /// by region.
-    fn meshes_and_plan(&self, scene: &Scene, choice: Option<&accuracy::Choice>) -> (Vec<Arc<Mesh>>, Plan) {
-        let mut built: HashMap<MeshKey, Arc<Mesh>> = HashMap::new();
-        let meshes: Vec<Arc<Mesh>> = scene
-            .objects
-            .iter()
-            .enumerate()
-            .map(|(i, o)| {
-                let shared = Arc::clone(built.entry(MeshKey::of(o)).or_insert_with(|| o.mesh()));
-                match accuracy::Choice::regions_of(choice, i).and_then(|r| r.ordered(&shared)) {
-                    Some(ordered) => Arc::new(ordered),
-                    None => shared,
-                }
-            })
-            .collect();
-        let plan = Plan::new(scene, &meshes, self.device.framebuffer_sample_counts(), self.uber);
-        (meshes, plan)
-    }
-
-    /// What `prepare` and `prepare_for` start from: the scene validated, as its error budget
-    /// chooses (where it has one; `chosen` where that choice was made already), within the
-    /// memory budget, its meshes and plan, and the plan's shading one this device can do.
-    fn checked_plan<'a>(&self, scene: &'a Scene, chosen: Option<accuracy::Choice>) -> Result<(std::borrow::Cow<'a, Scene>, Vec<Arc<Mesh>>, Plan)> {
-        scene.validate()?;
-        let choice = chosen.or_else(|| accuracy::Choice::for_scene(scene));
-        let scene = match &choice {
-            Some(choice) => std::borrow::Cow::Owned(choice.apply(scene)),
-            None => std::borrow::Cow::Borrowed(scene),
-        };
-        MemoryEstimate::check_drawn(&scene, self.memory_budget, |i| accuracy::Choice::regions_of(choice.as_ref(), i).is_some())?;
-        let (meshes, plan) = self.meshes_and_plan(&scene, choice.as_ref());
-        let plan = plan.with_budget(choice, &meshes);
-        if plan.any_flat() && !self.device.has_geometry_shader() {
-            return Err(Error::Unsupported {
-                device: self.device_description(),
-                what: "flat shading needs geometry shaders (the geometryShader feature)".into(),
-            });
-        }
-        Ok((scene, meshes, plan))
-    }
-
     /// Makes everything a frame of `scene` needs on the device, compiling the pipelines that are
     /// not cached yet (the time that takes is [`Prepared::compile_time`]). The scene is
-    /// validated first ([`Scene::validate`]): one built in code is held to a file's rules.
+    /// validated first ([`Scene::validate`]): one built in code is held to a file's rules. An
+    /// error budget the scene names chooses for its camera, for as many frames as wanted
+    /// ([`accuracy::Choice::for_scene`]); the format's default budget is the command line's and
+    /// the window's ([`Renderer::choose`] and [`Renderer::prepare_chosen`] apply it).
     pub fn prepare(&mut self, scene: &Scene) -> Result<Prepared> {
-        self.prepare_chosen(scene, None)
+        let choice = self.named(scene);
+        self.prepare_chosen(scene, choice)
     }
 
-    /// [`Renderer::prepare`] with the error budget's choice already made (`chosen`, of this
-    /// scene): what measures one choice at several formats predicts it once.
-    pub(crate) fn prepare_chosen(&mut self, scene: &Scene, chosen: Option<accuracy::Choice>) -> Result<Prepared> {
-        let (scene, meshes, plan) = self.checked_plan(scene, chosen)?;
+    /// [`Renderer::prepare`] as an error budget's `choice` chose (made for this scene with
+    /// [`accuracy::Choice::new`]: for a sequence's cameras, one frame, ...; None: as the scene
+    /// is). A choice that does not hold for the scene is refused (`Error::Changed`).
+    pub fn prepare_chosen(&mut self, scene: &Scene, choice: Option<accuracy::Choice>) -> Result<Prepared> {
+        let (scene, meshes, plan) = self.checked_plan(scene, choice)?;
         let scene = &*scene;
         let max = self.device.max_image_dimension();
         if plan.width > max || plan.height > max {
@@ -365,7 +320,15 @@ impl Renderer {
     /// sample count the device does not offer, formats that cannot be the attachments they are
     /// given as, no depth attachment for objects that can hide each other.
     pub fn prepare_for(&mut self, scene: &Scene, target: &Target) -> Result<Drawable> {
-        let (scene, meshes, plan) = self.checked_plan(scene, None)?;
+        let choice = self.named(scene);
+        self.prepare_for_chosen(scene, target, choice)
+    }
+
+    /// [`Renderer::prepare_for`] as an error budget's `choice` chose (made for this scene with
+    /// [`accuracy::Choice::new`]: for an orbit about the target, say; None: as the scene is).
+    /// A choice that does not hold for the scene is refused (`Error::Changed`).
+    pub fn prepare_for_chosen(&mut self, scene: &Scene, target: &Target, choice: Option<accuracy::Choice>) -> Result<Drawable> {
+        let (scene, meshes, plan) = self.checked_plan(scene, choice)?;
         let scene = &*scene;
         let refuse = |what: String| Err(Error::Unsupported { device: self.device_description(), what });
         if target.pass == TargetPass::Dynamic && !self.device.has_dynamic_rendering() {

@@ -204,21 +204,27 @@ impl Plan {
         }
     }
 
-    /// This plan under an error budget's `choice` (where there is one), drawing `meshes`: each
-    /// slot of an object at mixed rate gets its rate's kind bit (`KIND_VERTEX_*`), and an object
-    /// mixed by region one draw per range of its (ordered) mesh.
+    /// This plan under an error budget's `choice` (where there is one), drawing `meshes` (the
+    /// choice's, [`super::accuracy::ObjectChoice::mesh`]): each slot gets its rate's kind bit
+    /// (`KIND_VERTEX_*`, ...) in each of the object's draws ([`super::accuracy::ObjectChoice::draws`]),
+    /// one per range of its mesh where it is mixed by region. The uniform-driven pipeline
+    /// evaluates every light per fragment whatever the choice.
     pub(super) fn with_budget(mut self, choice: Option<super::accuracy::Choice>, meshes: &[Arc<Mesh>]) -> Plan {
-        for ((object, chosen), mesh) in self.objects.iter_mut().zip(choice.iter().flat_map(|c| &c.objects)).zip(meshes) {
-            let mixes = object.interpolation == Interpolation::Phong && !self.uber && !object.two_sided && !object.textured && !object.vertex_colours;
-            if !mixes {
-                continue;
-            }
-            if let Some(regions) = &chosen.regions {
-                let kinds = |group: usize| object.slots.iter().map(|slot| slot.kind | rate_bits(regions.rates[group].get(slot.light))).collect();
-                object.regions = regions.ranges(mesh).into_iter().map(|(group, first, count)| RegionDraw { first, count, kinds: kinds(group) }).collect();
-            }
-            for slot in object.slots.iter_mut() {
-                slot.kind |= rate_bits(chosen.rates.get(slot.light));
+        if !self.uber {
+            for ((object, chosen), mesh) in self.objects.iter_mut().zip(choice.iter().flat_map(|c| &c.objects)).zip(meshes) {
+                let kinds = |rates: &[super::accuracy::Rate]| object.slots.iter().map(|slot| slot.kind | rate_bits(rates.get(slot.light))).collect::<Vec<u32>>();
+                match chosen.draws(mesh).as_slice() {
+                    [(rates, None)] => {
+                        let kinds = kinds(rates);
+                        for (slot, kind) in object.slots.iter_mut().zip(kinds) {
+                            slot.kind = kind;
+                        }
+                    }
+                    draws => object.regions = draws.iter().map(|(rates, range)| {
+                        let (first, count) = range.unwrap_or((0, 3 * object.triangles as u32));
+                        RegionDraw { first, count, kinds: kinds(rates) }
+                    }).collect(),
+                }
             }
         }
         Plan { budget: choice, ..self }

@@ -78,12 +78,11 @@ impl Prepared {
     /// Changes the scene for the next frame, as [`Drawable::update`] does: its camera, lights,
     /// materials or object transforms; its output (size, format, background) stays as prepared.
     pub fn update(&mut self, scene: &Scene) -> Result<()> {
-        let scene = &*super::accuracy::Choice::drawn(self.plan.budget.as_ref(), scene);
         let o = &scene.output;
         let background = o.background.as_vec3();
         // SAFETY: a colour clear value, written as float32 in `new`.
         let cleared = unsafe { self.clear[0].color.float32 };
-        if (o.width, o.height, o.format, o.color, o.samples) != (self.plan.width, self.plan.height, self.plan.format, self.plan.color, self.plan.requested_samples)
+        if (o.width, o.height, o.format, o.color, o.samples) != (self.plan.width, self.plan.height, self.plan.format, self.plan.color, self.plan.budget.as_ref().map_or(self.plan.requested_samples, |c| c.requested_samples))
             || background.to_array() != cleared[..3]
         {
             return Err(crate::Error::Changed { what: "the output (size, format, colour encoding, samples or background) is another".into() });

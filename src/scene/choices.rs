@@ -40,6 +40,7 @@ impl Choices {
         }
         if let Some(i) = self.interpolation {
             shown.shading.interpolation = i;
+            shown.shading.interpolation_given = super::Given::Switch;
             for object in &mut shown.objects {
                 object.interpolation = None;
             }
@@ -61,6 +62,7 @@ impl Choices {
                     return Err(Error::Invalid { field: format!("objects[{i}].segments"), message });
                 }
                 object.segments = segments;
+                object.segments_given = super::Given::Switch;
             }
         }
         Ok(shown)

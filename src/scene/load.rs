@@ -200,7 +200,8 @@ impl Context<'_> {
     }
 
     fn output(&self, raw: Option<RawOutput>) -> Result<Output> {
-        let defaults = Output::default();
+        // A file without `error_budget` has the format's default budget.
+        let defaults = Output { default_budget: true, ..Output::default() };
         let Some(raw) = raw else { return Ok(defaults) };
         let samples = raw.samples.as_ref().map_or(Ok::<u32, Error>(defaults.samples), |s| {
             self.at(s, rules::samples(*s.get_ref()))?;
@@ -214,10 +215,21 @@ impl Context<'_> {
             color: self.choice(&raw.color, defaults.color, &[("linear", ColorEncoding::Linear), ("srgb", ColorEncoding::Srgb)], "color encoding")?,
             format: self.choice(&raw.format, defaults.format, &[("rgba8", PixelFormat::Rgba8), ("rgba32f", PixelFormat::Rgba32F)], "pixel format")?,
             term: self.choice(&raw.term, defaults.term, TERMS, "term")?,
-            error_budget: match raw.error_budget {
-                Some(_) => Some(self.number(&raw.error_budget, 0.0, rules::ERROR_BUDGET.0, rules::ERROR_BUDGET.1, "error_budget")?),
+            error_budget: match &raw.error_budget {
                 None => None,
+                Some(budget) => match budget.get_ref() {
+                    RawBudget::Steps(steps) => {
+                        self.at(budget, rules::within(*steps, rules::ERROR_BUDGET.0, rules::ERROR_BUDGET.1, "error_budget"))?;
+                        Some(*steps)
+                    }
+                    RawBudget::Word(word) if word == "off" => None,
+                    RawBudget::Word(word) => {
+                        let message = format!("error_budget {}: a number of 8-bit steps, or \"off\" to draw exactly what the scene says", words::echo(word));
+                        return Err(self.error(budget.span(), message));
+                    }
+                },
             },
+            default_budget: raw.error_budget.is_none(),
             silhouette_budget: self.number(&raw.silhouette_budget, defaults.silhouette_budget, rules::SILHOUETTE_BUDGET.0, rules::SILHOUETTE_BUDGET.1, "silhouette_budget")?,
         })
     }
@@ -227,6 +239,7 @@ impl Context<'_> {
         let Some(raw) = raw else { return Ok(defaults) };
         let model = self.choice(&raw.model, Model::Phong, MODELS, "shading model")?;
         let interpolation = self.choice(&raw.interpolation, Interpolation::Phong, INTERPOLATIONS, "interpolation")?;
+        let interpolation_given = if raw.interpolation.is_some() { Given::Scene } else { Given::Open };
         let toon = match raw.toon {
             Some(t) => Toon {
                 bands: self.integer(&t.bands, 4, 1, 256, "toon bands")? as u32,
@@ -248,6 +261,7 @@ impl Context<'_> {
         Ok(Shading {
             model,
             interpolation,
+            interpolation_given,
             global_ambient: self.color(&raw.global_ambient, DVec3::ZERO, COLOUR_MAX, "global_ambient")?,
             two_sided: raw.two_sided.unwrap_or(false),
             light_cull_threshold: self.number(&raw.light_cull_threshold, defaults.light_cull_threshold, 0.0, 255.0, "light_cull_threshold")?,
@@ -369,9 +383,11 @@ mod tests {
             format: PixelFormat::Rgba8,
             term: Term::Full,
             error_budget: None,
+            default_budget: true,
             silhouette_budget: 0.5,
         };
         assert_eq!(s.output, output);
+        assert_eq!(s.output.budget(), Some(DEFAULT_ERROR_BUDGET));
         assert_eq!((s.camera.up, s.camera.fov_y, s.camera.near, s.camera.far), (DVec3::Y, 45.0, 0.1, None));
         assert_eq!(s.shading, Shading::default());
         let l = &s.lights[0];

@@ -29,6 +29,24 @@ pub use crate::model::MeshData;
 pub use crate::pixel::{ColorEncoding, PixelFormat};
 pub use term::{Term, SUMMANDS, TERMS};
 
+/// The error budget of a scene file without `error_budget`, 8-bit steps: it chooses what the
+/// scene leaves open ([`Output::default_budget`]).
+pub const DEFAULT_ERROR_BUDGET: f64 = 0.5;
+
+/// Where a choice an error budget could make comes from: left open, named by the scene, or by
+/// a switch (`--segments`, `--interpolation`, the window's keys: [`Choices`]). A switch always
+/// wins; what the scene names wins over the format's default budget, not over a budget the
+/// scene or a switch names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Given {
+    /// Left to a budget.
+    Open,
+    /// Named by the scene (its file, or code).
+    Scene,
+    /// Named by a switch.
+    Switch,
+}
+
 /// The most lights one scene may have: the lecture's `MAX_LIGHTS`.
 pub const MAX_LIGHTS: usize = 7;
 
@@ -79,17 +97,54 @@ pub struct Output {
     pub term: Term,
     /// The largest error, in 8-bit steps, that a pixel inside an object may have against the
     /// exact image (`error_budget`): each object's interpolation and segments, and the samples,
-    /// are then chosen for it ([`crate::render::accuracy`]). None: as the scene says.
+    /// are then chosen for it ([`crate::render::accuracy`]), but what a switch names
+    /// ([`Given`]). None: none is named ([`Output::budget`] says which is in force).
     pub error_budget: Option<f64>,
+    /// Where no budget is named, whether the format's default ([`DEFAULT_ERROR_BUDGET`]) is in
+    /// force: for a scene file without `error_budget` (not for one with `error_budget = "off"`,
+    /// nor a scene made in code). It chooses only what the scene leaves open (an object's
+    /// segments, the interpolation), and only at one sample, for the whole equation.
+    pub default_budget: bool,
     /// How far, in pixels, an outline may lie from the true one under an error budget
     /// (`silhouette_budget`, 0.5 by default).
     pub silhouette_budget: f64,
 }
 
+impl Output {
+    /// The error budget in force, steps: the one named, else the format's default where it is
+    /// in force ([`Output::default_budget`], at one sample and the whole equation); None: the
+    /// scene is drawn as it says.
+    pub fn budget(&self) -> Option<f64> {
+        self.error_budget.or_else(|| self.default_in_force().then_some(DEFAULT_ERROR_BUDGET))
+    }
+
+    /// Whether the budget in force is the format's default, which chooses only what the scene
+    /// leaves open.
+    pub fn is_default_budget(&self) -> bool {
+        self.error_budget.is_none() && self.default_in_force()
+    }
+
+    fn default_in_force(&self) -> bool {
+        self.default_budget && self.samples == 1 && self.term == Term::Full
+    }
+}
+
 impl Default for Output {
-    /// The scene format's defaults: 800 x 600, one sample, black, linear, 8 bits.
+    /// The scene format's defaults: 800 x 600, one sample, black, linear, 8 bits; no error
+    /// budget (a scene file without `error_budget` has [`DEFAULT_ERROR_BUDGET`]).
     fn default() -> Self {
-        Output { width: 800, height: 600, samples: 1, background: DVec3::ZERO, color: ColorEncoding::Linear, format: PixelFormat::Rgba8, term: Term::Full, error_budget: None, silhouette_budget: 0.5 }
+        Output {
+            width: 800,
+            height: 600,
+            samples: 1,
+            background: DVec3::ZERO,
+            color: ColorEncoding::Linear,
+            format: PixelFormat::Rgba8,
+            term: Term::Full,
+            error_budget: None,
+            default_budget: false,
+            silhouette_budget: 0.5,
+        }
     }
 }
 
@@ -192,6 +247,8 @@ pub struct Shading {
     pub model: Model,
     /// Flat, Gouraud or Phong.
     pub interpolation: Interpolation,
+    /// Where `interpolation` comes from: an error budget may choose it where it is open.
+    pub interpolation_given: Given,
     /// The global ambient `I_a'` (what `Ka` multiplies besides each light's `Iaᵢ`).
     pub global_ambient: DVec3,
     /// Back faces lit with the turned normal.
@@ -213,6 +270,7 @@ impl Default for Shading {
         Shading {
             model: Model::Phong,
             interpolation: Interpolation::Phong,
+            interpolation_given: Given::Open,
             global_ambient: DVec3::ZERO,
             two_sided: false,
             light_cull_threshold: 0.5,

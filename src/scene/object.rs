@@ -121,6 +121,8 @@ pub struct Object {
     pub mesh: MeshSource,
     /// The built-in mesh's resolution.
     pub segments: u32,
+    /// Where `segments` comes from: an error budget may choose them where they are open.
+    pub segments_given: super::Given,
     /// Its own interpolation, in place of `[shading] interpolation` (`interpolation` of its
     /// `[[objects]]` entry; what an error budget chooses). None: the scene's.
     pub interpolation: Option<super::Interpolation>,
@@ -155,6 +157,7 @@ impl Object {
         Object {
             mesh,
             segments: 64,
+            segments_given: super::Given::Open,
             interpolation: None,
             material_name: String::new(),
             material,

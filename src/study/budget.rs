@@ -84,28 +84,59 @@ fn cheapest_within<'a>(rows: &[&'a super::Row], budget: f64, outline: f64) -> Ve
 /// `scene` rendered with an error budget of `budget` steps, measured: the float frame against
 /// the exact image, and the 8-bit frame (the grid's) timed.
 pub fn measure(renderer: &mut Renderer, scene: &Scene, budget: f64) -> Result<BudgetRow> {
+    let mut row = measure_untimed(renderer, scene, budget)?;
+    let mut scene = scene.clone();
+    scene.output.error_budget = Some(budget);
+    let (_, timing) = time_frames(&at_8_bits(renderer, &scene, &row.choice)?, 3, 5, false)?;
+    row.gpu_ms = ms(timing.median());
+    Ok(row)
+}
+
+/// [`measure`] but for the timing (`gpu_ms` is NaN): what holds the prediction to the
+/// measurement without timing a frame.
+pub fn measure_untimed(renderer: &mut Renderer, scene: &Scene, budget: f64) -> Result<BudgetRow> {
     let mut scene = scene.clone();
     scene.output.error_budget = Some(budget);
     let choice = Choice::for_scene(&scene).expect("a scene with an error budget has a choice");
-    let (_, timing) = time_frames(&at_8_bits(renderer, &scene, &choice)?, 3, 5, false)?;
     scene.output.format = PixelFormat::Rgba32F;
     let frame = renderer.prepare_chosen(&scene, Some(choice.clone()))?.draw()?;
-    let exact = Exact::new(&choice.apply(&scene))?;
-    let image = exact.image(standard_sample_positions(1).unwrap_or(&[(0.5, 0.5)]));
-    let measured = super::metrics::measure(&frame, &image)?;
-    let outline = super::outline::outline_px(&frame, &exact);
+    let held = against_exact(&frame, &scene, &choice)?;
     Ok(BudgetRow {
         budget,
         choice,
-        interior: measured.interior.max,
-        interior_pixels: measured.interior.pixels,
-        outline,
-        rmse_all: measured.all.rmse,
-        gpu_ms: ms(timing.median()),
+        interior: held.interior,
+        interior_pixels: held.interior_pixels,
+        outline: held.outline,
+        rmse_all: held.rmse_all,
+        gpu_ms: f64::NAN,
         beside: None,
         model: scene.shading.model,
         size: (scene.output.width, scene.output.height),
     })
+}
+
+/// A float frame of `scene` drawn as `choice` chose, against the exact image.
+#[derive(Clone, Copy, Debug)]
+#[non_exhaustive]
+pub struct Held {
+    /// The largest interior error, steps.
+    pub interior: f64,
+    /// The interior pixels.
+    pub interior_pixels: usize,
+    /// The largest distance of the outline from the true one, pixels.
+    pub outline: f64,
+    /// The RMSE over all covered pixels, steps.
+    pub rmse_all: f64,
+}
+
+/// `frame` (float, one sample), drawn of `scene` as `choice` chose (the camera the scene's,
+/// one of the choice's views), against the exact image at the same sample positions.
+pub fn against_exact(frame: &crate::frame::Frame, scene: &Scene, choice: &Choice) -> Result<Held> {
+    let exact = Exact::new(&choice.apply(scene))?;
+    let image = exact.image(standard_sample_positions(1).unwrap_or(&[(0.5, 0.5)]));
+    let measured = super::metrics::measure(frame, &image)?;
+    let outline = super::outline::outline_px(frame, &exact);
+    Ok(Held { interior: measured.interior.max, interior_pixels: measured.interior.pixels, outline, rmse_all: measured.all.rmse })
 }
 
 /// `scene` (with its budget) prepared at 8 bits, as the grid's frames are, as `choice` chose.

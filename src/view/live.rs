@@ -19,7 +19,17 @@ pub(crate) fn is_model(path: &Path) -> bool {
 
 /// The scene at `path` (None: the default scene), and the scene file's text it was read from
 /// (a glTF file's made-up text).
-pub(crate) fn load(path: Option<&Path>, options: &LoadOptions) -> Result<(Scene, String)> {
+pub(crate) fn load(path: Option<&Path>, options: &LoadOptions, budget: Option<Option<f64>>) -> Result<(Scene, String)> {
+    let (mut scene, text) = read(path, options)?;
+    match budget {
+        Some(Some(steps)) => scene.output.error_budget = Some(steps),
+        Some(None) => (scene.output.error_budget, scene.output.default_budget) = (None, false),
+        None => {}
+    }
+    Ok((scene, text))
+}
+
+fn read(path: Option<&Path>, options: &LoadOptions) -> Result<(Scene, String)> {
     let Some(path) = path else { return Ok((Scene::default_scene(), scene::DEFAULT_SCENE.to_string())) };
     let name = path.display().to_string();
     if is_model(path) {

@@ -59,6 +59,9 @@ pub struct ViewOptions {
     pub renderer: Options,
     /// The validation layer on the window's instance.
     pub validation: Validation,
+    /// The error budget instead of the scene's: Some(None) draws exactly what the scene says
+    /// (`error_budget = "off"`), Some(Some(steps)) chooses for that budget; None: the scene's.
+    pub error_budget: Option<Option<f64>>,
 }
 
 impl ViewOptions {
@@ -75,6 +78,7 @@ impl ViewOptions {
             models: LoadOptions::default(),
             renderer: Options::default(),
             validation: Validation::Off,
+            error_budget: None,
         }
     }
 }
@@ -140,7 +144,7 @@ pub struct Summary {
 pub fn run(options: ViewOptions, events: &mut dyn FnMut(Event)) -> Result<Summary> {
     use winit::platform::x11::EventLoopBuilderExtX11;
     // Read first: a scene that is not there or is broken needs no window to say so.
-    let loaded = live::load(options.scene.as_deref(), &options.models)?;
+    let loaded = live::load(options.scene.as_deref(), &options.models, options.error_budget)?;
     let event_loop = winit::event_loop::EventLoop::builder()
         .with_x11()
         .with_any_thread(true)

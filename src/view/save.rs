@@ -75,7 +75,10 @@ pub(crate) fn scene_text(e: &Edited<'_>, to_folder: &Path) -> Result<String> {
 
     let shading = table(&mut doc, "shading");
     shading["model"] = value(e.switches.model.unwrap_or(scene.shading.model).name());
-    shading["interpolation"] = value(e.switches.interpolation.unwrap_or(scene.shading.interpolation).name());
+    // An interpolation the scene leaves open stays open (an error budget's to choose).
+    if e.switches.interpolation.is_some() || scene.shading.interpolation_given != crate::scene::Given::Open || shading.contains_key("interpolation") {
+        shading["interpolation"] = value(e.switches.interpolation.unwrap_or(scene.shading.interpolation).name());
+    }
     shading["global_ambient"] = vector(scene.shading.global_ambient);
     let literal = e.switches.literal.unwrap_or(scene.shading.literal);
     if literal || shading.contains_key("literal") {

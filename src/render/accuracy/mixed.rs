@@ -12,6 +12,7 @@
 
 use glam::DVec3;
 
+use super::par;
 use super::predict::{centroid_corners, Sample, Sampled};
 use super::surface::Point;
 use crate::scene::Interpolation;
@@ -65,53 +66,117 @@ pub(super) struct Errors {
     pub(super) off: Vec<Vec<f64>>,
 }
 
+/// What mixed rate reads of the samples that no tessellation changes, made once for every
+/// segment count tried.
+pub(super) struct Fixed {
+    /// Per interior sample (in order), its linear colour and each light's parts there.
+    linear: Vec<DVec3>,
+    centre: Vec<Vec<(f64, DVec3, DVec3)>>,
+    /// Per interior sample, whether the pixels about it are sampled ([`Sampled::dense`]).
+    pub(super) dense: Vec<bool>,
+    /// `[light][interior sample]`: what leaving the light's specular term, or the light, out
+    /// takes away there, steps (infinite where the pixels about it are not sampled).
+    specular: Vec<Vec<f64>>,
+    off: Vec<Vec<f64>>,
+    /// Per sample (every one, in order): the most each light can add about it, steps.
+    pub(super) adds: Vec<Vec<f64>>,
+}
+
 impl Sampled {
-    /// The errors of mixed rate at `segments`, for `lights` lights.
-    pub(super) fn mixed_errors(&self, segments: u32, lights: usize) -> Errors {
-        let (du, dv) = self.cell(segments);
+    /// What mixed rate reads of the samples that no tessellation changes, for `lights` lights.
+    pub(super) fn fixed(&self, lights: usize) -> Fixed {
         let s = &self.surface;
-        let mut errors = Errors { phong: Vec::new(), diffuse: vec![Vec::new(); lights], whole: vec![Vec::new(); lights], specular: vec![Vec::new(); lights], off: vec![Vec::new(); lights] };
-        let parts = |u: f64, v: f64| {
-            let at = s.point(u, v);
-            (0..lights).map(|i| s.light_parts(i, at.p, at.n)).collect::<Vec<_>>()
-        };
-        for sample in self.samples.iter().filter(|sample| sample.interior) {
-            let (u, v) = (sample.u, sample.v);
-            errors.phong.push(self.at(sample, Interpolation::Phong, du, dv));
-            let at = s.point(u, v);
-            let linear = s.linear(at.p, at.n);
-            let centre = parts(u, v);
+        let each = par::map(&self.samples, |sample| {
+            let at = s.point(sample.u, sample.v);
             let near = self.near(sample);
+            let linear = s.linear(at.p, at.n);
             let reach: Vec<(DVec3, DVec3)> = (0..lights).map(|i| s.light_reach(i, &at, &near)).collect();
-            let dense = self.dense(&at, &near);
-            // The linear interpolations that meet at (u, v): the edges' midpoints and the
-            // triangle's centroid.
-            let mut spans: Vec<Vec<Vec<(f64, DVec3, DVec3)>>> =
-                self.edges(du, dv).iter().map(|(eu, ev)| vec![parts(u - eu / 2.0, v - ev / 2.0), parts(u + eu / 2.0, v + ev / 2.0)]).collect();
-            spans.push(centroid_corners(du, dv).iter().map(|(a, b)| parts(u + a, v + b)).collect());
-            for i in 0..lights {
-                let (a, d, sp) = centre[i];
-                let (mut e_diffuse, mut e_whole) = (DVec3::ZERO, DVec3::ZERO);
-                for span in &spans {
-                    let k = span.len() as f64;
-                    let mean = |f: &dyn Fn(&(f64, DVec3, DVec3)) -> DVec3| span.iter().map(|p| f(&p[i])).fold(DVec3::ZERO, |x, y| x + y) / k;
-                    let lin_d = mean(&|p| p.1);
-                    let lin_a = mean(&|p| DVec3::splat(p.0)).x;
-                    let lin_w = mean(&|p| p.1 + p.0 * p.2);
-                    e_diffuse = e_diffuse.max((lin_d - d).abs() + (lin_a - a).abs() * sp);
-                    e_whole = e_whole.max((lin_w - (d + a * sp)).abs());
+            let adds: Vec<f64> = reach.iter().map(|r| stored(s.encoding(), linear, r.1)).collect();
+            let interior = sample.interior.then(|| {
+                let mut centre: Vec<(f64, DVec3, DVec3)> = (0..lights).map(|i| s.light_parts(i, at.p, at.n)).collect();
+                // The eyes between the views predicted: the specular term as large as it reaches.
+                if s.between() > 0.0 {
+                    for (part, r) in centre.iter_mut().zip(&reach) {
+                        if part.0 > 0.0 {
+                            part.2 = part.2.max(r.0 / part.0);
+                        }
+                    }
                 }
-                errors.diffuse[i].push(stored(s.encoding(), linear, e_diffuse));
-                errors.whole[i].push(stored(s.encoding(), linear, e_whole));
-                // Where the base grid's next sample lies far off in the image, the pixels between
-                // are not sampled (a plane seen from just above it): what leaving a part out
-                // takes away there is not known.
-                let (specular, whole) = reach[i];
-                errors.specular[i].push(if dense { stored(s.encoding(), linear, specular) } else { f64::INFINITY });
-                errors.off[i].push(if dense { stored(s.encoding(), linear, whole) } else { f64::INFINITY });
+                // Where the base grid's next sample lies far off in the image, the pixels
+                // between are not sampled (a plane seen from just above it): what leaving a
+                // part out takes away there is not known.
+                let dense = self.dense(&at, &near);
+                let specular: Vec<f64> = reach.iter().map(|r| if dense { stored(s.encoding(), linear, r.0) } else { f64::INFINITY }).collect();
+                let off: Vec<f64> = adds.iter().map(|&a| if dense { a } else { f64::INFINITY }).collect();
+                (centre, dense, specular, off)
+            });
+            (linear, adds, interior)
+        });
+        let mut fixed = Fixed { linear: Vec::new(), centre: Vec::new(), dense: Vec::new(), specular: vec![Vec::new(); lights], off: vec![Vec::new(); lights], adds: Vec::new() };
+        for (linear, adds, interior) in each {
+            if let Some((centre, dense, specular, off)) = interior {
+                fixed.linear.push(linear);
+                fixed.centre.push(centre);
+                fixed.dense.push(dense);
+                for i in 0..lights {
+                    fixed.specular[i].push(specular[i]);
+                    fixed.off[i].push(off[i]);
+                }
+            }
+            fixed.adds.push(adds);
+        }
+        fixed
+    }
+
+    /// The errors of mixed rate at `segments`, from what `fixed` holds of the samples.
+    pub(super) fn mixed_errors(&self, segments: u32, fixed: &Fixed) -> Errors {
+        let lights = fixed.specular.len();
+        let cell = self.cell(segments);
+        let interior: Vec<(usize, &Sample)> = self.samples.iter().filter(|sample| sample.interior).enumerate().collect();
+        let all: Vec<usize> = (0..lights).collect();
+        let each = par::map(&interior, |&(k, sample)| self.at_vertices(sample, cell, &all, &fixed.centre[k], fixed.linear[k]));
+        let phong = self.errors_at(Interpolation::Phong, segments).to_vec();
+        let mut errors = Errors { phong, diffuse: vec![Vec::with_capacity(each.len()); lights], whole: vec![Vec::with_capacity(each.len()); lights], specular: fixed.specular.clone(), off: fixed.off.clone() };
+        for (diffuse, whole) in each {
+            for i in 0..lights {
+                errors.diffuse[i].push(diffuse[i]);
+                errors.whole[i].push(whole[i]);
             }
         }
         errors
+    }
+
+    /// What each of the `lights` adds to one interior sample's error at the vertices, steps as
+    /// stored (its diffuse part, and the whole light), for cells of `(du, dv)`: `centre` holds
+    /// each one's parts at the sample, `linear` its linear colour.
+    fn at_vertices(&self, sample: &Sample, (du, dv): (f64, f64), lights: &[usize], centre: &[(f64, DVec3, DVec3)], linear: DVec3) -> (Vec<f64>, Vec<f64>) {
+        let s = &self.surface;
+        let parts = |u: f64, v: f64| {
+            let at = s.point(u, v);
+            lights.iter().map(|&i| s.light_parts(i, at.p, at.n)).collect::<Vec<_>>()
+        };
+        let (u, v) = (sample.u, sample.v);
+        // The linear interpolations that meet at (u, v): the edges' midpoints and the
+        // triangle's centroid.
+        let mut spans: Vec<Vec<Vec<(f64, DVec3, DVec3)>>> =
+            self.edges(du, dv).iter().map(|(eu, ev)| vec![parts(u - eu / 2.0, v - ev / 2.0), parts(u + eu / 2.0, v + ev / 2.0)]).collect();
+        spans.push(centroid_corners(du, dv).iter().map(|(a, b)| parts(u + a, v + b)).collect());
+        let (mut diffuse, mut whole) = (Vec::with_capacity(lights.len()), Vec::with_capacity(lights.len()));
+        for (i, &(a, d, sp)) in centre.iter().enumerate() {
+            let (mut e_diffuse, mut e_whole) = (DVec3::ZERO, DVec3::ZERO);
+            for span in &spans {
+                let k = span.len() as f64;
+                let mean = |f: &dyn Fn(&(f64, DVec3, DVec3)) -> DVec3| span.iter().map(|p| f(&p[i])).fold(DVec3::ZERO, |x, y| x + y) / k;
+                let lin_d = mean(&|p| p.1);
+                let lin_a = mean(&|p| DVec3::splat(p.0)).x;
+                let lin_w = mean(&|p| p.1 + p.0 * p.2);
+                e_diffuse = e_diffuse.max((lin_d - d).abs() + (lin_a - a).abs() * sp);
+                e_whole = e_whole.max((lin_w - (d + a * sp)).abs());
+            }
+            diffuse.push(stored(s.encoding(), linear, e_diffuse));
+            whole.push(stored(s.encoding(), linear, e_whole));
+        }
+        (diffuse, whole)
     }
 }
 
@@ -129,19 +194,6 @@ impl Sampled {
         let s = &self.surface;
         let Some((x, y, _)) = s.project(at.p) else { return false };
         near.iter().all(|q| s.project(q.p).is_some_and(|(nx, ny, _)| s.in_image(nx, ny, 0.0) || (nx - x).hypot(ny - y) <= SPARSE_PIXELS))
-    }
-
-    /// Whether the pixels about `sample` are sampled ([`Sampled::dense`]).
-    pub(super) fn dense_about(&self, sample: &Sample) -> bool {
-        self.dense(&self.surface.point(sample.u, sample.v), &self.near(sample))
-    }
-
-    /// The most each light can add about `sample`, steps as stored.
-    pub(super) fn light_steps(&self, sample: &Sample) -> Vec<f64> {
-        let s = &self.surface;
-        let (at, near) = (s.point(sample.u, sample.v), self.near(sample));
-        let linear = s.linear(at.p, at.n);
-        (0..s.lights().len()).map(|i| stored(s.encoding(), linear, s.light_reach(i, &at, &near).1)).collect()
     }
 }
 
@@ -163,20 +215,20 @@ pub(super) fn allocate(errors: &Errors, lights: usize, allowed: impl Fn(usize, R
     let mut total = errors.phong.clone();
     let worst = |total: &[f64]| total.iter().copied().fold(0.0, f64::max);
     loop {
-        let mut best: Option<(usize, Rate, f64)> = None;
+        // The moves that save something, the largest saving first (in light and rate order
+        // where they save alike): the first that fits is the one to make.
+        let mut moves: Vec<(usize, Rate, f64)> = Vec::new();
         for i in 0..lights {
             for rate in [Rate::VertexDiffuse, Rate::Vertex, Rate::NoSpecular, Rate::LeftOut].into_iter().filter(|&r| allowed(i, r)) {
                 let gain = saving(i, rate) - saving(i, rates[i]);
-                if gain <= 0.0 || best.is_some_and(|b| b.2 >= gain) {
-                    continue;
-                }
-                let fits = (0..total.len()).all(|s| total[s] - added(errors, i, rates[i], s) + added(errors, i, rate, s) <= budget);
-                if fits {
-                    best = Some((i, rate, gain));
+                if gain > 0.0 {
+                    moves.push((i, rate, gain));
                 }
             }
         }
-        let Some((i, rate, _)) = best else { break };
+        moves.sort_by(|a, b| b.2.total_cmp(&a.2));
+        let fits = |&(i, rate, _): &(usize, Rate, f64)| (0..total.len()).all(|s| total[s] - added(errors, i, rates[i], s) + added(errors, i, rate, s) <= budget);
+        let Some(&(i, rate, _)) = moves.iter().find(|m| fits(m)) else { break };
         for (s, t) in total.iter_mut().enumerate() {
             *t += added(errors, i, rate, s) - added(errors, i, rates[i], s);
         }
@@ -189,6 +241,24 @@ impl Errors {
     /// The largest error at these samples with `rates`.
     pub(super) fn worst(&self, rates: &[Rate]) -> f64 {
         (0..self.phong.len()).map(|s| self.phong[s] + rates.iter().enumerate().map(|(i, &r)| added(self, i, r, s)).sum::<f64>()).fold(0.0, f64::max)
+    }
+
+    /// These errors, made at `from` segments, as they would be at `to`: what is interpolated
+    /// (Phong interpolation's own error above f32's, and each light's at the vertices) falls
+    /// as the square of the cells' size; what leaving a part out takes away does not change.
+    /// An estimate for the search of the segments, not a prediction: a choice is predicted at
+    /// its own segments.
+    pub(super) fn scaled(&self, from: u32, to: u32) -> Errors {
+        let k = (from as f64 / to as f64).powi(2);
+        let floor = super::predict::F32_FLOOR;
+        let scale = |v: &Vec<Vec<f64>>| v.iter().map(|e| e.iter().map(|x| x * k).collect()).collect();
+        Errors {
+            phong: self.phong.iter().map(|&e| floor + (e - floor).max(0.0) * k).collect(),
+            diffuse: scale(&self.diffuse),
+            whole: scale(&self.whole),
+            specular: self.specular.clone(),
+            off: self.off.clone(),
+        }
     }
 }
 
@@ -205,7 +275,7 @@ fn added(errors: &Errors, i: usize, rate: Rate, s: usize) -> f64 {
 
 impl Errors {
     /// One object's errors from its pieces' (a cube's faces).
-    fn join(all: Vec<Errors>) -> Errors {
+    pub(super) fn join(all: Vec<Errors>) -> Errors {
         let mut all = all.into_iter();
         let mut joined = all.next().expect("an object with a prediction has a piece");
         for e in all {
@@ -227,28 +297,22 @@ impl Errors {
     }
 }
 
-/// The cheapest mixed rate for an object drawn with Phong interpolation at one of `counts`
-/// (from the fewest segments that meet the budget at one rate, on): its segments, each light's
-/// rate, the predicted error and `cost(segments, rates)`. Only `eligible` lights move. The
-/// counts are predicted side by side, one thread each.
-pub(super) fn cheapest(pieces: &[Sampled], counts: &[u32], eligible: &[bool], budget: f64, cost: impl Fn(u32, &[Rate]) -> f64 + Sync) -> Option<(u32, Vec<Rate>, f64, f64)> {
+/// The cheapest mixed rate for the whole of an object drawn with Phong interpolation at
+/// `segments`, with the `errors` of its samples there: each light's rate, the predicted error
+/// and `cost(segments, rates)`; None where no light leaves per fragment within the budget.
+/// Only `eligible` lights move, and wholly to the vertices only where `vertex` says.
+pub(super) fn whole(errors: &Errors, segments: u32, eligible: &[bool], vertex: bool, budget: f64, cost: &dyn Fn(u32, &[Rate]) -> f64) -> Option<(Vec<Rate>, f64, f64)> {
     let lights = eligible.len();
-    let at = |n: u32| {
-        let errors = Errors::join(pieces.iter().map(|p| p.mixed_errors(n, lights)).collect());
-        let everything = cost(n, &vec![Rate::Fragment; lights]);
-        let saving = |i: usize, rate: Rate| {
-            let mut one = vec![Rate::Fragment; lights];
-            one[i] = rate;
-            everything - cost(n, &one)
-        };
-        let (rates, error) = allocate(&errors, lights, |i, rate| eligible[i] && matches!(rate, Rate::VertexDiffuse | Rate::Vertex), budget, saving);
-        let mixed = error <= budget && rates.iter().any(|&r| r != Rate::Fragment);
-        mixed.then(|| (n, rates.clone(), error, cost(n, &rates)))
+    let everything = cost(segments, &vec![Rate::Fragment; lights]);
+    let saving = |i: usize, rate: Rate| {
+        let mut one = vec![Rate::Fragment; lights];
+        one[i] = rate;
+        everything - cost(segments, &one)
     };
-    let each: Vec<Option<(u32, Vec<Rate>, f64, f64)>> = std::thread::scope(|scope| {
-        let at = &at;
-        let threads: Vec<_> = counts.iter().map(|&n| scope.spawn(move || at(n))).collect();
-        threads.into_iter().map(|t| t.join().ok().flatten()).collect()
-    });
-    each.into_iter().flatten().min_by(|a, b| a.3.total_cmp(&b.3))
+    let (rates, error) = allocate(errors, lights, |i, rate| eligible[i] && (rate == Rate::VertexDiffuse || vertex && rate == Rate::Vertex), budget, saving);
+    let mixed = error <= budget && rates.iter().any(|&r| r != Rate::Fragment);
+    mixed.then(|| {
+        let c = cost(segments, &rates);
+        (rates, error, c)
+    })
 }

@@ -24,14 +24,22 @@
 //! Each also adds 0.08 steps for f32 arithmetic. The outline lies within the sagitta of the
 //! polygon's edges, projected to pixels, at the samples that face the eye at a grazing angle.
 
+use std::sync::{Arc, Mutex};
+
 use glam::DVec3;
 
+use super::par;
 use super::surface::{Piece, Point, Surface};
-use crate::lighting::{self, SpotMode};
-use crate::scene::{Interpolation, Model};
+use crate::lighting;
+use crate::scene::Interpolation;
 
+mod evaluated;
+mod feet;
+mod hard;
 mod peaks;
 mod terminators;
+
+use hard::{hard_edges, specular_steps};
 
 /// A sample of the surface, with what every tessellation's bound reuses.
 pub(super) struct Sample {
@@ -73,15 +81,23 @@ pub(super) struct Sampled {
     /// [`lighting::edges::CUT_STEPS`] where the eye sees their terminator. Mixed rate may still
     /// take them: the bounds of each part keep them per fragment about their terminator.
     cuts: Vec<usize>,
+    /// The lights whose specular term steps where r.v = 0 ([`hard::specular_steps`]).
+    steps: Vec<usize>,
     /// The spotlights' indices among the scene's lights.
     pub hard_lights: Vec<usize>,
     /// The base grid's spacing in (u, v).
     pub(super) spacing: (f64, f64),
+    /// The errors at the interior samples of the interpolations and segments evaluated whole
+    /// so far ([`Sampled::errors_at`]).
+    evaluated: Mutex<Vec<((Interpolation, u32), Arc<Vec<f64>>)>>,
+    /// Below this error, steps, a sample evaluated at other segments is not evaluated again
+    /// ([`Sampled::errors_at`]): half the budget.
+    pub(super) skip_below: f64,
 }
 
 /// What f32 arithmetic alone leaves, steps: the float frame against the exact image where
 /// tessellation no longer matters measured at most 0.075 (docs/accuracy.md).
-const F32_FLOOR: f64 = 0.08;
+pub(super) const F32_FLOOR: f64 = 0.08;
 /// The parameter step of the finite differences for gradients and curvature.
 const EPS: f64 = 1e-5;
 /// Phong interpolation's estimate is the error at the samples, no bound: what lies between
@@ -89,10 +105,12 @@ const EPS: f64 = 1e-5;
 /// error reached 0.98 of the estimate over the study's scenes and the smooth stiff cases).
 const BETWEEN_SAMPLES: f64 = 1.1;
 /// The most samples of the base grid of one piece.
-const MOST_SAMPLES: f64 = 40_000.0;
+const MOST_SAMPLES: f64 = 10_000.0;
 
 impl Sampled {
-    pub(super) fn new(surface: Surface) -> Sampled {
+    /// The samples of `surface`, taking `share` of the most one piece takes (a piece seen from
+    /// several views takes less in each).
+    pub(super) fn new(surface: Surface, share: f64) -> Sampled {
         // The base grid: about one sample per pixel the piece spans, within bounds.
         let probe = 24;
         let mut span_u: f64 = 0.0;
@@ -108,23 +126,25 @@ impl Sampled {
             }
         }
         let (mut nu, mut nv) = (span_u.clamp(16.0, 2048.0), span_v.clamp(16.0, 2048.0));
-        let thin = (nu * nv / MOST_SAMPLES).sqrt().max(1.0);
+        let thin = (nu * nv / (MOST_SAMPLES * share)).sqrt().max(1.0);
         (nu, nv) = ((nu / thin).max(16.0), (nv / thin).max(16.0));
         let (nu, nv) = (nu.ceil() as usize, nv.ceil() as usize);
-        let (hard, edges, hard_lights) = hard_edges(&surface);
+        let (mut hard, edges, hard_lights) = hard_edges(&surface);
+        let (stepping, steps) = specular_steps(&surface);
+        hard.extend(stepping);
         let spacing = (1.0 / nu as f64, 1.0 / nv as f64);
-        let mut sampled = Sampled { surface, samples: Vec::new(), pixels: 0.0, hard, edges, cuts: Vec::new(), hard_lights, spacing };
+        let mut sampled = Sampled { surface, samples: Vec::new(), pixels: 0.0, hard, edges, cuts: Vec::new(), steps, hard_lights, spacing, evaluated: Mutex::new(Vec::new()), skip_below: 0.0 };
         sampled.find_cuts(nu, nv);
         let area = 1.0 / (nu * nv) as f64;
-        for i in 0..nu {
-            for j in 0..nv {
-                let (u, v) = ((i as f64 + 0.5) / nu as f64, (j as f64 + 0.5) / nv as f64);
-                if let Some(mut sample) = sampled.sample(u, v) {
-                    sample.pixels = sample_pixels(&sampled.surface, u, v, area);
-                    sampled.pixels += sample.pixels;
-                    sampled.samples.push(sample);
-                }
-            }
+        let grid: Vec<(f64, f64)> = (0..nu).flat_map(|i| (0..nv).map(move |j| ((i as f64 + 0.5) / nu as f64, (j as f64 + 0.5) / nv as f64))).collect();
+        let on_grid = par::map(&grid, |&(u, v)| {
+            let mut sample = sampled.sample(u, v)?;
+            sample.pixels = sample.pixels_of(&sampled.surface, area);
+            Some(sample)
+        });
+        for sample in on_grid.into_iter().flatten() {
+            sampled.pixels += sample.pixels;
+            sampled.samples.push(sample);
         }
         sampled.add_peaks();
         sampled
@@ -147,14 +167,17 @@ impl Sampled {
         // to the eye on the tangent plane.
         let tangents = ((pu.p - at.p) / EPS, (pv.p - at.p) / EPS);
         let (towards, gradient) = self.along(u, v, &at, colour, to_eye - at.n * at.n.dot(to_eye), tangents);
-        let interior = towards == 0.0 || cos >= 0.9 * (4.0 * towards / scale).sqrt();
+        // Where the surface curves towards the eye that way (a torus's saddle, seen on the
+        // inner side of its ring), it does not fold over into an outline there.
+        let interior = towards <= 0.0 || cos >= 0.9 * (4.0 * towards / scale).sqrt();
         let tan_view = (1.0 - cos * cos).max(0.0).sqrt() / cos;
         Some(Sample { u, v, colour, gradient, tan_view, scale, interior, at, tangents, off_pixel: false, pixels: 0.0 })
     }
 
     /// The surface's normal curvature at (u, v) along the world direction `t` (on the tangent
-    /// plane), from the grid's tangents, and the colour's rate of change that way (steps per
-    /// world unit; `colour` is the colour at (u, v)).
+    /// plane), from the grid's tangents: positive where it curves away from its normal that
+    /// way (convex), negative where it curves towards it; and the colour's rate of change that
+    /// way (steps per world unit; `colour` is the colour at (u, v)).
     fn along(&self, u: f64, v: f64, at: &Point, colour: DVec3, t: DVec3, tangents: (DVec3, DVec3)) -> (f64, f64) {
         let Some((a, b)) = in_parameters(tangents, t) else { return (0.0, 0.0) };
         let scale = EPS / (a.abs().max(b.abs()).max(1e-300));
@@ -164,7 +187,10 @@ impl Sampled {
             return (0.0, 0.0);
         }
         let change = (self.surface.steps(moved.p, moved.n) - colour).abs().max_element();
-        ((moved.n - at.n).length() / step, change / step)
+        // The normal turns towards the way moved on a convex surface.
+        let turned = moved.n - at.n;
+        let sign = if turned.dot(moved.p - at.p) < 0.0 { -1.0 } else { 1.0 };
+        (sign * turned.length() / step, change / step)
     }
 
     /// The grid's cell at N segments, in (u, v).
@@ -179,20 +205,6 @@ impl Sampled {
         (1.0 / cu as f64, 1.0 / cv as f64)
     }
 
-    /// The largest predicted error of an interior pixel, steps, at `interpolation` and
-    /// `segments`; it stops counting past `enough`.
-    pub(super) fn interior(&self, interpolation: Interpolation, segments: u32, enough: f64) -> f64 {
-        let (du, dv) = self.cell(segments);
-        let mut worst: f64 = 0.0;
-        for sample in self.samples.iter().filter(|s| s.interior) {
-            worst = worst.max(self.at(sample, interpolation, du, dv));
-            if worst > enough {
-                break;
-            }
-        }
-        worst
-    }
-
     /// Which side of each hard cone edge and each hard cut the point lies on, one bit each.
     fn sides(&self, at: &Point) -> u64 {
         let cones = self.edges.iter().enumerate().fold(0, |bits, (i, &(pos, axis, cutoff))| {
@@ -200,8 +212,9 @@ impl Sampled {
             let inside = l.cross(axis).length().atan2(l.dot(axis)) <= cutoff;
             bits | ((inside as u64) << i)
         });
-        let lit = self.surface.cut_sides(at);
-        self.cuts.iter().enumerate().fold(cones, |bits, (k, &light)| bits | (((lit >> light & 1) as u64) << (self.edges.len() + k)))
+        let cuts = self.cuts.iter().enumerate().fold(cones, |bits, (k, &light)| bits | ((self.surface.lit(light, at) as u64) << (self.edges.len() + k)));
+        let first = self.edges.len() + self.cuts.len();
+        self.steps.iter().enumerate().fold(cuts, |bits, (k, &light)| bits | ((self.surface.reflects_to_eye(light, at) as u64) << (first + k)))
     }
 
     /// The predicted error at one sample; 0 where the cell crosses a hard edge (no
@@ -212,7 +225,7 @@ impl Sampled {
         if sample.off_pixel && interpolation == Interpolation::Phong {
             return 0.0;
         }
-        if !self.edges.is_empty() || !self.cuts.is_empty() {
+        if !self.edges.is_empty() || !self.cuts.is_empty() || !self.steps.is_empty() {
             let side = self.sides(&sample.at);
             let corners = [(-du, -dv), (du, -dv), (-du, dv), (du, dv)];
             if corners.iter().any(|(a, b)| self.sides(&s.point(u + a, v + b)) != side) {
@@ -342,37 +355,10 @@ pub(super) fn centroid_corners(du: f64, dv: f64) -> [(f64, f64); 3] {
     [(-du / 3.0, -dv / 3.0), (2.0 * du / 3.0, -dv / 3.0), (-du / 3.0, 2.0 * dv / 3.0)]
 }
 
-/// About how many pixels the sample's share of the grid covers.
-fn sample_pixels(s: &Surface, u: f64, v: f64, area: f64) -> f64 {
-    let at = s.point(u, v);
-    let (pu, pv) = (s.point(u + EPS, v).p - at.p, s.point(u, v + EPS).p - at.p);
-    let Some((_, _, scale)) = s.project(at.p) else { return 0.0 };
-    let cos = at.n.dot(s.to_eye(at.p)).abs();
-    pu.cross(pv).length() / (EPS * EPS) * area * scale * scale * cos
-}
-
-/// The discontinuities in a surface's lighting that no tessellation removes: said, the
-/// spotlights' cones (position, axis, cutoff), and which lights they are.
-fn hard_edges(s: &Surface) -> (Vec<String>, Vec<(DVec3, DVec3, f64)>, Vec<usize>) {
-    let (mut hard, mut edges, mut lights) = (Vec::new(), Vec::new(), Vec::new());
-    for (i, light) in s.lights().iter().enumerate() {
-        if light.kind != lighting::LightType::Spot {
-            continue;
-        }
-        let edge = match light.spotMode {
-            // cos^e at the cutoff: what the light drops by there.
-            SpotMode::Exponent => light.cutoff < std::f64::consts::PI && light.cosCutoff.max(0.0).powf(light.exponent) * 255.0 > 0.01,
-            SpotMode::InnerOuter => light.outerAngle <= light.innerAngle && light.outerAngle < std::f64::consts::PI,
-        };
-        if edge {
-            hard.push(format!("light {}'s cone has a hard edge", i + 1));
-            let cutoff = if light.spotMode == SpotMode::Exponent { light.cutoff } else { light.outerAngle };
-            edges.push((light.pos, -light.dir, cutoff));
-            lights.push(i);
-        }
+impl Sample {
+    /// About how many pixels a share `area` of the grid's (u, v) about the sample covers.
+    fn pixels_of(&self, s: &Surface, area: f64) -> f64 {
+        let cos = self.at.n.dot(s.to_eye(self.at.p)).abs();
+        self.tangents.0.cross(self.tangents.1).length() * area * self.scale * self.scale * cos
     }
-    if s.model() == Model::Toon {
-        hard.push("toon's bands are hard edges".into());
-    }
-    (hard, edges, lights)
 }

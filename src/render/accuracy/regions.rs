@@ -5,9 +5,13 @@
 //! the same rates are one group, drawn with one pipeline in one draw (the mesh's triangles are
 //! ordered by group). The budget is held at every sample, so what holds for the object holds.
 
-use super::mixed::{allocate, Errors, Rate};
+use super::mixed::{allocate, Errors, Fixed, Rate};
+use super::par;
 use super::predict::Sampled;
 use super::surface::Piece;
+use shown::{shown, Vertices};
+
+mod shown;
 use crate::mesh::Mesh;
 
 /// Blocks along u (the shape's longer way round); as many cells along v make a block.
@@ -62,12 +66,15 @@ impl Regions {
     /// `mesh` with its triangles ordered by group (each group's one range); None where it is
     /// not the grid these regions are of.
     pub(crate) fn ordered(&self, mesh: &Mesh) -> Option<Mesh> {
-        if !self.fits(mesh) {
+        if !self.fits(mesh) || self.rates.is_empty() {
             return None;
         }
-        let mut triangles: Vec<usize> = (0..mesh.triangle_count()).collect();
-        triangles.sort_by_key(|&t| self.group_of_triangle(mesh, t));
-        let indices = triangles.iter().flat_map(|&t| mesh.indices[3 * t..3 * t + 3].iter().copied()).collect();
+        // Each group's triangles in the mesh's order, the groups in theirs.
+        let mut by_group: Vec<Vec<usize>> = vec![Vec::new(); self.rates.len()];
+        for t in 0..mesh.triangle_count() {
+            by_group[self.group_of_triangle(mesh, t).min(self.rates.len().saturating_sub(1))].push(t);
+        }
+        let indices = by_group.iter().flatten().flat_map(|&t| mesh.indices[3 * t..3 * t + 3].iter().copied()).collect();
         Some(Mesh { indices, ..mesh.clone() })
     }
 
@@ -104,28 +111,32 @@ struct Block {
     triangles: f64,
 }
 
-/// The cheapest regions for a sphere, torus or plane at one of `counts`: the segments, the
-/// regions, the predicted error and the cost; None for other pieces, or where no count meets
-/// the budget with some light off per fragment. `cost(triangles, pixels, rates)` is mixed
-/// rate's cost model.
-pub(super) fn cheapest(piece: &Sampled, counts: &[u32], eligible: &[bool], budget: f64, triangles: impl Fn(u32) -> f64 + Sync, cost: impl Fn(f64, f64, &[Rate]) -> f64 + Sync) -> Option<(u32, Regions, f64, f64)> {
+/// The cheapest regions for a sphere, torus or plane at `segments` (`triangles` of them), from
+/// its samples in each view (`parts`: each view's, with what no tessellation changes there),
+/// with their `errors` there (the views' in order): the regions, the predicted error and a
+/// frame's cost; None for other pieces, or where no light leaves per fragment within the
+/// budget. Only `eligible` lights move, and wholly to the vertices only where `whole` says.
+/// `cost(triangles, pixels, rates)` is mixed rate's cost model; each group's pipeline costs
+/// `pipeline_ms` a frame.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn at(
+    parts: &[(&Sampled, &Fixed)],
+    errors: &Errors,
+    segments: u32,
+    eligible: &[bool],
+    whole: bool,
+    budget: f64,
+    triangles: f64,
+    cost: &(dyn Fn(f64, f64, &[Rate]) -> f64 + Sync),
+    pipeline_ms: f64,
+) -> Option<(Regions, f64, f64)> {
+    let &(piece, _) = parts.first()?;
     let wraps = match piece.surface.piece {
         Piece::Sphere => (true, false),
         Piece::Torus => (true, true),
         Piece::Plane => (false, false),
         Piece::CubeFace(..) => return None,
     };
-    let at = |n: u32| regions_at(piece, n, wraps, eligible, budget, triangles(n), &cost);
-    let each: Vec<Option<(u32, Regions, f64, f64)>> = std::thread::scope(|scope| {
-        let at = &at;
-        let threads: Vec<_> = counts.iter().map(|&n| scope.spawn(move || at(n))).collect();
-        threads.into_iter().map(|t| t.join().ok().flatten()).collect()
-    });
-    each.into_iter().flatten().min_by(|a, b| a.3.total_cmp(&b.3))
-}
-
-/// The regions at `segments` (`triangles` of them), as [`cheapest`] says.
-fn regions_at(piece: &Sampled, segments: u32, wraps: (bool, bool), eligible: &[bool], budget: f64, triangles: f64, cost: &(impl Fn(f64, f64, &[Rate]) -> f64 + Sync)) -> Option<(u32, Regions, f64, f64)> {
     let lights = eligible.len();
     let (du, dv) = piece.cell(segments);
     let cells = ((1.0 / du).round() as u32, (1.0 / dv).round() as u32);
@@ -153,48 +164,45 @@ fn regions_at(piece: &Sampled, segments: u32, wraps: (bool, bool), eligible: &[b
         let (x, y) = (((u * cells.0 as f64) as u32 / block.0).min(blocks.0 - 1), ((v * cells.1 as f64) as u32 / block.1).min(blocks.1 - 1));
         (y * blocks.0 + x) as usize
     };
+    // Each view's samples, a frame's pixels their mean over the views.
+    let views = parts.len() as f64;
     let mut k = 0;
-    for sample in &piece.samples {
+    for (index, sample, fixed) in parts.iter().flat_map(|(piece, fixed)| piece.samples.iter().enumerate().map(move |(i, s)| (i, s, *fixed))) {
         let b = own(sample.u.rem_euclid(1.0), sample.v.rem_euclid(1.0));
-        each[b].pixels += sample.pixels;
+        each[b].pixels += sample.pixels / views;
         let (x, y) = (sample.u * cells.0 as f64, sample.v * cells.1 as f64);
         let near: Vec<usize> = span(y - 1.0, y + 1.0, block.1, blocks.1, wraps.1)
             .into_iter()
             .flat_map(|by| span(x - 1.0, x + 1.0, block.0, blocks.0, wraps.0).into_iter().map(move |bx| (by * blocks.0 + bx) as usize))
             .collect();
         if sample.interior {
-            let on_grid = (sample.pixels > 0.0 && piece.dense_about(sample)) as usize;
+            let on_grid = (sample.pixels > 0.0 && fixed.dense[k - first_of(parts, fixed)]) as usize;
             for &b in &near {
                 each[b].members.push(k);
                 each[b].on_grid += on_grid;
             }
             k += 1;
         } else {
-            let adds = piece.light_steps(sample);
             for &b in &near {
-                for (rim, add) in each[b].rim.iter_mut().zip(&adds) {
+                for (rim, add) in each[b].rim.iter_mut().zip(&fixed.adds[index]) {
                     *rim = rim.max(*add);
                 }
             }
         }
     }
-    let errors = piece.mixed_errors(segments, lights);
     let fragment = vec![Rate::Fragment; lights];
     let block_cost = |b: &Block, rates: &[Rate]| cost(b.triangles, b.pixels, rates);
     // Each block's own rates, where it has samples the budget holds.
-    let mut rates: Vec<Option<Vec<Rate>>> = each
-        .iter()
-        .map(|b| {
+    let mut rates: Vec<Option<Vec<Rate>>> = par::map(&each, |b| {
             if b.on_grid < FEWEST_SAMPLES {
                 return None;
             }
             let errors = errors.subset(&b.members);
             let everything = block_cost(b, &fragment);
             let saving = |i: usize, rate: Rate| everything - block_cost(b, &with(&fragment, i, rate));
-            let allowed = |i: usize, rate: Rate| eligible[i] && (rate != Rate::LeftOut || b.rim[i] <= budget);
+            let allowed = |i: usize, rate: Rate| eligible[i] && (rate != Rate::LeftOut || b.rim[i] <= budget) && (whole || rate != Rate::Vertex);
             Some(allocate(&errors, lights, allowed, budget, saving).0)
-        })
-        .collect();
+        });
     if rates.iter().all(|r| r.as_ref().is_none_or(|r| r == &fragment)) {
         return None;
     }
@@ -205,19 +213,21 @@ fn regions_at(piece: &Sampled, segments: u32, wraps: (bool, bool), eligible: &[b
             groups.push(r.clone());
         }
     }
-    merge(&mut groups, &mut rates, &each, &errors, budget, &block_cost)?;
+    merge(&mut groups, &mut rates, &each, errors, budget, &block_cost, pipeline_ms)?;
     // The blocks with no sample the interior budget holds: where a triangle of one may face
     // the eye inside the image and no sample lies at its outline, it is seen between the
     // samples (a grid too coarse for the view), and every light is per fragment there; the
     // others (unseen, or seen only at the outline) take the group that draws them cheapest of
     // those that leave out no light their outline shows.
     let mut group = vec![0; count];
+    let vertices: Vec<std::cell::OnceCell<Vertices>> = parts.iter().map(|_| std::cell::OnceCell::new()).collect();
     for (k, b) in each.iter().enumerate() {
         if let Some(r) = &rates[k] {
             group[k] = groups.iter().position(|g| g == r).unwrap_or(0);
             continue;
         }
-        let unsampled = b.rim.iter().all(|&r| r == 0.0) && shown(piece, cells, block, (k as u32 % blocks.0, k as u32 / blocks.0));
+        let at = (k as u32 % blocks.0, k as u32 / blocks.0);
+        let unsampled = b.rim.iter().all(|&r| r == 0.0) && parts.iter().zip(&vertices).any(|(&(piece, _), v)| shown(piece, v.get_or_init(|| Vertices::new(piece, cells)), cells, block, at));
         let keeps = |g: &Vec<Rate>| !unsampled && g.iter().zip(&b.rim).all(|(&r, &rim)| r != Rate::LeftOut || rim <= budget) || g == &fragment;
         let cheapest = (0..groups.len()).filter(|&g| keeps(&groups[g])).min_by(|&x, &y| block_cost(b, &groups[x]).total_cmp(&block_cost(b, &groups[y])));
         group[k] = cheapest.unwrap_or_else(|| {
@@ -232,17 +242,23 @@ fn regions_at(piece: &Sampled, segments: u32, wraps: (bool, bool), eligible: &[b
     let total_pixels: f64 = each.iter().map(|b| b.pixels).sum::<f64>().max(1e-9);
     let share = (0..groups.len()).map(|g| (0..count).filter(|&k| group[k] == g).map(|k| each[k].pixels).sum::<f64>() / total_pixels).collect();
     let total = cost(0.0, 0.0, &fragment) + each.iter().enumerate().map(|(k, b)| block_cost(b, &groups[group[k]]) - cost(0.0, 0.0, &fragment)).sum::<f64>() + GROUP_MS * groups.len() as f64;
-    Some((segments, Regions { cells, block, blocks, group, rates: groups, share }, error, total))
+    Some((Regions { cells, block, blocks, group, rates: groups, share }, error, total))
 }
 
-/// Merges `groups` while there are more than [`MOST_GROUPS`]: the two whose merging costs least
-/// (a light where they differ per fragment, which adds no error), then each light where they
+/// The index in the views' interior samples, all in order, of the first of `fixed`'s view.
+fn first_of(parts: &[(&Sampled, &Fixed)], fixed: &Fixed) -> usize {
+    parts.iter().take_while(|(_, f)| !std::ptr::eq(*f, fixed)).map(|(_, f)| f.dense.len()).sum()
+}
+
+/// Merges `groups` while there are more than [`MOST_GROUPS`], and while merging two adds less
+/// to a frame than the pipeline it saves (`pipeline_ms`): the two whose merging costs least (a
+/// light where they differ per fragment, which adds no error), then each light where they
 /// differ at the cheaper of their two rates where that still fits both. `rates` are the
 /// blocks' (`each`), moved with their groups; None where there is no pair to merge.
-fn merge(groups: &mut Vec<Vec<Rate>>, rates: &mut [Option<Vec<Rate>>], each: &[Block], errors: &Errors, budget: f64, block_cost: &dyn Fn(&Block, &[Rate]) -> f64) -> Option<()> {
+fn merge(groups: &mut Vec<Vec<Rate>>, rates: &mut [Option<Vec<Rate>>], each: &[Block], errors: &Errors, budget: f64, block_cost: &dyn Fn(&Block, &[Rate]) -> f64, pipeline_ms: f64) -> Option<()> {
     let (count, lights) = (each.len(), errors.diffuse.len());
     let fragment = vec![Rate::Fragment; lights];
-    while groups.len() > MOST_GROUPS {
+    while groups.len() > 1 {
         let of = |g: &[Rate]| -> Vec<usize> { (0..count).filter(|&b| rates[b].as_deref() == Some(g)).collect() };
         let mut best: Option<(f64, usize, usize, Vec<Rate>)> = None;
         for a in 0..groups.len() {
@@ -254,7 +270,10 @@ fn merge(groups: &mut Vec<Vec<Rate>>, rates: &mut [Option<Vec<Rate>>], each: &[B
                 }
             }
         }
-        let (_, a, b, mut merged) = best?;
+        let (added, a, b, mut merged) = best?;
+        if groups.len() <= MOST_GROUPS && added >= pipeline_ms {
+            break;
+        }
         let (ga, gb) = (groups[a].clone(), groups[b].clone());
         // Where the two differ, the cheaper of their rates where it still fits both.
         let blocks_of: Vec<usize> = (0..count).filter(|&k| rates[k].as_ref().is_some_and(|r| *r == ga || *r == gb)).collect();
@@ -281,30 +300,6 @@ fn merge(groups: &mut Vec<Vec<Rate>>, rates: &mut [Option<Vec<Rate>>], each: &[B
         }
     }
     Some(())
-}
-
-/// Whether a triangle of block `(x, y)` (of `block` cells, of `cells`) may face the eye
-/// inside the image: one that faces it and does not lie wholly past one edge of the image.
-fn shown(piece: &Sampled, cells: (u32, u32), block: (u32, u32), (x, y): (u32, u32)) -> bool {
-    let s = &piece.surface;
-    let at = |c: u32, r: u32| s.point(c as f64 / cells.0 as f64, r as f64 / cells.1 as f64);
-    let (w, h) = s.size();
-    let columns = x * block.0..((x + 1) * block.0).min(cells.0);
-    columns.into_iter().any(|c| {
-        (y * block.1..((y + 1) * block.1).min(cells.1)).any(|r| {
-            let (a, b, cc, d) = (at(c, r), at(c + 1, r), at(c, r + 1), at(c + 1, r + 1));
-            [[b, a, cc], [b, cc, d]].iter().any(|t| {
-                let face = (t[1].p - t[0].p).cross(t[2].p - t[0].p);
-                let outward = if face.dot(t[0].n + t[1].n + t[2].n) < 0.0 { -face } else { face };
-                let faces = outward.dot(s.to_eye(t[0].p)) > 0.0;
-                let projected: Option<Vec<(f64, f64)>> = t.iter().map(|q| s.project(q.p).map(|(px, py, _)| (px, py))).collect();
-                let inside = projected.is_none_or(|q| {
-                    !(q.iter().all(|p| p.0 < 0.0) || q.iter().all(|p| p.0 > w) || q.iter().all(|p| p.1 < 0.0) || q.iter().all(|p| p.1 > h))
-                });
-                faces && inside
-            })
-        })
-    })
 }
 
 /// `rates` with light `i` at `rate`.

@@ -5,7 +5,7 @@ use glam::{DMat3, DMat4, DVec3};
 
 use crate::lighting::{self, Material, SceneUniforms, Shader};
 use crate::pixel::ColorEncoding;
-use crate::scene::{builtin, MeshSource, Model, Object, Projection, Scene};
+use crate::scene::{builtin, Camera, MeshSource, Model, Object, Projection, Scene};
 
 /// One smooth piece of a built-in shape: the whole sphere, torus or plane, or a cube's face.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,12 +73,17 @@ pub(super) struct Surface {
     /// Pixels per world unit at view depth 1 (perspective) or everywhere (orthographic).
     focal: f64,
     perspective: bool,
+    /// The largest angle, seen from the target, from this camera's eye to the eyes it stands
+    /// for (a sequence's between two predicted; an orbit's about one): what a light's specular
+    /// term reaches is taken that much wider ([`Surface::light_reach`]).
+    between: f64,
 }
 
 impl Surface {
-    pub(super) fn new(scene: &Scene, object: &Object, piece: Piece) -> Surface {
+    /// The piece of `object` in `scene`, seen by `camera`, which stands for the eyes up to
+    /// `between` radians from it (seen from the target).
+    pub(super) fn new(scene: &Scene, camera: &Camera, object: &Object, piece: Piece, between: f64) -> Surface {
         let uniforms = SceneUniforms { MODEL: object.model(&scene.shading), ..SceneUniforms::from_scene(scene) };
-        let camera = &scene.camera;
         let (width, height) = (scene.output.width as f64, scene.output.height as f64);
         let view = camera.view();
         let (focal, perspective) = match camera.projection {
@@ -100,7 +105,13 @@ impl Surface {
             height,
             focal,
             perspective,
+            between,
         }
+    }
+
+    /// The largest angle, radians, to the eyes this view stands for (0: itself alone).
+    pub(super) fn between(&self) -> f64 {
+        self.between
     }
 
     /// The reflection model the object is lit with.
@@ -169,6 +180,17 @@ impl Surface {
         Shader { u: &self.uniforms, uMaterial: &self.material }.lit_sides(at.p, at.n)
     }
 
+    /// Whether light `i`'s reflection at the point goes towards the eye (r.v > 0).
+    pub(super) fn reflects_to_eye(&self, i: usize, at: &Point) -> bool {
+        let l = Shader { u: &self.uniforms, uMaterial: &self.material }.light_direction(i, at.p);
+        lighting::reflect(-l, at.n).dot(self.to_eye(at.p)) > 0.0
+    }
+
+    /// Whether the point lies on light `i`'s lit side (l.n > 0).
+    pub(super) fn lit(&self, i: usize, at: &Point) -> bool {
+        Shader { u: &self.uniforms, uMaterial: &self.material }.lit_side(i, at.p, at.n)
+    }
+
     /// What light `i`'s specular would add at the point were it not cut at l.n = 0, steps
     /// (linear, its largest channel): the jump where the point lies on the terminator.
     pub(super) fn cut_steps(&self, i: usize, at: &Point) -> f64 {
@@ -179,8 +201,7 @@ impl Surface {
     /// Light `i`'s n.l and the angle its specular factor is a power of (between r and v, or
     /// Blinn-Phong's n and h) at `p` with unit normal `n`.
     fn light_angles(&self, i: usize, p: DVec3, n: DVec3) -> (f64, f64) {
-        let shader = Shader { u: &self.uniforms, uMaterial: &self.material };
-        let (l, _, _) = shader.light_factors(i, p);
+        let l = Shader { u: &self.uniforms, uMaterial: &self.material }.light_direction(i, p);
         let v = self.to_eye(p);
         let angle = if self.model() == Model::BlinnPhong { n.angle_between(lighting::safe_normalize(l + v)) } else { (2.0 * l.dot(n) * n - l).angle_between(v) };
         (l.dot(n), angle)
@@ -195,6 +216,8 @@ impl Surface {
         let shader = Shader { u: &self.uniforms, uMaterial: &self.material };
         let (_, att, spot) = shader.light_factors(i, at.p);
         let (nl, angle) = self.light_angles(i, at.p, at.n);
+        // The eye turning by `between` turns v, and so the angle r or h makes with it, by as
+        // much at most.
         let (mut dnl, mut dangle): (f64, f64) = (0.0, 0.0);
         for q in near {
             let (a, b) = self.light_angles(i, q.p, q.n);
@@ -205,7 +228,7 @@ impl Surface {
         let m = &self.material;
         let exponent = if self.model() == Model::BlinnPhong { m.blinnShininess } else { m.shininess };
         let lit = nl + dnl > 0.0;
-        let factor = if exponent == 0.0 { 1.0 } else { (angle - dangle).max(0.0).cos().max(0.0).powf(exponent) };
+        let factor = if exponent == 0.0 { 1.0 } else { (angle - dangle - self.between).max(0.0).cos().max(0.0).powf(exponent) };
         let specular = if lit { att * spot * light.Ls * m.Ks * factor } else { DVec3::ZERO };
         let diffuse = att * spot * light.Ld * m.Kd * (nl + dnl).max(0.0);
         (specular, diffuse + specular)

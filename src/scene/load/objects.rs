@@ -12,7 +12,7 @@ use glam::{DMat4, DVec3};
 use super::{materials, rules, Context, RawMaterial, RawObject, Vec3, COLOUR_MAX, S};
 use crate::error::{Error, Result};
 use crate::model::{self, LoadOptions};
-use crate::scene::{Interpolation, Material, MeshSource, Object, INTERPOLATIONS, MAX_SEGMENTS};
+use crate::scene::{Given, Interpolation, Material, MeshSource, Object, INTERPOLATIONS, MAX_SEGMENTS};
 
 impl Context<'_> {
     /// An entry's own `interpolation`, where it names one.
@@ -68,6 +68,7 @@ impl Context<'_> {
         Ok(vec![Object {
             mesh,
             segments,
+            segments_given: if raw.segments.is_some() { Given::Scene } else { Given::Open },
             interpolation,
             material_name: material_name.get_ref().clone(),
             material,
@@ -123,6 +124,7 @@ impl Context<'_> {
                 Object {
                     mesh: MeshSource::Model(Arc::clone(&instance.mesh)),
                     segments: 1,
+                    segments_given: Given::Scene,
                     interpolation,
                     material_name,
                     material,

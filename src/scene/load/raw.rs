@@ -59,8 +59,16 @@ pub(super) struct RawOutput {
     pub(super) format: Option<S<String>>,
     pub(super) term: Option<S<String>>,
     pub(super) light: Option<S<i64>>,
-    pub(super) error_budget: Option<S<f64>>,
+    pub(super) error_budget: Option<S<RawBudget>>,
     pub(super) silhouette_budget: Option<S<f64>>,
+}
+
+/// `error_budget`: steps, or a word (`"off"`).
+#[derive(Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawBudget {
+    Steps(f64),
+    Word(String),
 }
 
 #[derive(Deserialize)]

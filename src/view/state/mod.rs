@@ -110,8 +110,9 @@ impl State {
         }
     }
 
-    /// The renderer on the window's device, and the scene prepared for it.
-    pub(crate) fn start(&mut self, gpu: &mut Gpu, options: &ViewOptions, events: &mut dyn FnMut(Event)) -> Result<()> {
+    /// The renderer on the window's device, and the scene prepared for it at the window's
+    /// `size`.
+    pub(crate) fn start(&mut self, gpu: &mut Gpu, options: &ViewOptions, size: (u32, u32), events: &mut dyn FnMut(Event)) -> Result<()> {
         // SAFETY: the handles are the Gpu's, which outlives the renderer (State::release drops it
         // first); every use of the queue holds the renderer's queue lock (`Gpu::with_queue`).
         let mut renderer = unsafe { Renderer::from_raw(gpu.raw(), options.renderer.clone())? };
@@ -125,12 +126,23 @@ impl State {
         self.samples = renderer.sample_counts();
         self.renderer = Some(renderer);
         self.watched.set_files(&self.base.inputs);
+        self.extent = vk::Extent2D { width: size.0, height: size.1 };
         let shown = controls::applied(&mut self.switches, &self.base);
+        let shown = self.fitted(shown);
         let target = target_for(gpu, &shown)?;
         let start = Instant::now();
-        let drawable = self.renderer.as_mut().expect("made above").prepare_for(&shown, &target)?;
+        let drawable = prepare::prepared(self.renderer.as_mut().expect("made above"), &shown, &target)?;
         self.adopt(drawable, shown, "the scene", start, events);
         Ok(())
+    }
+
+    /// `scene` as the window draws it: under an error budget, at the window's size (what the
+    /// budget chooses for; each other size is chosen again).
+    fn fitted(&self, mut scene: Scene) -> Scene {
+        if scene.output.budget().is_some() && self.extent.width > 0 && self.extent.height > 0 {
+            (scene.output.width, scene.output.height) = (self.extent.width, self.extent.height);
+        }
+        scene
     }
 
     /// The scene's name: its file, or "the default scene".
@@ -197,6 +209,7 @@ impl State {
                     Err(e) => return self.fail(e, events),
                 }
                 let shown = controls::applied(&mut self.switches, &self.base);
+                let shown = self.fitted(shown);
                 if let Err(e) = self.prepare(gpu, shown, "the shaders read again") {
                     self.fail(e, events);
                 }
@@ -205,7 +218,7 @@ impl State {
         if !changed.scene {
             return;
         }
-        match live::load(options.scene.as_deref(), &self.models) {
+        match live::load(options.scene.as_deref(), &self.models, options.error_budget) {
             Ok((scene, text)) => {
                 // The orbit stays unless the file moved the camera.
                 let camera = if scene.camera != self.home { scene.camera.clone() } else { self.base.camera.clone() };
@@ -253,6 +266,7 @@ impl State {
         self.dirty |= edits(&self.base) != *before;
         if std::mem::take(&mut self.dirty) {
             let candidate = controls::applied(&mut self.switches, &self.base);
+            let candidate = self.fitted(candidate);
             match candidate.validate() {
                 Err(e) => self.fail(e, events),
                 // Another format or sample count: prepared now, before the swapchain follows.
@@ -293,6 +307,11 @@ impl State {
     /// again where the pipelines cannot follow it).
     pub(crate) fn update(&mut self, gpu: &Gpu, slot: usize, extent: vk::Extent2D, events: &mut dyn FnMut(Event)) -> Result<()> {
         self.extent = extent;
+        // Under an error budget another size is another choice.
+        let resized = self.fitted(self.drawn.clone());
+        if resized.output != self.drawn.output && self.pending.is_none() && self.preparing.is_none() && self.next.is_none() {
+            self.pending = Some(resized);
+        }
         if let Some(candidate) = self.pending.take() {
             let drawable = self.drawable.as_mut().expect("prepared at the start");
             match drawable.update(slot, &candidate, extent) {
@@ -313,8 +332,14 @@ impl State {
                 Err(e) => self.fail(e, events),
             }
         }
+        // Under an error budget the scene is drawn at the size it was chosen for until the
+        // window's size is prepared.
         let drawn = &self.drawn;
-        self.drawable.as_mut().expect("prepared at the start").update(slot, drawn, extent)
+        let size = match drawn.output.budget() {
+            Some(_) => vk::Extent2D { width: drawn.output.width, height: drawn.output.height },
+            None => extent,
+        };
+        self.drawable.as_mut().expect("prepared at the start").update(slot, drawn, size)
     }
 
     /// The scene as shown, as a scene file's text to be read from `folder`.

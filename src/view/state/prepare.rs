@@ -10,6 +10,7 @@ use crate::pixel::ColorEncoding;
 use crate::scene::Scene;
 use crate::view::frames::IN_FLIGHT;
 use crate::view::swapchain::DEPTH;
+use crate::render::accuracy::Views;
 use crate::{Drawable, Renderer, Target};
 
 /// A scene being prepared on a thread of its own, with the renderer.
@@ -25,6 +26,13 @@ pub(super) struct Preparing {
 pub(super) fn target_for(gpu: &Gpu, scene: &Scene) -> Result<Target> {
     let format = gpu.surface_format(scene.output.color == ColorEncoding::Srgb)?.format;
     Ok(Target::dynamic(format).with_depth(DEPTH).with_samples(scene.output.samples).with_frames_in_flight(IN_FLIGHT))
+}
+
+/// `scene` prepared for the window's `target`: under an error budget, chosen for every eye of
+/// the orbit about its target (a drag keeps the choice) and as many frames as wanted.
+pub(super) fn prepared(renderer: &mut Renderer, scene: &Scene, target: &Target) -> Result<Drawable> {
+    let choice = renderer.choose(scene, Views::Orbit, None);
+    renderer.prepare_for_chosen(scene, target, choice)
 }
 
 impl State {
@@ -44,7 +52,7 @@ impl State {
         let thread = std::thread::Builder::new()
             .name("vkshade prepare".into())
             .spawn(move || {
-                let drawable = renderer.prepare_for(&wanted, &target);
+                let drawable = prepared(&mut renderer, &wanted, &target);
                 (renderer, drawable)
             })
             .map_err(|e| Error::Window(format!("cannot start a thread to prepare the scene: {e}")))?;

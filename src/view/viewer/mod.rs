@@ -91,7 +91,7 @@ impl ApplicationHandler for App<'_> {
         let Some(loaded) = self.loaded.take() else { return };
         let opened = Viewer::open(event_loop, &self.options, loaded).and_then(|mut viewer| {
             (self.events)(Event::Opened { window: viewer.x11_window(), width: viewer.size.0, height: viewer.size.1 });
-            viewer.state.start(&mut viewer.gpu, &self.options, &mut *self.events)?;
+            viewer.state.start(&mut viewer.gpu, &self.options, viewer.size, &mut *self.events)?;
             Ok(viewer)
         });
         match opened {

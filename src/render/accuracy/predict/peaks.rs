@@ -5,10 +5,17 @@
 use glam::{DVec2, DVec3};
 
 use super::{Sample, Sampled, EPS};
+use super::super::par;
 use crate::lighting::{self, SpotMode};
 use super::super::surface::{Piece, Point};
 use crate::scene::Model;
 
+/// A peak is looked for from the base grid's local maxima of closeness above this: within 45
+/// degrees of it (-sin^2).
+const PEAK_ABOVE: f64 = -0.5;
+/// The most steps of the pattern search for a peak: halving from 0.02 to 1e-16 takes 48, and
+/// each distance is walked a few times at most.
+const MOST_MOVES: usize = 400;
 /// The most peaks of one light's highlight (or spot) sampled on one piece.
 const MOST_PEAKS: usize = 4;
 /// The widest patch about a peak whose pixels' centres are sampled, pixels (radius).
@@ -29,7 +36,7 @@ impl Sampled {
         let (mut at_pixels, mut regions) = (Vec::new(), Vec::new());
         for light in self.surface.lights().to_vec() {
             for (closeness, exponent) in self.peaks(&light) {
-                for (u, v) in self.tops(&base, closeness.as_ref()) {
+                for (u, v) in self.tops(&base, closeness.as_ref(), PEAK_ABOVE) {
                     let (su, sv) = self.widths(u, v, closeness.as_ref(), exponent);
                     let patch = self.patch(u, v, su, sv);
                     self.samples.extend(patch);
@@ -39,6 +46,10 @@ impl Sampled {
                     }
                 }
             }
+        }
+        for (u, v, su, sv) in self.feet(&base) {
+            let patch = self.grid_about(u, v, su, sv);
+            self.samples.extend(patch);
         }
         let s = &self.surface;
         let inside = |p: DVec3| s.project(p).is_some_and(|(x, y, _)| regions.iter().any(|&(c, r): &(DVec2, f64)| (DVec2::new(x, y) - c).length() <= r));
@@ -74,31 +85,47 @@ impl Sampled {
     }
 
     /// The peaks of `closeness` (a torus can have several of one light): a pattern search from
-    /// each of the `base` grid's best samples that lie apart, the distinct ones, at most
-    /// [`MOST_PEAKS`].
-    fn tops(&self, base: &[(f64, f64)], closeness: &dyn Fn(&Point, DVec3) -> f64) -> Vec<(f64, f64)> {
+    /// each of the `base` grid's local maxima above `above`, the highest first, the distinct
+    /// tops it finds, at most [`MOST_PEAKS`].
+    pub(super) fn tops(&self, base: &[(f64, f64)], closeness: &dyn Fn(&Point, DVec3) -> f64, above: f64) -> Vec<(f64, f64)> {
         let value = |(u, v): (f64, f64)| self.closeness_at(closeness, u, v);
-        let mut best: Vec<((f64, f64), f64)> = base.iter().map(|&t| (t, value(t))).filter(|&(_, c)| c > -0.01).collect();
+        // The base grid's local maxima (a peak narrower than the grid's spacing still has
+        // one beside it: closeness measures an angle, which turns at the surface's scale),
+        // the highest first.
+        let (nu, nv) = (1.0 / self.spacing.0, 1.0 / self.spacing.1);
+        let cell = |(u, v): (f64, f64)| ((u * nu - 0.5).round() as i64, (v * nv - 0.5).round() as i64);
+        let values: Vec<f64> = base.iter().map(|&t| value(t)).collect();
+        let at: std::collections::HashMap<(i64, i64), f64> = base.iter().zip(&values).map(|(&t, &c)| (cell(t), c)).collect();
+        let mut best: Vec<((f64, f64), f64)> = base
+            .iter()
+            .zip(&values)
+            .filter(|&(&t, &c)| {
+                let (i, j) = cell(t);
+                c > above && [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().all(|(di, dj)| at.get(&(i + di, j + dj)).is_none_or(|&n| n <= c))
+            })
+            .map(|(&t, &c)| (t, c))
+            .collect();
         best.sort_by(|a, b| b.1.total_cmp(&a.1));
-        let apart = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs().max((a.1 - b.1).abs()) > 0.05;
-        let (mut starts, mut tops): (Vec<(f64, f64)>, Vec<(f64, f64)>) = (Vec::new(), Vec::new());
-        for (t, _) in best {
-            if tops.len() == MOST_PEAKS || starts.len() == 4 * MOST_PEAKS {
+        let mut tops: Vec<(f64, f64)> = Vec::new();
+        for (t, _) in best.into_iter().take(4 * MOST_PEAKS) {
+            if tops.len() == MOST_PEAKS {
                 break;
             }
-            if !starts.iter().all(|&s| apart(s, t)) {
-                continue;
-            }
-            starts.push(t);
             let (mut u, mut v) = t;
             let mut step = 0.02;
-            while step > 1e-16 {
+            // Bounded: where the closeness is flat to its last bits, it could rise by rounding
+            // step after step.
+            let mut moves = 0;
+            while step > 1e-16 && moves < MOST_MOVES {
+                moves += 1;
+                let here = value((u, v));
                 let next = [(u + step, v), (u - step, v), (u, v + step), (u, v - step)]
                     .into_iter()
                     .filter(|(a, b)| (0.0..=1.0).contains(a) && (0.0..=1.0).contains(b))
-                    .max_by(|a, b| value(*a).total_cmp(&value(*b)));
+                    .map(|n| (n, value(n)))
+                    .max_by(|a, b| a.1.total_cmp(&b.1));
                 match next {
-                    Some(n) if value(n) > value((u, v)) => (u, v) = n,
+                    Some((n, c)) if c > here => (u, v) = n,
                     _ => step *= 0.5,
                 }
             }
@@ -126,15 +153,27 @@ impl Sampled {
         if at.seen { closeness(&at, self.surface.to_eye(at.p)) } else { -2.0 }
     }
 
-    /// 49 x 49 samples about the peak at (u, v), spanning (su, sv) each way.
+    /// Samples about the peak at (u, v) of 4 widths (su, sv) each way, over the 2.5 widths each
+    /// way where the peak's flanks have their slope (past them it falls below 1 / 500 of its
+    /// height, and below 1 / 80 of its steepest slope: the base grid's).
     fn patch(&self, u: f64, v: f64, su: f64, sv: f64) -> Vec<Sample> {
-        const PATCH: i32 = 24;
-        let offsets = (-PATCH..=PATCH).flat_map(|i| (-PATCH..=PATCH).map(move |j| (i as f64 / PATCH as f64, j as f64 / PATCH as f64)));
-        offsets
-            .map(|(i, j)| (u + su * i, v + sv * j))
+        const SPAN: f64 = 2.5 / 4.0;
+        self.grid_about(u, v, su * SPAN, sv * SPAN)
+    }
+
+    /// Samples about (u, v) reaching (ru, rv) each way: 31 along each way where that is finer
+    /// than the base grid; where it is not, the base grid already samples it as finely, and 5
+    /// at the base grid's spacing centre it on (u, v).
+    pub(super) fn grid_about(&self, u: f64, v: f64, ru: f64, rv: f64) -> Vec<Sample> {
+        const PATCH: i32 = 15;
+        const CENTRED: i32 = 2;
+        let way = |reach: f64, base: f64| if reach / (PATCH as f64) < base { (PATCH, reach / PATCH as f64) } else { (CENTRED, base) };
+        let ((cu, step_u), (cv, step_v)) = (way(ru, self.spacing.0), way(rv, self.spacing.1));
+        let at: Vec<(f64, f64)> = (-cu..=cu)
+            .flat_map(|i| (-cv..=cv).map(move |j| (u + step_u * i as f64, v + step_v * j as f64)))
             .filter(|(su, sv)| (0.0..=1.0).contains(su) && (0.0..=1.0).contains(sv))
-            .filter_map(|(su, sv)| self.sample(su, sv))
-            .collect()
+            .collect();
+        par::map(&at, |&(u, v)| self.sample(u, v)).into_iter().flatten().collect()
     }
 
     /// The samples at the centres of the pixels about the peak at (u, v) that spans (su, sv)

@@ -1,6 +1,7 @@
 //! Each light's terminator, where l.n = 0 on the surface: the specular term is cut there, a
 //! hard edge where it is not 0 there ([`crate::lighting::edges`]).
 
+use super::super::par;
 use super::Sampled;
 use crate::lighting;
 
@@ -18,7 +19,7 @@ impl Sampled {
             let p = s.point(u, v);
             (p.seen && s.project(p.p).is_some_and(|(x, y, _)| s.in_image(x, y, 0.0))).then(|| s.cut_sides(&p))
         };
-        let grid: Vec<Vec<Option<u8>>> = (0..nu).map(|i| (0..nv).map(|j| seen(at(i, j).0, at(i, j).1)).collect()).collect();
+        let grid: Vec<Vec<Option<u8>>> = par::map_range(nu, |i| (0..nv).map(|j| seen(at(i, j).0, at(i, j).1)).collect());
         let mut jumps = vec![0.0f64; s.lights().len()];
         for i in 0..nu {
             for j in 0..nv {
@@ -41,7 +42,7 @@ impl Sampled {
     /// its lit side a bisection's last step from it.
     fn lit_end(&self, light: usize, a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
         let s = &self.surface;
-        let lit_at = |p: (f64, f64)| s.cut_sides(&s.point(p.0, p.1)) >> light & 1 == 1;
+        let lit_at = |p: (f64, f64)| s.lit(light, &s.point(p.0, p.1));
         let (mut lit, mut dark) = if lit_at(a) { (a, b) } else { (b, a) };
         for _ in 0..BISECTIONS {
             let mid = ((lit.0 + dark.0) * 0.5, (lit.1 + dark.1) * 0.5);
