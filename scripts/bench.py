@@ -44,6 +44,18 @@ def vtk_batch_fps(python, peers, w, h, frames, out):
     return float(re.search(r"fps=([0-9.]+)", text).group(1))
 
 
+def whole_process_s(cmd):
+    """The wall time of one whole process, seconds."""
+    t0 = time.perf_counter()
+    run(cmd)
+    return time.perf_counter() - t0
+
+
+def vkshade_frame_s(scene, out, extra=()):
+    """One frame of `scene` to a PNG at the scene's size, the whole process: seconds."""
+    return whole_process_s([VKSHADE, "render", scene, "-o", os.path.join(out, "frame.png"), "--validation", "off", *extra])
+
+
 def vkshade_turntable_fps(scene, w, h, frames, out):
     t0 = time.perf_counter()
     run([VKSHADE, "render", scene, "--width", str(w), "--height", str(h), "--frames", str(frames), "--orbit", "360",
@@ -53,7 +65,11 @@ def vkshade_turntable_fps(scene, w, h, frames, out):
 
 def peers_table(args, python, bench_scene, tmp):
     W, H, N = 1920, 1080, args.frames
-    rows = {k: [] for k in ["vk", "vk_uber", "gl_seed", "vtk", "gl_floor", "vk_turntable", "vtk_turntable"] + [f"vk_budget_{b}" for b in BUDGETS]}
+    # The bench scene with its interpolation and segments left open: what the default budget
+    # chooses for.
+    open_scene = os.path.join(os.path.dirname(bench_scene), "seven_lights_1080p_open.toml")
+    rows = {k: [] for k in ["vk", "vk_uber", "gl_seed", "vtk", "gl_floor", "vk_turntable", "vtk_turntable", "vk_turntable_default",
+                            "vk_frame", "vk_frame_default", "vtk_frame"] + [f"vk_budget_{b}" for b in BUDGETS]}
     for r in range(args.rounds):
         rows["vk"].append(vkshade_bench(bench_scene, N)["frame_ms"]["median"])
         for b in BUDGETS:
@@ -65,6 +81,10 @@ def peers_table(args, python, bench_scene, tmp):
         frames = 120 if not args.quick else 30
         rows["vk_turntable"].append(vkshade_turntable_fps(bench_scene, 1280, 720, frames, os.path.join(tmp, f"vk{r}")))
         rows["vtk_turntable"].append(vtk_batch_fps(python, args.peers, 1280, 720, frames, os.path.join(tmp, f"vtk{r}")))
+        rows["vk_turntable_default"].append(vkshade_turntable_fps(open_scene, 1280, 720, frames, os.path.join(tmp, f"vkd{r}")))
+        rows["vk_frame"].append(vkshade_frame_s(bench_scene, tmp))
+        rows["vk_frame_default"].append(vkshade_frame_s(open_scene, tmp))
+        rows["vtk_frame"].append(whole_process_s([python, os.path.join(args.peers, "vtk_batch.py"), str(W), str(H), "1", os.path.join(tmp, f"vtk1_{r}")]))
         print(f"bench: round {r + 1}/{args.rounds} done", file=sys.stderr)
     m = {k: median(v) for k, v in rows.items()}
     print(f"Bench scene `seven_lights_1080p.toml` (1920x1080, 65k triangles, 7 lights), warm frames "
@@ -85,7 +105,17 @@ def peers_table(args, python, bench_scene, tmp):
         print(f"| {b} | {e['chosen']} | {ms:.1f} | {ms / m['vk']:.2f} | {ms / m['vtk']:.2f} | {ms / m['gl_floor']:.2f} | "
               f"{e['predicted_interior']:.3f} / {e['measured_interior']:.3f} | {e['predicted_outline_px']:.2f} / {e['measured_outline_px']:.2f} |")
     print(f"\nTurntable to PNG files, 1280x720, {120 if not args.quick else 30} frames: vkshade {m['vk_turntable']:.1f} frames/s, "
-          f"VTK (vtk_batch.py) {m['vtk_turntable']:.1f} frames/s: {m['vk_turntable'] / m['vtk_turntable']:.2f} times VTK's rate.\n")
+          f"VTK (vtk_batch.py) {m['vtk_turntable']:.1f} frames/s: {m['vk_turntable'] / m['vtk_turntable']:.2f} times VTK's rate; "
+          f"the open bench scene at the default budget {m['vk_turntable_default']:.1f} frames/s: "
+          f"{m['vk_turntable_default'] / m['vtk_turntable']:.2f} times VTK's rate.\n")
+    print(f"One 1920x1080 frame to a PNG file, the whole process (median of {args.rounds} rounds):\n")
+    print("| what | s | its ratio to VTK's |")
+    print("| --- | --- | --- |")
+    for key, name in [("vk_frame", "vkshade, the bench scene (as it names its choices)"),
+                      ("vk_frame_default", "vkshade, the open bench scene at the default budget"),
+                      ("vtk_frame", "VTK (vtk_batch.py, one frame)")]:
+        print(f"| {name} | {m[key]:.2f} | {m[key] / m['vtk_frame']:.2f} |")
+    print()
 
 
 BENCH_LIGHTS = None

@@ -203,3 +203,21 @@ fn a_cut_specular_is_said_and_its_pixels_left_out() {
     let high = vkshade::render::accuracy::Choice::for_scene(&scene).unwrap();
     assert!(high.objects[0].hard.is_empty(), "{:?}", high.objects[0].hard);
 }
+
+/// Mixed rate is searched for only where it could pay for its search: for one frame of the study's
+/// seven lights the plan says it was not (its search costs more than it could save), for as many
+/// frames as wanted it is searched and chosen. Needs no device: the choice reads the scene alone.
+#[test]
+fn mixed_rate_is_searched_where_it_could_pay_for_its_search() {
+    use vkshade::render::accuracy::{Choice, Views};
+    let mut scene = vkshade::scene::from_path(&root().join("scenes").join("study").join("ellipsoid_seven_lights.toml")).unwrap();
+    scene.output.error_budget = Some(0.5);
+    let one = Choice::new(&scene, Views::Camera, Some(1)).unwrap();
+    let object = &one.objects[0];
+    assert!(object.rates.iter().all(|&r| r == Rate::Fragment) && object.regions.is_none(), "{one}");
+    assert!(object.left_out.iter().any(|l| l.starts_with("mixed rate: not searched")), "{one}");
+    let many = Choice::new(&scene, Views::Camera, None).unwrap();
+    let object = &many.objects[0];
+    assert!(object.rates.iter().any(|&r| r != Rate::Fragment) || object.regions.is_some(), "{many}");
+    assert!(!object.left_out.iter().any(|l| l.starts_with("mixed rate: not searched")), "{many}");
+}

@@ -26,9 +26,17 @@ const FEWEST_INTERIOR: usize = 16;
 const RISEN: f64 = 1.15;
 /// What creating a pipeline costs, milliseconds: the specialised Phong pipelines' creation on
 /// lavapipe here (docs/performance.md), spread over the frames drawn with them.
-pub(super) const PIPELINE_MS: f64 = 250.0;
+const PIPELINE_MS: f64 = 250.0;
+/// What the search for mixed rate costs, nanoseconds per interior sample and light: 87 ms for
+/// the bench scene's 8476 samples and 7 lights on 2 cores.
+const SEARCH_NS: f64 = 1500.0;
+
+/// What a pipeline's creation costs each of `frames` frames (none where they are not counted).
+fn pipeline_ms(frames: Option<u64>) -> f64 {
+    frames.map_or(0.0, |n| PIPELINE_MS / n.max(1) as f64)
+}
 /// Every this many samples estimate whether Gouraud or flat shading is worth searching for.
-const ESTIMATE_STRIDE: usize = 4;
+const ESTIMATE_STRIDE: usize = 16;
 /// Gouraud or flat shading is searched for only where the cost its power law predicts is below
 /// this share of the cheapest found (the prediction is an estimate).
 const WORTH_SEARCHING: f64 = 1.25;
@@ -133,7 +141,8 @@ pub(super) fn open(scene: &Scene, object: &Object) -> bool {
 /// The cheapest predicted choice for one object seen from each of `views` (a camera, and the
 /// largest angle to the eyes it stands for between it and the next, [`super::views`]), each
 /// pipeline it needs costing `pipeline_ms` (its creation spread over the frames drawn).
-pub(super) fn object(scene: &Scene, object: &Object, views: &[(Camera, f64)], budget: f64, outline_budget: f64, pipeline_ms: f64) -> ObjectChoice {
+pub(super) fn object(scene: &Scene, object: &Object, views: &[(Camera, f64)], budget: f64, outline_budget: f64, frames: Option<u64>) -> ObjectChoice {
+    let pipeline_ms = pipeline_ms(frames);
     let kinds = Piece::of(&object.mesh);
     // Each piece from each view, view by view, each sampled as finely as one alone (fewer
     // samples in each missed what lies between them).
@@ -185,7 +194,7 @@ pub(super) fn object(scene: &Scene, object: &Object, views: &[(Camera, f64)], bu
     let first = candidates[0];
     // The outline's budget first (its sagitta falls as the square of the cells), then each
     // interpolation's from the counts that meet it.
-    let least_outline = search::fewest(&counts, counts[0], 2.0, 0.0, outline_budget, |n, _| outline(n));
+    let least_outline = search::fewest(&counts, FIRST_GUESS.min(counts[counts.len() - 1]), 2.0, 0.0, outline_budget, |n, _| outline(n));
     let from = least_outline.map_or(&counts[counts.len()..], |n| &counts[counts.iter().position(|&c| c == n).unwrap_or(0)..]);
     let fewest = |interpolation: Interpolation, start: u32, within: &[u32]| match model {
         Model::Toon => within.first().copied(),
@@ -197,7 +206,9 @@ pub(super) fn object(scene: &Scene, object: &Object, views: &[(Camera, f64)], bu
         let at = counts[counts.len() - 1];
         format!("{}: predicted {:.2} steps at {at} segments, over the budget", interpolation.name(), interior(interpolation, at, f64::INFINITY))
     };
-    let found = fewest(first, FIRST_GUESS.max(from.first().copied().unwrap_or(0)), from);
+    // A plane's Phong interpolation is exact at any count: from the fewest.
+    let start = if matches!(object.mesh, MeshSource::Plane) { 0 } else { FIRST_GUESS };
+    let found = fewest(first, start.max(from.first().copied().unwrap_or(0)), from);
     match found {
         Some(n) => options.push((first, n, cost_ms(first, triangles(n), pixels, lights))),
         None => left_out.push(over(first)),
@@ -205,7 +216,7 @@ pub(super) fn object(scene: &Scene, object: &Object, views: &[(Camera, f64)], bu
     // Mixed rate is an interpolation of its own: not where the scene or a switch names one.
     let mixed = match found {
         Some(least) if first == Interpolation::Phong && named_interpolation.is_none() && mixable(scene, object) && !scene.lights.is_empty() => {
-            mixed_choice(&pieces, kinds.len(), &counts, least, budget, &triangles, pixels, pipeline_ms)
+            mixed_choice(&pieces, kinds.len(), &counts, least, budget, &triangles, pixels, frames, &mut left_out)
         }
         _ => None,
     };
@@ -214,7 +225,7 @@ pub(super) fn object(scene: &Scene, object: &Object, views: &[(Camera, f64)], bu
     let reference = found.unwrap_or(FIRST_GUESS.min(counts[counts.len() - 1]));
     for &interpolation in &candidates[1..] {
         let cheapest = options.iter().map(|o| o.2).chain(mixed.as_ref().map(|m| m.cost)).fold(f64::INFINITY, f64::min);
-        // An estimate from a quarter of the samples, below their largest: what it prunes
+        // An estimate from a sixteenth of the samples, below their largest: what it prunes
         // costs more than the cheapest still.
         let e = pieces.iter().map(|p| p.interior_estimate(interpolation, reference, ESTIMATE_STRIDE)).fold(0.0, f64::max);
         let guess = if e > F32_FLOOR && budget > F32_FLOOR { reference as f64 * ((e - F32_FLOOR) / (budget - F32_FLOOR)).powf(1.0 / order(interpolation)) } else { 0.0 };
@@ -229,7 +240,10 @@ pub(super) fn object(scene: &Scene, object: &Object, views: &[(Camera, f64)], bu
         }
         // The counts that could still be the cheapest.
         let worth = from.iter().take_while(|&&n| cost_ms(interpolation, triangles(n), pixels, lights) <= WORTH_SEARCHING * cheapest).count();
-        match fewest(interpolation, guess, &from[..worth]) {
+        // Over the budget at the most of them, at those samples: over at all of them.
+        let over_at_most = worth == 0 || pieces.iter().any(|p| p.interior_estimate(interpolation, from[worth - 1], ESTIMATE_STRIDE) > budget);
+        let found = if over_at_most { None } else { fewest(interpolation, guess, &from[..worth]) };
+        match found {
             Some(n) => options.push((interpolation, n, cost_ms(interpolation, triangles(n), pixels, lights))),
             None if worth < from.len() => left_out.push(format!(
                 "{}: over the budget below {} segments, which would cost more than {:.2} ms against {cheapest:.2}",
@@ -313,7 +327,8 @@ impl Mixed {
 /// each view's `per_view` pieces, view by view; `triangles(n)` is the mesh's at n segments,
 /// `pixels` those a frame covers, and each pipeline costs `pipeline_ms` a frame.
 #[allow(clippy::too_many_arguments)]
-fn mixed_choice(pieces: &[Sampled], per_view: usize, counts: &[u32], least: u32, budget: f64, triangles: &(dyn Fn(u32) -> f64 + Sync), pixels: f64, pipeline_ms: f64) -> Option<Mixed> {
+fn mixed_choice(pieces: &[Sampled], per_view: usize, counts: &[u32], least: u32, budget: f64, triangles: &(dyn Fn(u32) -> f64 + Sync), pixels: f64, frames: Option<u64>, left_out: &mut Vec<String>) -> Option<Mixed> {
+    let pipeline_ms = pipeline_ms(frames);
     // From the fewest segments Phong interpolation needs, up to about twice as many, each about
     // 1.2 times the last.
     let mut tried: Vec<u32> = Vec::new();
@@ -334,13 +349,27 @@ fn mixed_choice(pieces: &[Sampled], per_view: usize, counts: &[u32], least: u32,
     // Regions draw at least two pipelines: worth trying only where, with every light left
     // out, they would cost less than one pipeline with every light per fragment.
     let regions_pay = |n: u32| per_view == 1 && cost(n, &vec![Rate::LeftOut; lights.len()]) + 2.0 * pipeline_ms < cost(n, &vec![Rate::Fragment; lights.len()]) + pipeline_ms;
-    if !regions_pay(*tried.last()?) {
+    let plain = cost(least, &vec![Rate::Fragment; lights.len()]);
+    let regions_may = regions_pay(*tried.last()?);
+    // Each light at its cheapest rate for the whole object.
+    let fastest: Vec<Rate> = eligible.iter().map(|&e| if !e { Rate::Fragment } else if between { Rate::VertexDiffuse } else { Rate::Vertex }).collect();
+    if !regions_may {
         // The whole object alone, at the counts where it could cost less than every light per
-        // fragment at the fewest (each light at its cheapest rate): none where no count could.
-        let plain = cost(least, &vec![Rate::Fragment; lights.len()]);
-        let fastest = |could: &[bool]| -> Vec<Rate> { could.iter().map(|&c| if !c { Rate::Fragment } else if between { Rate::VertexDiffuse } else { Rate::Vertex }).collect() };
-        tried.retain(|&n| cost(n, &fastest(&eligible)) < plain);
+        // fragment at the fewest: none where no count could.
+        tried.retain(|&n| cost(n, &fastest) < plain);
         if tried.is_empty() {
+            return None;
+        }
+    }
+    // The search costs time of its own: not made where the most it could save over the frames
+    // is less.
+    if let Some(frames) = frames {
+        let saves = if regions_may { plain - cost(least, &vec![Rate::LeftOut; lights.len()]) - pipeline_ms } else { plain - cost(least, &fastest) };
+        let interior: usize = pieces.iter().map(|p| p.samples.iter().filter(|s| s.interior).count()).sum();
+        let search = interior as f64 * lights.len() as f64 * SEARCH_NS * 1e-6;
+        if frames as f64 * saves < search {
+            let frames = if frames == 1 { "one frame".to_string() } else { format!("{frames} frames") };
+            left_out.push(format!("mixed rate: not searched (it could save at most {saves:.2} ms a frame, over {frames}; its search takes about {search:.0} ms)"));
             return None;
         }
     }

@@ -143,8 +143,7 @@ impl Choice {
         let start = std::time::Instant::now();
         let outline = scene.output.silhouette_budget;
         let cameras = views::predicted(scene, &views);
-        let pipeline_ms = frames.map_or(0.0, |n| choose::PIPELINE_MS / n.max(1) as f64);
-        let objects = scene.objects.iter().map(|object| choose::object(scene, object, &cameras, budget, outline, pipeline_ms)).collect();
+        let objects = scene.objects.iter().map(|object| choose::object(scene, object, &cameras, budget, outline, frames)).collect();
         Some(Choice { budget, silhouette_budget: outline, requested_samples: scene.output.samples, objects, views, frames, time: start.elapsed(), kept: false, made_for: Arc::new(scene.clone()) })
     }
 

@@ -16,8 +16,12 @@ impl Sampled {
             return self.errors_at(interpolation, segments).iter().copied().fold(0.0, f64::max);
         }
         let (du, dv) = self.cell(segments);
+        let bounds = self.carried(interpolation, segments);
         let interior: Vec<&Sample> = self.samples.iter().filter(|s| s.interior).collect();
-        par::max(&interior, enough, |sample| self.at(sample, interpolation, du, dv))
+        // What a carried bound keeps lies below the budget: only the others can pass `enough`.
+        let bounded = bounds.iter().flatten().copied().fold(0.0, f64::max);
+        let rest: Vec<&Sample> = interior.iter().zip(&bounds).filter(|(_, b)| b.is_none()).map(|(s, _)| *s).collect();
+        par::max(&rest, enough, |sample| self.at(sample, interpolation, du, dv)).max(bounded)
     }
 
     /// The largest predicted error of every `stride`-th interior sample at `interpolation` and
@@ -41,21 +45,25 @@ impl Sampled {
         }
         let (du, dv) = self.cell(segments);
         let interior: Vec<&Sample> = self.samples.iter().filter(|s| s.interior).collect();
+        let bounds = self.carried(interpolation, segments);
+        let indices: Vec<usize> = (0..interior.len()).collect();
+        let errors = Arc::new(par::map(&indices, |&k| bounds[k].unwrap_or_else(|| self.at(interior[k], interpolation, du, dv))));
+        let mut evaluated = self.evaluated.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        evaluated.push(((interpolation, segments), Arc::clone(&errors)));
+        errors
+    }
+
+    /// Per interior sample, the bound carried from the nearest count evaluated whole where it
+    /// stays below [`Sampled::skip_below`] (see [`Sampled::errors_at`]), else None.
+    fn carried(&self, interpolation: Interpolation, segments: u32) -> Vec<Option<f64>> {
+        let count = self.samples.iter().filter(|s| s.interior).count();
         let reference = {
             let evaluated = self.evaluated.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
             evaluated.iter().filter(|((i, _), _)| *i == interpolation).min_by_key(|((_, n), _)| n.abs_diff(segments)).map(|((_, n), e)| (*n, Arc::clone(e)))
         };
-        let bound = |k: usize| {
-            let (n, errors) = reference.as_ref()?;
-            let r = *n as f64 / segments as f64;
-            let bound = F32_FLOOR + (errors[k] - F32_FLOOR).max(0.0) * r.max(r * r);
-            (bound <= self.skip_below).then_some(bound)
-        };
-        let indices: Vec<usize> = (0..interior.len()).collect();
-        let errors = Arc::new(par::map(&indices, |&k| bound(k).unwrap_or_else(|| self.at(interior[k], interpolation, du, dv))));
-        let mut evaluated = self.evaluated.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        evaluated.push(((interpolation, segments), Arc::clone(&errors)));
-        errors
+        let Some((n, errors)) = reference else { return vec![None; count] };
+        let r = n as f64 / segments as f64;
+        errors.iter().map(|&e| Some(F32_FLOOR + (e - F32_FLOOR).max(0.0) * r.max(r * r)).filter(|&bound| bound <= self.skip_below)).collect()
     }
 
     fn known(&self, interpolation: Interpolation, segments: u32) -> Option<Arc<Vec<f64>>> {
