@@ -4,7 +4,7 @@
 Run by `./dev bench` (which installs the peers' Python packages in .venv-peers and builds
 vkshade first):
 
-    ./dev bench [--peers DIR] [--rounds N] [--quick]
+    ./dev bench [--peers DIR] [--rounds N] [--quick] [--no-peers | --no-scaling]
 
 Prints markdown: the peer table (medians over the rounds, each round running every contender
 once, in turn, so machine noise falls on all alike), then the scaling tables (time per frame
@@ -235,6 +235,7 @@ def main():
     p.add_argument("--frames", type=int, default=10)
     p.add_argument("--quick", action="store_true", help="fewer rounds, frames and scaling points")
     p.add_argument("--no-peers", action="store_true", help="the scaling tables only")
+    p.add_argument("--no-scaling", action="store_true", help="the peer table only")
     args = p.parse_args()
     if args.quick:
         args.rounds, args.frames = 1, 4
@@ -245,8 +246,9 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         if not args.no_peers:
             peers_table(args, args.python, bench_scene, tmp)
-        scaling(args, bench_scene, tmp)
-        gltf_loading(args, tmp)
+        if not args.no_scaling:
+            scaling(args, bench_scene, tmp)
+            gltf_loading(args, tmp)
 
 
 if __name__ == "__main__":

@@ -139,7 +139,7 @@ pub(crate) fn default_memory_budget() -> u64 {
 }
 
 /// Degrees of a turn: finite and at most a million turns either way.
-fn parse_orbit(s: &str) -> Result<f64, String> {
+pub(crate) fn parse_orbit(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(x) if x.is_finite() && x.abs() <= 3.6e8 => Ok(x),
         _ => Err(format!("must be a number of degrees in [-360000000, 360000000], got {s}")),

@@ -15,6 +15,13 @@ use super::{bad_input, load, renderer, runtime, Failure};
 pub(crate) struct PlanArgs {
     /// The scene file (TOML, format 1) or glTF file (.gltf, .glb).
     pub(crate) scene: PathBuf,
+    /// The plan of a sequence of this many frames, as `render --frames` draws it (an error
+    /// budget chooses once for all its cameras).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    pub(crate) frames: u32,
+    /// The sequence's turn about the camera's target, degrees, as `render --orbit`.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = super::args::parse_orbit)]
+    pub(crate) orbit: f64,
     #[command(flatten)]
     pub(crate) overrides: Overrides,
     #[command(flatten)]
@@ -52,8 +59,12 @@ pub(crate) fn plan(args: PlanArgs) -> Result<(), Failure> {
     let scene = load(&args.scene, &args.overrides)?;
     let renderer = renderer(&args.device, args.overrides.budget())?;
     outln!("device: {}", renderer.device_description());
-    // What `vkshade render` draws: one frame.
-    out!("{}", renderer.plan_chosen(&scene, renderer.choose(&scene, Views::Camera, Some(1))));
+    // What `vkshade render` draws: one frame, or a sequence chosen for once.
+    let views = match args.frames {
+        1 => Views::Camera,
+        n => Views::Cameras((0..n).map(|k| vkshade::capture::orbit(&scene.camera, args.orbit * k as f64 / n as f64)).collect()),
+    };
+    out!("{}", renderer.plan_chosen(&scene, renderer.choose(&scene, views, Some(args.frames as u64))));
     Ok(())
 }
 

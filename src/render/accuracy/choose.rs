@@ -172,7 +172,14 @@ pub(super) fn object(scene: &Scene, object: &Object, views: &[(Camera, f64)], bu
         let rates = vec![Rate::Fragment; scene.lights.len()];
         return ObjectChoice { interpolation: own, segments: object.segments, interior: f64::NAN, outline: f64::NAN, cost_ms: f64::NAN, within: false, hard: Vec::new(), left_out, predicted: false, rates, regions: None };
     }
-    let hard: Vec<String> = pieces.iter().flat_map(|p| p.hard.iter().cloned()).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
+    // Each hard edge said once, a cut with the most it jumps in any view.
+    let mut jumps = std::collections::BTreeMap::new();
+    for &(light, jump) in pieces.iter().flat_map(|p| &p.cut_jumps) {
+        let most: &mut f64 = jumps.entry(light).or_insert(0.0);
+        *most = most.max(jump);
+    }
+    let cuts = jumps.into_iter().map(|(light, jump)| format!("light {}'s specular is cut where l.n = 0, by up to {jump:.1} steps, a hard edge", light + 1));
+    let hard: Vec<String> = pieces.iter().flat_map(|p| p.hard.iter().cloned()).chain(cuts).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
     // The pixels a frame covers, about: the views' mean.
     let pixels: f64 = pieces.iter().map(|p| p.pixels).sum::<f64>() / views.len().max(1) as f64;
     let lights = if matches!(model, Model::Gooch | Model::Unlit) { 0.0 } else { scene.lights.len() as f64 };

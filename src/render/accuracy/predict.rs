@@ -73,8 +73,12 @@ pub(super) struct Sampled {
     pub samples: Vec<Sample>,
     /// The pixels the object covers, about.
     pub pixels: f64,
-    /// The hard edges across which no bound holds (said, and placed per fragment).
+    /// The hard edges across which no bound holds (said, and placed per fragment), but for the
+    /// cuts at l.n = 0 ([`Sampled::cut_jumps`]).
     pub hard: Vec<String>,
+    /// The lights whose specular is cut at l.n = 0 where the eye sees it ([`Sampled::cuts`]),
+    /// each with the most it jumps there, steps.
+    pub cut_jumps: Vec<(usize, f64)>,
     /// The spotlights with a hard edge: (position, axis, cutoff angle).
     edges: Vec<(DVec3, DVec3, f64)>,
     /// The lights whose specular term is cut at l.n = 0 by more than
@@ -133,7 +137,7 @@ impl Sampled {
         let (stepping, steps) = specular_steps(&surface);
         hard.extend(stepping);
         let spacing = (1.0 / nu as f64, 1.0 / nv as f64);
-        let mut sampled = Sampled { surface, samples: Vec::new(), pixels: 0.0, hard, edges, cuts: Vec::new(), steps, hard_lights, spacing, evaluated: Mutex::new(Vec::new()), skip_below: 0.0 };
+        let mut sampled = Sampled { surface, samples: Vec::new(), pixels: 0.0, hard, cut_jumps: Vec::new(), edges, cuts: Vec::new(), steps, hard_lights, spacing, evaluated: Mutex::new(Vec::new()), skip_below: 0.0 };
         sampled.find_cuts(nu, nv);
         let area = 1.0 / (nu * nv) as f64;
         let grid: Vec<(f64, f64)> = (0..nu).flat_map(|i| (0..nv).map(move |j| ((i as f64 + 0.5) / nu as f64, (j as f64 + 0.5) / nv as f64))).collect();

@@ -33,7 +33,7 @@ impl Sampled {
             }
         }
         for (light, jump) in jumps.into_iter().enumerate().filter(|&(_, jump)| jump > lighting::edges::CUT_STEPS) {
-            self.hard.push(format!("light {}'s specular is cut where l.n = 0, by up to {jump:.1} steps, a hard edge", light + 1));
+            self.cut_jumps.push((light, jump));
             self.cuts.push(light);
         }
     }
