@@ -236,6 +236,11 @@ impl Sampled {
                 return 0.0;
             }
         }
+        // A plane's and a cube face's triangles are the surface, their normal its normal:
+        // Phong interpolation is exact there.
+        if interpolation == Interpolation::Phong && matches!(s.piece, Piece::Plane | Piece::CubeFace(..)) {
+            return F32_FLOOR;
+        }
         let point = |u: f64, v: f64| s.point(u, v);
         let colour = |at: &Point| s.steps(at.p, at.n);
         let edges = self.edges(du, dv);
