@@ -67,6 +67,9 @@ fn the_command_line_says_the_default_and_off_draws_what_the_file_says() {
     assert!(off.contains("(3968 triangles)"), "64 segments, as the format says without a budget: {off}");
     let flat = plan(dir.path(), &["open.toml", "--interpolation", "flat"]);
     assert!(flat.contains("1 flat, "), "the switch's interpolation: {flat}");
+    // A sequence's plan is chosen once for all its cameras.
+    let sequence = plan(dir.path(), &["open.toml", "--frames", "12", "--orbit", "90"]);
+    assert!(sequence.contains("for 12 cameras and 12 frames"), "{sequence}");
     // The frame drawn off is the frame of the file's own values.
     let frames: Vec<Vec<u8>> = [&["--error-budget", "off"][..], &["--error-budget", "off", "--segments", "64"][..]]
         .iter()
