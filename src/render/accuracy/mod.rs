@@ -13,6 +13,7 @@
 use std::fmt;
 
 mod choose;
+mod cost;
 mod kept;
 mod mixed;
 mod par;
