@@ -23,7 +23,7 @@ impl Drop for Display {
     }
 }
 
-/// A new Xvfb (1280x1024, 24 bits). Where Xvfb or xdotool is not installed this says so and
+/// A new Xvfb (1280x1024, 24 bits, no autorepeat within 30 s). Where Xvfb or xdotool is not installed this says so and
 /// returns None (the test skips), except under CI, where it fails.
 pub fn display() -> Option<Display> {
     let missing: Vec<&str> = ["Xvfb", "xdotool", "xwd"].into_iter().filter(|t| Command::new("sh").arg("-c").arg(format!("command -v {t}")).output().map_or(true, |o| !o.status.success())).collect();
@@ -33,7 +33,8 @@ pub fn display() -> Option<Display> {
         return None;
     }
     let mut child = Command::new("Xvfb")
-        .args(["-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
+        // No autorepeat for 30 s: a key press whose release a loaded machine delays is one press.
+        .args(["-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp", "-ardelay", "30000"])
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
