@@ -112,7 +112,7 @@ pub(super) fn object(scene: &Scene, object: &Object, views: &[(Camera, f64)], bu
         .collect();
     let model = object.model(&scene.shading);
     let own = object.interpolation(&scene.shading);
-    let interior_samples = |view: &[Sampled]| view.iter().map(|p| p.samples.iter().filter(|s| s.interior).count()).sum::<usize>();
+    let interior_samples = |view: &[Sampled]| view.iter().map(|p| p.interior_samples().count()).sum::<usize>();
     let fewest_seen = pieces.chunks(kinds.len().max(1)).map(interior_samples).min().unwrap_or(0);
     let unpredicted = match (pieces.is_empty(), fewest_seen < FEWEST_INTERIOR) {
         (true, _) => Some("no prediction: a glTF mesh has no closed form (drawn as its file has it)".to_string()),
@@ -326,7 +326,7 @@ fn mixed_choice(pieces: &[Sampled], per_view: usize, counts: &[u32], least: u32,
     // is less.
     if let Some(frames) = frames {
         let saves = if regions_may { plain - cost(least, &vec![Rate::LeftOut; lights.len()]) - pipeline_ms } else { plain - cost(least, &fastest) };
-        let interior: usize = pieces.iter().map(|p| p.samples.iter().filter(|s| s.interior).count()).sum();
+        let interior: usize = pieces.iter().map(|p| p.interior_samples().count()).sum();
         let search = interior as f64 * lights.len() as f64 * SEARCH_NS * 1e-6;
         if frames as f64 * saves < search {
             let frames = if frames == 1 { "one frame".to_string() } else { format!("{frames} frames") };

@@ -132,7 +132,7 @@ impl Sampled {
     pub(super) fn mixed_errors(&self, segments: u32, fixed: &Fixed) -> Errors {
         let lights = fixed.specular.len();
         let cell = self.cell(segments);
-        let interior: Vec<(usize, &Sample)> = self.samples.iter().filter(|sample| sample.interior).enumerate().collect();
+        let interior: Vec<(usize, &Sample)> = self.interior_samples().enumerate().collect();
         let all: Vec<usize> = (0..lights).collect();
         let each = par::map(&interior, |&(k, sample)| self.at_vertices(sample, cell, &all, &fixed.centre[k], fixed.linear[k]));
         let phong = self.errors_at(Interpolation::Phong, segments).to_vec();

@@ -197,6 +197,11 @@ impl Sampled {
         (sign * turned.length() / step, change / step)
     }
 
+    /// The samples inside the outline by 2 pixels or more (those the budget holds), in order.
+    pub(super) fn interior_samples(&self) -> impl Iterator<Item = &Sample> {
+        self.samples.iter().filter(|s| s.interior)
+    }
+
     /// The grid's cell at N segments, in (u, v).
     pub(super) fn cell(&self, segments: u32) -> (f64, f64) {
         let name = match self.surface.piece {

@@ -17,7 +17,7 @@ impl Sampled {
         }
         let (du, dv) = self.cell(segments);
         let bounds = self.carried(interpolation, segments);
-        let interior: Vec<&Sample> = self.samples.iter().filter(|s| s.interior).collect();
+        let interior: Vec<&Sample> = self.interior_samples().collect();
         // What a carried bound keeps lies below the budget: only the others can pass `enough`.
         let bounded = bounds.iter().flatten().copied().fold(0.0, f64::max);
         let rest: Vec<&Sample> = interior.iter().zip(&bounds).filter(|(_, b)| b.is_none()).map(|(s, _)| *s).collect();
@@ -28,7 +28,7 @@ impl Sampled {
     /// `segments`: an estimate, below the largest of them all.
     pub(in super::super) fn interior_estimate(&self, interpolation: Interpolation, segments: u32, stride: usize) -> f64 {
         let (du, dv) = self.cell(segments);
-        let some: Vec<&Sample> = self.samples.iter().filter(|s| s.interior).step_by(stride.max(1)).collect();
+        let some: Vec<&Sample> = self.interior_samples().step_by(stride.max(1)).collect();
         par::max(&some, f64::INFINITY, |sample| self.at(sample, interpolation, du, dv))
     }
 
@@ -44,7 +44,7 @@ impl Sampled {
             return known;
         }
         let (du, dv) = self.cell(segments);
-        let interior: Vec<&Sample> = self.samples.iter().filter(|s| s.interior).collect();
+        let interior: Vec<&Sample> = self.interior_samples().collect();
         let bounds = self.carried(interpolation, segments);
         let indices: Vec<usize> = (0..interior.len()).collect();
         let errors = Arc::new(par::map(&indices, |&k| bounds[k].unwrap_or_else(|| self.at(interior[k], interpolation, du, dv))));
@@ -56,7 +56,7 @@ impl Sampled {
     /// Per interior sample, the bound carried from the nearest count evaluated whole where it
     /// stays below [`Sampled::skip_below`] (see [`Sampled::errors_at`]), else None.
     fn carried(&self, interpolation: Interpolation, segments: u32) -> Vec<Option<f64>> {
-        let count = self.samples.iter().filter(|s| s.interior).count();
+        let count = self.interior_samples().count();
         let reference = {
             let evaluated = self.evaluated.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
             evaluated.iter().filter(|((i, _), _)| *i == interpolation).min_by_key(|((_, n), _)| n.abs_diff(segments)).map(|((_, n), e)| (*n, Arc::clone(e)))
