@@ -442,7 +442,8 @@ fn vkshade_device_chooses_the_device_and_names_those_there_are() {
     std::fs::write(dir.path().join("scene.toml"), VALID).unwrap();
     let run = |wanted: &str| common::command().args(["render", "scene.toml", "-o", "out.png"]).env("VKSHADE_DEVICE", wanted).current_dir(dir.path()).output().unwrap();
     let out = run("no such device");
-    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    // The same bad value as --device's: the same exit status.
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("VKSHADE_DEVICE: no Vulkan device: the device \"no such device\" matches none of: 0: "), "{}", stderr(&out));
     let out = run("0");
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));

@@ -54,6 +54,28 @@ fn a_fifo_gets_the_png_as_a_stream() {
     assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
 }
 
+/// Resuming reads the frames there: a FIFO in a frame's place is refused before anything
+/// renders, neither read nor written (no reader is there: a write would block).
+#[test]
+fn skip_existing_refuses_a_fifo_in_a_frames_place() {
+    let dir = setup();
+    let fifo = dir.path().join("pipe.png");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let mut child = common::command().args(["render", "scene.toml", "--skip-existing", "-o", "pipe.png"]).current_dir(dir.path()).stderr(Stdio::piped()).spawn().unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(60) {
+            child.kill().unwrap();
+            panic!("--skip-existing with a FIFO in the frame's place did not end");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("pipe.png: --skip-existing resumes a capture's files, and this is a FIFO"), "{}", stderr(&out));
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+}
+
 #[test]
 fn an_input_is_never_the_output_by_name_hard_link_or_symbolic_link() {
     let dir = setup();

@@ -202,11 +202,9 @@ pub(crate) fn renderer(device: &DeviceArgs, memory_budget: u64) -> Result<Render
     let failed = |e: anyhow::Error| runtime(e.context("cannot start Vulkan"));
     let renderer = Renderer::new(options)
         .map_err(|e| match (&e, &chosen, std::env::var_os("VK_DRIVER_FILES")) {
-            (vkshade::Error::NoDevice(why), Some(("--device", _)), _) if why.contains("matches none of") => {
-                bad_input(anyhow::anyhow!("--device: {e}"))
-            }
+            // A name no device has is bad input, from the switch or the variable alike.
             (vkshade::Error::NoDevice(why), Some((name, _)), _) if why.contains("matches none of") => {
-                failed(anyhow::anyhow!("{name}: {e}"))
+                bad_input(anyhow::anyhow!("{name}: {e}"))
             }
             // The variable limits the loader to the drivers it names: say so, it is often the cause.
             (vkshade::Error::NoDevice(_), _, Some(files)) => failed(anyhow::anyhow!(
