@@ -103,7 +103,9 @@ fn main() -> Result<(), support::Error> {
     // SAFETY: every handle above is valid and outlives the renderer and the drawable, and
     // nothing else submits to the queue while vkshade uploads in prepare_for.
     let mut renderer = unsafe { vkshade::Renderer::from_raw(raw, vkshade::Options::default())? };
-    let target = vkshade::Target::render_pass(render_pass, 0, support::COLOR).with_depth(support::DEPTH);
+    // SAFETY: subpass 0 of `render_pass` has these attachments at 1 sample; the pass is
+    // destroyed after the renderer.
+    let target = unsafe { vkshade::Target::render_pass(render_pass, 0, support::COLOR) }.with_depth(support::DEPTH);
     let drawable = renderer.prepare_for(&scene, &target)?;
 
     // --- One frame: the application's commands around vkshade's draws ---

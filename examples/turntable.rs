@@ -39,7 +39,9 @@ fn main() -> Result<(), support::Error> {
     let (width, height) = (scene.output.width, scene.output.height);
     let images = (0..FRAMES_IN_FLIGHT).map(|_| support::FrameImages::new(raw, &allocator, pass, width, height)).collect::<Result<Vec<_>, _>>()?;
     let (pool, frames) = support::command_buffers(raw, family, FRAMES_IN_FLIGHT as u32)?;
-    let target = vkshade::Target::render_pass(pass, 0, support::COLOR).with_depth(support::DEPTH).with_frames_in_flight(FRAMES_IN_FLIGHT);
+    // SAFETY: subpass 0 of `pass` has these attachments at 1 sample; the pass is destroyed
+    // after the renderer.
+    let target = unsafe { vkshade::Target::render_pass(pass, 0, support::COLOR) }.with_depth(support::DEPTH).with_frames_in_flight(FRAMES_IN_FLIGHT);
     let mut drawable = renderer.prepare_for(&scene, &target)?;
 
     let (centre, orbit) = (scene.camera.target, scene.camera.eye - scene.camera.target);

@@ -49,7 +49,9 @@
 //! // SAFETY: the handles are valid and outlive the renderer; nothing else submits to `queue`
 //! // while prepare_for uploads.
 //! let mut renderer = unsafe { Renderer::from_raw(raw, vkshade::Options::default())? };
-//! let target = Target::render_pass(render_pass, 0, vk::Format::B8G8R8A8_SRGB)
+//! // SAFETY: subpass 0 of `render_pass` has this colour and depth attachment at 1 sample, and
+//! // the pass outlives the renderer.
+//! let target = unsafe { Target::render_pass(render_pass, 0, vk::Format::B8G8R8A8_SRGB) }
 //!     .with_depth(vk::Format::D32_SFLOAT) // cleared to 0.0: vkshade's depth is reversed
 //!     .with_frames_in_flight(2);
 //! let mut drawable = renderer.prepare_for(&scene, &target)?;

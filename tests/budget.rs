@@ -172,7 +172,7 @@ fn a_textured_object_is_not_chosen_at_mixed_rate() {
     let Some(renderer) = common::renderer() else { return };
     let mut scene = vkshade::scene::from_path(&root().join("scenes").join("study").join("point_sphere.toml")).unwrap();
     scene.output.error_budget = Some(2.0);
-    let chosen = |scene: &vkshade::scene::Scene| renderer.plan(scene).budget.unwrap().objects.remove(0);
+    let chosen = |scene: &vkshade::scene::Scene| renderer.plan(scene).unwrap().budget.unwrap().objects.remove(0);
     assert!(chosen(&scene).regions.is_some(), "untextured, by region");
     let sampler = Sampler { mag_linear: true, min_linear: true, mipmap: Mipmap::Linear, wrap: [Wrap::Repeat; 2] };
     let level = Level { width: 1, height: 1, rgba: vec![255; 4] };

@@ -101,7 +101,7 @@ fn the_example_scenes_keep_what_they_name_under_the_default() {
         off.output.default_budget = false;
         let choice = renderer.choose(&scene, Views::Camera, Some(1));
         let Some(choice) = choice else {
-            assert_eq!(renderer.plan_chosen(&scene, None), renderer.plan(&off), "{}", path.display());
+            assert_eq!(renderer.plan_chosen(&scene, None).unwrap(), renderer.plan(&off).unwrap(), "{}", path.display());
             continue;
         };
         for (object, chosen) in scene.objects.iter().zip(&choice.objects) {

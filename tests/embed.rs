@@ -168,7 +168,7 @@ fn an_engines_own_shader_includes_lighting_glsl_and_shades_with_vkshades_uniform
     // The engine's pipeline: vkshade's vertex stage, its own fragment stage, vkshade's layout.
     let module = |code: &[u32]| unsafe { device.create_shader_module(&vk::ShaderModuleCreateInfo::default().code(code), None) }.unwrap();
     let (vertex, fragment) = (module(vkshade::vk::shaders::PHONG_VERT), module(shaders::STRIPES_FRAG));
-    let mut constants = drawable.plan().specialization(0);
+    let mut constants = drawable.plan().specialization(0).unwrap();
     constants[11] = 1; // VERTEX_COLOUR: gSurface counts
     let entries: Vec<_> = (0..constants.len() as u32).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
     let data: Vec<u8> = constants.iter().flat_map(|c| c.to_ne_bytes()).collect();
@@ -310,7 +310,7 @@ fn the_callers_vulkan_is_checked_for_what_vkshade_needs() {
     let cache = unsafe { app.device.create_pipeline_cache(&vk::PipelineCacheCreateInfo::default(), None) }.unwrap();
     let pass = render_pass(&app.device);
     let mut renderer = unsafe { Renderer::from_raw(app.raw().with_pipeline_cache(cache), Default::default()) }.unwrap();
-    drop(renderer.prepare_for(&scene, &Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH)).unwrap());
+    drop(renderer.prepare_for(&scene, &unsafe { Target::render_pass(pass, 0, COLOUR) }.with_depth(DEPTH)).unwrap());
     drop(renderer);
     assert!(unsafe { app.device.get_pipeline_cache_data(cache) }.unwrap().len() >= 32);
     unsafe {
@@ -355,7 +355,7 @@ fn a_drawables_blocks_and_sets_are_only_its_objects() {
     let objects = scene.objects.len();
     let pass = render_pass(&app.device);
     let mut renderer = unsafe { Renderer::from_raw(app.raw(), Default::default()) }.unwrap();
-    let mut drawable = renderer.prepare_for(&scene, &Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH).with_frames_in_flight(2)).unwrap();
+    let mut drawable = renderer.prepare_for(&scene, &unsafe { Target::render_pass(pass, 0, COLOUR) }.with_depth(DEPTH).with_frames_in_flight(2)).unwrap();
     assert!(drawable.descriptor_set(1, objects - 1).is_ok());
     let last = drawable.uniform_ranges(3, objects - 1).unwrap();
     assert_eq!(last, drawable.uniform_ranges(1, objects - 1).unwrap(), "frames wrap around the frames in flight");
@@ -366,7 +366,55 @@ fn a_drawables_blocks_and_sets_are_only_its_objects() {
     refused(drawable.descriptor_set(0, objects).map(drop));
     refused(drawable.uniform_ranges(0, usize::MAX).map(drop));
     refused(drawable.write_blocks(1, objects, None, None));
+    // A scene block's light count is what the uniform pipeline loops to over uLight[7]: past
+    // 7 (or below 0) it is refused, not read past the buffer on the GPU.
+    for lights in [8, -1, i32::MAX] {
+        let block = vkshade::render::gpu::SceneBlock { num_lights: lights, ..Default::default() };
+        match drawable.write_blocks(0, 0, Some(&block), None) {
+            Err(Error::InvalidArgument { message }) => assert!(message.contains(&format!("num_lights = {lights}: a scene block holds 0 to 7 lights")), "{message}"),
+            other => panic!("num_lights = {lights}: expected Error::InvalidArgument, got {other:?}"),
+        }
+    }
+    let block = vkshade::render::gpu::SceneBlock { num_lights: 7, ..Default::default() };
+    drawable.write_blocks(0, 0, Some(&block), None).unwrap();
+    // The plan's per-object answers, past its objects.
+    let plan = drawable.plan();
+    assert!(plan.specialization(objects - 1).is_ok() && plan.stages(objects - 1).is_ok() && plan.vertex_normals(objects - 1).is_ok());
+    for result in [plan.specialization(objects).map(drop), plan.stages(usize::MAX).map(drop), plan.vertex_normals(objects).map(drop)] {
+        assert!(matches!(&result, Err(Error::InvalidArgument { message }) if message.contains(&format!("the plan has {objects} objects"))), "{result:?}");
+    }
     drop((drawable, renderer));
+    unsafe { app.device.destroy_render_pass(pass, None) };
+    app.assert_validation_clean();
+}
+
+/// What a caller can pass that would overflow or exhaust memory is refused with a typed error
+/// before anything is built: frames in flight past the most, a mesh of u32::MAX segments from
+/// code (planned or prepared).
+#[test]
+fn what_would_overflow_is_refused_before_anything_is_built() {
+    if common::renderer().is_none() {
+        return;
+    }
+    let app = App::new();
+    let scene = scene("scenes/multiple_lights.toml");
+    let pass = render_pass(&app.device);
+    let mut renderer = unsafe { Renderer::from_raw(app.raw(), Default::default()) }.unwrap();
+    for frames in [0, vkshade::render::MAX_FRAMES_IN_FLIGHT + 1, usize::MAX] {
+        let target = unsafe { Target::render_pass(pass, 0, COLOUR) }.with_depth(DEPTH).with_frames_in_flight(frames);
+        match renderer.prepare_for(&scene, &target) {
+            Err(Error::InvalidArgument { message }) => assert!(message.contains(&format!("{frames} frames in flight: a target has 1 to 16")), "{message}"),
+            other => panic!("{frames} frames in flight: expected Error::InvalidArgument, got {:?}", other.err()),
+        }
+    }
+    let mut huge = scene.clone();
+    huge.objects[0].segments = u32::MAX;
+    match renderer.plan(&huge) {
+        Err(Error::Invalid { field, .. }) => assert_eq!(field, "objects[0].segments"),
+        other => panic!("expected Error::Invalid, got {other:?}"),
+    }
+    assert!(matches!(renderer.prepare_for(&huge, &unsafe { Target::render_pass(pass, 0, COLOUR) }.with_depth(DEPTH)), Err(Error::Invalid { .. })));
+    drop(renderer);
     unsafe { app.device.destroy_render_pass(pass, None) };
     app.assert_validation_clean();
 }
@@ -383,13 +431,14 @@ fn a_multisampled_target_gets_pipelines_of_its_sample_count() {
     let scene = scene("scenes/attenuation.toml");
     let pass = render_pass_with(&app.device, vk::SampleCountFlags::TYPE_4);
     let mut renderer = unsafe { Renderer::from_raw(app.raw(), Default::default()) }.unwrap();
-    let drawable = renderer.prepare_for(&scene, &Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH).with_samples(4)).unwrap();
+    let drawable = renderer.prepare_for(&scene, &unsafe { Target::render_pass(pass, 0, COLOUR) }.with_depth(DEPTH).with_samples(4)).unwrap();
     assert_eq!(drawable.plan().samples, 4);
+    // SAFETY: each is refused before a pipeline is made for it: none is drawn into `pass`.
     for (target, needle) in [
-        (Target::render_pass(pass, 0, COLOUR).with_depth(DEPTH).with_samples(3), "3 samples per pixel"),
-        (Target::render_pass(pass, 0, DEPTH).with_depth(DEPTH).with_samples(4), "D32_SFLOAT as a colour attachment"),
-        (Target::render_pass(pass, 0, COLOUR).with_depth(COLOUR).with_samples(4), "R8G8B8A8_UNORM as a depth attachment"),
-        (Target::render_pass(pass, 0, COLOUR).with_samples(4), "needs a depth attachment"),
+        (unsafe { Target::render_pass(pass, 0, COLOUR) }.with_depth(DEPTH).with_samples(3), "3 samples per pixel"),
+        (unsafe { Target::render_pass(pass, 0, DEPTH) }.with_depth(DEPTH).with_samples(4), "D32_SFLOAT as a colour attachment"),
+        (unsafe { Target::render_pass(pass, 0, COLOUR) }.with_depth(COLOUR).with_samples(4), "R8G8B8A8_UNORM as a depth attachment"),
+        (unsafe { Target::render_pass(pass, 0, COLOUR) }.with_samples(4), "needs a depth attachment"),
     ] {
         match renderer.prepare_for(&scene, &target) {
             Err(Error::Unsupported { what, .. }) => assert!(what.contains(needle), "{what}"),

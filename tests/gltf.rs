@@ -284,7 +284,7 @@ fn unlit_and_double_sided_materials_are_the_objects_own() {
     let frame = common::render_clean(renderer, &scene);
     assert_eq!(&frame.pixel(32, 32).unwrap()[..3], &[51, 102, 153]);
     common::assert_agrees(&scene, &frame, 2, 1.0, 50);
-    let plan = vkshade::Renderer::new(Default::default()).unwrap().plan(&scene).to_string();
+    let plan = vkshade::Renderer::new(Default::default()).unwrap().plan(&scene).unwrap().to_string();
     assert!(plan.contains("lights: none, Unlit (its material), two-sided (its material)"), "{plan}");
 }
 

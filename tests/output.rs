@@ -30,7 +30,7 @@ fn msaa_blends_silhouettes_and_changes_interiors_by_two_steps_at_most() {
     for samples in [1, 4] {
         let Some(r) = renderer() else { return };
         let scene = scene(&text(&format!("width = 120\nheight = 90\nsamples = {samples}\nbackground = [0.0, 0.0, 0.0]")));
-        let plan = r.plan(&scene);
+        let plan = r.plan(&scene).unwrap();
         assert_eq!(plan.samples, samples, "lavapipe offers 1 and 4");
         let frame = render_clean(r, &scene);
         assert_agrees(&scene, &frame, 3, 2.0, 100);
@@ -60,7 +60,7 @@ fn msaa_blends_silhouettes_and_changes_interiors_by_two_steps_at_most() {
 fn unsupported_sample_counts_fall_back_to_the_most_offered_below() {
     let Some(r) = renderer() else { return };
     let scene = scene(&text("width = 40\nheight = 30\nsamples = 8"));
-    let plan = r.plan(&scene);
+    let plan = r.plan(&scene).unwrap();
     assert_eq!((plan.requested_samples, plan.samples), (8, 4));
     render_clean(r, &scene);
 }

@@ -82,7 +82,7 @@ fn culled_lights_change_no_pixel_beyond_the_bound() {
     let Some(mut renderer) = common::renderer() else { return };
     let log = renderer.validation_log();
     let scene = vkshade::scene::from_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/culling.toml")).unwrap();
-    let plan = renderer.plan(&scene);
+    let plan = renderer.plan(&scene).unwrap();
     let culled: Vec<Vec<usize>> = plan.objects.iter().map(|o| o.culled.iter().map(|c| c.light).collect()).collect();
     // The sphere loses the spot whose cone misses it, the faint far light and the ambient-only
     // one; the plane the light below it, the far one and the ambient-only one. The dim light
@@ -96,7 +96,7 @@ fn culled_lights_change_no_pixel_beyond_the_bound() {
         let (a, b) = (render(&mut renderer, &culling), render(&mut renderer, &none));
         let (difference, at) = largest_difference(&a, &b);
         assert!(difference <= threshold + 0.01, "threshold {threshold}: a pixel changed by {difference:.3}/255 at {at:?}");
-        let bounds: Vec<f64> = renderer.plan(&culling).objects.iter().map(|o| o.culled.iter().map(|c| c.bound).sum()).collect();
+        let bounds: Vec<f64> = renderer.plan(&culling).unwrap().objects.iter().map(|o| o.culled.iter().map(|c| c.bound).sum()).collect();
         assert!(bounds.iter().all(|&b| b <= threshold), "{bounds:?}");
     }
     drop(renderer);
@@ -120,6 +120,6 @@ fn a_depth_attachment_only_where_something_can_hide_something() {
         (object("sphere"), "[shading]\ntwo_sided = true", true),
         (object("sphere") + &object("cube"), "", true),
     ] {
-        assert_eq!(renderer.plan(&with(&objects, extra)).depth, depth, "{objects}{extra}");
+        assert_eq!(renderer.plan(&with(&objects, extra)).unwrap().depth, depth, "{objects}{extra}");
     }
 }

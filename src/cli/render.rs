@@ -64,7 +64,8 @@ pub(crate) fn plan(args: PlanArgs) -> Result<(), Failure> {
         1 => Views::Camera,
         n => Views::Cameras((0..n).map(|k| vkshade::capture::orbit(&scene.camera, args.orbit * k as f64 / n as f64)).collect()),
     };
-    out!("{}", renderer.plan_chosen(&scene, renderer.choose(&scene, views, Some(args.frames as u64))));
+    let plan = renderer.plan_chosen(&scene, renderer.choose(&scene, views, Some(args.frames as u64))).map_err(super::render_failure)?;
+    out!("{plan}");
     Ok(())
 }
 

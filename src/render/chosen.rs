@@ -21,8 +21,10 @@ impl Renderer {
     }
 
     /// What rendering `scene` would use and leave out: under a budget it names, chosen for its
-    /// camera and as many frames as wanted ([`accuracy::Choice::for_scene`]).
-    pub fn plan(&self, scene: &Scene) -> Plan {
+    /// camera and as many frames as wanted ([`accuracy::Choice::for_scene`]). A scene that does
+    /// not validate, or whose meshes would not fit the memory budget, is refused as
+    /// [`Renderer::prepare`] refuses it, before any mesh is built.
+    pub fn plan(&self, scene: &Scene) -> Result<Plan> {
         self.plan_chosen(scene, self.named(scene))
     }
 
@@ -37,11 +39,24 @@ impl Renderer {
         self.choose(scene, accuracy::Views::Camera, None)
     }
 
-    /// What rendering `scene` as `choice` chose (None: as it is) would use and leave out.
-    pub fn plan_chosen(&self, scene: &Scene, choice: Option<accuracy::Choice>) -> Plan {
-        let drawn = accuracy::Choice::drawn(choice.as_ref(), scene);
+    /// What rendering `scene` as `choice` chose (None: as it is) would use and leave out;
+    /// refused as [`Renderer::plan`] refuses.
+    pub fn plan_chosen(&self, scene: &Scene, choice: Option<accuracy::Choice>) -> Result<Plan> {
+        let (drawn, choice) = self.checked(scene, choice)?;
         let (meshes, plan) = self.meshes_and_plan(&drawn, choice.as_ref());
-        plan.with_budget(choice, &meshes)
+        Ok(plan.with_budget(choice, &meshes))
+    }
+
+    /// `scene` as `choice` draws it, checked: it validates, the choice holds for it, and its
+    /// meshes fit the memory budget.
+    fn checked<'a>(&self, scene: &'a Scene, choice: Option<accuracy::Choice>) -> Result<(std::borrow::Cow<'a, Scene>, Option<accuracy::Choice>)> {
+        scene.validate()?;
+        if let Some(choice) = choice.as_ref().filter(|c| !c.holds_for(scene)) {
+            return Err(Error::Changed { what: format!("the error budget's choice was made for {}, not for this scene and camera: choose again", choice.views.said()) });
+        }
+        let drawn = accuracy::Choice::drawn(choice.as_ref(), scene);
+        MemoryEstimate::check_drawn(&drawn, self.memory_budget, |i| choice.as_ref().and_then(|c| c.objects.get(i)).is_some_and(|o| o.own_mesh()))?;
+        Ok((drawn, choice))
     }
 
     /// The scene's meshes, and the plan made from them for this device.
@@ -71,12 +86,7 @@ impl Renderer {
     /// the plan's shading one this device can do. A choice made for another scene or view is
     /// refused (`Error::Changed`).
     pub(super) fn checked_plan<'a>(&self, scene: &'a Scene, choice: Option<accuracy::Choice>) -> Result<(std::borrow::Cow<'a, Scene>, Vec<Arc<Mesh>>, Plan)> {
-        scene.validate()?;
-        if let Some(choice) = choice.as_ref().filter(|c| !c.holds_for(scene)) {
-            return Err(Error::Changed { what: format!("the error budget's choice was made for {}, not for this scene and camera: choose again", choice.views.said()) });
-        }
-        let drawn = accuracy::Choice::drawn(choice.as_ref(), scene);
-        MemoryEstimate::check_drawn(&drawn, self.memory_budget, |i| choice.as_ref().and_then(|c| c.objects.get(i)).is_some_and(|o| o.own_mesh()))?;
+        let (drawn, choice) = self.checked(scene, choice)?;
         let (meshes, plan) = self.meshes_and_plan(&drawn, choice.as_ref());
         let plan = plan.with_budget(choice, &meshes);
         if plan.any_flat() && !self.device.has_geometry_shader() {

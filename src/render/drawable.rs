@@ -76,7 +76,7 @@ impl Drawable {
         let mut uploaded: HashMap<(*const Mesh, bool, bool), Arc<Geometry>> = HashMap::new();
         let mut geometry = Vec::with_capacity(meshes.len());
         for (index, (mesh, object)) in meshes.iter().zip(&plan.objects).enumerate() {
-            let normals = plan.vertex_normals(index);
+            let normals = plan.vertex_normals(index)?;
             let shared = match uploaded.entry((Arc::as_ptr(mesh), object.flip_winding, normals)) {
                 std::collections::hash_map::Entry::Occupied(made) => Arc::clone(made.get()),
                 std::collections::hash_map::Entry::Vacant(slot) => {
@@ -275,11 +275,17 @@ impl Drawable {
     /// Writes object `object`'s uniform blocks of frame `frame` as given, for an engine that
     /// fills them itself (`gpu::SceneBlock`, `gpu::ObjectBlock`; their layout is documented in
     /// `docs/engine.md`). The lights must stay those of the object's slots (`plan().objects`).
-    /// An object past the scene's is `Error::InvalidArgument`, and nothing is written.
+    /// An object past the scene's, or a `num_lights` outside 0 to `MAX_LIGHTS` (the uniform
+    /// pipeline loops to it over `uLight[MAX_LIGHTS]`), is `Error::InvalidArgument`, and nothing
+    /// is written.
     ///
     /// Synchronisation: as [`Drawable::update`]'s, for this frame's blocks of this object.
     pub fn write_blocks(&mut self, frame: usize, object: usize, scene: Option<&gpu::SceneBlock>, block: Option<&gpu::ObjectBlock>) -> Result<()> {
         let (frame, object) = self.slot(frame, object)?;
+        if let Some(lights) = scene.map(|s| s.num_lights).filter(|&n| !(0..=crate::scene::MAX_LIGHTS as i32).contains(&n)) {
+            let message = format!("num_lights = {lights}: a scene block holds 0 to {} lights", crate::scene::MAX_LIGHTS);
+            return Err(Error::InvalidArgument { message });
+        }
         self.uniforms.write_blocks(frame, object, scene, block);
         Ok(())
     }

@@ -37,7 +37,7 @@ pub use plan::{ObjectPlan, Plan, Slot, SPECIALIZATION_CONSTANTS};
 pub use drawable::Drawable;
 pub use options::Options;
 pub use prepared::Prepared;
-pub use target::{Target, TargetPass};
+pub use target::{Target, TargetPass, MAX_FRAMES_IN_FLIGHT};
 
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
@@ -302,7 +302,9 @@ impl Renderer {
         let target = Target {
             depth_format: plan.depth.then_some(DEPTH_FORMAT),
             samples: plan.samples,
-            ..Target::render_pass(pass.raw, 0, plan.color_format())
+            // SAFETY: the renderer's own pass, made for this plan's formats and samples, kept
+            // in its pass cache for as long as the renderer lives.
+            ..unsafe { Target::render_pass(pass.raw, 0, plan.color_format()) }
         };
         let frame_timeout = self.frame_timeout.unwrap_or_else(|| plan.frame_timeout());
         let drawable = self.drawable(scene, meshes, plan, target)?;
@@ -337,8 +339,9 @@ impl Renderer {
         if !self.sample_counts().contains(&target.samples) {
             return refuse(format!("{} samples per pixel (it offers {:?})", target.samples, self.sample_counts()));
         }
-        if target.frames_in_flight == 0 {
-            return refuse("0 frames in flight: a target has at least 1".into());
+        if !(1..=target::MAX_FRAMES_IN_FLIGHT).contains(&target.frames_in_flight) {
+            let message = format!("{} frames in flight: a target has 1 to {}", target.frames_in_flight, target::MAX_FRAMES_IN_FLIGHT);
+            return Err(Error::InvalidArgument { message });
         }
         if !self.device.optimal_format_feature(target.color_format, vk::FormatFeatureFlags::COLOR_ATTACHMENT) {
             return refuse(format!("{:?} as a colour attachment", target.color_format));

@@ -7,7 +7,7 @@ use ash::vk;
 mod kinds;
 
 pub use kinds::*;
-use kinds::{rate_bits, slot_kind};
+use kinds::{rate_bits, slot_kind, SLOT_CONSTANTS};
 use super::cull::{self, Culled};
 use super::gpu::LightingFrame;
 use crate::lighting;
@@ -268,7 +268,20 @@ impl Plan {
     /// (glsl/lighting.glsl): two-sided, the model, the light count (-1: the uber pipeline's
     /// uniforms), each slot's kind, whether the specular exponent needs pow_cos, whether Ka and
     /// Kd are multiplied by a vertex colour or texture, the term shown, and the slide as written.
-    pub fn specialization(&self, object: usize) -> [u32; SPECIALIZATION_CONSTANTS] {
+    /// An object past the plan's is `Error::InvalidArgument`.
+    pub fn specialization(&self, object: usize) -> crate::Result<[u32; SPECIALIZATION_CONSTANTS]> {
+        self.object(object).map(|_| self.constants(object))
+    }
+
+    /// Object `object`'s plan, or why there is none.
+    fn object(&self, object: usize) -> crate::Result<&ObjectPlan> {
+        self.objects.get(object).ok_or_else(|| crate::Error::InvalidArgument {
+            message: format!("object {object}: the plan has {} objects, counted from 0", self.objects.len()),
+        })
+    }
+
+    /// [`Plan::specialization`] of an object the plan has.
+    pub(crate) fn constants(&self, object: usize) -> [u32; SPECIALIZATION_CONSTANTS] {
         let model = match self.objects[object].model {
             Model::Phong => 0,
             Model::BlinnPhong => 1,
@@ -281,7 +294,7 @@ impl Plan {
         constants[1] = model;
         let slots = &self.objects[object].slots;
         constants[2] = if self.uber { -1i32 as u32 } else { slots.len() as u32 };
-        for (constant, slot) in constants[3..10].iter_mut().zip(slots) {
+        for (constant, slot) in constants[SLOT_CONSTANTS].iter_mut().zip(slots) {
             *constant = if self.uber { 0 } else { slot.kind };
         }
         constants[10] = (self.uber || self.objects[object].precise_specular) as u32;
@@ -294,8 +307,8 @@ impl Plan {
     /// The specialization constants of region `region`'s draw of object `object`
     /// (`ObjectPlan::regions`): the object's, with the region's kinds in the slots.
     pub(crate) fn region_specialization(&self, object: usize, region: usize) -> [u32; SPECIALIZATION_CONSTANTS] {
-        let mut constants = self.specialization(object);
-        for (constant, kind) in constants[3..10].iter_mut().zip(&self.objects[object].regions[region].kinds) {
+        let mut constants = self.constants(object);
+        for (constant, kind) in constants[SLOT_CONSTANTS].iter_mut().zip(&self.objects[object].regions[region].kinds) {
             *constant = *kind;
         }
         constants
@@ -305,21 +318,22 @@ impl Plan {
     /// (first, count; None: all of them).
     pub(crate) fn draws(&self, object: usize) -> Vec<([u32; SPECIALIZATION_CONSTANTS], Option<(u32, u32)>)> {
         match self.objects[object].regions.len() {
-            0 => vec![(self.specialization(object), None)],
+            0 => vec![(self.constants(object), None)],
             n => (0..n).map(|r| (self.region_specialization(object, r), Some((self.objects[object].regions[r].first, self.objects[object].regions[r].count)))).collect(),
         }
     }
 
     /// The shader files of object `object`'s pipeline: vertex, geometry (if any), fragment.
-    pub fn stages(&self, object: usize) -> (&'static str, Option<&'static str>, &'static str) {
-        let o = &self.objects[object];
-        stage_files(o.interpolation, o.textured, mixed_rate(&self.specialization(object)))
+    /// An object past the plan's is `Error::InvalidArgument`.
+    pub fn stages(&self, object: usize) -> crate::Result<(&'static str, Option<&'static str>, &'static str)> {
+        let o = self.object(object)?;
+        Ok(stage_files(o.interpolation, o.textured, mixed_rate(&self.constants(object))))
     }
 
     /// Whether object `object`'s vertex buffer carries normals (flat shading uses face normals
-    /// instead).
-    pub fn vertex_normals(&self, object: usize) -> bool {
-        self.objects[object].interpolation != Interpolation::Flat
+    /// instead). An object past the plan's is `Error::InvalidArgument`.
+    pub fn vertex_normals(&self, object: usize) -> crate::Result<bool> {
+        Ok(self.object(object)?.interpolation != Interpolation::Flat)
     }
 
     /// Whether some object is flat shaded (which needs geometry shaders).

@@ -9,8 +9,9 @@ use ash::vk;
 pub enum TargetPass {
     /// The caller's render pass, and the subpass in which [`super::Drawable::record`] is called.
     RenderPass {
-        /// The caller's render pass: kept alive while the renderer caches pipelines for it
-        /// ([`super::Renderer::forget_target`] lets them go).
+        /// The caller's render pass: it must stay valid while the renderer caches pipelines
+        /// for it, until [`super::Renderer::forget_target`] lets them go ([`Target::render_pass`]
+        /// says the whole contract).
         render_pass: vk::RenderPass,
         /// The subpass the draws are recorded in.
         subpass: u32,
@@ -19,8 +20,8 @@ pub enum TargetPass {
     Dynamic,
 }
 
-/// The caller's frame, as pipelines must know it. Made with [`Target::render_pass`] or
-/// [`Target::dynamic`] and the `with_*` methods.
+/// The caller's frame, as pipelines must know it. Made with [`Target::dynamic`] or (unsafe: a
+/// raw handle) [`Target::render_pass`], and the `with_*` methods; read with its accessors.
 ///
 /// Depth is reversed: nearer is greater, the test is `GREATER`, so the caller clears the depth
 /// attachment to 0.0 (the far plane, or infinity). Colour is written without blending; an
@@ -29,26 +30,60 @@ pub enum TargetPass {
 #[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Target {
-    /// The caller's pass.
-    pub pass: TargetPass,
-    /// The format of the colour attachment the draws write (attachment 0 of the subpass).
-    pub color_format: vk::Format,
-    /// The depth attachment's format, where the subpass has one: then vkshade's draws test and
-    /// write depth. A scene whose objects can hide each other needs one.
-    pub depth_format: Option<vk::Format>,
-    /// The subpass's sample count: 1, 2, 4 or 8.
-    pub samples: u32,
-    /// How many frames may be in flight at once: each has its own uniform buffers and
-    /// descriptor sets, so [`super::Drawable::update`] of frame `i` never touches what the GPU
-    /// may still read for another.
-    pub frames_in_flight: usize,
+    pub(crate) pass: TargetPass,
+    pub(crate) color_format: vk::Format,
+    pub(crate) depth_format: Option<vk::Format>,
+    pub(crate) samples: u32,
+    pub(crate) frames_in_flight: usize,
 }
+
+/// The most frames a target may have in flight (each has its own uniform buffers and
+/// descriptor sets).
+pub const MAX_FRAMES_IN_FLIGHT: usize = 16;
 
 impl Target {
     /// Subpass `subpass` of the caller's `render_pass`, with one colour attachment of
     /// `color_format`; no depth, 1 sample, 1 frame in flight.
-    pub fn render_pass(render_pass: vk::RenderPass, subpass: u32, color_format: vk::Format) -> Self {
+    ///
+    /// # Safety
+    /// `render_pass` is a render pass of the device the renderer draws with, and its subpass
+    /// `subpass` has the attachments this target is prepared with: colour attachment 0 of
+    /// `color_format`, the depth attachment [`Target::with_depth`] names (else none) and the
+    /// sample count [`Target::with_samples`] gives. It stays valid while the renderer holds
+    /// pipelines for it: until [`super::Renderer::forget_target`] with this target (after which
+    /// no [`super::Drawable`] prepared for it is recorded), or the renderer is dropped. The
+    /// renderer caches pipelines by the handle: a pass destroyed without `forget_target`, and
+    /// another made at the same handle, would be drawn with pipelines made for the first.
+    pub unsafe fn render_pass(render_pass: vk::RenderPass, subpass: u32, color_format: vk::Format) -> Self {
         Target { pass: TargetPass::RenderPass { render_pass, subpass }, color_format, depth_format: None, samples: 1, frames_in_flight: 1 }
+    }
+
+    /// The caller's pass.
+    pub fn pass(&self) -> TargetPass {
+        self.pass
+    }
+
+    /// The format of the colour attachment the draws write (attachment 0 of the subpass).
+    pub fn color_format(&self) -> vk::Format {
+        self.color_format
+    }
+
+    /// The depth attachment's format, where the subpass has one: then vkshade's draws test and
+    /// write depth. A scene whose objects can hide each other needs one.
+    pub fn depth_format(&self) -> Option<vk::Format> {
+        self.depth_format
+    }
+
+    /// The subpass's sample count: 1, 2, 4 or 8.
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// How many frames may be in flight at once: each has its own uniform buffers and
+    /// descriptor sets, so [`super::Drawable::update`] of frame `i` never touches what the GPU
+    /// may still read for another.
+    pub fn frames_in_flight(&self) -> usize {
+        self.frames_in_flight
     }
 
     /// Dynamic rendering into one colour attachment of `color_format`; no depth, 1 sample,
@@ -69,7 +104,8 @@ impl Target {
         self
     }
 
-    /// With `frames` frames in flight (at least 1).
+    /// With `frames` frames in flight (1 to [`MAX_FRAMES_IN_FLIGHT`]; others are refused when
+    /// prepared).
     pub fn with_frames_in_flight(mut self, frames: usize) -> Self {
         self.frames_in_flight = frames;
         self

@@ -229,6 +229,11 @@ pub(crate) fn term(scene: &Scene) -> Rule {
     Ok(())
 }
 
+/// Whether `c` is a camera a scene of `height` pixels may have.
+pub(crate) fn camera_ok(c: &Camera, height: u32) -> bool {
+    camera(c, height).is_ok()
+}
+
 fn camera(c: &Camera, height: u32) -> Result<(), (String, String)> {
     vector(c.eye, "eye").map_err(at("eye"))?;
     vector(c.target, "target").map_err(at("target"))?;

@@ -65,7 +65,11 @@ impl Device {
         // SAFETY: `physical` was enumerated from this instance.
         let supported = unsafe { instance.raw.get_physical_device_features(physical) };
         // Flat shading computes face normals in a geometry shader; everything else needs nothing.
-        let features = vk::PhysicalDeviceFeatures::default().geometry_shader(supported.geometry_shader == vk::TRUE);
+        // Robust buffer access where offered: a read out of a buffer's bounds (an engine's
+        // uniform block, say) returns zeros or in-bounds values, never another allocation's.
+        let features = vk::PhysicalDeviceFeatures::default()
+            .geometry_shader(supported.geometry_shader == vk::TRUE)
+            .robust_buffer_access(supported.robust_buffer_access == vk::TRUE);
         let priorities = [1.0];
         let queue_info = [vk::DeviceQueueCreateInfo::default()
             .queue_family_index(queue_family)

@@ -133,9 +133,13 @@ impl Choice {
 
     /// The budget's choices for `scene` from `views`, for `frames` frames (None: as many as
     /// wanted, where creating the pipelines is not counted); None where it has no
-    /// `error_budget`.
+    /// `error_budget`, and where it does not validate ([`Scene::validate`] says why, and
+    /// preparing it refuses it).
     pub fn new(scene: &Scene, views: Views, frames: Option<u64>) -> Option<Choice> {
         let budget = scene.output.budget()?;
+        if scene.validate().is_err() || !views::valid(scene, &views) {
+            return None;
+        }
         // The format's default decides only what the scene leaves open, for the lecture's
         // equation as vkshade draws it.
         if scene.output.is_default_budget() && (scene.shading.literal || !scene.objects.iter().any(|o| choose::open(scene, o))) {

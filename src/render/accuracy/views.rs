@@ -40,6 +40,14 @@ impl Views {
     }
 }
 
+/// Whether every camera of `views` is one `scene` may have.
+pub(crate) fn valid(scene: &Scene, views: &Views) -> bool {
+    match views {
+        Views::Cameras(cameras) => cameras.iter().all(|c| crate::scene::rules::camera_ok(c, scene.output.height)),
+        Views::Camera | Views::Orbit => true,
+    }
+}
+
 /// The cameras of `views` a choice predicts, for `scene`: all of a sequence of at most
 /// [`MOST_VIEWS`]; of a longer one its first, its last, and between them as evenly as its eye
 /// turns, at most 20 degrees apart where that takes fewer than [`MOST_VIEWS`]; of an orbit,

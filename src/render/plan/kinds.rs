@@ -18,6 +18,9 @@ pub const KIND_LEFT_OUT: u32 = 512;
 
 /// The specialization constants of glsl/lighting.glsl (`constant_id` 0 to 13).
 pub const SPECIALIZATION_CONSTANTS: usize = 14;
+/// The constants of the light slots' kinds (`constant_id` 3 to 9): one per light the uniform
+/// block holds.
+pub(crate) const SLOT_CONSTANTS: std::ops::Range<usize> = 3..3 + crate::scene::MAX_LIGHTS;
 
 /// Above this exponent (specular or spot), f32's rounding of cos near 1 would show in the slide's
 /// pow(): the shader takes cos^e from sin^2 instead (glsl/lighting.glsl, pow_cos).
@@ -42,7 +45,7 @@ pub(super) fn rate_bits(rate: Option<&super::super::accuracy::Rate>) -> u32 {
 
 /// Whether specialization constants put a light at mixed rate (a slot's `KIND_VERTEX_*`).
 pub(crate) fn mixed_rate(specialization: &[u32; SPECIALIZATION_CONSTANTS]) -> bool {
-    specialization[2] as i32 > 0 && specialization[3..10].iter().any(|kind| kind & (KIND_VERTEX_DIFFUSE | KIND_VERTEX_LIGHT) != 0)
+    specialization[2] as i32 > 0 && specialization[SLOT_CONSTANTS].iter().any(|kind| kind & (KIND_VERTEX_DIFFUSE | KIND_VERTEX_LIGHT) != 0)
 }
 
 /// A slot's kind for `light` on an object of `material`: its type, and what it can leave out.
