@@ -17,7 +17,7 @@ pub(crate) struct StudyArgs {
     /// tests/stiff with --stiff].
     #[arg(long)]
     pub(crate) scenes: Option<PathBuf>,
-    /// A reduced grid (the Phong model; segments 8, 32, 128; no extra image sizes): under a minute.
+    /// A reduced grid (the Phong model; segments 8, 32, 128; no extra image sizes): under 2 minutes on 2 CPU cores.
     #[arg(long)]
     pub(crate) quick: bool,
     /// Run the stability suite (the stiff scenes, against the exact reference) and print its

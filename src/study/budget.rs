@@ -97,7 +97,11 @@ pub fn measure(renderer: &mut Renderer, scene: &Scene, budget: f64) -> Result<Bu
 pub fn measure_untimed(renderer: &mut Renderer, scene: &Scene, budget: f64) -> Result<BudgetRow> {
     let mut scene = scene.clone();
     scene.output.error_budget = Some(budget);
-    let choice = Choice::for_scene(&scene).expect("a scene with an error budget has a choice");
+    // A scene with a budget has a choice, once it validates.
+    scene.validate()?;
+    let Some(choice) = Choice::for_scene(&scene) else {
+        return Err(crate::Error::InvalidArgument { message: format!("an error budget of {budget} steps chooses nothing for this scene") });
+    };
     scene.output.format = PixelFormat::Rgba32F;
     let frame = renderer.prepare_chosen(&scene, Some(choice.clone()))?.draw()?;
     let held = against_exact(&frame, &scene, &choice)?;

@@ -109,7 +109,7 @@ impl Grid {
         }
     }
 
-    /// A reduced grid (under a minute here): the Phong model, segments 8, 32, 128, no extra
+    /// A reduced grid (under 2 minutes on 2 CPU cores): the Phong model, segments 8, 32, 128, no extra
     /// image sizes, each scene's own light-cull threshold.
     pub fn quick(samples: Vec<u32>) -> Grid {
         let models = vec![Model::Phong];

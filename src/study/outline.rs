@@ -14,18 +14,47 @@ use crate::reference::Exact;
 
 /// How far from each pixel centre the true outline is looked for, pixels.
 const REACH: f64 = 8.0;
+/// How much longer than the true distance the search along 16 directions can find it: 1 /
+/// cos(11.25 degrees), with a little room.
+const DIRECTIONS_LONGER: f64 = 1.0196;
 
 /// The largest distance, pixels, from the centre of a pixel the frame and the exact image
 /// cover differently to the true outline (0 where they agree everywhere; [`REACH`] at most).
 /// The frame has one sample per pixel; its alpha says what it covers.
+///
+/// The nearest pixel centre the exact image covers otherwise bounds each distance from above
+/// (the outline crosses the way to it): the pixels are searched from the largest bound down,
+/// and one whose bound cannot pass the largest distance found is not searched.
 pub fn outline_px(frame: &Frame, exact: &Exact) -> f64 {
-    let mut worst: f64 = 0.0;
-    for (i, got) in frame.values().enumerate() {
-        let (x, y) = ((i % frame.width as usize) as f64 + 0.5, (i / frame.width as usize) as f64 + 0.5);
-        let covered = exact.hit(x, y).is_some();
-        if (got[3] > 0.0) != covered {
-            worst = worst.max(distance(exact, x, y, covered));
+    let (w, h) = (frame.width as usize, frame.height as usize);
+    let centre = |i: usize| ((i % w) as f64 + 0.5, (i / w) as f64 + 0.5);
+    let covered: Vec<bool> = (0..w * h).map(|i| {
+        let (x, y) = centre(i);
+        exact.hit(x, y).is_some()
+    }).collect();
+    let reach = REACH as isize;
+    let bound = |i: usize| {
+        let (px, py) = ((i % w) as isize, (i / w) as isize);
+        let mut nearest = REACH;
+        for dy in -reach..=reach {
+            for dx in -reach..=reach {
+                let (x, y) = (px + dx, py + dy);
+                if x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h && covered[y as usize * w + x as usize] != covered[i] {
+                    nearest = nearest.min(((dx * dx + dy * dy) as f64).sqrt());
+                }
+            }
         }
+        (nearest * DIRECTIONS_LONGER).min(REACH)
+    };
+    let mut differing: Vec<(f64, usize)> = frame.values().enumerate().filter(|&(i, got)| (got[3] > 0.0) != covered[i]).map(|(i, _)| (bound(i), i)).collect();
+    differing.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut worst: f64 = 0.0;
+    for (most, i) in differing {
+        if most <= worst {
+            break;
+        }
+        let (x, y) = centre(i);
+        worst = worst.max(distance(exact, x, y, covered[i]));
     }
     worst
 }
