@@ -8,6 +8,8 @@
 //! compiled on every core at once: the build waits for them.
 
 use std::fmt::Write as _;
+// Links the system's shaderc with what it needs (crates/shaderc-link).
+use vkshade_shaderc_link as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 

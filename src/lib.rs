@@ -116,6 +116,10 @@ pub use error::{Error, Result};
 /// The `ash` and `gpu-allocator` versions vkshade's raw handles and allocator belong to, and
 /// the `glam` its scenes' vectors are.
 pub use {ash, glam, gpu_allocator};
+// Links the system's shaderc with what it needs where the GLSL compiler is in the process
+// (crates/shaderc-link).
+#[cfg(feature = "runtime-glsl")]
+use vkshade_shaderc_link as _;
 pub use frame::Frame;
 pub use render::{Drawable, Options, Plan, Renderer, Target};
 pub use scene::Scene;
