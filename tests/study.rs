@@ -126,7 +126,9 @@ fn quick_study_writes_a_report_whose_rows_are_reproduced_by_their_commands() {
     }
     let out = tempfile::tempdir().unwrap();
     let run = common::command()
-        .args(["study", "--quick", "-o"])
+        // One timed frame per configuration: the test reads the times' presence and ratios,
+        // not their values.
+        .args(["study", "--quick", "--frames", "1", "-o"])
         .arg(out.path())
         .current_dir(root())
         .output()

@@ -20,6 +20,10 @@ pub(crate) struct StudyArgs {
     /// A reduced grid (the Phong model; segments 8, 32, 128; no extra image sizes): under 2 minutes on 2 CPU cores.
     #[arg(long)]
     pub(crate) quick: bool,
+    /// The frames each configuration is timed over (its GPU time is their median), after one
+    /// warm-up frame.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub(crate) frames: u32,
     /// Run the stability suite (the stiff scenes, against the exact reference) and print its
     /// table instead of the study.
     #[arg(long)]
@@ -42,7 +46,8 @@ pub(crate) fn study(args: StudyArgs) -> Result<(), Failure> {
     super::output_folder(&plots_dir)?;
     let mut renderer = renderer(&args.device, super::default_memory_budget())?;
     let samples = renderer.sample_counts();
-    let grid = if args.quick { Grid::quick(samples) } else { Grid::full(samples) };
+    let mut grid = if args.quick { Grid::quick(samples) } else { Grid::full(samples) };
+    grid.frames = args.frames as usize;
     let total = study::configurations(&scenes, &grid).len() as u64;
     let bar = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg} (about {eta} left)")
