@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use super::budget::MeshKey;
+use super::memory_estimate::MeshKey;
 use super::{accuracy, Plan, Renderer};
 use crate::error::{Error, Result};
 use crate::memory::MemoryEstimate;

@@ -11,7 +11,7 @@ use std::time::Duration;
 
 use ash::vk;
 
-use super::budget::MeshKey;
+use super::memory_estimate::MeshKey;
 use uniforms::Uniforms;
 
 mod uniforms;

@@ -17,7 +17,7 @@ use crate::vk::{
 };
 
 pub mod accuracy;
-mod budget;
+mod memory_estimate;
 mod chosen;
 mod cull;
 mod drawable;
