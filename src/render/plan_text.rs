@@ -151,9 +151,9 @@ impl Plan {
     }
 }
 
-impl fmt::Display for Plan {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "plan:")?;
+impl Plan {
+    /// The target's line and the samples': the caller's (a drawable's) or vkshade's own image.
+    fn write_target(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if let Some(target) = &self.target {
             let pass = match target.pass {
                 TargetPass::RenderPass { subpass, .. } => format!("render pass, subpass {subpass}"),
@@ -167,16 +167,19 @@ impl fmt::Display for Plan {
                 target.color_format,
                 if frames == 1 { "" } else { "s" }
             )?;
-            writeln!(f, "  samples    {} (the target's)", self.samples)?;
-        } else {
-            let depth = if self.depth { "depth D32_SFLOAT (reversed Z)" } else { "no depth" };
-            writeln!(f, "  target     {}x{} {:?}, {depth}", self.width, self.height, self.color_format())?;
-            if self.samples == self.requested_samples {
-                writeln!(f, "  samples    {}", self.samples)?;
-            } else {
-                writeln!(f, "  samples    {} (asked for {}; the most this device offers up to that)", self.samples, self.requested_samples)?;
-            }
+            return writeln!(f, "  samples    {} (the target's)", self.samples);
         }
+        let depth = if self.depth { "depth D32_SFLOAT (reversed Z)" } else { "no depth" };
+        writeln!(f, "  target     {}x{} {:?}, {depth}", self.width, self.height, self.color_format())?;
+        if self.samples == self.requested_samples {
+            writeln!(f, "  samples    {}", self.samples)
+        } else {
+            writeln!(f, "  samples    {} (asked for {}; the most this device offers up to that)", self.samples, self.requested_samples)
+        }
+    }
+
+    /// The shading's, the term's, the slide's and the pipeline's lines.
+    fn write_shading(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let (vertex, geometry, fragment) = super::plan::stage_files(self.interpolation, false, false);
         let mut stages = [Some(vertex), geometry, Some(fragment)].into_iter().flatten().collect::<Vec<_>>().join(" + ");
         if self.objects.iter().any(|o| o.textured) {
@@ -200,7 +203,11 @@ impl fmt::Display for Plan {
         } else {
             "specialised: no loop over the lights"
         };
-        writeln!(f, "  pipeline   {stages}, {how}")?;
+        writeln!(f, "  pipeline   {stages}, {how}")
+    }
+
+    /// The objects' count and the first few, each with its lights and what it has of its own.
+    fn write_objects(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let triangles: usize = self.objects.iter().map(|o| o.triangles).sum();
         writeln!(f, "  objects    {} ({} triangles)", self.objects.len(), triangles)?;
         const SHOWN: usize = 8;
@@ -229,6 +236,16 @@ impl fmt::Display for Plan {
         if self.objects.len() > SHOWN {
             writeln!(f, "    ... and {} more", self.objects.len() - SHOWN)?;
         }
+        Ok(())
+    }
+}
+
+impl fmt::Display for Plan {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "plan:")?;
+        self.write_target(f)?;
+        self.write_shading(f)?;
+        self.write_objects(f)?;
         if !self.notes.is_empty() {
             writeln!(f, "  models:")?;
             for note in &self.notes {
