@@ -63,7 +63,36 @@ fn peak_rss_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
+/// What one bench run measured.
+struct Measured {
+    scene: String,
+    device: String,
+    size: (u32, u32),
+    samples: u32,
+    variant: &'static str,
+    triangles: usize,
+    timing: timing::Timing,
+    load: Duration,
+    prepare: Duration,
+    /// The error budget's choice's own time, milliseconds (made once, before preparing).
+    choose: Option<f64>,
+    /// `--exact`: the choice drawn in float against the exact image.
+    exact: Option<vkshade::study::budget::BudgetRow>,
+}
+
 pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
+    let measured = measure(&args)?;
+    if args.json {
+        outln!("{}", json(&measured));
+    } else {
+        table(&measured);
+    }
+    Ok(())
+}
+
+/// Loads, chooses, prepares and times the scene (and measures it against the exact image with
+/// `--exact`).
+fn measure(args: &BenchArgs) -> Result<Measured, Failure> {
     let start = Instant::now();
     let scene = load(&args.scene, &args.overrides)?;
     let load_time = start.elapsed();
@@ -81,81 +110,92 @@ pub(crate) fn bench(args: BenchArgs) -> Result<(), Failure> {
     let (_, timing) = timing::time_frames(&prepared, args.warmup as usize, args.frames as usize, true)
         .context("rendering failed")
         .map_err(runtime)?;
-    let measured = match exact_budget {
+    let exact = match exact_budget {
         Some(budget) => Some(vkshade::study::budget::measure_untimed(&mut renderer, &scene, budget).context("measuring against the exact image failed").map_err(runtime)?),
         None => None,
     };
     super::save_pipeline_cache(&renderer);
     let plan = prepared.plan();
-    // The error budget's choice: made once, before the scene was prepared.
-    let choose = plan.budget.as_ref().map(|c| ms(c.time));
-    let variant = if plan.uber { "uber" } else { "specialised" };
-    let triangles: usize = plan.objects.iter().map(|o| o.triangles).sum();
-    let scene_name = args.scene.display().to_string();
-    if args.json {
-        outln!(
-            "{{\"scene\": {}, \"device\": {}, \"width\": {}, \"height\": {}, \"samples\": {}, \"frames\": {}, \"warmup\": {}, \
-             \"gpu_ms\": {}, \"frame_ms\": {}, \"encode_ms\": {}, \"pipeline_ms\": {:.3}, \"prepare_ms\": {:.3}, \
-             \"load_ms\": {:.3}, \"choose_ms\": {}, \"triangles\": {}, \"gpu_timestamps\": {}, \"variant\": \"{variant}\", \"peak_rss_mb\": {}, \"exact\": {}}}",
-            super::json_string(&scene_name),
-            super::json_string(&renderer.device_description()),
-            plan.width,
-            plan.height,
-            plan.samples,
-            timing.frames.len(),
-            timing.warmup.len(),
-            json_stats(timing.gpu()),
-            json_stats(timing.frame()),
-            json_stats(timing.encode()),
-            ms(timing.compile),
-            ms(prepare),
-            ms(load_time),
-            choose.map_or("null".into(), |t| format!("{t:.3}")),
-            triangles,
-            timing.gpu_timestamps,
-            peak_rss_mb().map_or("null".into(), |m| format!("{m:.1}")),
-            measured.as_ref().map_or("null".into(), |m| format!(
-                "{{\"budget\": {}, \"chosen\": {}, \"predicted_interior\": {}, \"measured_interior\": {}, \"predicted_outline_px\": {}, \"measured_outline_px\": {}}}",
-                m.budget,
-                super::json_string(&m.configuration()),
-                json_number(m.predicted_interior()),
-                json_number(m.interior),
-                json_number(m.predicted_outline()),
-                json_number(m.outline)
-            )),
-        );
-        return Ok(());
-    }
-    outln!("{scene_name}: {}x{}, {} sample(s), {variant}, on {}", plan.width, plan.height, plan.samples, renderer.device_description());
-    outln!(
-        "  {} frames after {} warm-up; pipelines {:.1} ms, prepare {:.1} ms (ms below)",
-        timing.frames.len(),
-        timing.warmup.len(),
-        ms(timing.compile),
-        ms(prepare)
-    );
-    if let Some(choose) = choose {
+    Ok(Measured {
+        scene: args.scene.display().to_string(),
+        device: renderer.device_description(),
+        size: (plan.width, plan.height),
+        samples: plan.samples,
+        variant: if plan.uber { "uber" } else { "specialised" },
+        triangles: plan.objects.iter().map(|o| o.triangles).sum(),
+        timing,
+        load: load_time,
+        prepare,
+        choose: plan.budget.as_ref().map(|c| ms(c.time)),
+        exact,
+    })
+}
+
+/// `--json`: one object.
+fn json(m: &Measured) -> String {
+    let t = &m.timing;
+    let exact = m.exact.as_ref().map_or("null".into(), |e| {
+        format!(
+            "{{\"budget\": {}, \"chosen\": {}, \"predicted_interior\": {}, \"measured_interior\": {}, \"predicted_outline_px\": {}, \"measured_outline_px\": {}}}",
+            e.budget,
+            super::json_string(&e.configuration()),
+            json_number(e.predicted_interior()),
+            json_number(e.interior),
+            json_number(e.predicted_outline()),
+            json_number(e.outline)
+        )
+    });
+    format!(
+        "{{\"scene\": {}, \"device\": {}, \"width\": {}, \"height\": {}, \"samples\": {}, \"frames\": {}, \"warmup\": {}, \
+         \"gpu_ms\": {}, \"frame_ms\": {}, \"encode_ms\": {}, \"pipeline_ms\": {:.3}, \"prepare_ms\": {:.3}, \
+         \"load_ms\": {:.3}, \"choose_ms\": {}, \"triangles\": {}, \"gpu_timestamps\": {}, \"variant\": \"{}\", \"peak_rss_mb\": {}, \"exact\": {exact}}}",
+        super::json_string(&m.scene),
+        super::json_string(&m.device),
+        m.size.0,
+        m.size.1,
+        m.samples,
+        t.frames.len(),
+        t.warmup.len(),
+        json_stats(t.gpu()),
+        json_stats(t.frame()),
+        json_stats(t.encode()),
+        ms(t.compile),
+        ms(m.prepare),
+        ms(m.load),
+        m.choose.map_or("null".into(), |c| format!("{c:.3}")),
+        m.triangles,
+        t.gpu_timestamps,
+        m.variant,
+        peak_rss_mb().map_or("null".into(), |mb| format!("{mb:.1}")),
+    )
+}
+
+/// The table.
+fn table(m: &Measured) {
+    let t = &m.timing;
+    outln!("{}: {}x{}, {} sample(s), {}, on {}", m.scene, m.size.0, m.size.1, m.samples, m.variant, m.device);
+    outln!("  {} frames after {} warm-up; pipelines {:.1} ms, prepare {:.1} ms (ms below)", t.frames.len(), t.warmup.len(), ms(t.compile), ms(m.prepare));
+    if let Some(choose) = m.choose {
         outln!("  the error budget's choice made in {choose:.1} ms");
     }
-    let rate = triangles as f64 / load_time.as_secs_f64().max(1e-9);
-    outln!("  scene loaded in {:.1} ms: {triangles} triangles, {:.2} M triangles/s", ms(load_time), rate / 1e6);
-    let gpu = if timing.gpu_timestamps { "gpu" } else { "gpu (no timestamps: frame time)" };
-    outln!("  {gpu:<7} {}", text_stats(timing.gpu()));
-    outln!("  {:<7} {}", "frame", text_stats(timing.frame()));
-    outln!("  {:<7} {}", "encode", text_stats(timing.encode()));
+    let rate = m.triangles as f64 / m.load.as_secs_f64().max(1e-9);
+    outln!("  scene loaded in {:.1} ms: {} triangles, {:.2} M triangles/s", ms(m.load), m.triangles, rate / 1e6);
+    let gpu = if t.gpu_timestamps { "gpu" } else { "gpu (no timestamps: frame time)" };
+    outln!("  {gpu:<7} {}", text_stats(t.gpu()));
+    outln!("  {:<7} {}", "frame", text_stats(t.frame()));
+    outln!("  {:<7} {}", "encode", text_stats(t.encode()));
     if let Some(mb) = peak_rss_mb() {
         outln!("  peak resident memory {mb:.0} MB");
     }
-    if let Some(m) = &measured {
+    if let Some(e) = &m.exact {
         outln!(
             "  error budget {} steps: {}; inside predicted {:.3}, measured {:.3} steps; outline predicted {:.2}, measured {:.2} px",
-            m.budget,
-            m.configuration(),
-            m.predicted_interior(),
-            m.interior,
-            m.predicted_outline(),
-            m.outline
+            e.budget,
+            e.configuration(),
+            e.predicted_interior(),
+            e.interior,
+            e.predicted_outline(),
+            e.outline
         );
     }
-    Ok(())
 }
