@@ -5,7 +5,7 @@
 //! study's scenes are.
 //!
 //! A fixed seed, so the suite's run is the same every time; `VKSHADE_BUDGET_SEED` and
-//! `VKSHADE_BUDGET_SCENES` choose others for a longer run (README, "Tests"). A scene over its
+//! `VKSHADE_BUDGET_SCENES` choose others for a longer run (docs/tests.md). A scene over its
 //! budget is written to `target/tmp/budget-failures/`.
 
 use crate::common;

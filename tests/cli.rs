@@ -338,14 +338,14 @@ fn sheet_writes_labelled_grids() {
 }
 
 #[test]
-fn the_readme_shows_what_the_program_prints() {
+fn the_command_reference_shows_what_the_program_prints() {
     if common::renderer().is_none() {
         return;
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let readme = std::fs::read_to_string(root.join("docs/commands.md")).unwrap();
     let command = "$ vkshade plan scenes/spot_exponent.toml\n";
-    let start = readme.find(command).expect("the README shows a plan") + command.len();
+    let start = readme.find(command).expect("docs/commands.md shows a plan") + command.len();
     let shown = &readme[start..start + readme[start..].find("```").unwrap()];
     let out = vkshade(root, &["plan", "scenes/spot_exponent.toml"]);
     let printed = String::from_utf8_lossy(&out.stdout);
@@ -356,7 +356,7 @@ fn the_readme_shows_what_the_program_prints() {
         None => line.to_string(),
     };
     let body = |text: &str| text.lines().skip(1).map(timed).collect::<Vec<_>>();
-    assert_eq!(body(shown), body(&printed), "README.md's plan example is not what `vkshade plan` prints");
+    assert_eq!(body(shown), body(&printed), "docs/commands.md's plan example is not what `vkshade plan` prints");
 }
 
 #[test]

@@ -111,9 +111,9 @@ fn compare_exits_0_on_a_match_1_on_a_difference_and_2_on_what_it_cannot_compare(
     assert_eq!(image::open(dir.path().join("a.png")).unwrap().to_rgba8().get_pixel(1, 0).0, [1, 128, 7, 255]);
 }
 
-/// The README shows `compare` of a render and its twin: the lines it prints are these.
+/// docs/commands.md shows `compare` of a render and its twin: the lines it prints are these.
 #[test]
-fn the_readmes_compare_lines_are_what_compare_prints() {
+fn the_command_references_compare_lines_are_what_compare_prints() {
     if common::renderer().is_none() {
         return;
     }
@@ -124,11 +124,11 @@ fn the_readmes_compare_lines_are_what_compare_prints() {
         let out = common::vkshade(dir.path(), &args);
         assert!(out.status.success(), "{args:?}: {}", common::stderr(&out));
     }
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/commands.md")).unwrap();
     for args in [vec!["compare", "spot.png", "spot-twin.png", "-o", "spot-difference.png"], vec!["compare", "spot4.png", "spot-twin.png"]] {
         let out = common::vkshade(dir.path(), &args);
         assert!(out.status.success(), "{args:?}: {}", common::stderr(&out));
         let line = stdout(&out);
-        assert!(readme.contains(&format!("$ vkshade {}\n{line}", args.join(" "))), "README.md does not show:\n$ vkshade {}\n{line}", args.join(" "));
+        assert!(readme.contains(&format!("$ vkshade {}\n{line}", args.join(" "))), "docs/commands.md does not show:\n$ vkshade {}\n{line}", args.join(" "));
     }
 }

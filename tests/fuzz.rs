@@ -6,7 +6,7 @@
 //! some rendered, so the planner and the renderer see them too.
 //!
 //! A fixed seed, so the suite's run is the same every time; `VKSHADE_FUZZ_SEED` and
-//! `VKSHADE_FUZZ_ITERATIONS` choose others for a longer run (README, "Tests"). A failing input
+//! `VKSHADE_FUZZ_ITERATIONS` choose others for a longer run (docs/tests.md). A failing input
 //! is written to `target/fuzz-failures/` with its seed and iteration.
 //!
 //! Why this harness: cargo-fuzz needs a nightly compiler and AFL its own instrumented build, and
