@@ -111,7 +111,7 @@ impl Slot {
                 // SAFETY: the three queries were written by the finished frame.
                 unsafe { gpu.device.get_query_pool_results(self.queries, 0, &mut ticks, vk::QueryResultFlags::TYPE_64) }
                     .vk("vkGetQueryPoolResults")?;
-                let ms = |a: u64, b: u64| b.saturating_sub(a) as f64 * period * 1e-6;
+                let ms = |a: u64, b: u64| crate::vk::tick_span(a, b, gpu.timestamp_valid_bits) as f64 * period * 1e-6;
                 Some(GpuTimes { scene_ms: ms(ticks[0], ticks[1]), panel_ms: ms(ticks[1], ticks[2]) })
             }
             _ => None,

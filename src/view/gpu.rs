@@ -29,6 +29,8 @@ pub(crate) struct Gpu {
     pub(crate) geometry_shader: bool,
     /// Nanoseconds per timestamp tick; None where the queue has no timestamps.
     pub(crate) timestamp_period: Option<f64>,
+    /// The queue family's meaningful low bits of a timestamp.
+    pub(crate) timestamp_valid_bits: u32,
     pub(crate) name: String,
     /// The renderer's device (vkshade's view of this one), once there is a renderer: its queue
     /// lock is the one every use of the queue holds, the renderer's preparing thread's included.
@@ -92,7 +94,8 @@ impl Gpu {
         let swapchain_loader = khr::swapchain::Device::new(instance.raw(), &device);
         // SAFETY: plain query on this instance's physical device.
         let families = unsafe { instance.raw().get_physical_device_queue_family_properties(physical) };
-        let timestamps = families.get(family as usize).is_some_and(|f| f.timestamp_valid_bits > 0);
+        let valid_bits = families.get(family as usize).map_or(0, |f| f.timestamp_valid_bits);
+        let timestamps = valid_bits > 0;
         let period = f64::from(properties.limits.timestamp_period);
         let name = properties.device_name_as_c_str().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         Ok(Gpu {
@@ -106,6 +109,7 @@ impl Gpu {
             swapchain_loader,
             geometry_shader,
             timestamp_period: (timestamps && period > 0.0).then_some(period),
+            timestamp_valid_bits: valid_bits,
             name,
             shared: None,
             instance: ManuallyDrop::new(instance),

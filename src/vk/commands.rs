@@ -181,10 +181,16 @@ impl Timestamps {
             self.device.raw.get_query_pool_results(self.pool, 0, &mut ticks, vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT)
         }
         .vk("vkGetQueryPoolResults")?;
-        let mask = if self.device.timestamp_valid_bits >= 64 { u64::MAX } else { (1u64 << self.device.timestamp_valid_bits) - 1 };
-        let ticks = (ticks[1] & mask).wrapping_sub(ticks[0] & mask) & mask;
+        let ticks = tick_span(ticks[0], ticks[1], self.device.timestamp_valid_bits);
         Ok(Duration::from_nanos((ticks as f64 * self.period_ns) as u64))
     }
+}
+
+/// The ticks from timestamp `a` to `b`, of which only the low `valid_bits` are meaningful
+/// (the queue family's `timestampValidBits`): masked, and across a wrap of those bits.
+pub(crate) fn tick_span(a: u64, b: u64, valid_bits: u32) -> u64 {
+    let mask = if valid_bits >= 64 { u64::MAX } else { (1u64 << valid_bits) - 1 };
+    (b & mask).wrapping_sub(a & mask) & mask
 }
 
 impl Drop for Timestamps {
@@ -194,5 +200,23 @@ impl Drop for Timestamps {
         }
         // SAFETY: the queries' submission has finished.
         unsafe { self.device.raw.destroy_query_pool(self.pool, None) };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick_span;
+
+    /// Only the valid low bits count, and a span across their wrap is the short way round.
+    #[test]
+    fn a_tick_span_masks_the_invalid_bits_and_crosses_a_wrap() {
+        assert_eq!(tick_span(100, 250, 64), 150);
+        // 36 valid bits: garbage above them is ignored.
+        let high = 0xABCD_u64 << 40;
+        assert_eq!(tick_span(high | 10, (0x1234 << 40) | 35, 36), 25);
+        // The counter wrapped between the two.
+        let top = (1u64 << 36) - 5;
+        assert_eq!(tick_span(top, 7, 36), 12);
+        assert_eq!(tick_span(5, 5, 0), 0);
     }
 }
