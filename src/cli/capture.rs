@@ -3,7 +3,6 @@
 //! terminal or one JSON line per written frame.
 
 use std::io::IsTerminal;
-use std::os::unix::fs::FileTypeExt as _;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -90,17 +89,14 @@ fn requests(args: &RenderArgs) -> Result<Vec<Request>, Failure> {
             super::output_folder(&folder)?;
             checked.push(folder);
         }
-        super::destination(&request.path, &mut request.scene, &args.scenes)?;
-        // Resuming reads what is there: only a regular file can be whole, and anything else
-        // (a FIFO, a device) would be written to, or block, in a frame's place.
-        if args.skip_existing {
-            if let Some(m) = std::fs::metadata(&request.path).ok().filter(|m| !m.is_file()) {
-                let what = if m.file_type().is_fifo() { "a FIFO" } else if m.file_type().is_char_device() { "a character device" } else { "not a regular file" };
-                return fail(format!(
-                    "{}: --skip-existing resumes a capture's files, and this is {what}: remove it, or render without --skip-existing",
-                    request.path.display()
-                ));
-            }
+        let destination = super::destination(&request.path, &mut request.scene, &args.scenes)?;
+        // Resuming reads what is there: only a regular file can be whole, and a stream (a FIFO,
+        // a device) would be written to, or block, in a frame's place.
+        if let Some(what) = destination.stream().filter(|_| args.skip_existing) {
+            return fail(format!(
+                "{}: --skip-existing resumes a capture's files, and this is {what}: remove it, or render without --skip-existing",
+                request.path.display()
+            ));
         }
     }
     Ok(requests)

@@ -54,8 +54,8 @@ pub struct Destination {
 #[derive(Clone, Debug, PartialEq, Eq)]
 enum Kind {
     Stdout,
-    /// A character device or FIFO, opened and written into.
-    Stream,
+    /// A character device or FIFO (which, in words), opened and written into.
+    Stream(&'static str),
     /// A regular file (or none yet) at `target`: `path` with its symbolic links followed.
     File { target: PathBuf },
 }
@@ -74,7 +74,8 @@ impl Destination {
         }
         let kind = match std::fs::metadata(path) {
             Ok(m) if m.file_type().is_char_device() || m.file_type().is_fifo() => {
-                return Ok(Destination { path: path.to_path_buf(), format: stream_format, kind: Kind::Stream });
+                let what = if m.file_type().is_fifo() { "a FIFO" } else { "a character device" };
+                return Ok(Destination { path: path.to_path_buf(), format: stream_format, kind: Kind::Stream(what) });
             }
             Ok(m) if m.is_dir() => return refuse("is a folder; name a file in it".into()),
             Ok(m) if !m.is_file() => {
@@ -124,13 +125,21 @@ impl Destination {
         self.kind == Kind::Stdout
     }
 
+    /// Where this is a character device or FIFO written into: which, in words (`a FIFO`).
+    pub fn stream(&self) -> Option<&'static str> {
+        match self.kind {
+            Kind::Stream(what) => Some(what),
+            _ => None,
+        }
+    }
+
     /// Writes the output with `write`: a file atomically, a stream straight. `seekable`: the
     /// encoder needs to seek (OpenEXR), so for a stream it writes into memory first.
     pub(crate) fn write(&self, seekable: bool, write: impl FnOnce(&mut dyn WriteSeek) -> Result<()>) -> Result<()> {
         let io_error = |error| Error::Io { path: self.path.clone(), error };
         match &self.kind {
             Kind::File { target } => write_file(target, &self.path, |w| write(w)),
-            Kind::Stdout | Kind::Stream => {
+            Kind::Stdout | Kind::Stream(_) => {
                 let mut memory = std::io::Cursor::new(Vec::new());
                 let mut stream: Box<dyn Write> = match self.kind {
                     Kind::Stdout => Box::new(std::io::stdout().lock()),
