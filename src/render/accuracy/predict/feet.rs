@@ -16,12 +16,12 @@ const REACH: f64 = 0.25;
 impl Sampled {
     /// About each foot of a point or spot light whose lit cap the base grid barely samples:
     /// the foot and how far the cap reaches each way in (u, v).
-    pub(super) fn feet(&self, base: &[(f64, f64)]) -> Vec<(f64, f64, f64, f64)> {
+    pub(super) fn feet(&self, base: &[((f64, f64), Point)]) -> Vec<(f64, f64, f64, f64)> {
         let s = &self.surface;
         let mut feet = Vec::new();
         // The world's length of a step of the base grid, about: lights nearer the surface than
         // ten of them are looked at (the search starts from samples scored above -0.01).
-        let Some(&(u0, v0)) = base.first() else { return feet };
+        let Some(&((u0, v0), _)) = base.first() else { return feet };
         let step = (s.point(u0 + self.spacing.0, v0).p - s.point(u0, v0).p).length().max((s.point(u0, v0 + self.spacing.1).p - s.point(u0, v0).p).length());
         for (i, light) in s.lights().iter().enumerate() {
             if light.kind == LightType::Directional || step == 0.0 {

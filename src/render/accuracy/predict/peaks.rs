@@ -32,7 +32,7 @@ impl Sampled {
     /// What is evaluated at the vertices (Gouraud, flat, mixed rate) keeps every sample: a
     /// vertex can lie on the peak.
     pub(super) fn add_peaks(&mut self) {
-        let base: Vec<(f64, f64)> = self.samples.iter().map(|s| (s.u, s.v)).collect();
+        let base: Vec<((f64, f64), Point)> = self.samples.iter().map(|s| ((s.u, s.v), s.at)).collect();
         let (mut at_pixels, mut regions) = (Vec::new(), Vec::new());
         for light in self.surface.lights().to_vec() {
             for (closeness, exponent) in self.peaks(&light) {
@@ -87,23 +87,29 @@ impl Sampled {
     /// The peaks of `closeness` (a torus can have several of one light): a pattern search from
     /// each of the `base` grid's local maxima above `above`, the highest first, the distinct
     /// tops it finds, at most [`MOST_PEAKS`].
-    pub(super) fn tops(&self, base: &[(f64, f64)], closeness: &dyn Fn(&Point, DVec3) -> f64, above: f64) -> Vec<(f64, f64)> {
+    pub(super) fn tops(&self, base: &[((f64, f64), Point)], closeness: &dyn Fn(&Point, DVec3) -> f64, above: f64) -> Vec<(f64, f64)> {
         let value = |(u, v): (f64, f64)| self.closeness_at(closeness, u, v);
         // The base grid's local maxima (a peak narrower than the grid's spacing still has
         // one beside it: closeness measures an angle, which turns at the surface's scale),
-        // the highest first.
-        let (nu, nv) = (1.0 / self.spacing.0, 1.0 / self.spacing.1);
-        let cell = |(u, v): (f64, f64)| ((u * nu - 0.5).round() as i64, (v * nv - 0.5).round() as i64);
-        let values: Vec<f64> = base.iter().map(|&t| value(t)).collect();
-        let at: std::collections::HashMap<(i64, i64), f64> = base.iter().zip(&values).map(|(&t, &c)| (cell(t), c)).collect();
+        // the highest first; a cell the grid has no sample in is below every sample.
+        let (nu, nv) = ((1.0 / self.spacing.0).round() as i64, (1.0 / self.spacing.1).round() as i64);
+        let cell = |(u, v): (f64, f64)| ((u * nu as f64 - 0.5).round() as i64, (v * nv as f64 - 0.5).round() as i64);
+        let values: Vec<f64> = base.iter().map(|(_, at)| closeness(at, self.surface.to_eye(at.p))).collect();
+        let mut grid = vec![f64::NEG_INFINITY; (nu * nv).max(0) as usize];
+        let index = |(i, j): (i64, i64)| ((0..nu).contains(&i) && (0..nv).contains(&j)).then(|| (i * nv + j) as usize);
+        for ((t, _), &c) in base.iter().zip(&values) {
+            if let Some(k) = index(cell(*t)) {
+                grid[k] = c;
+            }
+        }
         let mut best: Vec<((f64, f64), f64)> = base
             .iter()
             .zip(&values)
-            .filter(|&(&t, &c)| {
-                let (i, j) = cell(t);
-                c > above && [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().all(|(di, dj)| at.get(&(i + di, j + dj)).is_none_or(|&n| n <= c))
+            .filter(|&((t, _), &c)| {
+                let (i, j) = cell(*t);
+                c > above && [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().all(|(di, dj)| index((i + di, j + dj)).is_none_or(|k| grid[k] <= c))
             })
-            .map(|(&t, &c)| (t, c))
+            .map(|(&(t, _), &c)| (t, c))
             .collect();
         best.sort_by(|a, b| b.1.total_cmp(&a.1));
         let mut tops: Vec<(f64, f64)> = Vec::new();
