@@ -138,6 +138,61 @@ pub fn standard_sample_positions(samples: u32) -> Option<&'static [(f64, f64)]> 
 mod tests {
     use super::*;
 
+    /// Whether the pixel's centre lies in the closed hull of `points`: at one of them, on a
+    /// segment between two, or in a triangle of three (exact: the positions are sixteenths).
+    fn centre_in_hull(points: &[(f64, f64)]) -> bool {
+        let c = (0.5, 0.5);
+        let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0);
+        let between = |a: (f64, f64), b: (f64, f64)| cross(a, b, c) == 0.0 && a.0.min(b.0) <= c.0 && c.0 <= a.0.max(b.0) && a.1.min(b.1) <= c.1 && c.1 <= a.1.max(b.1);
+        let n = points.len();
+        (0..n).any(|i| points[i] == c)
+            || (0..n).any(|i| (i + 1..n).any(|j| between(points[i], points[j])))
+            || (0..n).any(|i| {
+                (i + 1..n).any(|j| {
+                    (j + 1..n).any(|k| {
+                        let (a, b, d) = (points[i], points[j], points[k]);
+                        let s = [cross(a, b, c), cross(b, d, c), cross(d, a, c)];
+                        cross(a, b, d) != 0.0 && (s.iter().all(|&x| x >= 0.0) || s.iter().all(|&x| x <= 0.0))
+                    })
+                })
+            })
+    }
+
+    /// glsl/msaa.glsl's sample positions are these, and its tables say for each mask of
+    /// covered samples whether the pixel's centre lies in their hull (where it shades a
+    /// fragment at the centre: inside the triangle).
+    #[test]
+    fn the_shaders_msaa_tables_are_the_standard_positions() {
+        let glsl = include_str!("../glsl/msaa.glsl");
+        let declaration = |start: &str| {
+            let from = glsl.find(start).unwrap_or_else(|| panic!("{start}: not in msaa.glsl"));
+            glsl[from..from + glsl[from..].find(';').expect("a declaration ends")].to_string()
+        };
+        let numbers = |text: &str, after: &str| -> Vec<String> {
+            let body = &text[text.find(after).expect("its initialiser") + after.len()..];
+            body.split(|c: char| !(c.is_ascii_hexdigit() || c == '.' || c == 'x')).filter(|t| !t.is_empty() && t.chars().next().is_some_and(|c| c.is_ascii_digit())).map(str::to_string).collect()
+        };
+        for samples in [2u32, 4, 8] {
+            let positions = standard_sample_positions(samples).unwrap();
+            let declared: Vec<f64> = numbers(&declaration(&format!("const vec2 SAMPLES_{samples}[")), "vec2[](").iter().map(|t| t.parse().unwrap()).collect();
+            let expected: Vec<f64> = positions.iter().flat_map(|&(x, y)| [x, y]).collect();
+            assert_eq!(declared, expected, "SAMPLES_{samples}");
+            let words: Vec<u32> = numbers(&declaration(&format!("const uint CENTRE_IN_HULL_{samples}")), "=").iter().map(|t| u32::from_str_radix(t.trim_start_matches("0x"), 16).unwrap()).collect();
+            let masks = 1u32 << samples;
+            let mut table = vec![0u32; (masks as usize).div_ceil(32)];
+            for mask in 1..masks {
+                let covered: Vec<(f64, f64)> = (0..samples as usize).filter(|&i| mask >> i & 1 == 1).map(|i| positions[i]).collect();
+                if centre_in_hull(&covered) {
+                    table[(mask / 32) as usize] |= 1 << (mask % 32);
+                }
+            }
+            assert_eq!(words, table, "CENTRE_IN_HULL_{samples}");
+        }
+        // Every covered sample: the centre (the positions are centred); one alone: never.
+        assert!(centre_in_hull(standard_sample_positions(4).unwrap()));
+        assert!(!centre_in_hull(&standard_sample_positions(4).unwrap()[..1]));
+    }
+
     #[test]
     fn srgb_round_trips_and_clamps() {
         for i in 0..=255u8 {

@@ -267,7 +267,8 @@ impl Plan {
     /// The specialization constants of an object's shaders, in `constant_id` order
     /// (glsl/lighting.glsl): two-sided, the model, the light count (-1: the uber pipeline's
     /// uniforms), each slot's kind, whether the specular exponent needs pow_cos, whether Ka and
-    /// Kd are multiplied by a vertex colour or texture, the term shown, and the slide as written.
+    /// Kd are multiplied by a vertex colour or texture, the term shown, the slide as written, and
+    /// the samples per pixel.
     /// An object past the plan's is `Error::InvalidArgument`.
     pub fn specialization(&self, object: usize) -> crate::Result<[u32; SPECIALIZATION_CONSTANTS]> {
         self.object(object).map(|_| self.constants(object))
@@ -301,6 +302,7 @@ impl Plan {
         constants[11] = (self.objects[object].vertex_colours || self.objects[object].textured) as u32;
         constants[12] = self.term.constant();
         constants[13] = self.literal as u32;
+        constants[14] = self.samples;
         constants
     }
 

@@ -16,8 +16,9 @@ pub const KIND_VERTEX_DIFFUSE: u32 = 128;
 pub const KIND_VERTEX_LIGHT: u32 = 256;
 pub const KIND_LEFT_OUT: u32 = 512;
 
-/// The specialization constants of glsl/lighting.glsl (`constant_id` 0 to 13).
-pub const SPECIALIZATION_CONSTANTS: usize = 14;
+/// The specialization constants of glsl/lighting.glsl (`constant_id` 0 to 13) and
+/// glsl/msaa.glsl (14).
+pub const SPECIALIZATION_CONSTANTS: usize = 15;
 /// The constants of the light slots' kinds (`constant_id` 3 to 9): one per light the uniform
 /// block holds.
 pub(crate) const SLOT_CONSTANTS: std::ops::Range<usize> = 3..3 + crate::scene::MAX_LIGHTS;
