@@ -99,10 +99,11 @@ pub(crate) fn stiff(args: &StudyArgs) -> Result<(), Failure> {
     super::save_pipeline_cache(&renderer);
     out!("{}", stiff::table(&outcomes));
     let failed = outcomes.iter().filter(|(o, held)| !o.holds(*held)).count();
-    let variants = outcomes.iter().filter(|(_, held)| *held == stiff::Held::Stability).count();
+    let variants = outcomes.iter().filter(|(o, _)| o.variant().is_some()).count();
     outln!(
-        "{} cases and {variants} variants (other sample counts and interpolations), {failed} failed (bounds: mean <= {} steps, \
-         at most {} pixels over 8 steps, no non-finite pixel, speckle or hole; variants: no non-finite pixel, speckle or hole)",
+        "{} cases and {variants} variants (other sample counts and interpolations), {failed} failed (bounds, at every sample count: \
+         mean <= {} steps, at most {} pixels over 8 steps, no non-finite pixel, speckle or hole; other interpolations: no \
+         non-finite pixel, speckle or hole)",
         cases.len(),
         stiff::MEAN_LIMIT,
         stiff::OVER8_LIMIT

@@ -117,15 +117,35 @@ impl Exact {
     /// The exact image with the given sample positions per pixel, on all cores. Deterministic:
     /// each pixel is computed on its own.
     pub fn image(&self, samples: &[(f64, f64)]) -> ExactImage {
+        self.image_shaded(samples, false)
+    }
+
+    /// The exact image as MSAA draws it at the given sample positions: each sample shows the
+    /// surface it hits (the coverage is [`Exact::image`]'s), shaded once per pixel where the
+    /// pixel's centre sees that surface (the same object and smooth piece), and at the sample
+    /// where it does not. MSAA smooths an outline, not the shading: what varies across a pixel
+    /// inside an object (a highlight narrower than a pixel, a hard edge) it shows as one sample
+    /// does.
+    pub fn msaa_image(&self, samples: &[(f64, f64)]) -> ExactImage {
+        self.image_shaded(samples, true)
+    }
+
+    fn image_shaded(&self, samples: &[(f64, f64)], once: bool) -> ExactImage {
         let threads = std::thread::available_parallelism().map_or(1, NonZeroUsize::get);
-        let pixels = super::pixels_in_parallel(self.width, self.height, threads, |x, y| self.pixel(x as f64, y as f64, samples));
+        let pixels = super::pixels_in_parallel(self.width, self.height, threads, |x, y| self.pixel(x as f64, y as f64, samples, once));
         ExactImage { width: self.width, height: self.height, color: self.color, pixels }
     }
 
-    fn pixel(&self, x: f64, y: f64, samples: &[(f64, f64)]) -> ExactPixel {
+    fn pixel(&self, x: f64, y: f64, samples: &[(f64, f64)], once: bool) -> ExactPixel {
+        let centre = self.hit(x + 0.5, y + 0.5);
         let (mut sum, mut covered) = (DVec3::ZERO, 0);
         for &(dx, dy) in samples {
-            match self.hit(x + dx, y + dy).and_then(|hit| self.shade(&hit)) {
+            let hit = self.hit(x + dx, y + dy);
+            let shaded = hit.map(|hit| match centre {
+                Some(c) if once && (c.object, c.patch) == (hit.object, hit.patch) => c,
+                _ => hit,
+            });
+            match shaded.and_then(|hit| self.shade(&hit)) {
                 Some(colour) => {
                     sum += colour;
                     covered += 1;
@@ -134,7 +154,6 @@ impl Exact {
             }
         }
         let n = samples.len().max(1) as f64;
-        let centre = self.hit(x + 0.5, y + 0.5);
         let surface = centre.map(|h| (h.object as u32, h.patch));
         let cuts = centre.map_or((0, 0), |h| self.shapes[h.object].surface.cut_sides(h.position, h.normal, h.front_facing, self.rays.eye));
         let joins = centre.map_or(JOINED, |h| self.joins(&h, x + 0.5, y + 0.5));

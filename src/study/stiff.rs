@@ -2,9 +2,10 @@
 //! with the exact reference. A case passes when its float frame has no non-finite pixel, no
 //! speckle and no black hole, and its 8-bit frame is off by at most 1 step (1/255) on average
 //! with at most 32 pixels off by more than 8 steps. Each case is rendered again at every other
-//! sample count the device offers and with every other interpolation ([`variants`]): those are
-//! held to the stability criteria only (MSAA and Gouraud or flat shading are not the exact
-//! picture, but must never be garbage).
+//! sample count the device offers, held to the same bounds against the exact image at those
+//! samples as MSAA shades it, and with every other interpolation ([`variants`]), held to the
+//! stability criteria only (Gouraud or flat shading is not the exact picture, but must never be
+//! garbage).
 
 use std::fmt::Write as _;
 
@@ -67,12 +68,17 @@ pub enum Held {
     Bounds,
     /// Ill-posed by nature: measured and shown, held to nothing but staying finite.
     IllPosed,
-    /// A variant of a case (another sample count or interpolation): the stability criteria
-    /// (no non-finite pixel, speckle or hole), not the accuracy bounds.
+    /// A variant of a case with another interpolation: the stability criteria (no non-finite
+    /// pixel, speckle or hole), not the accuracy bounds.
     Stability,
 }
 
 impl Outcome {
+    /// What a variant of a case changed (`4 samples`, `gouraud`); None for the case itself.
+    pub fn variant(&self) -> Option<&str> {
+        self.name.split_once(" @ ").map(|(_, what)| what)
+    }
+
     /// Whether the row keeps what it is held to.
     pub fn holds(&self, held: Held) -> bool {
         match held {
@@ -131,19 +137,21 @@ const INTERPOLATIONS: [(Interpolation, &str); 3] = [(Interpolation::Phong, "phon
 
 /// Every case, and each of its [`variants`] at the sample counts `renderer` offers: a row per
 /// rendering, with what it is held to. A variant at another sample count is measured against
-/// the exact image; one with another interpolation against the f64 twin of the same triangles
-/// so interpolated (flat shading of a sliver shows the colour of its far corner: that is flat
-/// shading, not an error, and the twin shows it too), both at one sample per pixel (the
-/// stability criteria look at smoothness and coverage, which MSAA's edges leave alone).
-/// `progress` is told each row's name before it renders. A variant the device cannot draw
-/// (flat shading without `geometryShader`) is left out.
+/// the exact image at its own sample positions as MSAA shades it ([`Exact::msaa_image`]), and
+/// held to what the case is; one with another
+/// interpolation against the f64 twin of the same triangles so interpolated (flat shading of a
+/// sliver shows the colour of its far corner: that is flat shading, not an error, and the twin
+/// shows it too), at one sample per pixel, and held to the stability criteria. `progress` is
+/// told each row's name before it renders. A variant the device cannot draw (flat shading
+/// without `geometryShader`) is left out.
 pub fn run(renderer: &mut Renderer, cases: &[Case], progress: &mut dyn FnMut(&str)) -> Result<Vec<(Outcome, Held)>> {
     let sample_counts = renderer.sample_counts();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut rows = Vec::new();
     for case in cases {
         progress(&case.name);
-        let exact = Exact::new(&case.scene)?.image(renderer.sample_positions(case.scene.output.samples)?);
+        let reference = Exact::new(&case.scene)?;
+        let exact = reference.image(renderer.sample_positions(case.scene.output.samples)?);
         let held = if case.ill_posed { Held::IllPosed } else { Held::Bounds };
         rows.push((check_against(renderer, &case.name, &case.scene, &exact, true)?, held));
         let mut float = case.scene.clone();
@@ -152,19 +160,20 @@ pub fn run(renderer: &mut Renderer, cases: &[Case], progress: &mut dyn FnMut(&st
         for (what, scene) in variants(&case.scene, &sample_counts) {
             let name = format!("{} @ {what}", case.name);
             progress(&name);
-            let outcome = if scene.shading.interpolation == case.scene.shading.interpolation {
-                check_against(renderer, &name, &scene, &exact, false)
+            let outcome = if scene.output.samples != case.scene.output.samples {
+                let exact = reference.msaa_image(renderer.sample_positions(scene.output.samples)?);
+                check_against(renderer, &name, &scene, &exact, true).map(|o| (o, held))
             } else {
                 if twin.is_none() {
                     twin = Some(Reference::new(&float)?);
                 }
                 let triangles = twin.as_mut().expect("made above");
                 triangles.set_interpolation(scene.shading.interpolation);
-                check_against(renderer, &name, &scene, &Twin(triangles.image(threads)), false)
+                check_against(renderer, &name, &scene, &Twin(triangles.image(threads)), false).map(|o| (o, Held::Stability))
             };
             match outcome {
                 Err(crate::Error::Unsupported { .. }) => continue,
-                outcome => rows.push((outcome?, Held::Stability)),
+                outcome => rows.push(outcome?),
             }
         }
     }
@@ -272,8 +281,8 @@ fn speckles_and_holes(frame: &Frame, exact: &dyn Expected) -> (usize, usize) {
     (speckles, holes)
 }
 
-/// The suite's table, one line per row, with PASS or FAIL (`ill-posed`: measured only; a
-/// variant's `stable` or `UNSTABLE`, its error columns the float frame's).
+/// The suite's table, one line per row, with PASS or FAIL (`ill-posed`: measured only; an
+/// interpolation's variant `stable` or `UNSTABLE`, its error columns the float frame's).
 pub fn table(outcomes: &[(Outcome, Held)]) -> String {
     let mut out = String::new();
     let _ = writeln!(
