@@ -37,22 +37,21 @@ fn soak(frames: usize) {
     }
     let Some(mut renderer) = common::renderer() else { return };
     let log = renderer.validation_log();
-    let mut after_warmup = None;
-    let mut peak = 0;
+    // Resident memory swings by some 10 % from frame to frame (the driver's and the layer's
+    // transient allocations): the warm-up's is the most it reached over its last half.
+    let (mut settled, mut peak) = (0, 0);
     for k in 0..frames {
         let frame = renderer.render(&frame_scene(k % distinct)).unwrap();
         assert!(*frame.pixels() == alone[k % distinct], "frame {k} differs from the same scene rendered alone");
-        if k == frames / 5 {
-            after_warmup = Some(common::resident_kib());
-        }
-        if after_warmup.is_some() {
+        if (frames / 10..=frames / 5).contains(&k) {
+            settled = settled.max(common::resident_kib());
+        } else if k > frames / 5 {
             peak = peak.max(common::resident_kib());
         }
         assert!(log.messages().is_empty(), "frame {k}: {:?}", log.messages());
     }
     drop(renderer);
     common::assert_validation_clean(&log);
-    let settled = after_warmup.unwrap();
     eprintln!("resident memory: {settled} KiB after the warm-up, at most {peak} KiB after it, over {frames} frames");
     assert!(peak <= settled + settled / 20 + 8192, "resident memory grew: {settled} KiB after the warm-up, {peak} KiB at most");
 }
