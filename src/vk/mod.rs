@@ -76,9 +76,9 @@ pub use physical::DeviceKind;
 // The wrappers `render` builds with: unsafe to hand arbitrary handles or words to, so not public.
 pub(crate) use buffer::Buffer;
 pub(crate) use cache::PipelineCache;
-pub(crate) use commands::{tick_span, Commands, Timestamps};
+pub(crate) use commands::{Commands, Timestamps};
 #[cfg(feature = "viewer")]
-pub(crate) use commands::record_copy_to_host;
+pub(crate) use commands::{record_copy_to_host, tick_span};
 pub(crate) use descriptors::{DescriptorPool, DescriptorSetLayout};
 pub(crate) use image::Image;
 pub(crate) use instance::Instance;
