@@ -89,9 +89,10 @@ impl Outcome {
     }
 }
 
-/// Renders `scene` in both formats and measures it against the exact reference.
+/// Renders `scene` in both formats and measures it against the exact reference, as MSAA draws
+/// it at the scene's samples ([`Exact::msaa_image`]; at one sample, the pixels' centres).
 pub fn check(renderer: &mut Renderer, name: &str, scene: &Scene) -> Result<Outcome> {
-    let exact = Exact::new(scene)?.image(renderer.sample_positions(scene.output.samples)?);
+    let exact = Exact::new(scene)?.msaa_image(renderer.sample_positions(scene.output.samples)?);
     check_against(renderer, name, scene, &exact, true)
 }
 
@@ -151,7 +152,7 @@ pub fn run(renderer: &mut Renderer, cases: &[Case], progress: &mut dyn FnMut(&st
     for case in cases {
         progress(&case.name);
         let reference = Exact::new(&case.scene)?;
-        let exact = reference.image(renderer.sample_positions(case.scene.output.samples)?);
+        let exact = reference.msaa_image(renderer.sample_positions(case.scene.output.samples)?);
         let held = if case.ill_posed { Held::IllPosed } else { Held::Bounds };
         rows.push((check_against(renderer, &case.name, &case.scene, &exact, true)?, held));
         let mut float = case.scene.clone();
