@@ -92,7 +92,13 @@ impl Outcome {
 /// Renders `scene` in both formats and measures it against the exact reference, as MSAA draws
 /// it at the scene's samples ([`Exact::msaa_image`]; at one sample, the pixels' centres).
 pub fn check(renderer: &mut Renderer, name: &str, scene: &Scene) -> Result<Outcome> {
-    let exact = Exact::new(scene)?.msaa_image(renderer.sample_positions(scene.output.samples)?);
+    against_exact(renderer, &Exact::new(scene)?, name, scene)
+}
+
+/// `scene` rendered in both formats and measured against `reference`'s image at its samples,
+/// as MSAA draws it.
+fn against_exact(renderer: &mut Renderer, reference: &Exact, name: &str, scene: &Scene) -> Result<Outcome> {
+    let exact = reference.msaa_image(renderer.sample_positions(scene.output.samples)?);
     check_against(renderer, name, scene, &exact, true)
 }
 
@@ -139,10 +145,10 @@ const INTERPOLATIONS: [(Interpolation, &str); 3] = [(Interpolation::Phong, "phon
 /// Every case, and each of its [`variants`] at the sample counts `renderer` offers: a row per
 /// rendering, with what it is held to. A variant at another sample count is measured against
 /// the exact image at its own sample positions as MSAA shades it ([`Exact::msaa_image`]), and
-/// held to what the case is; one with another
-/// interpolation against the f64 twin of the same triangles so interpolated (flat shading of a
-/// sliver shows the colour of its far corner: that is flat shading, not an error, and the twin
-/// shows it too), at one sample per pixel, and held to the stability criteria. `progress` is
+/// held to what the case is; one with another interpolation against the f64 twin of the same
+/// triangles so interpolated (flat shading of a sliver shows the colour of its far corner: that
+/// is flat shading, not an error, and the twin shows it too), at one sample per pixel, and held
+/// to the stability criteria. `progress` is
 /// told each row's name before it renders. A variant the device cannot draw (flat shading
 /// without `geometryShader`) is left out.
 pub fn run(renderer: &mut Renderer, cases: &[Case], progress: &mut dyn FnMut(&str)) -> Result<Vec<(Outcome, Held)>> {
@@ -152,9 +158,8 @@ pub fn run(renderer: &mut Renderer, cases: &[Case], progress: &mut dyn FnMut(&st
     for case in cases {
         progress(&case.name);
         let reference = Exact::new(&case.scene)?;
-        let exact = reference.msaa_image(renderer.sample_positions(case.scene.output.samples)?);
         let held = if case.ill_posed { Held::IllPosed } else { Held::Bounds };
-        rows.push((check_against(renderer, &case.name, &case.scene, &exact, true)?, held));
+        rows.push((against_exact(renderer, &reference, &case.name, &case.scene)?, held));
         let mut float = case.scene.clone();
         (float.output.format, float.output.samples) = (PixelFormat::Rgba32F, 1);
         let mut twin = None;
@@ -162,8 +167,7 @@ pub fn run(renderer: &mut Renderer, cases: &[Case], progress: &mut dyn FnMut(&st
             let name = format!("{} @ {what}", case.name);
             progress(&name);
             let outcome = if scene.output.samples != case.scene.output.samples {
-                let exact = reference.msaa_image(renderer.sample_positions(scene.output.samples)?);
-                check_against(renderer, &name, &scene, &exact, true).map(|o| (o, held))
+                against_exact(renderer, &reference, &name, &scene).map(|o| (o, held))
             } else {
                 if twin.is_none() {
                     twin = Some(Reference::new(&float)?);
