@@ -156,6 +156,12 @@ pub enum Error {
         message: String,
     },
 
+    /// The error budget's prediction failed on this scene (a fault of vkshade's, not of the
+    /// scene): draw it with what it names (`error_budget = "off"`, `--error-budget off`), and
+    /// report it with the scene.
+    #[error("the error budget's prediction failed: {0}; draw it as the scene names it (--error-budget off), and report this scene")]
+    Prediction(String),
+
     /// The window (`vkshade::view`, feature `viewer`) cannot be opened or drawn: no display, a
     /// surface the device cannot present to, the panel's renderer failing.
     #[error("window: {0}")]

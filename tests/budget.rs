@@ -83,7 +83,7 @@ fn the_smooth_stiff_cases_keep_their_budgets() {
         .filter(|c| {
             let mut s = c.scene.clone();
             s.output.error_budget = Some(1.0);
-            vkshade::render::accuracy::Choice::for_scene(&s).is_some_and(|choice| choice.objects.iter().all(|o| o.hard.is_empty() && o.predicted))
+            vkshade::render::accuracy::Choice::for_scene(&s).expect("the prediction does not fail").is_some_and(|choice| choice.objects.iter().all(|o| o.hard.is_empty() && o.predicted))
         })
         .map(|c| (c.name, c.scene))
         .collect();
@@ -130,7 +130,7 @@ fn a_choice_holds_for_its_views_only() {
     turned.camera = moved.camera.clone();
     refused(one.update(&turned));
     // Made for the orbit, the choice follows an orbit's eye; a nearer eye is another choice.
-    let orbit = Choice::new(&scene, Views::Orbit, None).unwrap();
+    let orbit = Choice::new(&scene, Views::Orbit, None).expect("the prediction does not fail").unwrap();
     let mut nearer = scene.clone();
     nearer.camera.eye = scene.camera.target + (scene.camera.eye - scene.camera.target) * 0.9;
     assert!(orbit.holds_for(&moved) && !orbit.holds_for(&nearer));
@@ -139,7 +139,7 @@ fn a_choice_holds_for_its_views_only() {
     let frame = orbiting.draw().unwrap();
     assert_eq!((frame.width(), frame.height()), (scene.output.width, scene.output.height));
     // And a choice made for another scene is refused before anything is made.
-    let other = Choice::new(&at_8, Views::Camera, Some(1)).unwrap();
+    let other = Choice::new(&at_8, Views::Camera, Some(1)).expect("the prediction does not fail").unwrap();
     assert!(matches!(renderer.prepare_chosen(&scene, Some(other)), Err(vkshade::Error::Changed { .. })));
 }
 
@@ -200,7 +200,7 @@ fn a_cut_specular_is_said_and_its_pixels_left_out() {
     }
     scene.objects[0].material.shininess = 1000.0;
     scene.output.error_budget = Some(2.0);
-    let high = vkshade::render::accuracy::Choice::for_scene(&scene).unwrap();
+    let high = vkshade::render::accuracy::Choice::for_scene(&scene).expect("the prediction does not fail").unwrap();
     assert!(high.objects[0].hard.is_empty(), "{:?}", high.objects[0].hard);
 }
 
@@ -212,11 +212,11 @@ fn mixed_rate_is_searched_where_it_could_pay_for_its_search() {
     use vkshade::render::accuracy::{Choice, Views};
     let mut scene = vkshade::scene::from_path(&root().join("scenes").join("study").join("ellipsoid_seven_lights.toml")).unwrap();
     scene.output.error_budget = Some(0.5);
-    let one = Choice::new(&scene, Views::Camera, Some(1)).unwrap();
+    let one = Choice::new(&scene, Views::Camera, Some(1)).expect("the prediction does not fail").unwrap();
     let object = &one.objects[0];
     assert!(object.rates.iter().all(|&r| r == Rate::Fragment) && object.regions.is_none(), "{one}");
     assert!(object.left_out.iter().any(|l| l.starts_with("mixed rate: not searched")), "{one}");
-    let many = Choice::new(&scene, Views::Camera, None).unwrap();
+    let many = Choice::new(&scene, Views::Camera, None).expect("the prediction does not fail").unwrap();
     let object = &many.objects[0];
     assert!(object.rates.iter().any(|&r| r != Rate::Fragment) || object.regions.is_some(), "{many}");
     assert!(!object.left_out.iter().any(|l| l.starts_with("mixed rate: not searched")), "{many}");

@@ -25,7 +25,7 @@ fn held(renderer: &mut vkshade::Renderer, scene: &Scene, frames: u32, degrees: f
         let mut scene = scene.clone();
         scene.output.error_budget = Some(b);
         scene.output.format = PixelFormat::Rgba32F;
-        let choice = Choice::new(&scene, Views::Cameras(cameras.clone()), Some(frames as u64)).unwrap();
+        let choice = Choice::new(&scene, Views::Cameras(cameras.clone()), Some(frames as u64)).expect("the prediction does not fail").unwrap();
         let within = choice.objects.iter().all(|o| o.within);
         let mut prepared = renderer.prepare_chosen(&scene, Some(choice.clone())).unwrap();
         let pipelines = prepared.drawable().draws();

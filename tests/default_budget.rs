@@ -25,29 +25,29 @@ fn a_file_without_a_budget_has_the_default_which_chooses_what_it_leaves_open() {
     assert_eq!((open.output.error_budget, open.output.budget()), (None, Some(DEFAULT_ERROR_BUDGET)));
     assert!(open.output.is_default_budget());
     assert_eq!((open.objects[0].segments_given, open.shading.interpolation_given), (Given::Open, Given::Open));
-    let choice = Choice::new(&open, Views::Camera, Some(1)).expect("something is open");
+    let choice = Choice::new(&open, Views::Camera, Some(1)).expect("the prediction does not fail").expect("something is open");
     assert!(choice.objects[0].predicted && choice.objects[0].within, "{choice}");
     // What the file names stays: its segments, and its interpolation (no mixed rate then).
     let named = vkshade::scene::from_str(&OPEN.replace("material = \"brass\"", "material = \"brass\"\nsegments = 24"), "s.toml").unwrap();
-    assert_eq!(Choice::new(&named, Views::Camera, Some(1)).unwrap().objects[0].segments, 24);
+    assert_eq!(Choice::new(&named, Views::Camera, Some(1)).expect("the prediction does not fail").unwrap().objects[0].segments, 24);
     let flat = vkshade::scene::from_str(&OPEN.replace("[[lights]]", "[shading]\ninterpolation = \"flat\"\n[[lights]]"), "f.toml").unwrap();
-    let chosen = Choice::new(&flat, Views::Camera, Some(1)).unwrap();
+    let chosen = Choice::new(&flat, Views::Camera, Some(1)).expect("the prediction does not fail").unwrap();
     assert_eq!(chosen.objects[0].interpolation, Interpolation::Flat, "{chosen}");
     assert!(chosen.objects[0].mixed_rate().is_none());
     // Nothing open: no choice at all, the scene as it says.
     let both = OPEN.replace("material = \"brass\"", "material = \"brass\"\nsegments = 24").replace("[[lights]]", "[shading]\ninterpolation = \"gouraud\"\n[[lights]]");
-    assert!(Choice::new(&vkshade::scene::from_str(&both, "b.toml").unwrap(), Views::Camera, Some(1)).is_none());
+    assert!(Choice::new(&vkshade::scene::from_str(&both, "b.toml").unwrap(), Views::Camera, Some(1)).expect("the prediction does not fail").is_none());
     // Off, and a named budget, which chooses what the file names too (but a switch).
     let off = vkshade::scene::from_str(&OPEN.replace("height = 120\n", "height = 120\nerror_budget = \"off\"\n"), "o.toml").unwrap();
     assert_eq!(off.output.budget(), None);
-    assert!(Choice::new(&off, Views::Camera, Some(1)).is_none());
+    assert!(Choice::new(&off, Views::Camera, Some(1)).expect("the prediction does not fail").is_none());
     let mut named_budget = named.clone();
     named_budget.output.error_budget = Some(2.0);
-    assert_ne!(Choice::new(&named_budget, Views::Camera, Some(1)).unwrap().objects[0].segments, 24, "a named budget chooses the segments");
+    assert_ne!(Choice::new(&named_budget, Views::Camera, Some(1)).expect("the prediction does not fail").unwrap().objects[0].segments, 24, "a named budget chooses the segments");
     let mut switch = vkshade::scene::Choices::default();
     switch.segments = Some(24);
     let switched = switch.apply(&named_budget).unwrap();
-    assert_eq!(Choice::new(&switched, Views::Camera, Some(1)).unwrap().objects[0].segments, 24, "a switch always wins");
+    assert_eq!(Choice::new(&switched, Views::Camera, Some(1)).expect("the prediction does not fail").unwrap().objects[0].segments, 24, "a switch always wins");
     // A word that is not "off" is refused where it stands.
     let wrong = vkshade::scene::from_str(&OPEN.replace("height = 120\n", "height = 120\nerror_budget = \"of\"\n"), "w.toml").unwrap_err().to_string();
     assert!(wrong.contains("w.toml:5:16") && wrong.contains("\"off\""), "{wrong}");
@@ -99,7 +99,7 @@ fn the_example_scenes_keep_what_they_name_under_the_default() {
         let scene = vkshade::scene::from_path(path).unwrap();
         let mut off = scene.clone();
         off.output.default_budget = false;
-        let choice = renderer.choose(&scene, Views::Camera, Some(1));
+        let choice = renderer.choose(&scene, Views::Camera, Some(1)).expect("the prediction does not fail");
         let Some(choice) = choice else {
             assert_eq!(renderer.plan_chosen(&scene, None).unwrap(), renderer.plan(&off).unwrap(), "{}", path.display());
             continue;

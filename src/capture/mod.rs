@@ -261,8 +261,8 @@ impl<'a> Frames<'a> {
             self.prepared = None; // its resources go before the next scene's are made
             // An error budget chooses once for the whole sequence (one frame of a batch).
             let choice = match &request.sequence {
-                Some(cameras) => renderer.choose(&request.scene, Views::Cameras(cameras.to_vec()), Some(cameras.len() as u64)),
-                None => renderer.choose(&request.scene, Views::Camera, Some(1)),
+                Some(cameras) => renderer.choose(&request.scene, Views::Cameras(cameras.to_vec()), Some(cameras.len() as u64))?,
+                None => renderer.choose(&request.scene, Views::Camera, Some(1))?,
             };
             self.prepared = Some(renderer.prepare_chosen(&request.scene, choice)?);
         }

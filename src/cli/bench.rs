@@ -105,7 +105,7 @@ fn measure(args: &BenchArgs) -> Result<Measured, Failure> {
     let start = Instant::now();
     // Chosen for the frames the bench draws, as many as wanted (the default budget too).
     let choice = renderer.choose(&scene, vkshade::render::accuracy::Views::Camera, None);
-    let prepared = renderer.prepare_chosen(&scene, choice).context("preparing the scene failed").map_err(runtime)?;
+    let prepared = choice.and_then(|choice| renderer.prepare_chosen(&scene, choice)).context("preparing the scene failed").map_err(runtime)?;
     let prepare = start.elapsed();
     let (_, timing) = timing::time_frames(&prepared, args.warmup as usize, args.frames as usize, true)
         .context("rendering failed")

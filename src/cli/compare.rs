@@ -34,7 +34,7 @@ pub(crate) fn reference(args: ReferenceArgs) -> Result<(), Failure> {
     let destination = super::destination(&args.output, &mut scene, std::slice::from_ref(&args.scene))?;
     // The triangles `vkshade render` draws: under an error budget, its interpolation and segments
     // (every light per fragment: the twin has no vertex rate).
-    if let Some(choice) = vkshade::render::accuracy::Choice::new(&scene, vkshade::render::accuracy::Views::Camera, Some(1)) {
+    if let Some(choice) = vkshade::render::accuracy::Choice::new(&scene, vkshade::render::accuracy::Views::Camera, Some(1)).map_err(runtime)? {
         scene = choice.apply(&scene);
     }
     let start = Instant::now();

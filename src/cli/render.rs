@@ -64,7 +64,7 @@ pub(crate) fn plan(args: PlanArgs) -> Result<(), Failure> {
         1 => Views::Camera,
         n => Views::Cameras((0..n).map(|k| vkshade::capture::orbit(&scene.camera, args.orbit * k as f64 / n as f64)).collect()),
     };
-    let plan = renderer.plan_chosen(&scene, renderer.choose(&scene, views, Some(args.frames as u64))).map_err(super::render_failure)?;
+    let plan = renderer.choose(&scene, views, Some(args.frames as u64)).and_then(|choice| renderer.plan_chosen(&scene, choice)).map_err(super::render_failure)?;
     out!("{plan}");
     Ok(())
 }
@@ -81,7 +81,7 @@ pub(crate) fn draw(mut renderer: Renderer, scene: &Scene, name: &str, destinatio
     // Prepared once: the plan said is the one drawn (an error budget's choice is made once).
     let spinner = super::Spinner::start("rendering");
     let choice = renderer.choose(scene, Views::Camera, Some(1));
-    let prepared = renderer.prepare_chosen(scene, choice);
+    let prepared = choice.and_then(|choice| renderer.prepare_chosen(scene, choice));
     drop(spinner);
     let prepared = prepared.map_err(failed)?;
     let plan = prepared.plan().clone();

@@ -113,7 +113,7 @@ fn render_once(args: &WatchArgs, renderer: &mut Renderer) -> Result<(Vec<PathBuf
     let mut scene = super::load(&args.scene, &args.overrides)?;
     let destination = super::destination(&args.output, &mut scene, std::slice::from_ref(&args.scene))?;
     let choice = renderer.choose(&scene, vkshade::render::accuracy::Views::Camera, Some(1));
-    let frame = renderer.prepare_chosen(&scene, choice).and_then(|p| p.draw()).map_err(super::render_failure)?;
+    let frame = choice.and_then(|choice| renderer.prepare_chosen(&scene, choice)).and_then(|p| p.draw()).map_err(super::render_failure)?;
     if frame.non_finite() > 0 && !scene.shading.literal {
         return Err(runtime(vkshade::Error::NonFinite { count: frame.non_finite() }));
     }

@@ -15,8 +15,9 @@ use crate::scene::Scene;
 impl Renderer {
     /// The error budget's choice for `scene` from `views`, for `frames` frames
     /// ([`accuracy::Choice::new`]), kept: one made before that holds for the same scene and
-    /// views is not made again. None where the scene has no `error_budget`.
-    pub fn choose(&self, scene: &Scene, views: accuracy::Views, frames: Option<u64>) -> Option<accuracy::Choice> {
+    /// views is not made again. None where the scene has no `error_budget`; a prediction that
+    /// fails is `Error::Prediction`.
+    pub fn choose(&self, scene: &Scene, views: accuracy::Views, frames: Option<u64>) -> Result<Option<accuracy::Choice>> {
         self.choices.choose(scene, views, frames)
     }
 
@@ -25,16 +26,16 @@ impl Renderer {
     /// not validate, or whose meshes would not fit the memory budget, is refused as
     /// [`Renderer::prepare`] refuses it, before any mesh is built.
     pub fn plan(&self, scene: &Scene) -> Result<Plan> {
-        self.plan_chosen(scene, self.named(scene))
+        self.plan_chosen(scene, self.named(scene)?)
     }
 
     /// The choice of the budget `scene` names, for its camera and as many frames as wanted;
     /// None for the format's default, which the command line and the window apply (they
     /// choose with [`Renderer::choose`]): a library draws what the scene says unless it names
     /// a budget or the caller chooses.
-    pub(super) fn named(&self, scene: &Scene) -> Option<accuracy::Choice> {
+    pub(super) fn named(&self, scene: &Scene) -> Result<Option<accuracy::Choice>> {
         if scene.output.is_default_budget() {
-            return None;
+            return Ok(None);
         }
         self.choose(scene, accuracy::Views::Camera, None)
     }

@@ -265,7 +265,7 @@ impl Renderer {
     /// ([`accuracy::Choice::for_scene`]); the format's default budget is the command line's and
     /// the window's ([`Renderer::choose`] and [`Renderer::prepare_chosen`] apply it).
     pub fn prepare(&mut self, scene: &Scene) -> Result<Prepared> {
-        let choice = self.named(scene);
+        let choice = self.named(scene)?;
         self.prepare_chosen(scene, choice)
     }
 
@@ -322,7 +322,7 @@ impl Renderer {
     /// sample count the device does not offer, formats that cannot be the attachments they are
     /// given as, no depth attachment for objects that can hide each other.
     pub fn prepare_for(&mut self, scene: &Scene, target: &Target) -> Result<Drawable> {
-        let choice = self.named(scene);
+        let choice = self.named(scene)?;
         self.prepare_for_chosen(scene, target, choice)
     }
 

@@ -99,7 +99,7 @@ pub fn measure_untimed(renderer: &mut Renderer, scene: &Scene, budget: f64) -> R
     scene.output.error_budget = Some(budget);
     // A scene with a budget has a choice, once it validates.
     scene.validate()?;
-    let Some(choice) = Choice::for_scene(&scene) else {
+    let Some(choice) = Choice::for_scene(&scene)? else {
         return Err(crate::Error::InvalidArgument { message: format!("an error budget of {budget} steps chooses nothing for this scene") });
     };
     scene.output.format = PixelFormat::Rgba32F;

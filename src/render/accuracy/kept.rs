@@ -5,6 +5,7 @@
 use std::sync::Mutex;
 
 use super::{Choice, Views};
+use crate::error::Result;
 use crate::scene::Scene;
 
 /// The most choices kept; the oldest goes first.
@@ -19,20 +20,22 @@ pub struct Kept {
 impl Kept {
     /// The choice for `scene` from `views` for `frames` (as [`Choice::new`]): one kept that
     /// holds for it, else made now and kept.
-    pub fn choose(&self, scene: &Scene, views: Views, frames: Option<u64>) -> Option<Choice> {
-        scene.output.budget()?;
+    pub fn choose(&self, scene: &Scene, views: Views, frames: Option<u64>) -> Result<Option<Choice>> {
+        if scene.output.budget().is_none() {
+            return Ok(None);
+        }
         {
             let kept = self.choices.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
             if let Some(hit) = kept.iter().rev().find(|c| c.views == views && c.frames == frames && c.holds_for(scene)) {
-                return Some(Choice { kept: true, ..hit.clone() });
+                return Ok(Some(Choice { kept: true, ..hit.clone() }));
             }
         }
-        let choice = Choice::new(scene, views, frames)?;
+        let Some(choice) = Choice::new(scene, views, frames)? else { return Ok(None) };
         let mut kept = self.choices.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         if kept.len() == MOST_KEPT {
             kept.remove(0);
         }
         kept.push(choice.clone());
-        Some(choice)
+        Ok(Some(choice))
     }
 }

@@ -30,6 +30,7 @@ pub use kept::Kept;
 pub use mixed::Rate;
 pub use regions::Regions;
 pub use views::Views;
+use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::scene::{Camera, Interpolation, MeshSource, Object, Scene};
 
@@ -93,6 +94,15 @@ pub struct Choice {
     made_for: Arc<Scene>,
 }
 
+/// `f`'s result, or `Error::Prediction` where it panics (on this thread, or on one of
+/// [`par`]'s, whose panics its callers resume here).
+fn caught<T>(f: impl FnOnce() -> T) -> Result<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|panic| {
+        let what = panic.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| panic.downcast_ref::<String>().cloned());
+        Error::Prediction(what.unwrap_or_else(|| "a panic with no message".into()))
+    })
+}
+
 impl ObjectChoice {
     /// Which lights are evaluated at the vertices (`light 3 per vertex; light 1, 2 diffuse per
     /// vertex`), counted from 1 in the scene's order; None where all are per fragment.
@@ -127,15 +137,21 @@ fn said(rates: &[Rate]) -> Option<String> {
 impl Choice {
     /// The budget's choices for `scene` seen from its camera, for as many frames as wanted;
     /// None where it has no `error_budget`.
-    pub fn for_scene(scene: &Scene) -> Option<Choice> {
+    pub fn for_scene(scene: &Scene) -> Result<Option<Choice>> {
         Choice::new(scene, Views::Camera, None)
     }
 
     /// The budget's choices for `scene` from `views`, for `frames` frames (None: as many as
     /// wanted, where creating the pipelines is not counted); None where it has no
     /// `error_budget`, and where it does not validate ([`Scene::validate`] says why, and
-    /// preparing it refuses it).
-    pub fn new(scene: &Scene, views: Views, frames: Option<u64>) -> Option<Choice> {
+    /// preparing it refuses it). A prediction that fails (a fault of vkshade's: a panic in
+    /// its code, on this thread or one it spread the work over) is `Error::Prediction`, never
+    /// a panic of the caller's and never a choice made without it.
+    pub fn new(scene: &Scene, views: Views, frames: Option<u64>) -> Result<Option<Choice>> {
+        caught(|| Choice::made(scene, views, frames))
+    }
+
+    fn made(scene: &Scene, views: Views, frames: Option<u64>) -> Option<Choice> {
         let budget = scene.output.budget()?;
         if scene.validate().is_err() || !views::valid(scene, &views) {
             return None;

@@ -67,3 +67,21 @@ pub(super) fn max<T: Sync>(items: &[T], enough: f64, f: impl Fn(&T) -> f64 + Syn
         each.into_iter().map(|h| h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))).fold(0.0, f64::max)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    /// A panic on one of the threads the work is spread over is the caller's error, not its
+    /// panic and not a result made without it.
+    #[test]
+    fn a_panic_on_a_worker_thread_is_a_typed_error() {
+        let items: Vec<usize> = (0..1000).collect();
+        let failed = super::super::caught(|| super::map(&items, |&i| if i == 900 { panic!("sample {i} failed") } else { i }));
+        match failed {
+            Err(crate::Error::Prediction(what)) => assert!(what.contains("sample 900 failed"), "{what}"),
+            other => panic!("{:?}", other.map(|v| v.len())),
+        }
+        let maxed = super::super::caught(|| super::max(&items, f64::INFINITY, |&i| if i == 10 { panic!("at {i}") } else { i as f64 }));
+        assert!(matches!(maxed, Err(crate::Error::Prediction(_))));
+        assert_eq!(super::super::caught(|| super::map(&items, |&i| i * 2)).unwrap()[999], 1998);
+    }
+}

@@ -31,7 +31,7 @@ pub(super) fn target_for(gpu: &Gpu, scene: &Scene) -> Result<Target> {
 /// `scene` prepared for the window's `target`: under an error budget, chosen for every eye of
 /// the orbit about its target (a drag keeps the choice) and as many frames as wanted.
 pub(super) fn prepared(renderer: &mut Renderer, scene: &Scene, target: &Target) -> Result<Drawable> {
-    let choice = renderer.choose(scene, Views::Orbit, None);
+    let choice = renderer.choose(scene, Views::Orbit, None)?;
     renderer.prepare_for_chosen(scene, target, choice)
 }
 
