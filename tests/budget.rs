@@ -37,8 +37,10 @@ fn held(scenes: &[(String, vkshade::scene::Scene)]) -> (Vec<(String, BudgetRow)>
     let log = renderer.validation_log();
     let (mut rows, mut broken) = (Vec::new(), Vec::new());
     for (name, scene) in scenes {
+        // One exact image for every budget: it reads nothing a choice changes.
+        let exact = budget::ExactOf::new(scene).unwrap();
         for b in BUDGETS {
-            let row = budget::measure_untimed(&mut renderer, scene, b).unwrap_or_else(|e| panic!("{name} at {b}: {e}"));
+            let row = budget::measure_untimed(&mut renderer, scene, b, &exact).unwrap_or_else(|e| panic!("{name} at {b}: {e}"));
             let line = said(name, &row);
             eprintln!("{line}");
             if row.predicted_within() && (row.interior > b || row.outline > scene.output.silhouette_budget) {
@@ -191,8 +193,9 @@ fn a_textured_object_is_not_chosen_at_mixed_rate() {
 fn a_cut_specular_is_said_and_its_pixels_left_out() {
     let Some(mut renderer) = common::renderer() else { return };
     let mut scene = vkshade::scene::from_path(&root().join("tests").join("budget").join("blinn_phong_cut.toml")).unwrap();
+    let exact = budget::ExactOf::new(&scene).unwrap();
     for b in [2.0, 8.0] {
-        let row = budget::measure_untimed(&mut renderer, &scene, b).unwrap();
+        let row = budget::measure_untimed(&mut renderer, &scene, b, &exact).unwrap();
         let cuts: Vec<&String> = row.choice.objects[0].hard.iter().filter(|h| h.contains("specular is cut where l.n = 0")).collect();
         assert!(cuts.len() >= 2, "at {b}: {:?}", row.choice.objects[0].hard);
         assert!(row.predicted_within() && row.interior <= b, "at {b}: measured {} steps", row.interior);

@@ -9,32 +9,39 @@ use std::path::Path;
 
 use vkshade::render::accuracy::{Choice, Views};
 use vkshade::scene::{Camera, Cone, LightKind, PixelFormat, Scene};
-use vkshade::study::budget::{against_exact, BUDGETS};
+use vkshade::study::budget::{against_exact, ExactOf, BUDGETS};
 
 /// `frames` cameras turning `degrees` about the target.
 fn turntable(scene: &Scene, frames: u32, degrees: f64) -> Vec<Camera> {
     (0..frames).map(|k| vkshade::capture::orbit(&scene.camera, degrees * k as f64 / frames as f64)).collect()
 }
 
-/// Each frame of the turntable of `scene` at each budget: (budget, frame, measured interior,
-/// outline, predicted within).
+/// Each frame of the turntable of `scene` at each budget, each frame's exact image made once for
+/// the three (it reads nothing a choice changes): the lines of the frames that broke a budget
+/// their prediction held.
 fn held(renderer: &mut vkshade::Renderer, scene: &Scene, frames: u32, degrees: f64) -> Vec<String> {
     let cameras = turntable(scene, frames, degrees);
     let mut broken = Vec::new();
+    // Each budget chosen once for the whole turntable, and prepared once.
+    let mut budgets = Vec::new();
     for b in BUDGETS {
         let mut scene = scene.clone();
         scene.output.error_budget = Some(b);
         scene.output.format = PixelFormat::Rgba32F;
         let choice = Choice::new(&scene, Views::Cameras(cameras.clone()), Some(frames as u64)).expect("the prediction does not fail").unwrap();
-        let within = choice.objects.iter().all(|o| o.within);
-        let mut prepared = renderer.prepare_chosen(&scene, Some(choice.clone())).unwrap();
+        let prepared = renderer.prepare_chosen(&scene, Some(choice.clone())).unwrap();
         let pipelines = prepared.drawable().draws();
-        for (k, camera) in cameras.iter().enumerate() {
-            let mut at = scene.clone();
-            at.camera = camera.clone();
+        budgets.push((b, scene, choice, prepared, pipelines));
+    }
+    for (k, camera) in cameras.iter().enumerate() {
+        let mut at = scene.clone();
+        at.camera = camera.clone();
+        let exact = ExactOf::new(&at).unwrap();
+        for (b, scene, choice, prepared, _) in &mut budgets {
+            at.output = scene.output.clone();
             prepared.update(&at).unwrap_or_else(|e| panic!("frame {k} at {b}: {e}"));
             let frame = prepared.draw().unwrap();
-            let held = against_exact(&frame, &at, &choice).unwrap();
+            let held = against_exact(&frame, &exact).unwrap();
             let line = format!(
                 "budget {b:>3}, frame {k:>2}: {} predicted {:.3}, measured {:.3} steps ({} px), outline {:.2} px",
                 choice.objects.iter().map(|o| format!("{} {} seg", o.interpolation.name(), o.segments)).collect::<Vec<_>>().join(" + "),
@@ -44,12 +51,15 @@ fn held(renderer: &mut vkshade::Renderer, scene: &Scene, frames: u32, degrees: f
                 held.outline
             );
             eprintln!("{line}");
-            if within && (held.interior > b || held.outline > scene.output.silhouette_budget) {
+            let within = choice.objects.iter().all(|o| o.within);
+            if within && (held.interior > *b || held.outline > scene.output.silhouette_budget) {
                 broken.push(line);
             }
         }
-        // Prepared once: every camera moved into the same draws.
-        assert_eq!(prepared.drawable().draws(), pipelines);
+    }
+    // Prepared once: every camera moved into the same draws.
+    for (_, _, _, prepared, pipelines) in &budgets {
+        assert_eq!(prepared.drawable().draws(), *pipelines);
     }
     broken
 }

@@ -114,8 +114,9 @@ fn scenes_drawn_at_random_keep_their_budgets() {
     for i in 0..count {
         let text = draw.scene();
         let scene = vkshade::scene::from_str(&text, &format!("random {seed}/{i}")).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        let exact = budget::ExactOf::new(&scene).unwrap_or_else(|e| panic!("{seed}/{i}: {e}\n{text}"));
         for b in BUDGETS {
-            let row = budget::measure_untimed(&mut renderer, &scene, b).unwrap_or_else(|e| panic!("{seed}/{i} at {b}: {e}\n{text}"));
+            let row = budget::measure_untimed(&mut renderer, &scene, b, &exact).unwrap_or_else(|e| panic!("{seed}/{i} at {b}: {e}\n{text}"));
             let line = crate::budget::said(&format!("{seed}/{i}"), &row);
             eprintln!("{line}");
             if row.interior > b || row.outline > scene.output.silhouette_budget {

@@ -111,7 +111,7 @@ fn measure(args: &BenchArgs) -> Result<Measured, Failure> {
         .context("rendering failed")
         .map_err(runtime)?;
     let exact = match exact_budget {
-        Some(budget) => Some(vkshade::study::budget::measure_untimed(&mut renderer, &scene, budget).context("measuring against the exact image failed").map_err(runtime)?),
+        Some(budget) => Some(vkshade::study::budget::ExactOf::new(&scene).and_then(|exact| vkshade::study::budget::measure_untimed(&mut renderer, &scene, budget, &exact)).context("measuring against the exact image failed").map_err(runtime)?),
         None => None,
     };
     super::save_pipeline_cache(&renderer);

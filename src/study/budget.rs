@@ -4,7 +4,7 @@
 
 use crate::error::Result;
 use crate::pixel::{standard_sample_positions, PixelFormat};
-use crate::reference::Exact;
+use crate::reference::{Exact, ExactImage};
 use crate::render::accuracy::Choice;
 use crate::render::timing::{time_frames, Stats};
 use crate::render::{Prepared, Renderer};
@@ -81,10 +81,28 @@ fn cheapest_within<'a>(rows: &[&'a super::Row], budget: f64, outline: f64) -> Ve
     within
 }
 
+/// The exact image a scene's frames are measured against at one sample, whatever the budget: it
+/// reads none of what a choice changes (interpolation, segments, rates), so one serves every
+/// budget of the scene and its camera.
+pub struct ExactOf {
+    exact: Exact,
+    image: ExactImage,
+}
+
+impl ExactOf {
+    /// `scene`'s exact shapes and its exact image at the pixels' centres.
+    pub fn new(scene: &Scene) -> Result<ExactOf> {
+        let exact = Exact::new(scene)?;
+        let image = exact.image(standard_sample_positions(1).unwrap_or(&[(0.5, 0.5)]));
+        Ok(ExactOf { exact, image })
+    }
+}
+
 /// `scene` rendered with an error budget of `budget` steps, measured: the float frame against
-/// the exact image, and the 8-bit frame (the grid's) timed.
-pub fn measure(renderer: &mut Renderer, scene: &Scene, budget: f64) -> Result<BudgetRow> {
-    let mut row = measure_untimed(renderer, scene, budget)?;
+/// the exact image (`exact`, of the same scene and camera), and the 8-bit frame (the grid's)
+/// timed.
+pub fn measure(renderer: &mut Renderer, scene: &Scene, budget: f64, exact: &ExactOf) -> Result<BudgetRow> {
+    let mut row = measure_untimed(renderer, scene, budget, exact)?;
     let mut scene = scene.clone();
     scene.output.error_budget = Some(budget);
     let (_, timing) = time_frames(&at_8_bits(renderer, &scene, &row.choice)?, 3, 5, false)?;
@@ -94,7 +112,7 @@ pub fn measure(renderer: &mut Renderer, scene: &Scene, budget: f64) -> Result<Bu
 
 /// [`measure`] but for the timing (`gpu_ms` is NaN): what holds the prediction to the
 /// measurement without timing a frame.
-pub fn measure_untimed(renderer: &mut Renderer, scene: &Scene, budget: f64) -> Result<BudgetRow> {
+pub fn measure_untimed(renderer: &mut Renderer, scene: &Scene, budget: f64, exact: &ExactOf) -> Result<BudgetRow> {
     let mut scene = scene.clone();
     scene.output.error_budget = Some(budget);
     // A scene with a budget has a choice, once it validates.
@@ -104,7 +122,7 @@ pub fn measure_untimed(renderer: &mut Renderer, scene: &Scene, budget: f64) -> R
     };
     scene.output.format = PixelFormat::Rgba32F;
     let frame = renderer.prepare_chosen(&scene, Some(choice.clone()))?.draw()?;
-    let held = against_exact(&frame, &scene, &choice)?;
+    let held = against_exact(&frame, exact)?;
     Ok(BudgetRow {
         budget,
         choice,
@@ -133,13 +151,11 @@ pub struct Held {
     pub rmse_all: f64,
 }
 
-/// `frame` (float, one sample), drawn of `scene` as `choice` chose (the camera the scene's,
-/// one of the choice's views), against the exact image at the same sample positions.
-pub fn against_exact(frame: &crate::frame::Frame, scene: &Scene, choice: &Choice) -> Result<Held> {
-    let exact = Exact::new(&choice.apply(scene))?;
-    let image = exact.image(standard_sample_positions(1).unwrap_or(&[(0.5, 0.5)]));
-    let measured = super::metrics::measure(frame, &image)?;
-    let outline = super::outline::outline_px(frame, &exact);
+/// `frame` (float, one sample), drawn of a scene as a choice chose, against its exact image
+/// (`exact`, of the scene and the frame's camera).
+pub fn against_exact(frame: &crate::frame::Frame, exact: &ExactOf) -> Result<Held> {
+    let measured = super::metrics::measure(frame, &exact.image)?;
+    let outline = super::outline::outline_px(frame, &exact.exact);
     Ok(Held { interior: measured.interior.max, interior_pixels: measured.interior.pixels, outline, rmse_all: measured.all.rmse })
 }
 

@@ -319,8 +319,9 @@ pub fn run(renderer: &mut Renderer, scenes: &[StudyScene], grid: &Grid, progress
     }
     let mut budgets = Vec::new();
     for s in scenes {
+        let exact = budget::ExactOf::new(&s.scene)?;
         for b in budget::BUDGETS {
-            let mut row = budget::measure(renderer, &s.scene, b)?;
+            let mut row = budget::measure(renderer, &s.scene, b, &exact)?;
             let grid_rows: Vec<&Row> = rows.iter().filter(|r| r.config.scene == s.name && r.config.model == row.model && (r.config.width, r.config.height) == row.size && r.config.own_threshold).collect();
             row.beside = budget::beside(renderer, &s.scene, &row, &grid_rows, grid)?;
             budgets.push((s.name.clone(), row));
