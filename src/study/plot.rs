@@ -71,7 +71,6 @@ pub fn plot(rows: &[&Row], chosen: &[&BudgetRow], title: &str, png: &Path, svg: 
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[&Row], chosen: &[&BudgetRow], title: &str) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
-    let marked = |b: &BudgetRow| (b.gpu_ms.max(1e-3), b.rmse_all.max(FLOOR));
     let (t0, t1) = bounds(rows.iter().map(|r| time(r)).chain(chosen.iter().map(|b| marked(b).0)));
     let (e0, e1) = bounds(rows.iter().map(|r| error(r)).chain([ROUNDING]).chain(chosen.iter().map(|b| marked(b).1)));
     let mut chart = ChartBuilder::on(root)
@@ -96,7 +95,31 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[&Row], chosen
         .map_err(e)?
         .label("8-bit rounding alone (0.29)")
         .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.mix(0.35)));
+    draw_rows(&mut chart, rows).map_err(e)?;
+    draw_front(&mut chart, rows).map_err(e)?;
+    draw_chosen(&mut chart, chosen).map_err(e)?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.4))
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(e)?;
+    Ok(())
+}
 
+/// The plot's axes: GPU time and error, both log scales.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<LogCoord<f64>, LogCoord<f64>>>;
+type Drawn<DB> = std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// Where a budget's choice is marked: its GPU time and error.
+fn marked(b: &BudgetRow) -> (f64, f64) {
+    (b.gpu_ms.max(1e-3), b.rmse_all.max(FLOOR))
+}
+
+/// Each interpolation at each sample count: its rows by segments, a line with a marker each.
+fn draw_rows<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>, rows: &[&Row]) -> Drawn<DB> {
     let mut samples: Vec<u32> = rows.iter().map(|r| r.config.samples).collect();
     samples.sort();
     samples.dedup();
@@ -110,13 +133,13 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[&Row], chosen
             }
             series.sort_by_key(|r| r.config.segments);
             let points: Vec<(f64, f64)> = series.iter().map(|r| (time(r), error(r))).collect();
-            chart.draw_series(LineSeries::new(points.clone(), colour.mix(0.6).stroke_width(if k == 0 { 2 } else { 1 }))).map_err(e)?;
+            chart.draw_series(LineSeries::new(points.clone(), colour.mix(0.6).stroke_width(if k == 0 { 2 } else { 1 })))?;
             let label = format!("{} {}x", interpolation.name(), n);
             let style = colour.filled();
             let anno = if k == 0 {
-                chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, style))).map_err(e)?
+                chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, style)))?
             } else {
-                chart.draw_series(points.iter().map(|&p| TriangleMarker::new(p, 5, style))).map_err(e)?
+                chart.draw_series(points.iter().map(|&p| TriangleMarker::new(p, 5, style)))?
             };
             anno.label(label).legend(move |(x, y)| {
                 if k == 0 {
@@ -128,7 +151,12 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[&Row], chosen
         }
     }
 
-    // The front as a staircase: from each optimal point, right to the next one's time, then down.
+    Ok(())
+}
+
+/// The Pareto front as a staircase: from each optimal point, right to the next one's time, then
+/// down.
+fn draw_front<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>, rows: &[&Row]) -> Drawn<DB> {
     let front: Vec<(f64, f64)> = pareto(rows, error).iter().map(|&i| (time(rows[i]), error(rows[i]))).collect();
     let mut stairs = Vec::new();
     for (i, &(t, err)) in front.iter().enumerate() {
@@ -139,34 +167,28 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[&Row], chosen
     }
     chart
         .draw_series(LineSeries::new(stairs, BLACK.stroke_width(2)))
-        .map_err(e)?
+        ?
         .label("Pareto front (choose on it)")
         .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.stroke_width(2)));
-    chart.draw_series(front.iter().map(|&p| Circle::new(p, 8, BLACK.stroke_width(2)))).map_err(e)?;
+    chart.draw_series(front.iter().map(|&p| Circle::new(p, 8, BLACK.stroke_width(2))))?;
+    Ok(())
+}
 
-    // Each budget's choice: a red cross, labelled with the budget.
+/// Each budget's choice: a red cross, labelled with the budget.
+fn draw_chosen<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>, chosen: &[&BudgetRow]) -> Drawn<DB> {
     let red = RGBColor(200, 0, 40);
     if !chosen.is_empty() {
         chart
             .draw_series(chosen.iter().map(|b| Cross::new(marked(b), 9, red.stroke_width(3))))
-            .map_err(e)?
+            ?
             .label("chosen by --error-budget (steps)")
             .legend(move |(x, y)| Cross::new((x + 9, y), 6, red.stroke_width(3)));
         chart
             .draw_series(chosen.iter().map(|b| {
                 Text::new(format!("{}", b.budget), (marked(b).0 * 1.08, marked(b).1 * 1.12), ("sans-serif", 16).into_font().color(&red))
             }))
-            .map_err(e)?;
+            ?;
     }
-
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.4))
-        .label_font(("sans-serif", 14))
-        .draw()
-        .map_err(e)?;
     Ok(())
 }
 

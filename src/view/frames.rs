@@ -144,7 +144,6 @@ impl Slot {
         if shot.is_some() {
             self.ensure_readback(gpu, extent)?;
         }
-        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
         // SAFETY: the slot's fence has signalled (`wait`), so its command buffer is free; every
         // handle recorded is live until the frame finishes (the viewer waits before destroying).
         unsafe {
@@ -156,77 +155,23 @@ impl Slot {
                 d.cmd_reset_query_pool(cmd, self.queries, 0, 3);
                 d.cmd_write_timestamp(cmd, vk::PipelineStageFlags::TOP_OF_PIPE, self.queries, 0);
             }
-            let colour_out = vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT;
-            let tests = vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS;
-            let depth_access = vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_READ;
-            // The previous frame's writes to the shared depth and multisampled images come
-            // first (their barriers order the write after write); the swapchain image's old
-            // contents are not needed.
-            let mut to_draw = vec![
-                barrier(image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::UNDEFINED, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::AccessFlags::NONE, vk::AccessFlags::COLOR_ATTACHMENT_WRITE),
-                barrier(chain.depth.image, vk::ImageAspectFlags::DEPTH, vk::ImageLayout::UNDEFINED, vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL, vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE, depth_access),
-            ];
-            if let Some(msaa) = &chain.msaa {
-                to_draw.push(barrier(msaa.image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::UNDEFINED, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::AccessFlags::COLOR_ATTACHMENT_WRITE, vk::AccessFlags::COLOR_ATTACHMENT_WRITE));
-            }
-            d.cmd_pipeline_barrier(cmd, colour_out | tests, colour_out | tests, vk::DependencyFlags::empty(), &[], &[], &to_draw);
-
-            // The scene: vkshade's draws, between a clear to the background and the resolve.
-            let [r, g, b] = scene.background;
-            let clear = vk::ClearValue { color: vk::ClearColorValue { float32: [r, g, b, 0.0] } };
-            let mut colour = vk::RenderingAttachmentInfo::default()
-                .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-                .load_op(vk::AttachmentLoadOp::CLEAR)
-                .clear_value(clear);
-            colour = match &chain.msaa {
-                Some(msaa) => colour
-                    .image_view(msaa.view)
-                    .store_op(vk::AttachmentStoreOp::DONT_CARE)
-                    .resolve_mode(vk::ResolveModeFlags::AVERAGE)
-                    .resolve_image_view(chain.views[index])
-                    .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
-                None => colour.image_view(chain.views[index]).store_op(vk::AttachmentStoreOp::STORE),
-            };
-            let depth = vk::RenderingAttachmentInfo::default()
-                .image_view(chain.depth.view)
-                .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-                .load_op(vk::AttachmentLoadOp::CLEAR)
-                .store_op(vk::AttachmentStoreOp::DONT_CARE)
-                .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
-            let colours = [colour];
-            let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colours).depth_attachment(&depth);
-            d.cmd_begin_rendering(cmd, &rendering);
-            scene.drawable.record(cmd, slot, area);
-            d.cmd_end_rendering(cmd);
+            record_to_draw(d, cmd, chain, image);
+            record_scene(d, cmd, chain, index, slot, scene);
             if self.timed {
                 d.cmd_write_timestamp(cmd, vk::PipelineStageFlags::BOTTOM_OF_PIPE, self.queries, 1);
             }
-
             if shot == Some(Capture::Scene) {
                 self.record_copy(gpu, image, extent);
             }
-
-            // The panel, over the scene.
-            let ui = [vk::RenderingAttachmentInfo::default()
-                .image_view(chain.views[index])
-                .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-                .load_op(vk::AttachmentLoadOp::LOAD)
-                .store_op(vk::AttachmentStoreOp::STORE)];
-            let loaded = barrier(image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::AccessFlags::COLOR_ATTACHMENT_WRITE, vk::AccessFlags::COLOR_ATTACHMENT_READ | vk::AccessFlags::COLOR_ATTACHMENT_WRITE);
-            d.cmd_pipeline_barrier(cmd, colour_out, colour_out, vk::DependencyFlags::empty(), &[], &[], &[loaded]);
-            d.cmd_begin_rendering(cmd, &vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&ui));
-            let drawn = panel(cmd);
-            d.cmd_end_rendering(cmd);
-            drawn?;
+            record_panel(d, cmd, chain, index, panel)?;
             if self.timed {
                 d.cmd_write_timestamp(cmd, vk::PipelineStageFlags::BOTTOM_OF_PIPE, self.queries, 2);
             }
             if shot == Some(Capture::Window) {
                 self.record_copy(gpu, image, extent);
             }
-
             let present = barrier(image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::ImageLayout::PRESENT_SRC_KHR, vk::AccessFlags::COLOR_ATTACHMENT_WRITE, vk::AccessFlags::NONE);
-            d.cmd_pipeline_barrier(cmd, colour_out, vk::PipelineStageFlags::BOTTOM_OF_PIPE, vk::DependencyFlags::empty(), &[], &[], &[present]);
+            d.cmd_pipeline_barrier(cmd, COLOUR_OUT, vk::PipelineStageFlags::BOTTOM_OF_PIPE, vk::DependencyFlags::empty(), &[], &[], &[present]);
             d.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
         }
         self.shot_pending = shot.is_some();
@@ -325,4 +270,84 @@ fn barrier(image: vk::Image, aspect: vk::ImageAspectFlags, old: vk::ImageLayout,
         .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
         .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
         .subresource_range(vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 })
+}
+
+const COLOUR_OUT: vk::PipelineStageFlags = vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT;
+
+/// The barriers before a frame's draws: the previous frame's writes to the shared depth and
+/// multisampled images come first (their barriers order the write after write); the swapchain
+/// image's old contents are not needed.
+///
+/// # Safety
+/// `cmd` is recording, and every image of `chain` is live until the frame finishes.
+unsafe fn record_to_draw(d: &ash::Device, cmd: vk::CommandBuffer, chain: &Swapchain, image: vk::Image) {
+    let tests = vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS;
+    let depth_access = vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_READ;
+    let mut to_draw = vec![
+        barrier(image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::UNDEFINED, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::AccessFlags::NONE, vk::AccessFlags::COLOR_ATTACHMENT_WRITE),
+        barrier(chain.depth.image, vk::ImageAspectFlags::DEPTH, vk::ImageLayout::UNDEFINED, vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL, vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE, depth_access),
+    ];
+    if let Some(msaa) = &chain.msaa {
+        to_draw.push(barrier(msaa.image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::UNDEFINED, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::AccessFlags::COLOR_ATTACHMENT_WRITE, vk::AccessFlags::COLOR_ATTACHMENT_WRITE));
+    }
+    // SAFETY: the caller's.
+    unsafe { d.cmd_pipeline_barrier(cmd, COLOUR_OUT | tests, COLOUR_OUT | tests, vk::DependencyFlags::empty(), &[], &[], &to_draw) };
+}
+
+/// The scene: vkshade's draws (in frame slot `slot`), between a clear to the background and
+/// the resolve into swapchain image `index`.
+///
+/// # Safety
+/// As [`record_to_draw`], after it.
+unsafe fn record_scene(d: &ash::Device, cmd: vk::CommandBuffer, chain: &Swapchain, index: usize, slot: usize, scene: &SceneDraw<'_>) {
+    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: chain.extent };
+    let [r, g, b] = scene.background;
+    let clear = vk::ClearValue { color: vk::ClearColorValue { float32: [r, g, b, 0.0] } };
+    let colour = vk::RenderingAttachmentInfo::default().image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL).load_op(vk::AttachmentLoadOp::CLEAR).clear_value(clear);
+    let colour = match &chain.msaa {
+        Some(msaa) => colour
+            .image_view(msaa.view)
+            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .resolve_mode(vk::ResolveModeFlags::AVERAGE)
+            .resolve_image_view(chain.views[index])
+            .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
+        None => colour.image_view(chain.views[index]).store_op(vk::AttachmentStoreOp::STORE),
+    };
+    let depth = vk::RenderingAttachmentInfo::default()
+        .image_view(chain.depth.view)
+        .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .store_op(vk::AttachmentStoreOp::DONT_CARE)
+        .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
+    let colours = [colour];
+    let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&colours).depth_attachment(&depth);
+    // SAFETY: the caller's.
+    unsafe {
+        d.cmd_begin_rendering(cmd, &rendering);
+        scene.drawable.record(cmd, slot, area);
+        d.cmd_end_rendering(cmd);
+    }
+}
+
+/// The panel over the scene on swapchain image `index`, in a pass of its own that loads it.
+///
+/// # Safety
+/// As [`record_scene`], after it.
+unsafe fn record_panel(d: &ash::Device, cmd: vk::CommandBuffer, chain: &Swapchain, index: usize, panel: &mut dyn FnMut(vk::CommandBuffer) -> Result<()>) -> Result<()> {
+    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent: chain.extent };
+    let ui = [vk::RenderingAttachmentInfo::default()
+        .image_view(chain.views[index])
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::LOAD)
+        .store_op(vk::AttachmentStoreOp::STORE)];
+    let image = chain.images[index];
+    let loaded = barrier(image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::AccessFlags::COLOR_ATTACHMENT_WRITE, vk::AccessFlags::COLOR_ATTACHMENT_READ | vk::AccessFlags::COLOR_ATTACHMENT_WRITE);
+    // SAFETY: the caller's.
+    unsafe {
+        d.cmd_pipeline_barrier(cmd, COLOUR_OUT, COLOUR_OUT, vk::DependencyFlags::empty(), &[], &[], &[loaded]);
+        d.cmd_begin_rendering(cmd, &vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&ui));
+        let drawn = panel(cmd);
+        d.cmd_end_rendering(cmd);
+        drawn
+    }
 }

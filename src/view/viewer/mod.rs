@@ -7,21 +7,20 @@ use std::time::Instant;
 
 use ash::vk;
 use winit::application::ApplicationHandler;
-use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event::{ElementState, WindowEvent};
 use winit::event_loop::ActiveEventLoop;
-use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
-use super::controls::Action;
 use super::frames::{Slot, IN_FLIGHT};
 use super::gpu::Gpu;
 use super::state::State;
 use super::swapchain::Swapchain;
 use super::visible::Visibility;
-use super::{camera, Event, Summary, ViewOptions};
+use super::{Event, Summary, ViewOptions};
 use crate::error::{Error, Result, VkResultExt};
 use crate::scene::Scene;
 
+mod input;
 mod redraw;
 
 type PanelRenderer = egui_ash_renderer::Renderer;
@@ -121,57 +120,23 @@ impl ApplicationHandler for App<'_> {
             }
             WindowEvent::RedrawRequested => viewer.redraw(&self.options, &mut *self.events),
             WindowEvent::KeyboardInput { event, .. } if !consumed && event.state == ElementState::Pressed => {
-                let action = match &event.logical_key {
-                    Key::Named(NamedKey::Escape) => Some(Action::Quit),
-                    Key::Character(text) => super::controls::action(text),
-                    _ => None,
-                };
-                // A key held down repeats: only the segments follow it (each step is a new
-                // mesh); a switch or a save is one press, one step.
-                let repeats = matches!(action, Some(Action::MoreSegments | Action::FewerSegments));
-                let action = action.filter(|_| !event.repeat || repeats);
-                match action {
-                    Some(Action::Quit) => {
-                        self.close();
-                        event_loop.exit();
-                        return;
-                    }
-                    Some(action) => {
-                        viewer.state.queue(action);
-                        Ok(())
-                    }
-                    None => Ok(()),
+                if viewer.key(&event) {
+                    self.close();
+                    event_loop.exit();
+                    return;
                 }
+                Ok(())
             }
             WindowEvent::MouseInput { state, button, .. } => {
-                let down = state == ElementState::Pressed && !viewer.egui_ctx.wants_pointer_input();
-                match button {
-                    MouseButton::Left => viewer.drag.0 = down,
-                    MouseButton::Right | MouseButton::Middle => viewer.drag.1 = down,
-                    _ => {}
-                }
+                viewer.mouse_button(state, button);
                 Ok(())
             }
             WindowEvent::CursorMoved { position, .. } => {
-                let (x, y) = (position.x, position.y);
-                if let Some((px, py)) = viewer.cursor {
-                    let (dx, dy) = (x - px, y - py);
-                    if viewer.drag.0 {
-                        viewer.state.move_camera(|c| camera::orbit(c, dx, dy));
-                    } else if viewer.drag.1 {
-                        let height = viewer.size.1;
-                        viewer.state.move_camera(|c| camera::pan(c, dx, dy, height));
-                    }
-                }
-                viewer.cursor = Some((x, y));
+                viewer.cursor_moved(position.x, position.y);
                 Ok(())
             }
             WindowEvent::MouseWheel { delta, .. } if !consumed && !viewer.egui_ctx.wants_pointer_input() => {
-                let lines = match delta {
-                    MouseScrollDelta::LineDelta(_, y) => f64::from(y),
-                    MouseScrollDelta::PixelDelta(p) => p.y / 40.0,
-                };
-                viewer.state.move_camera(|c| camera::dolly(c, lines));
+                viewer.wheel(delta);
                 Ok(())
             }
             _ => Ok(()),
