@@ -65,8 +65,7 @@ impl Comparison {
                 let p = frame.pixel_at(x, y);
                 [p[0] as f64, p[1] as f64, p[2] as f64]
             } else {
-                let v = frame.value_at(x, y);
-                [v[0] as f64 * 255.0, v[1] as f64 * 255.0, v[2] as f64 * 255.0]
+                frame.steps_at(x, y)
             }
         };
         let (mut sum, mut max, mut squares, mut differing) = (0.0f64, 0.0f64, 0.0f64, 0usize);

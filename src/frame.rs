@@ -153,6 +153,13 @@ impl Frame {
         self.value_of(4 * (y as usize * self.width as usize + x as usize))
     }
 
+    /// The colour at (x, y), inside the frame, in 8-bit steps (its values times 255: whole
+    /// steps in an 8-bit frame, as stored).
+    pub(crate) fn steps_at(&self, x: u32, y: u32) -> [f64; 3] {
+        let v = self.value_at(x, y);
+        [0, 1, 2].map(|c| v[c] as f64 * 255.0)
+    }
+
     /// The pixel at index `i` (4 values each) as RGBA8; `i` is in range.
     fn rgba8_of(&self, i: usize) -> [u8; 4] {
         match &self.pixels {

@@ -153,26 +153,28 @@ pub(crate) enum Budget {
     Steps(f64),
 }
 
-pub(crate) fn parse_error_budget(s: &str) -> Result<Budget, String> {
+/// `s` as a number within `(lo, hi)` (inclusive, the scene format's range for the same field).
+fn parse_within(s: &str, (lo, hi): (f64, f64), unit: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
-        _ if s == "off" => Ok(Budget::Off),
-        Ok(x) if (0.01..=255.0).contains(&x) => Ok(Budget::Steps(x)),
-        _ => Err(format!("must be a number of 8-bit steps in [0.01, 255], or off, got {s}")),
+        Ok(x) if (lo..=hi).contains(&x) => Ok(x),
+        _ => Err(format!("must be a number of {unit} in [{lo}, {hi}], got {s}")),
     }
+}
+
+pub(crate) fn parse_error_budget(s: &str) -> Result<Budget, String> {
+    if s == "off" {
+        return Ok(Budget::Off);
+    }
+    let (lo, hi) = vkshade::scene::ERROR_BUDGET_RANGE;
+    parse_within(s, (lo, hi), "8-bit steps").map(Budget::Steps).map_err(|_| format!("must be a number of 8-bit steps in [{lo}, {hi}], or off, got {s}"))
 }
 
 fn parse_silhouette_budget(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(x) if (0.01..=64.0).contains(&x) => Ok(x),
-        _ => Err(format!("must be a number of pixels in [0.01, 64], got {s}")),
-    }
+    parse_within(s, vkshade::scene::SILHOUETTE_BUDGET_RANGE, "pixels")
 }
 
 pub(crate) fn parse_threshold(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(x) if (0.0..=255.0).contains(&x) => Ok(x),
-        _ => Err(format!("must be a number of 8-bit steps in [0, 255], got {s}")),
-    }
+    parse_within(s, vkshade::scene::LIGHT_CULL_THRESHOLD_RANGE, "8-bit steps")
 }
 
 pub(crate) fn parse_samples(s: &str) -> Result<u32, String> {

@@ -242,6 +242,13 @@ impl ExactImage {
         &self.pixels[y as usize * self.width as usize + x as usize]
     }
 
+    /// The colour at (x, y), inside the image, in 8-bit steps as a frame stores it: linear in a
+    /// `float` frame, encoded where the scene asks for sRGB in an 8-bit one.
+    pub(crate) fn steps_at(&self, x: u32, y: u32, float: bool) -> DVec3 {
+        let linear = self.pixel(x, y).linear;
+        (if float { linear } else { self.color.encode(linear) }) * 255.0
+    }
+
     /// The colour at (x, y) as an 8-bit image of the scene stores it, in [0, 1] (sRGB-encoded
     /// where the scene asks for it); None outside the image.
     pub fn encoded(&self, x: u32, y: u32) -> Option<DVec3> {

@@ -264,7 +264,7 @@ impl Context<'_> {
             interpolation_given,
             global_ambient: self.color(&raw.global_ambient, DVec3::ZERO, COLOUR_MAX, "global_ambient")?,
             two_sided: raw.two_sided.unwrap_or(false),
-            light_cull_threshold: self.number(&raw.light_cull_threshold, defaults.light_cull_threshold, 0.0, 255.0, "light_cull_threshold")?,
+            light_cull_threshold: self.number(&raw.light_cull_threshold, defaults.light_cull_threshold, rules::LIGHT_CULL_THRESHOLD.0, rules::LIGHT_CULL_THRESHOLD.1, "light_cull_threshold")?,
             literal: raw.literal.unwrap_or(false),
             toon,
             gooch,

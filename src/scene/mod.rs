@@ -32,6 +32,13 @@ pub use term::{Term, SUMMANDS, TERMS};
 /// The error budget of a scene file without `error_budget`, 8-bit steps: it chooses what the
 /// scene leaves open ([`Output::default_budget`]).
 pub const DEFAULT_ERROR_BUDGET: f64 = 0.5;
+/// `[output] error_budget`'s range, 8-bit steps, inclusive (the format's and `--error-budget`'s):
+/// below 0.01 f32's own rounding (about 0.005 steps here) would decide; 255 is any error.
+pub const ERROR_BUDGET_RANGE: (f64, f64) = (0.01, 255.0);
+/// `[output] silhouette_budget`'s range, pixels, inclusive.
+pub const SILHOUETTE_BUDGET_RANGE: (f64, f64) = (0.01, 64.0);
+/// `[shading] light_cull_threshold`'s range, 8-bit steps, inclusive.
+pub const LIGHT_CULL_THRESHOLD_RANGE: (f64, f64) = (0.0, 255.0);
 
 /// Where a choice an error budget could make comes from: left open, named by the scene, or by
 /// a switch (`--segments`, `--interpolation`, the window's keys: [`Choices`]). A switch always

@@ -69,11 +69,7 @@ pub(crate) fn color(v: DVec3, max: f64, what: &str) -> Rule {
     })
 }
 
-/// `[output] error_budget`'s range, 8-bit steps: below 0.01 f32's own rounding (about 0.005
-/// steps here) would decide; 255 is any error.
-pub(crate) const ERROR_BUDGET: (f64, f64) = (0.01, 255.0);
-/// `[output] silhouette_budget`'s range, pixels.
-pub(crate) const SILHOUETTE_BUDGET: (f64, f64) = (0.01, 64.0);
+pub(crate) use super::{ERROR_BUDGET_RANGE as ERROR_BUDGET, LIGHT_CULL_THRESHOLD_RANGE as LIGHT_CULL_THRESHOLD, SILHOUETTE_BUDGET_RANGE as SILHOUETTE_BUDGET};
 
 pub(crate) fn samples(n: i64) -> Rule {
     rule([1, 2, 4, 8].contains(&n), || format!("samples must be 1, 2, 4 or 8, got {n}"))
@@ -166,7 +162,7 @@ pub(crate) fn scene(scene: &Scene, contents: Contents) -> Result<(), (String, St
     camera(&scene.camera, o.height).map_err(|(field, m)| (format!("camera.{field}"), m))?;
     let s = &scene.shading;
     color(s.global_ambient, COLOUR_MAX, "global_ambient").map_err(at("shading.global_ambient"))?;
-    within(s.light_cull_threshold, 0.0, 255.0, "light_cull_threshold").map_err(at("shading.light_cull_threshold"))?;
+    within(s.light_cull_threshold, LIGHT_CULL_THRESHOLD.0, LIGHT_CULL_THRESHOLD.1, "light_cull_threshold").map_err(at("shading.light_cull_threshold"))?;
     integer(s.toon.bands as i64, 1, 256, "toon bands").map_err(at("shading.toon.bands"))?;
     within(s.toon.edge_thickness, 0.0, 1.0, "edge_thickness").map_err(at("shading.toon.edge_thickness"))?;
     within(s.toon.specular_cutoff, 0.0, 1.0, "specular_cutoff").map_err(at("shading.toon.specular_cutoff"))?;

@@ -80,7 +80,7 @@ pub fn measure(frame: &Frame, exact: &ExactImage) -> Result<Measured> {
         if pixel.coverage == 0.0 && got[3] <= 0.0 {
             continue;
         }
-        let want = if frame.is_float() { pixel.linear } else { exact.color.encode(pixel.linear) } * 255.0;
+        let want = exact.steps_at(x, y, frame.is_float());
         let (mut worst, mut squares) = (0.0f64, 0.0);
         for c in 0..3 {
             let e = (got[c] as f64 * 255.0 - want[c]).abs();

@@ -194,8 +194,7 @@ trait Expected {
 
 impl Expected for ExactImage {
     fn value(&self, float: bool, x: u32, y: u32) -> [f64; 3] {
-        let linear = self.pixel(x, y).linear;
-        (if float { linear } else { self.color.encode(linear) } * 255.0).to_array()
+        self.steps_at(x, y, float).to_array()
     }
 
     fn coverage(&self, x: u32, y: u32) -> f64 {
@@ -209,7 +208,7 @@ struct Twin(Frame);
 
 impl Expected for Twin {
     fn value(&self, _: bool, x: u32, y: u32) -> [f64; 3] {
-        steps(&self.0, x, y)
+        self.0.steps_at(x, y)
     }
 
     fn coverage(&self, x: u32, y: u32) -> f64 {
@@ -219,12 +218,6 @@ impl Expected for Twin {
 
 fn covered(frame: &Frame, exact: &dyn Expected, x: u32, y: u32) -> bool {
     exact.coverage(x, y) > 0.0 || frame.value_at(x, y)[3] > 0.0 || !frame.value_at(x, y)[3].is_finite()
-}
-
-/// The frame's value at (x, y) in steps, as the exact image's is compared with it.
-fn steps(frame: &Frame, x: u32, y: u32) -> [f64; 3] {
-    let v = frame.value_at(x, y);
-    [0, 1, 2].map(|c| v[c] as f64 * 255.0)
 }
 
 fn want(frame: &Frame, exact: &dyn Expected, x: u32, y: u32) -> [f64; 3] {
@@ -240,7 +233,7 @@ fn errors(frame: &Frame, exact: &dyn Expected) -> (f64, f64, usize) {
             if !covered(frame, exact, x, y) {
                 continue;
             }
-            let (got, want) = (steps(frame, x, y), want(frame, exact, x, y));
+            let (got, want) = (frame.steps_at(x, y), want(frame, exact, x, y));
             let e = (0..3).map(|c| (got[c] - want[c]).abs()).map(|e| if e.is_finite() { e } else { 255.0 }).fold(0.0, f64::max);
             sum += e;
             max = max.max(e);
@@ -261,7 +254,7 @@ fn speckles_and_holes(frame: &Frame, exact: &dyn Expected) -> (usize, usize) {
     for y in 0..h {
         for x in 0..w {
             let (px, py) = (x as u32, y as u32);
-            let (got, wanted) = (steps(frame, px, py), want(frame, exact, px, py));
+            let (got, wanted) = (frame.steps_at(px, py), want(frame, exact, px, py));
             let full = frame.value_at(px, py)[3] >= 1.0 && exact.coverage(px, py) >= 1.0;
             if full && got.iter().all(|&c| c < 1.0) && wanted.iter().any(|&c| c >= HOLE) {
                 holes += 1;
@@ -277,7 +270,7 @@ fn speckles_and_holes(frame: &Frame, exact: &dyn Expected) -> (usize, usize) {
             };
             let smooth = neighbours().all(|(nx, ny)| largest_difference(want(frame, exact, nx, ny), wanted) <= SMOOTH);
             let isolated = neighbours().all(|(nx, ny)| {
-                let d = largest_difference(steps(frame, nx, ny), got);
+                let d = largest_difference(frame.steps_at(nx, ny), got);
                 d > SPECKLE || !d.is_finite()
             });
             speckles += (smooth && isolated) as usize;
