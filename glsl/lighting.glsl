@@ -7,6 +7,8 @@
 // src/lighting/mod.rs is the f64 twin of this file, function for function.
 #ifndef LIGHTING_GLSL
 #define LIGHTING_GLSL
+// [[unroll]]: the light loop is unrolled where its count is a constant.
+#extension GL_EXT_control_flow_attributes : require
 
 #define MAX_LIGHTS 7
 
@@ -431,17 +433,12 @@ vec3 phong_illumination(vec3 p, vec3 n, vec3 v) {
             color += light_contribution(i, p, n, v);
         return finish(color);
     }
-    // Unrolled by hand (the driver does not unroll the loop): each slot's index and kind are
-    // constants, and a slot past NUM_LIGHTS is no code at all.
+    // The loop over the slots, unrolled by the driver once NUM_LIGHTS is known ([[unroll]]):
+    // each slot's index and kind are then constants, and a slot past NUM_LIGHTS is no code.
     vec3 color = VERTEX_COLOUR ? Ke + gSurface * uAmbientKa : uAmbient;
     if (MIXED_RATE) color += gVertexLight;
-    if (NUM_LIGHTS > 0) color += light_contribution(0, p, n, v);
-    if (NUM_LIGHTS > 1) color += light_contribution(1, p, n, v);
-    if (NUM_LIGHTS > 2) color += light_contribution(2, p, n, v);
-    if (NUM_LIGHTS > 3) color += light_contribution(3, p, n, v);
-    if (NUM_LIGHTS > 4) color += light_contribution(4, p, n, v);
-    if (NUM_LIGHTS > 5) color += light_contribution(5, p, n, v);
-    if (NUM_LIGHTS > 6) color += light_contribution(6, p, n, v);
+    [[unroll]] for (int i = 0; i < NUM_LIGHTS; i++)
+        color += light_contribution(i, p, n, v);
     return finish(color);
 }
 

@@ -27,13 +27,8 @@ void mixed_rate(vec3 p, vec3 n) {
     vec3 v = safe_normalize(uViewpoint - p);
     vec3 sum = vec3(0.0);
     float f[MAX_LIGHTS] = float[](1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0);
-    if (NUM_LIGHTS > 0) sum += vertex_part(0, p, n, v, f[0]);
-    if (NUM_LIGHTS > 1) sum += vertex_part(1, p, n, v, f[1]);
-    if (NUM_LIGHTS > 2) sum += vertex_part(2, p, n, v, f[2]);
-    if (NUM_LIGHTS > 3) sum += vertex_part(3, p, n, v, f[3]);
-    if (NUM_LIGHTS > 4) sum += vertex_part(4, p, n, v, f[4]);
-    if (NUM_LIGHTS > 5) sum += vertex_part(5, p, n, v, f[5]);
-    if (NUM_LIGHTS > 6) sum += vertex_part(6, p, n, v, f[6]);
+    [[unroll]] for (int i = 0; i < NUM_LIGHTS; i++)
+        sum += vertex_part(i, p, n, v, f[i]);
     vVertexLight = sum;
     vVertexFactors0 = vec4(f[0], f[1], f[2], f[3]);
     vVertexFactors1 = vec3(f[4], f[5], f[6]);
