@@ -153,11 +153,12 @@ pub(crate) enum Budget {
     Steps(f64),
 }
 
-/// `s` as a number within `(lo, hi)` (inclusive, the scene format's range for the same field).
-fn parse_within(s: &str, (lo, hi): (f64, f64), unit: &str) -> Result<f64, String> {
+/// `s` as a number of `unit` within `(lo, hi)` (inclusive, the scene format's range for the
+/// same field); `or` says what else it may be.
+fn parse_within(s: &str, (lo, hi): (f64, f64), unit: &str, or: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(x) if (lo..=hi).contains(&x) => Ok(x),
-        _ => Err(format!("must be a number of {unit} in [{lo}, {hi}], got {s}")),
+        _ => Err(format!("must be a number of {unit} in [{lo}, {hi}]{or}, got {s}")),
     }
 }
 
@@ -165,16 +166,15 @@ pub(crate) fn parse_error_budget(s: &str) -> Result<Budget, String> {
     if s == "off" {
         return Ok(Budget::Off);
     }
-    let (lo, hi) = vkshade::scene::ERROR_BUDGET_RANGE;
-    parse_within(s, (lo, hi), "8-bit steps").map(Budget::Steps).map_err(|_| format!("must be a number of 8-bit steps in [{lo}, {hi}], or off, got {s}"))
+    parse_within(s, vkshade::scene::ERROR_BUDGET_RANGE, "8-bit steps", ", or off").map(Budget::Steps)
 }
 
 fn parse_silhouette_budget(s: &str) -> Result<f64, String> {
-    parse_within(s, vkshade::scene::SILHOUETTE_BUDGET_RANGE, "pixels")
+    parse_within(s, vkshade::scene::SILHOUETTE_BUDGET_RANGE, "pixels", "")
 }
 
 pub(crate) fn parse_threshold(s: &str) -> Result<f64, String> {
-    parse_within(s, vkshade::scene::LIGHT_CULL_THRESHOLD_RANGE, "8-bit steps")
+    parse_within(s, vkshade::scene::LIGHT_CULL_THRESHOLD_RANGE, "8-bit steps", "")
 }
 
 pub(crate) fn parse_samples(s: &str) -> Result<u32, String> {
