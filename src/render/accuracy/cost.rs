@@ -6,8 +6,9 @@ use super::mixed::Rate;
 use crate::lighting::LightType;
 use crate::scene::Interpolation;
 
-/// What creating a pipeline costs, milliseconds: the specialised Phong pipelines' creation on
-/// lavapipe here (docs/performance.md), spread over the frames drawn with them.
+/// What creating a pipeline costs, milliseconds, spread over the frames drawn with them: the
+/// specialised Phong pipelines' creation on lavapipe here before the light loop was left to the
+/// driver (now about 58 ms, 100 for a region's: docs/accuracy.md says why it stays).
 pub(super) const PIPELINE_MS: f64 = 250.0;
 /// What the search for mixed rate costs, nanoseconds per interior sample and light: 87 ms for
 /// the bench scene's 8476 samples and 7 lights on 2 cores.
