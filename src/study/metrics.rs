@@ -80,10 +80,10 @@ pub fn measure(frame: &Frame, exact: &ExactImage) -> Result<Measured> {
         if pixel.coverage == 0.0 && got[3] <= 0.0 {
             continue;
         }
-        let want = exact.steps_at(x, y, frame.is_float());
+        let (got, want) = (frame.steps_at(x, y), exact.steps_at(x, y, frame.is_float()));
         let (mut worst, mut squares) = (0.0f64, 0.0);
         for c in 0..3 {
-            let e = (got[c] as f64 * 255.0 - want[c]).abs();
+            let e = (got[c] - want[c]).abs();
             let e = if e.is_finite() { e } else { 255.0 };
             worst = worst.max(e);
             squares += e * e;

@@ -224,16 +224,15 @@ impl Slot {
     unsafe fn record_copy(&self, gpu: &Gpu, image: vk::Image, extent: vk::Extent2D) {
         let Some(readback) = &self.readback else { return };
         let d = &gpu.device;
-        let colour_out = vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT;
         let transfer = vk::PipelineStageFlags::TRANSFER;
         let to_copy = barrier(image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, vk::AccessFlags::COLOR_ATTACHMENT_WRITE, vk::AccessFlags::TRANSFER_READ);
         let back = barrier(image, vk::ImageAspectFlags::COLOR, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::AccessFlags::TRANSFER_READ, vk::AccessFlags::COLOR_ATTACHMENT_READ | vk::AccessFlags::COLOR_ATTACHMENT_WRITE);
         // SAFETY: recording, outside a pass; the image is the frame's, moved to TRANSFER_SRC
         // first; the buffer is large enough (ensure_readback).
         unsafe {
-            d.cmd_pipeline_barrier(self.cmd, colour_out, transfer, vk::DependencyFlags::empty(), &[], &[], &[to_copy]);
+            d.cmd_pipeline_barrier(self.cmd, COLOUR_OUT, transfer, vk::DependencyFlags::empty(), &[], &[], &[to_copy]);
             crate::vk::record_copy_to_host(d, self.cmd, image, extent, readback.buffer);
-            d.cmd_pipeline_barrier(self.cmd, transfer, colour_out, vk::DependencyFlags::empty(), &[], &[], &[back]);
+            d.cmd_pipeline_barrier(self.cmd, transfer, COLOUR_OUT, vk::DependencyFlags::empty(), &[], &[], &[back]);
         }
     }
 

@@ -314,7 +314,7 @@ impl Search<'_> {
             Interpolation::Phong => (mixed_cost_ms(self.triangles(plain.1), self.pixels, &vec![Rate::Fragment; kinds.len()], &kinds), ", every light per fragment"),
             _ => (plain.2, ""),
         };
-        let (with, plain_with) = (m.cost + m.pipelines as f64 * pipeline_ms, plain_cost + pipeline_ms);
+        let (with, plain_with) = (m.total(pipeline_ms), plain_cost + pipeline_ms);
         if with >= plain_with {
             return None;
         }

@@ -28,7 +28,7 @@ pub(super) struct Mixed {
 
 impl Mixed {
     /// What it costs a frame with its pipelines' creation spread over the frames.
-    fn total(&self, pipeline_ms: f64) -> f64 {
+    pub(super) fn total(&self, pipeline_ms: f64) -> f64 {
         self.cost + self.pipelines as f64 * pipeline_ms
     }
 }
